@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(vehsim VERSION 0.1.0 DESCRIPTION "Headless vehicle racing simulator on Bullet" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VEHSIM_BUILD_TESTS "Build the test suite" ON)
+option(VEHSIM_BUILD_BENCH "Build the benchmarks" ON)
+set(VEHSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+# Determinism: no fused multiply-add contraction, so results do not depend on the optimiser.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(VEHSIM_SANITIZE)
+  add_compile_options(-fsanitize=${VEHSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VEHSIM_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet, so the drone's physics matches the course's update to rounding.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+add_subdirectory(worlds)
+add_subdirectory(planners)
+add_subdirectory(controllers)
+add_subdirectory(vehicles)
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(VEHSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VEHSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,63 @@
+// From a geometric path to a timed trajectory: a low-curvature racing line that keeps clearance,
+// then a speed profile under a speed limit and a friction circle |a_tangential, a_centripetal| <= a_max.
+#pragma once
+
+#include "vehsim/planners/planning_problem.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace vehsim {
+
+struct MotionLimits {
+  double max_speed_mps = 15.0;
+  double max_accel_mps2 = 15.0;  ///< total: tangential and centripetal together
+};
+
+struct RacingLineParams {
+  double spacing_m = 1.0;       ///< point spacing of the smoothed curve
+  double clearance_m = 2.9;     ///< smoothing keeps every point at least this far from walls
+  double stiffness = 0.02;      ///< proximal weight of one implicit smoothing step (smaller: smoother)
+  int iterations = 60;
+  double max_step_m = 0.5;      ///< largest move of a point in one iteration (keeps homotopy)
+};
+
+/// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
+/// second differences), projecting points back to `clearance_m` after every step. The ends stay
+/// put. Returns an empty path if the result is not free for `verify`.
+Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
+                         const RacingLineParams& params = {});
+
+/// Uniform resampling of a polyline by arc length, ends kept.
+Path2 resample(const Path2& path, double spacing_m);
+
+/// Signed curvature (1/m, > 0 turning left from +x toward +z) at each point, from its neighbours.
+std::vector<double> curvature(const Path2& path);
+
+struct TrajectorySample {
+  double t_s = 0;
+  GroundPoint p_m{0, 0}, v_mps{0, 0}, a_mps2{0, 0};
+};
+
+/// Time-parameterised curve; between knots the motion is linear in arc length with constant
+/// tangential acceleration.
+class TimedTrajectory {
+ public:
+  TimedTrajectory() = default;
+  explicit TimedTrajectory(std::vector<TrajectorySample> knots) : knots_(std::move(knots)) {}
+  const std::vector<TrajectorySample>& knots() const { return knots_; }
+  double duration_s() const { return knots_.empty() ? 0.0 : knots_.back().t_s; }
+  bool empty() const { return knots_.empty(); }
+  /// State at time t; before 0 the first knot, after the end it coasts at the final velocity.
+  TrajectorySample sample(double t_s) const;
+
+ private:
+  std::vector<TrajectorySample> knots_;
+};
+
+/// Fastest speed profile along `curve` from `v_start_mps` under `limits` (forward pass for
+/// traction, backward pass for braking). The end speed is free unless `v_end_mps` is given.
+TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits, double v_start_mps = 0.0,
+                                  std::optional<double> v_end_mps = std::nullopt);
+
+}  // namespace vehsim

@@ -1,0 +1,181 @@
+#include "vehsim/planners/trajectory.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vehsim {
+
+Path2 resample(const Path2& path, double spacing_m) {
+  if (path.size() < 2) return path;
+  std::vector<double> s(path.size(), 0.0);
+  for (std::size_t k = 1; k < path.size(); ++k) s[k] = s[k - 1] + (path[k] - path[k - 1]).norm();
+  const double total = s.back();
+  const int n = std::max(1, static_cast<int>(std::round(total / spacing_m)));
+  Path2 out;
+  out.reserve(n + 1);
+  std::size_t seg = 1;
+  for (int k = 0; k <= n; ++k) {
+    const double target = total * k / n;
+    while (seg + 1 < path.size() && s[seg] < target) ++seg;
+    const double len = s[seg] - s[seg - 1];
+    const double u = len > 0 ? std::clamp((target - s[seg - 1]) / len, 0.0, 1.0) : 0.0;
+    out.push_back(path[seg - 1] + u * (path[seg] - path[seg - 1]));
+  }
+  out.front() = path.front();
+  out.back() = path.back();
+  return out;
+}
+
+std::vector<double> curvature(const Path2& p) {
+  std::vector<double> k(p.size(), 0.0);
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    const GroundPoint a = p[i] - p[i - 1], b = p[i + 1] - p[i], c = p[i + 1] - p[i - 1];
+    const double den = a.norm() * b.norm() * c.norm();
+    if (den > 1e-12) k[i] = 2.0 * (a.x() * b.y() - a.y() * b.x()) / den;
+  }
+  if (p.size() >= 3) {
+    k.front() = k[1];
+    k.back() = k[p.size() - 2];
+  }
+  return k;
+}
+
+namespace {
+
+/// Pushes p out of walls to `clearance_m`, a few times in case one push lands near another wall.
+GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clearance_m) {
+  for (int k = 0; k < 4; ++k) {
+    GroundPoint away;
+    const double d = walls.distance(p, clearance_m + 1.0, &away);
+    if (d >= clearance_m || away.isZero()) break;
+    p += (clearance_m - d + 1e-6) * away;
+  }
+  return p;
+}
+
+}  // namespace
+
+Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
+                         const RacingLineParams& prm) {
+  Path2 p = resample(path, prm.spacing_m);
+  if (p.size() < 4) return p;
+  const int n = static_cast<int>(p.size());
+  // A = D^T D + mu I, D the second-difference operator; ends pinned by a large weight.
+  using Sp = Eigen::SparseMatrix<double>;
+  std::vector<Eigen::Triplet<double>> tr;
+  for (int i = 1; i + 1 < n; ++i) {
+    const int idx[3] = {i - 1, i, i + 1};
+    const double w[3] = {1, -2, 1};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) tr.emplace_back(idx[a], idx[b], w[a] * w[b]);
+  }
+  constexpr double kPin = 1e9;
+  for (int i = 0; i < n; ++i) tr.emplace_back(i, i, (i == 0 || i == n - 1) ? kPin : prm.stiffness);
+  Sp A(n, n);
+  A.setFromTriplets(tr.begin(), tr.end());
+  Eigen::SimplicialLDLT<Sp> solver(A);
+  if (solver.info() != Eigen::Success) return {};
+
+  const GroundPoint first = p.front(), last = p.back();
+  Eigen::VectorXd bx(n), bz(n);
+  for (int it = 0; it < prm.iterations; ++it) {
+    for (int i = 0; i < n; ++i) {
+      const double w = (i == 0 || i == n - 1) ? kPin : prm.stiffness;
+      bx[i] = w * p[i].x();
+      bz[i] = w * p[i].y();
+    }
+    const Eigen::VectorXd x = solver.solve(bx), z = solver.solve(bz);
+    for (int i = 1; i + 1 < n; ++i) {
+      GroundPoint step = GroundPoint(x[i], z[i]) - p[i];
+      const double len = step.norm();
+      if (len > prm.max_step_m) step *= prm.max_step_m / len;
+      p[i] = project_free(p[i] + step, walls, prm.clearance_m);
+    }
+    p.front() = first;
+    p.back() = last;
+    if (it % 5 == 4) {
+      // Keep spacing even, or the energy would let points bunch up at corners.
+      Path2 q = resample(p, prm.spacing_m);
+      if (static_cast<int>(q.size()) != n) break;
+      p = std::move(q);
+    }
+  }
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (!verify.segment_free(p[i - 1], p[i])) return {};
+  return p;
+}
+
+TrajectorySample TimedTrajectory::sample(double t) const {
+  if (knots_.empty()) return {};
+  if (t <= knots_.front().t_s) return knots_.front();
+  if (t >= knots_.back().t_s) {
+    TrajectorySample s = knots_.back();
+    s.p_m += s.v_mps * (t - s.t_s);
+    s.a_mps2.setZero();
+    s.t_s = t;
+    return s;
+  }
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t,
+                                   [](double v, const TrajectorySample& k) { return v < k.t_s; });
+  const TrajectorySample& b = *it;
+  const TrajectorySample& a = *(it - 1);
+  const double tau = t - a.t_s, T = b.t_s - a.t_s;
+  const double va = a.v_mps.norm(), vb = b.v_mps.norm();
+  const double len = (b.p_m - a.p_m).norm();
+  // Constant tangential acceleration over the segment: s = va tau + (vb - va) tau^2 / (2T).
+  const double s = va * tau + (vb - va) * tau * tau / (2 * T);
+  const double u = len > 0 ? std::clamp(s / len, 0.0, 1.0) : tau / T;
+  TrajectorySample out;
+  out.t_s = t;
+  out.p_m = a.p_m + u * (b.p_m - a.p_m);
+  out.v_mps = a.v_mps + u * (b.v_mps - a.v_mps);
+  out.a_mps2 = a.a_mps2 + u * (b.a_mps2 - a.a_mps2);
+  return out;
+}
+
+TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start,
+                                  std::optional<double> v_end) {
+  const std::size_t n = c.size();
+  if (n < 2) return TimedTrajectory({TrajectorySample{0, n ? c[0] : GroundPoint(0, 0), {0, 0}, {0, 0}}});
+  const std::vector<double> kappa = curvature(c);
+  std::vector<double> ds(n - 1), v(n);
+  for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (c[i + 1] - c[i]).norm();
+  const double a_max = lim.max_accel_mps2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = std::abs(kappa[i]);
+    v[i] = k > 1e-9 ? std::min(lim.max_speed_mps, std::sqrt(a_max / k)) : lim.max_speed_mps;
+  }
+  auto tangential = [&](double speed, double k) {
+    const double lat = speed * speed * std::abs(k);
+    return std::sqrt(std::max(0.0, a_max * a_max - lat * lat));
+  };
+  v[0] = std::min(v[0], v_start);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i]) * ds[i]));
+  if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
+  for (std::size_t i = n - 1; i-- > 0;)
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * tangential(v[i + 1], kappa[i + 1]) * ds[i]));
+
+  std::vector<TrajectorySample> knots(n);
+  double t = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const GroundPoint tangent = (c[std::min(i + 1, n - 1)] - c[i == 0 ? 0 : i - 1]).normalized();
+    const GroundPoint normal(-tangent.y(), tangent.x());
+    const std::size_t j = i + 1 < n ? i : i - 1;  // segment used for the tangential acceleration
+    const double a_t = ds[j] > 0 ? (v[j + 1] * v[j + 1] - v[j] * v[j]) / (2 * ds[j]) : 0.0;
+    knots[i].t_s = t;
+    knots[i].p_m = c[i];
+    knots[i].v_mps = v[i] * tangent;
+    knots[i].a_mps2 = a_t * tangent + v[i] * v[i] * kappa[i] * normal;
+    if (i + 1 < n) {
+      const double vs = v[i] + v[i + 1];
+      t += vs > 1e-12 ? 2 * ds[i] / vs : 0.0;
+    }
+  }
+  return TimedTrajectory(std::move(knots));
+}
+
+}  // namespace vehsim

@@ -1,0 +1,38 @@
+// A Bullet dynamics world built from a vehsim World: heightfield ground and static wall boxes,
+// stepped at the course's fixed 0.02 s.
+#pragma once
+
+#include "vehsim/worlds/world.hpp"
+
+#include <memory>
+#include <set>
+#include <vector>
+
+class btCollisionObject;
+class btDiscreteDynamicsWorld;
+
+namespace vehsim {
+
+class PhysicsWorld {
+ public:
+  static constexpr double kStepS = 0.02;  ///< the course's physics step (50 Hz)
+
+  explicit PhysicsWorld(const World& world);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  btDiscreteDynamicsWorld& dynamics();
+  /// Advances exactly one fixed step (no sub-stepping, no interpolation).
+  void step();
+  int wall_count() const { return static_cast<int>(walls_.size()); }
+  /// Wall objects touching `body` (contact distance <= 0) after the last step.
+  std::set<const btCollisionObject*> walls_touching(const btCollisionObject* body) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<const btCollisionObject*> walls_;
+};
+
+}  // namespace vehsim

@@ -1,0 +1,98 @@
+#include "vehsim/sim/physics_world.hpp"
+
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <btBulletDynamicsCommon.h>
+
+namespace vehsim {
+
+namespace {
+constexpr int kWallTag = 1;  // btCollisionObject user index of wall boxes
+}
+
+struct PhysicsWorld::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<double> heights;  // the heightfield shape reads this in place
+  std::unique_ptr<btHeightfieldTerrainShape> ground_shape;
+  std::vector<std::unique_ptr<btBoxShape>> box_shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> objects;
+};
+
+PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.world.setGravity(btVector3(0, -9.81, 0));
+  m.world.getSolverInfo().m_splitImpulse = 1;
+
+  // Ground. Bullet's heightfield is indexed (width along x, length along z) with unit spacing,
+  // scaled here to the grid's node spacing, and is centred on its own AABB: the midpoint of the
+  // x–z extent and the middle of [min_height, max_height].
+  const HeightField& hf = w.ground;
+  m.heights.resize(hf.height_m.size());
+  for (int ix = 0; ix < hf.x_nodes; ++ix)
+    for (int iz = 0; iz < hf.z_nodes; ++iz)
+      m.heights[static_cast<std::size_t>(iz) * hf.x_nodes + ix] = hf.height_m[static_cast<std::size_t>(ix) * hf.z_nodes + iz];
+  const double h_min = hf.min_height_m(), h_max = hf.max_height_m();
+  m.ground_shape = std::make_unique<btHeightfieldTerrainShape>(hf.x_nodes, hf.z_nodes, m.heights.data(), h_min,
+                                                                h_max, 1, false);
+  const double sx = (w.grid.x_high_m - w.grid.x_low_m) / (hf.x_nodes - 1);
+  const double sz = (w.grid.z_high_m - w.grid.z_low_m) / (hf.z_nodes - 1);
+  m.ground_shape->setLocalScaling(btVector3(sx, 1.0, sz));
+  auto ground = std::make_unique<btCollisionObject>();
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(0.5 * (w.grid.x_low_m + w.grid.x_high_m), 0.5 * (h_min + h_max),
+                        0.5 * (w.grid.z_low_m + w.grid.z_high_m)));
+  ground->setWorldTransform(t);
+  ground->setCollisionShape(m.ground_shape.get());
+  ground->setFriction(1.0);
+  m.world.addCollisionObject(ground.get());
+  m.objects.push_back(std::move(ground));
+
+  // Walls: one static box per merged rectangle, centred on y = 0.
+  for (const Box2& b : w.walls) {
+    const GroundPoint c = b.centre(), half = 0.5 * b.size();
+    auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * w.wall_height_m, half.y()));
+    auto obj = std::make_unique<btCollisionObject>();
+    btTransform bt;
+    bt.setIdentity();
+    bt.setOrigin(btVector3(c.x(), 0.0, c.y()));
+    obj->setWorldTransform(bt);
+    obj->setCollisionShape(shape.get());
+    obj->setUserIndex(kWallTag);
+    m.world.addCollisionObject(obj.get());
+    walls_.push_back(obj.get());
+    m.box_shapes.push_back(std::move(shape));
+    m.objects.push_back(std::move(obj));
+  }
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  for (auto& o : impl_->objects) impl_->world.removeCollisionObject(o.get());
+}
+
+btDiscreteDynamicsWorld& PhysicsWorld::dynamics() { return impl_->world; }
+
+void PhysicsWorld::step() { impl_->world.stepSimulation(kStepS, 0, kStepS); }
+
+std::set<const btCollisionObject*> PhysicsWorld::walls_touching(const btCollisionObject* body) const {
+  std::set<const btCollisionObject*> out;
+  btDispatcher* d = impl_->world.getDispatcher();
+  for (int k = 0; k < d->getNumManifolds(); ++k) {
+    const btPersistentManifold* mf = d->getManifoldByIndexInternal(k);
+    const btCollisionObject* a = mf->getBody0();
+    const btCollisionObject* b = mf->getBody1();
+    const btCollisionObject* other = a == body ? b : (b == body ? a : nullptr);
+    if (!other || other->getUserIndex() != kWallTag) continue;
+    for (int c = 0; c < mf->getNumContacts(); ++c)
+      if (mf->getContactPoint(c).getDistance() <= 0.0) {
+        out.insert(other);
+        break;
+      }
+  }
+  return out;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,49 @@
+// Exact clearance queries of points and segments against a world's walls, for a disc-shaped
+// vehicle footprint. Everything outside the map rectangle counts as wall.
+#pragma once
+
+#include "vehsim/worlds/world.hpp"
+
+#include <vector>
+
+namespace vehsim {
+
+/// Squared distance from point p to the closed rectangle b (0 inside).
+double distance_sq(const GroundPoint& p, const Box2& b);
+/// Squared distance between segment [a, c] and the closed rectangle b (0 if they meet).
+double distance_sq(const GroundPoint& a, const GroundPoint& c, const Box2& b);
+/// Squared distance from point p to segment [a, c].
+double distance_sq_point_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& c);
+
+/// Answers "is a disc of radius `radius_m` centred here (or swept along this segment) clear of every
+/// wall?" exactly: a state is free when its distance to every wall rectangle is >= radius_m.
+/// Walls are bucketed on a uniform grid so that a query only looks at nearby rectangles.
+class WallClearance {
+ public:
+  WallClearance(const World& world, double radius_m, double bucket_size_m = 8.0);
+
+  double radius_m() const { return radius_m_; }
+  const Box2& bounds() const { return bounds_; }
+
+  bool point_free(const GroundPoint& p) const;
+  bool segment_free(const GroundPoint& a, const GroundPoint& b) const;
+  /// Distance from p to the nearest wall, capped at `cap_m`; also the unit direction pointing
+  /// away from that wall (zero when nothing is within the cap or p is inside a wall).
+  double distance(const GroundPoint& p, double cap_m, GroundPoint* away = nullptr) const;
+
+ private:
+  template <class Visit>
+  void for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m,
+                                Visit&& visit) const;
+
+  std::vector<Box2> boxes_;  // walls plus four slabs outside the map
+  Box2 bounds_;
+  double radius_m_;
+  double bucket_m_;
+  int nbx_ = 0, nbz_ = 0;
+  std::vector<std::vector<int>> buckets_;  // box indices whose inflated rectangle meets the bucket
+  mutable std::vector<unsigned> stamp_;    // per-box visit mark, avoids testing a box twice
+  mutable unsigned stamp_now_ = 0;
+};
+
+}  // namespace vehsim

@@ -1,0 +1,103 @@
+// World model shared by every part of vehsim.
+//
+// Frame: the course's (Unity) convention. The ground is the x–z plane, y points up, all lengths
+// are metres. A point on the ground plane is a GroundPoint (x, z); GroundPoint::y() holds z.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vehsim {
+
+/// Ground-plane point or vector: (x, z) in metres.
+using GroundPoint = Eigen::Vector2d;
+
+/// Bad input: names the file and the field so that the message alone tells the user what to fix.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, const std::string& field, const std::string& what)
+      : std::runtime_error(file + ": field '" + field + "': " + what), file_(file), field_(field) {}
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_;
+  std::string field_;
+};
+
+/// Occupancy grid in the course's indexing: cell (i, j) has i along x, j along z.
+struct TerrainGrid {
+  double x_low_m = 0, x_high_m = 0, z_low_m = 0, z_high_m = 0;
+  int x_n = 0, z_n = 0;
+  std::vector<std::uint8_t> wall;  ///< x_n * z_n flags, index i * z_n + j
+
+  double dx_m() const { return (x_high_m - x_low_m) / x_n; }
+  double dz_m() const { return (z_high_m - z_low_m) / z_n; }
+  bool is_wall(int i, int j) const { return wall[static_cast<std::size_t>(i) * z_n + j] != 0; }
+  /// Centre of cell (i, j): x = x_low + dx/2 + dx*i, z = z_low + dz/2 + dz*j.
+  GroundPoint cell_centre(int i, int j) const;
+  /// Course formula i = floor(x_N (x - x_low) / (x_high - x_low)), clamped to [0, x_N-1].
+  int index_x(double x_m) const;
+  int index_z(double z_m) const;
+  bool contains(const GroundPoint& p) const {
+    return p.x() >= x_low_m && p.x() <= x_high_m && p.y() >= z_low_m && p.y() <= z_high_m;
+  }
+};
+
+/// Axis-aligned rectangle on the ground plane, [min, max] in (x, z).
+struct Box2 {
+  GroundPoint min_m, max_m;
+  GroundPoint centre() const { return 0.5 * (min_m + max_m); }
+  GroundPoint size() const { return max_m - min_m; }
+};
+
+/// Ground heights on a regular node lattice covering the grid's extent (flat for course maps).
+struct HeightField {
+  int x_nodes = 0, z_nodes = 0;
+  std::vector<double> height_m;  ///< x_nodes * z_nodes, index ix * z_nodes + iz
+  double min_height_m() const;
+  double max_height_m() const;
+};
+
+/// Everything a race needs to know about the place it runs in. Immutable once loaded.
+struct World {
+  std::string name;         ///< short name, e.g. "terrainA"
+  std::string source_path;  ///< file it came from (used in error messages)
+  TerrainGrid grid;
+  HeightField ground;
+  std::vector<Box2> walls;        ///< wall cells merged into larger rectangles
+  double wall_height_m = 15.0;    ///< wall boxes are centred on y = 0
+  Eigen::Vector3d start_m{0, 0, 0};  ///< (x, y, z)
+  Eigen::Vector3d goal_m{0, 0, 0};
+  double goal_tolerance_m = 10.0;  ///< 3D distance that ends the race
+
+  GroundPoint start_ground() const { return {start_m.x(), start_m.z()}; }
+  GroundPoint goal_ground() const { return {goal_m.x(), goal_m.z()}; }
+};
+
+/// Overrides a user may put on any world (command-line --start, --goal, --goal-tolerance).
+struct WorldOverrides {
+  std::optional<GroundPoint> start_m, goal_m;
+  std::optional<double> goal_tolerance_m;
+  double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
+};
+
+/// Loads a course terrain (.json) or a MovingAI map (.map). Throws InputError on bad input.
+World load_world(const std::string& path, const WorldOverrides& overrides = {});
+World load_course_terrain(const std::string& path);
+World load_movingai_map(const std::string& path, double cell_size_m);
+/// Parses course-terrain JSON text; `path` only labels errors.
+World parse_course_terrain(const std::string& text, const std::string& path);
+
+/// Builds the derived parts (merged walls, flat ground) from `grid`. Called by the loaders.
+void finish_world(World& world);
+
+/// Merges wall cells into few rectangles: runs along z, then equal runs stacked along x.
+std::vector<Box2> merge_wall_cells(const TerrainGrid& grid);
+
+}  // namespace vehsim

@@ -1,0 +1,157 @@
+#include "vehsim/worlds/clearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vehsim {
+
+double distance_sq(const GroundPoint& p, const Box2& b) {
+  const double ex = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
+  const double ez = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
+  return ex * ex + ez * ez;
+}
+
+double distance_sq_point_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& c) {
+  const GroundPoint d = c - a;
+  const double len_sq = d.squaredNorm();
+  double t = len_sq > 0 ? (p - a).dot(d) / len_sq : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (a + t * d - p).squaredNorm();
+}
+
+namespace {
+
+// Liang–Barsky: does segment [a, c] meet the closed rectangle b?
+bool segment_meets_box(const GroundPoint& a, const GroundPoint& c, const Box2& b) {
+  double t0 = 0.0, t1 = 1.0;
+  const GroundPoint d = c - a;
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (a[k] < b.min_m[k] || a[k] > b.max_m[k]) return false;
+      continue;
+    }
+    double ta = (b.min_m[k] - a[k]) / d[k];
+    double tb = (b.max_m[k] - a[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double distance_sq(const GroundPoint& a, const GroundPoint& c, const Box2& b) {
+  if (segment_meets_box(a, c, b)) return 0.0;
+  // Disjoint convex sets: the closest pair has an endpoint of the segment or a corner of the box.
+  double best = std::min(distance_sq(a, b), distance_sq(c, b));
+  const GroundPoint corners[4] = {b.min_m, {b.max_m.x(), b.min_m.y()}, b.max_m, {b.min_m.x(), b.max_m.y()}};
+  for (const auto& q : corners) best = std::min(best, distance_sq_point_segment(q, a, c));
+  return best;
+}
+
+WallClearance::WallClearance(const World& world, double radius_m, double bucket_size_m)
+    : boxes_(world.walls), radius_m_(radius_m), bucket_m_(bucket_size_m) {
+  const TerrainGrid& g = world.grid;
+  bounds_ = {{g.x_low_m, g.z_low_m}, {g.x_high_m, g.z_high_m}};
+  nbx_ = std::max(1, static_cast<int>(std::ceil((g.x_high_m - g.x_low_m) / bucket_m_)));
+  nbz_ = std::max(1, static_cast<int>(std::ceil((g.z_high_m - g.z_low_m) / bucket_m_)));
+  buckets_.assign(static_cast<std::size_t>(nbx_) * nbz_, {});
+  stamp_.assign(boxes_.size(), 0);
+  for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
+    const Box2& b = boxes_[k];
+    auto lo = [&](double v, double o) { return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30); };
+    const int i0 = lo(b.min_m.x() - radius_m_, g.x_low_m), j0 = lo(b.min_m.y() - radius_m_, g.z_low_m);
+    const int i1 = std::min(nbx_ - 1, lo(b.max_m.x() + radius_m_, g.x_low_m));
+    const int j1 = std::min(nbz_ - 1, lo(b.max_m.y() + radius_m_, g.z_low_m));
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j) buckets_[static_cast<std::size_t>(i) * nbz_ + j].push_back(k);
+  }
+}
+
+template <class Visit>
+void WallClearance::for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m,
+                                             Visit&& visit) const {
+  auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, n - 1);
+  };
+  const int i0 = cell(std::min(a.x(), b.x()) - pad_m, bounds_.min_m.x(), nbx_);
+  const int i1 = cell(std::max(a.x(), b.x()) + pad_m, bounds_.min_m.x(), nbx_);
+  const int j0 = cell(std::min(a.y(), b.y()) - pad_m, bounds_.min_m.y(), nbz_);
+  const int j1 = cell(std::max(a.y(), b.y()) + pad_m, bounds_.min_m.y(), nbz_);
+  if (++stamp_now_ == 0) {  // wrapped: clear marks
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_now_ = 1;
+  }
+  const bool is_point = pad_m > 0;  // distance queries look at the whole padded square
+  for (int i = i0; i <= i1; ++i) {
+    for (int j = j0; j <= j1; ++j) {
+      if (!is_point) {
+        const Box2 cell_box{{bounds_.min_m.x() + i * bucket_m_, bounds_.min_m.y() + j * bucket_m_},
+                            {bounds_.min_m.x() + (i + 1) * bucket_m_, bounds_.min_m.y() + (j + 1) * bucket_m_}};
+        if (!segment_meets_box(a, b, cell_box)) continue;
+      }
+      for (int k : buckets_[static_cast<std::size_t>(i) * nbz_ + j]) {
+        if (stamp_[k] == stamp_now_) continue;
+        stamp_[k] = stamp_now_;
+        if (!visit(boxes_[k])) return;
+      }
+    }
+  }
+}
+
+bool WallClearance::point_free(const GroundPoint& p) const { return segment_free(p, p); }
+
+bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) const {
+  const double r = radius_m_;
+  // The outside of the map is wall: both endpoints at least r inside the edge (convexity).
+  for (const GroundPoint* p : {&a, &b}) {
+    if (!(p->x() >= bounds_.min_m.x() + r && p->x() <= bounds_.max_m.x() - r &&
+          p->y() >= bounds_.min_m.y() + r && p->y() <= bounds_.max_m.y() - r))
+      return false;
+  }
+  const double r_sq = r * r;
+  bool free = true;
+  for_buckets_near_segment(a, b, 0.0, [&](const Box2& box) {
+    if (distance_sq(a, b, box) < r_sq) free = false;
+    return free;
+  });
+  return free;
+}
+
+double WallClearance::distance(const GroundPoint& p, double cap_m, GroundPoint* away) const {
+  double best_sq = cap_m * cap_m;
+  const Box2* nearest = nullptr;
+  for_buckets_near_segment(p, p, cap_m, [&](const Box2& box) {
+    const double d_sq = distance_sq(p, box);
+    if (d_sq < best_sq) {
+      best_sq = d_sq;
+      nearest = &box;
+    }
+    return true;
+  });
+  double best = std::sqrt(best_sq);
+  GroundPoint dir = GroundPoint::Zero();
+  if (nearest) {
+    const GroundPoint q{std::clamp(p.x(), nearest->min_m.x(), nearest->max_m.x()),
+                        std::clamp(p.y(), nearest->min_m.y(), nearest->max_m.y())};
+    if (best > 0) dir = (p - q) / best;
+  }
+  // Map edges.
+  const double edges[4] = {p.x() - bounds_.min_m.x(), bounds_.max_m.x() - p.x(), p.y() - bounds_.min_m.y(),
+                           bounds_.max_m.y() - p.y()};
+  const GroundPoint normals[4] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  for (int k = 0; k < 4; ++k) {
+    const double e = std::max(edges[k], 0.0);
+    if (e < best) {
+      best = e;
+      dir = e > 0 ? normals[k] : GroundPoint::Zero();
+    }
+  }
+  if (away) *away = dir;
+  return best;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,128 @@
+#include "vehsim/worlds/free_space_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+
+namespace vehsim {
+
+FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m)
+    : x0_m_(world.grid.x_low_m), z0_m_(world.grid.z_low_m), res_m_(resolution_m) {
+  const TerrainGrid& g = world.grid;
+  nx_ = std::max(1, static_cast<int>(std::floor((g.x_high_m - g.x_low_m) / res_m_)));
+  nz_ = std::max(1, static_cast<int>(std::floor((g.z_high_m - g.z_low_m) / res_m_)));
+  free_.assign(static_cast<std::size_t>(nx_) * nz_, 0);
+  const double r = clearance.radius_m();
+  const Box2& bounds = clearance.bounds();
+  for (int ix = 0; ix < nx_; ++ix)
+    for (int iz = 0; iz < nz_; ++iz) {
+      const GroundPoint c = centre(ix, iz);
+      free_[index(ix, iz)] = c.x() >= bounds.min_m.x() + r && c.x() <= bounds.max_m.x() - r &&
+                             c.y() >= bounds.min_m.y() + r && c.y() <= bounds.max_m.y() - r;
+    }
+  // Stamp each wall's inflated footprint instead of querying every cell.
+  for (const Box2& b : world.walls) {
+    const int i0 = std::max(0, static_cast<int>(std::floor((b.min_m.x() - r - x0_m_) / res_m_)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((b.max_m.x() + r - x0_m_) / res_m_)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((b.min_m.y() - r - z0_m_) / res_m_)));
+    const int j1 = std::min(nz_ - 1, static_cast<int>(std::floor((b.max_m.y() + r - z0_m_) / res_m_)));
+    for (int ix = i0; ix <= i1; ++ix)
+      for (int iz = j0; iz <= j1; ++iz)
+        if (distance_sq(centre(ix, iz), b) < r * r) free_[index(ix, iz)] = 0;
+  }
+}
+
+GroundPoint FreeSpaceGrid::centre(int ix, int iz) const {
+  return {x0_m_ + (ix + 0.5) * res_m_, z0_m_ + (iz + 0.5) * res_m_};
+}
+
+bool FreeSpaceGrid::cell_of(const GroundPoint& p, int* ix, int* iz) const {
+  *ix = static_cast<int>(std::floor((p.x() - x0_m_) / res_m_));
+  *iz = static_cast<int>(std::floor((p.y() - z0_m_) / res_m_));
+  return *ix >= 0 && *iz >= 0 && *ix < nx_ && *iz < nz_;
+}
+
+int FreeSpaceGrid::nearest_free(const GroundPoint& p) const {
+  int cx, cz;
+  cell_of(p, &cx, &cz);
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int ix = std::max(0, cx - 2); ix <= std::min(nx_ - 1, cx + 2); ++ix)
+    for (int iz = std::max(0, cz - 2); iz <= std::min(nz_ - 1, cz + 2); ++iz) {
+      if (!free(ix, iz)) continue;
+      const double d = (centre(ix, iz) - p).squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(index(ix, iz));
+      }
+    }
+  return best;
+}
+
+namespace {
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+}  // namespace
+
+std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, double goal_radius_m) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(free_.size(), inf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (int ix = 0; ix < nx_; ++ix)
+    for (int iz = 0; iz < nz_; ++iz)
+      if (free(ix, iz) && (centre(ix, iz) - goal_m).norm() <= goal_radius_m) {
+        dist[index(ix, iz)] = 0;
+        open.push({0.0, static_cast<int>(index(ix, iz))});
+      }
+  const double diag = std::sqrt(2.0) * res_m_;
+  while (!open.empty()) {
+    auto [d, k] = open.top();
+    open.pop();
+    if (d > dist[k]) continue;
+    const int ix = k / nz_, iz = k % nz_;
+    for (int m = 0; m < 8; ++m) {
+      const int jx = ix + kDx[m], jz = iz + kDz[m];
+      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
+      // No corner cutting: a diagonal step needs both orthogonal neighbours free.
+      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+      const double nd = d + (m < 4 ? res_m_ : diag);
+      const std::size_t j = index(jx, jz);
+      if (nd < dist[j]) {
+        dist[j] = nd;
+        open.push({nd, static_cast<int>(j)});
+      }
+    }
+  }
+  return dist;
+}
+
+bool FreeSpaceGrid::reachable(const GroundPoint& start_m, const GroundPoint& goal_m, double goal_radius_m) const {
+  const int s = nearest_free(start_m);
+  if (s < 0) return false;
+  std::vector<std::uint8_t> seen(free_.size(), 0);
+  std::deque<int> queue{s};
+  seen[s] = 1;
+  const double r_sq = goal_radius_m * goal_radius_m;
+  while (!queue.empty()) {
+    const int k = queue.front();
+    queue.pop_front();
+    const int ix = k / nz_, iz = k % nz_;
+    if ((centre(ix, iz) - goal_m).squaredNorm() <= r_sq) return true;
+    for (int m = 0; m < 8; ++m) {
+      const int jx = ix + kDx[m], jz = iz + kDz[m];
+      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
+      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+      const std::size_t j = index(jx, jz);
+      if (!seen[j]) {
+        seen[j] = 1;
+        queue.push_back(static_cast<int>(j));
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,283 @@
+#include "vehsim/worlds/world.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace vehsim {
+
+GroundPoint TerrainGrid::cell_centre(int i, int j) const {
+  return {x_low_m + dx_m() / 2 + dx_m() * i, z_low_m + dz_m() / 2 + dz_m() * j};
+}
+
+int TerrainGrid::index_x(double x_m) const {
+  const int i = static_cast<int>(std::floor(x_n * (x_m - x_low_m) / (x_high_m - x_low_m)));
+  return std::clamp(i, 0, x_n - 1);
+}
+
+int TerrainGrid::index_z(double z_m) const {
+  const int j = static_cast<int>(std::floor(z_n * (z_m - z_low_m) / (z_high_m - z_low_m)));
+  return std::clamp(j, 0, z_n - 1);
+}
+
+double HeightField::min_height_m() const {
+  return height_m.empty() ? 0.0 : *std::min_element(height_m.begin(), height_m.end());
+}
+double HeightField::max_height_m() const {
+  return height_m.empty() ? 0.0 : *std::max_element(height_m.begin(), height_m.end());
+}
+
+std::vector<Box2> merge_wall_cells(const TerrainGrid& g) {
+  struct Run {
+    int j0, j1;  // inclusive cell range along z
+    int i0;      // first row along x
+  };
+  std::vector<Box2> boxes;
+  std::vector<Run> open;  // runs of the previous row that may still grow along x
+  const double dx = g.dx_m(), dz = g.dz_m();
+  auto close = [&](const Run& r, int i_end) {
+    boxes.push_back({{g.x_low_m + dx * r.i0, g.z_low_m + dz * r.j0},
+                     {g.x_low_m + dx * i_end, g.z_low_m + dz * (r.j1 + 1)}});
+  };
+  for (int i = 0; i <= g.x_n; ++i) {
+    std::vector<Run> row;
+    if (i < g.x_n) {
+      for (int j = 0; j < g.z_n;) {
+        if (!g.is_wall(i, j)) {
+          ++j;
+          continue;
+        }
+        int k = j;
+        while (k + 1 < g.z_n && g.is_wall(i, k + 1)) ++k;
+        row.push_back({j, k, i});
+        j = k + 1;
+      }
+    }
+    std::vector<Run> next;
+    for (Run r : row) {
+      auto same = std::find_if(open.begin(), open.end(),
+                               [&](const Run& o) { return o.j0 == r.j0 && o.j1 == r.j1; });
+      if (same != open.end()) {
+        r.i0 = same->i0;
+        open.erase(same);
+      }
+      next.push_back(r);
+    }
+    for (const Run& o : open) close(o, i);
+    open = std::move(next);
+  }
+  return boxes;
+}
+
+void finish_world(World& w) {
+  w.walls = merge_wall_cells(w.grid);
+  w.ground.x_nodes = w.grid.x_n + 1;
+  w.ground.z_nodes = w.grid.z_n + 1;
+  w.ground.height_m.assign(static_cast<std::size_t>(w.ground.x_nodes) * w.ground.z_nodes, 0.0);
+}
+
+namespace {
+
+using nlohmann::json;
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "file", "cannot open for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double number_field(const json& obj, const char* key, const std::string& file,
+                    const std::string& field_name) {
+  auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(file, field_name, "missing");
+  if (!it->is_number()) throw InputError(file, field_name, "expected a number, got " + it->dump());
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) throw InputError(file, field_name, "not a finite number");
+  return v;
+}
+
+int count_field(const json& obj, const char* key, const std::string& file) {
+  auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(file, key, "missing");
+  if (!it->is_number_integer() && !it->is_number_unsigned())
+    throw InputError(file, key, "expected a positive integer, got " + it->dump());
+  const auto v = it->get<long long>();
+  if (v <= 0 || v > 100000) throw InputError(file, key, "expected a positive integer, got " + it->dump());
+  return static_cast<int>(v);
+}
+
+Eigen::Vector3d point_field(const json& obj, const char* key, const std::string& file) {
+  auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(file, key, "missing");
+  if (!it->is_object()) throw InputError(file, key, "expected an object {x, y, z}");
+  const std::string k = key;
+  return {number_field(*it, "x", file, k + ".x"), number_field(*it, "y", file, k + ".y"),
+          number_field(*it, "z", file, k + ".z")};
+}
+
+void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
+  if (!w.grid.contains({p.x(), p.z()})) {
+    std::ostringstream s;
+    s << "(" << p.x() << ", " << p.z() << ") lies outside the map x [" << w.grid.x_low_m << ", "
+      << w.grid.x_high_m << "], z [" << w.grid.z_low_m << ", " << w.grid.z_high_m << "]";
+    throw InputError(w.source_path, field, s.str());
+  }
+}
+
+}  // namespace
+
+World parse_course_terrain(const std::string& text, const std::string& path) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
+    throw InputError(path, "(document)",
+                     "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
+  }
+  if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");
+
+  World w;
+  w.source_path = path;
+  w.name = stem_of(path);
+  TerrainGrid& g = w.grid;
+  g.x_low_m = number_field(doc, "x_low", path, "x_low");
+  g.x_high_m = number_field(doc, "x_high", path, "x_high");
+  g.z_low_m = number_field(doc, "z_low", path, "z_low");
+  g.z_high_m = number_field(doc, "z_high", path, "z_high");
+  g.x_n = count_field(doc, "x_N", path);
+  g.z_n = count_field(doc, "z_N", path);
+  if (!(g.x_high_m > g.x_low_m)) throw InputError(path, "x_high", "must be greater than x_low");
+  if (!(g.z_high_m > g.z_low_m)) throw InputError(path, "z_high", "must be greater than z_low");
+
+  auto trav = doc.find("traversability");
+  if (trav == doc.end()) throw InputError(path, "traversability", "missing");
+  if (!trav->is_array() || trav->empty()) throw InputError(path, "traversability", "expected a non-empty array of rows");
+  if (static_cast<int>(trav->size()) != g.x_n)
+    throw InputError(path, "traversability",
+                     "has " + std::to_string(trav->size()) + " rows, x_N is " + std::to_string(g.x_n));
+  g.wall.assign(static_cast<std::size_t>(g.x_n) * g.z_n, 0);
+  for (int i = 0; i < g.x_n; ++i) {
+    const json& row = (*trav)[i];
+    const std::string row_name = "traversability[" + std::to_string(i) + "]";
+    if (!row.is_array()) throw InputError(path, row_name, "expected an array");
+    if (static_cast<int>(row.size()) != g.z_n)
+      throw InputError(path, row_name,
+                       "has " + std::to_string(row.size()) + " values, z_N is " + std::to_string(g.z_n));
+    for (int j = 0; j < g.z_n; ++j) {
+      const json& v = row[j];
+      const std::string cell = row_name + "[" + std::to_string(j) + "]";
+      if (!v.is_number()) throw InputError(path, cell, "expected a number, got " + v.dump());
+      const double value = v.get<double>();
+      if (!std::isfinite(value)) throw InputError(path, cell, "not a finite number");
+      g.wall[static_cast<std::size_t>(i) * g.z_n + j] = value > 0.5 ? 1 : 0;
+    }
+  }
+  w.start_m = point_field(doc, "start_pos", path);
+  w.goal_m = point_field(doc, "goal_pos", path);
+  finish_world(w);
+  return w;
+}
+
+World load_course_terrain(const std::string& path) { return parse_course_terrain(read_text(path), path); }
+
+World load_movingai_map(const std::string& path, double cell_size_m) {
+  if (!(cell_size_m > 0) || !std::isfinite(cell_size_m))
+    throw InputError(path, "--cell-size", "must be a positive number of metres");
+  std::istringstream in(read_text(path));
+  std::string line;
+  int height = -1, width = -1;
+  bool saw_type = false, saw_map = false;
+  auto trim = [](std::string s) {
+    while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
+    return s;
+  };
+  while (!saw_map && std::getline(in, line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "type") {
+      saw_type = true;
+    } else if (key == "height" || key == "width") {
+      long long v = 0;
+      if (!(ls >> v) || v <= 0 || v > 100000) throw InputError(path, key, "expected a positive integer");
+      (key == "height" ? height : width) = static_cast<int>(v);
+    } else if (key == "map") {
+      saw_map = true;
+    } else {
+      throw InputError(path, "header", "unexpected line '" + line.substr(0, 40) + "'");
+    }
+  }
+  if (!saw_type) throw InputError(path, "type", "missing");
+  if (height < 0) throw InputError(path, "height", "missing");
+  if (width < 0) throw InputError(path, "width", "missing");
+  if (!saw_map) throw InputError(path, "map", "missing");
+
+  World w;
+  w.source_path = path;
+  w.name = stem_of(path);
+  TerrainGrid& g = w.grid;
+  g.x_n = width;  // column c -> x
+  g.z_n = height;  // row r -> z
+  g.x_low_m = 0;
+  g.z_low_m = 0;
+  g.x_high_m = width * cell_size_m;
+  g.z_high_m = height * cell_size_m;
+  g.wall.assign(static_cast<std::size_t>(width) * height, 0);
+  int r = 0;
+  while (std::getline(in, line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (r >= height) throw InputError(path, "map", "has more than height = " + std::to_string(height) + " rows");
+    if (static_cast<int>(line.size()) != width)
+      throw InputError(path, "map row " + std::to_string(r),
+                       "has " + std::to_string(line.size()) + " cells, width is " + std::to_string(width));
+    for (int c = 0; c < width; ++c) {
+      const char ch = line[c];
+      bool blocked;
+      if (ch == '.' || ch == 'G' || ch == 'S') blocked = false;
+      else if (ch == '@' || ch == 'O' || ch == 'T' || ch == 'W') blocked = true;
+      else
+        throw InputError(path, "map row " + std::to_string(r),
+                         std::string("unknown cell character '") + ch + "' at column " + std::to_string(c));
+      g.wall[static_cast<std::size_t>(c) * height + r] = blocked ? 1 : 0;
+    }
+    ++r;
+  }
+  if (r != height)
+    throw InputError(path, "map", "has " + std::to_string(r) + " rows, height is " + std::to_string(height));
+  // No start or goal in the format: centre of the map until overridden.
+  w.start_m = {g.x_high_m / 2, 0, g.z_high_m / 2};
+  w.goal_m = w.start_m;
+  finish_world(w);
+  return w;
+}
+
+World load_world(const std::string& path, const WorldOverrides& o) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  World w = ext == ".map" ? load_movingai_map(path, o.movingai_cell_size_m) : load_course_terrain(path);
+  if (o.start_m) w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
+  if (o.goal_m) w.goal_m = {o.goal_m->x(), w.goal_m.y(), o.goal_m->y()};
+  if (ext == ".map" && (!o.start_m || !o.goal_m))
+    throw InputError(path, o.start_m ? "--goal" : "--start", "a MovingAI map needs --start X,Z and --goal X,Z");
+  if (o.goal_tolerance_m) {
+    if (!(*o.goal_tolerance_m > 0) || !std::isfinite(*o.goal_tolerance_m))
+      throw InputError(path, "--goal-tolerance", "must be a positive number of metres");
+    w.goal_tolerance_m = *o.goal_tolerance_m;
+  }
+  check_inside(w, w.start_m, o.start_m ? "--start" : "start_pos");
+  check_inside(w, w.goal_m, o.goal_m ? "--goal" : "goal_pos");
+  return w;
+}
+
+}  // namespace vehsim
