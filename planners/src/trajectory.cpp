@@ -58,50 +58,80 @@ GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clear
 
 }  // namespace
 
+namespace {
+
+/// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned.
+class FairingSystem {
+ public:
+  static constexpr double kPin = 1e9;
+  FairingSystem(int n, double mu) : n_(n), mu_(mu) {
+    std::vector<Eigen::Triplet<double>> tr;
+    for (int i = 1; i + 1 < n; ++i) {
+      const int idx[3] = {i - 1, i, i + 1};
+      const double w[3] = {1, -2, 1};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) tr.emplace_back(idx[a], idx[b], w[a] * w[b]);
+    }
+    for (int i = 0; i < n; ++i) tr.emplace_back(i, i, weight(i));
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(tr.begin(), tr.end());
+    solver_.compute(A);
+  }
+  bool ok() const { return solver_.info() == Eigen::Success; }
+  int size() const { return n_; }
+  double weight(int i) const { return (i == 0 || i == n_ - 1) ? kPin : mu_; }
+  /// One implicit step: argmin |D p|^2 + mu |p - p_now|^2 with the ends held.
+  Path2 step(const Path2& p) const {
+    Eigen::VectorXd bx(n_), bz(n_);
+    for (int i = 0; i < n_; ++i) {
+      bx[i] = weight(i) * p[i].x();
+      bz[i] = weight(i) * p[i].y();
+    }
+    const Eigen::VectorXd x = solver_.solve(bx), z = solver_.solve(bz);
+    Path2 out(n_);
+    for (int i = 0; i < n_; ++i) out[i] = {x[i], z[i]};
+    return out;
+  }
+
+ private:
+  int n_;
+  double mu_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+};
+
+}  // namespace
+
 Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
                          const RacingLineParams& prm) {
   Path2 p = resample(path, prm.spacing_m);
   if (p.size() < 4) return p;
-  const int n = static_cast<int>(p.size());
-  // A = D^T D + mu I, D the second-difference operator; ends pinned by a large weight.
-  using Sp = Eigen::SparseMatrix<double>;
-  std::vector<Eigen::Triplet<double>> tr;
-  for (int i = 1; i + 1 < n; ++i) {
-    const int idx[3] = {i - 1, i, i + 1};
-    const double w[3] = {1, -2, 1};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) tr.emplace_back(idx[a], idx[b], w[a] * w[b]);
-  }
-  constexpr double kPin = 1e9;
-  for (int i = 0; i < n; ++i) tr.emplace_back(i, i, (i == 0 || i == n - 1) ? kPin : prm.stiffness);
-  Sp A(n, n);
-  A.setFromTriplets(tr.begin(), tr.end());
-  Eigen::SimplicialLDLT<Sp> solver(A);
-  if (solver.info() != Eigen::Success) return {};
-
+  std::optional<FairingSystem> sys;
   const GroundPoint first = p.front(), last = p.back();
-  Eigen::VectorXd bx(n), bz(n);
   for (int it = 0; it < prm.iterations; ++it) {
-    for (int i = 0; i < n; ++i) {
-      const double w = (i == 0 || i == n - 1) ? kPin : prm.stiffness;
-      bx[i] = w * p[i].x();
-      bz[i] = w * p[i].y();
+    const int n = static_cast<int>(p.size());
+    if (!sys || sys->size() != n) {
+      sys.emplace(n, prm.stiffness);
+      if (!sys->ok()) return {};
     }
-    const Eigen::VectorXd x = solver.solve(bx), z = solver.solve(bz);
+    if (prm.repulsion > 0) {
+      const double band = prm.clearance_m + prm.influence_m;
+      for (int i = 1; i + 1 < n; ++i) {
+        GroundPoint away;
+        const double d = walls.distance(p[i], band, &away);
+        if (d < band) p[i] += prm.repulsion * (band - d) * away;
+      }
+    }
+    const Path2 target = sys->step(p);
     for (int i = 1; i + 1 < n; ++i) {
-      GroundPoint step = GroundPoint(x[i], z[i]) - p[i];
+      GroundPoint step = target[i] - p[i];
       const double len = step.norm();
       if (len > prm.max_step_m) step *= prm.max_step_m / len;
       p[i] = project_free(p[i] + step, walls, prm.clearance_m);
     }
     p.front() = first;
     p.back() = last;
-    if (it % 5 == 4) {
-      // Keep spacing even, or the energy would let points bunch up at corners.
-      Path2 q = resample(p, prm.spacing_m);
-      if (static_cast<int>(q.size()) != n) break;
-      p = std::move(q);
-    }
+    // Keep spacing even, or the energy would let points bunch up at corners.
+    if (it % 5 == 4) p = resample(p, prm.spacing_m);
   }
   for (std::size_t i = 1; i < p.size(); ++i)
     if (!verify.segment_free(p[i - 1], p[i])) return {};

@@ -143,25 +143,35 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
   Path2 path = plan.search.path;
   if (pb.start_m != w.start_ground()) path.insert(path.begin(), w.start_ground());
 
-  // Fastest first; each fallback trades speed for a larger safety margin.
+  // Racing lines from a few smoothing stiffnesses, the fastest clear one wins; if none is clear,
+  // fall back to the planner's own path, slower but with its full clearance margin.
   struct Attempt {
-    bool smooth;
+    double stiffness;  // 0: no smoothing
     double accel_fraction;
   };
-  const Attempt attempts[] = {{true, 0.94}, {true, 0.8}, {false, 0.8}, {false, 0.5}};
-  for (const Attempt& at : attempts) {
-    Path2 line = at.smooth ? smooth_racing_line(path, smooth_walls, verify_walls) : resample(path, 0.5);
-    if (line.size() < 2) continue;
+  constexpr Attempt kLines[] = {{0.02, 0.94}, {0.05, 0.94}};
+  constexpr Attempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
+  auto attempt = [&](const Attempt& at) {
+    RacingLineParams lp;
+    lp.stiffness = at.stiffness;
+    lp.clearance_m = drone.radius_m + kSmoothMarginM;
+    Path2 line = at.stiffness > 0 ? smooth_racing_line(path, smooth_walls, verify_walls, lp) : resample(path, 0.5);
+    if (line.size() < 2) return;
     line = extend_through_goal(line, verify_walls, 6.0);
-    MotionLimits lim{drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2};
-    TimedTrajectory traj = time_parameterize(line, lim, 0.0);
+    TimedTrajectory traj = time_parameterize(line, {drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2});
     const Rollout r = rollout(w, drone, traj, rollout_walls, altitude_m, opt.give_up_s);
+    const bool clear = r.clear && r.finished;
+    const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
+                        (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
+    if (!better) return;
     plan.racing_line = std::move(line);
     plan.trajectory = std::move(traj);
     plan.predicted_time_s = r.time_s;
-    plan.rollout_clear = r.clear && r.finished;
-    if (plan.rollout_clear) break;
-  }
+    plan.rollout_clear = clear;
+  };
+  for (const Attempt& at : kLines) attempt(at);
+  for (const Attempt& at : kFallbacks)
+    if (!plan.rollout_clear) attempt(at);
   plan.planning_time_s = seconds_since(t0);
   return plan;
 }

@@ -18,8 +18,13 @@ struct RacingLineParams {
   double spacing_m = 1.0;       ///< point spacing of the smoothed curve
   double clearance_m = 2.9;     ///< smoothing keeps every point at least this far from walls
   double stiffness = 0.02;      ///< proximal weight of one implicit smoothing step (smaller: smoother)
-  int iterations = 60;
+  int iterations = 300;
   double max_step_m = 0.5;      ///< largest move of a point in one iteration (keeps homotopy)
+  /// Soft walls: points closer than clearance_m + influence_m are pushed out by
+  /// repulsion * (penetration of that band) each iteration, so the curve bends smoothly
+  /// instead of clinging to the clearance boundary. Hard projection only below clearance_m.
+  double influence_m = 1.0;
+  double repulsion = 0.3;
 };
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
