@@ -1,1 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(VEHSIM_TEST_WORLDS "${PROJECT_SOURCE_DIR}/worlds/dd2438")
+set(VEHSIM_TEST_CORPUS "${PROJECT_SOURCE_DIR}/../shared/corpus")
+
+function(vehsim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vehsim_sim GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VEHSIM_TEST_WORLDS="${VEHSIM_TEST_WORLDS}"
+                                             VEHSIM_TEST_CORPUS="${VEHSIM_TEST_CORPUS}"
+                                             VEHSIM_BIN="$<TARGET_FILE:vehsim>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+vehsim_test(test_worlds test_worlds.cpp)
+vehsim_test(test_clearance test_clearance.cpp)
+vehsim_test(test_planners test_planners.cpp)
+vehsim_test(test_controllers test_controllers.cpp)
+vehsim_test(test_drone_race test_drone_race.cpp)
+vehsim_test(test_cli test_cli.cpp)
+add_dependencies(test_cli vehsim)

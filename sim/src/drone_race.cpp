@@ -17,8 +17,9 @@ namespace {
 
 constexpr double kDroneHoverAboveStartM = 3.0;  // released at start_pos + 3 m up
 constexpr double kPlanMarginM = 0.3;            // RRT* clearance beyond the radius
-constexpr double kSmoothMarginM = 0.2;          // racing-line clearance beyond the radius
-constexpr double kVerifyMarginM = 0.1;          // racing line must keep this
+constexpr double kThinPlanMarginM = 0.06;       // for passages too narrow for the full margin
+constexpr double kSmoothShare = 2.0 / 3;        // racing line is smoothed at this share of it
+constexpr double kVerifyShare = 1.0 / 3;        // and must keep this share
 constexpr double kRolloutMarginM = 0.02;        // simulated flight must keep this
 constexpr double kGoalInsetM = 0.05;            // plan a hair inside the finish circle
 
@@ -90,13 +91,13 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
   if (g.is_wall(g.index_x(s.x()), g.index_z(s.y()))) {
     std::snprintf(what, sizeof what, "%s lies inside wall cell (%d, %d)", fmt_point(s).c_str(), g.index_x(s.x()),
                   g.index_z(s.y()));
-    throw InputError(w.source_path, "start_pos", what);
+    throw InputError(w.source_path, w.start_field, what);
   }
   const WallClearance exact(w, radius_m);
   if (!exact.point_free(s)) {
     std::snprintf(what, sizeof what, "a %s of radius %.2f m at %s overlaps a wall or the map edge", vehicle, radius_m,
                   fmt_point(s).c_str());
-    throw InputError(w.source_path, "start_pos", what);
+    throw InputError(w.source_path, w.start_field, what);
   }
   const double goal_r = goal_radius_in_plane_m(w, altitude_m);
   if (goal_r <= kGoalInsetM) {
@@ -106,9 +107,9 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
   }
   const FreeSpaceGrid grid(w, exact, 0.5);
   if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
-    std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from start_pos into %.2f m of %s",
+    std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from the start into %.2f m of %s",
                   vehicle, radius_m, goal_r, fmt_point(w.goal_ground()).c_str());
-    throw InputError(w.source_path, "goal_pos", what);
+    throw InputError(w.source_path, w.goal_field, what);
   }
 }
 
@@ -116,62 +117,66 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
   const auto t0 = std::chrono::steady_clock::now();
   const double altitude_m = w.start_m.y() + kDroneHoverAboveStartM;
   DronePlan plan;
-  const WallClearance plan_walls(w, drone.radius_m + kPlanMarginM);
-  const WallClearance smooth_walls(w, drone.radius_m + kSmoothMarginM);
-  const WallClearance verify_walls(w, drone.radius_m + kVerifyMarginM);
   const WallClearance rollout_walls(w, drone.radius_m + kRolloutMarginM);
+  // A passage narrower than the drone plus the planning margin is retried with a thin margin.
+  for (const double margin_m : {kPlanMarginM, kThinPlanMarginM}) {
+    const WallClearance plan_walls(w, drone.radius_m + margin_m);
+    const WallClearance smooth_walls(w, drone.radius_m + margin_m * kSmoothShare);
+    const WallClearance verify_walls(w, drone.radius_m + margin_m * kVerifyShare);
 
-  DiscPlanningProblem pb;
-  pb.clearance = &plan_walls;
-  pb.start_m = w.start_ground();
-  pb.goal = {w.goal_ground(), goal_radius_in_plane_m(w, altitude_m) - kGoalInsetM};
-  pb.sample_bounds = plan_walls.bounds();
-  RrtStarParams rp;
-  rp.seed = opt.seed;
-  // The start may sit closer to a wall than the planning margin: plan from the nearest state that
-  // has it, reached in a straight line.
-  if (!plan_walls.point_free(pb.start_m)) {
-    GroundPoint away;
-    verify_walls.distance(pb.start_m, drone.radius_m + kPlanMarginM + 1.0, &away);
-    pb.start_m = pb.start_m + (kPlanMarginM + 1e-3) * away;
-  }
-  plan.search = InformedRrtStar(rp).solve(pb, {opt.planner_iterations, opt.planner_time_s, opt.planner_iterations_after_solution});
-  if (plan.search.status != PlannerStatus::kExactSolution) {
-    plan.planning_time_s = seconds_since(t0);
-    return plan;
-  }
-  Path2 path = plan.search.path;
-  if (pb.start_m != w.start_ground()) path.insert(path.begin(), w.start_ground());
+    DiscPlanningProblem pb;
+    pb.clearance = &plan_walls;
+    pb.start_m = w.start_ground();
+    pb.goal = {w.goal_ground(), goal_radius_in_plane_m(w, altitude_m) - kGoalInsetM};
+    pb.sample_bounds = plan_walls.bounds();
+    // The start may sit closer to a wall than the margin: plan from the nearest state that has
+    // it, reached in a straight line away from that wall.
+    if (!plan_walls.point_free(pb.start_m)) {
+      GroundPoint away;
+      const double d = rollout_walls.distance(pb.start_m, drone.radius_m + margin_m + 1.0, &away);
+      pb.start_m += (drone.radius_m + margin_m - d + 1e-3) * away;
+    }
+    RrtStarParams rp;
+    rp.seed = opt.seed;
+    plan.search =
+        InformedRrtStar(rp).solve(pb, {opt.planner_iterations, opt.planner_time_s, opt.planner_iterations_after_solution});
+    if (plan.search.status != PlannerStatus::kExactSolution) continue;
+    Path2 path = plan.search.path;
+    if (pb.start_m != w.start_ground()) path.insert(path.begin(), w.start_ground());
 
-  // Racing lines from a few smoothing stiffnesses, the fastest clear one wins; if none is clear,
-  // fall back to the planner's own path, slower but with its full clearance margin.
-  struct Attempt {
-    double stiffness;  // 0: no smoothing
-    double accel_fraction;
-  };
-  constexpr Attempt kLines[] = {{0.02, 0.94}, {0.05, 0.94}};
-  constexpr Attempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
-  auto attempt = [&](const Attempt& at) {
-    RacingLineParams lp;
-    lp.stiffness = at.stiffness;
-    lp.clearance_m = drone.radius_m + kSmoothMarginM;
-    Path2 line = at.stiffness > 0 ? smooth_racing_line(path, smooth_walls, verify_walls, lp) : resample(path, 0.5);
-    if (line.size() < 2) return;
-    line = extend_through_goal(line, verify_walls, 6.0);
-    TimedTrajectory traj = time_parameterize(line, {drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2});
-    const Rollout r = rollout(w, drone, traj, rollout_walls, altitude_m, opt.give_up_s);
-    const bool clear = r.clear && r.finished;
-    const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
-                        (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
-    if (!better) return;
-    plan.racing_line = std::move(line);
-    plan.trajectory = std::move(traj);
-    plan.predicted_time_s = r.time_s;
-    plan.rollout_clear = clear;
-  };
-  for (const Attempt& at : kLines) attempt(at);
-  for (const Attempt& at : kFallbacks)
-    if (!plan.rollout_clear) attempt(at);
+    // Racing lines from a few smoothing stiffnesses, the fastest clear one wins; if none is
+    // clear, fall back to the planner's own path, slower but with its full clearance margin.
+    struct Attempt {
+      double stiffness;  // 0: no smoothing
+      double accel_fraction;
+    };
+    constexpr Attempt kLines[] = {{0.02, 0.94}, {0.05, 0.94}};
+    constexpr Attempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
+    auto attempt = [&](const Attempt& at) {
+      RacingLineParams lp;
+      lp.stiffness = at.stiffness;
+      lp.clearance_m = smooth_walls.radius_m();
+      Path2 line =
+          at.stiffness > 0 ? smooth_racing_line(path, smooth_walls, verify_walls, lp) : resample(path, 0.5);
+      if (line.size() < 2) return;
+      line = extend_through_goal(line, verify_walls, 6.0);
+      TimedTrajectory traj =
+          time_parameterize(line, {drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2});
+      const Rollout r = rollout(w, drone, traj, rollout_walls, altitude_m, opt.give_up_s);
+      const bool clear = r.clear && r.finished;
+      const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
+                          (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
+      if (!better) return;
+      plan.racing_line = std::move(line);
+      plan.trajectory = std::move(traj);
+      plan.predicted_time_s = r.time_s;
+      plan.rollout_clear = clear;
+    };
+    for (const Attempt& at : kLines) attempt(at);
+    for (const Attempt& at : kFallbacks)
+      if (!plan.rollout_clear) attempt(at);
+    break;
+  }
   plan.planning_time_s = seconds_since(t0);
   return plan;
 }
@@ -203,7 +208,7 @@ RaceResult run_drone_race(const World& w, const RaceOptions& opt, const DronePar
   DronePlan plan = plan_drone(w, drone, opt);
   res.planning_time_s = plan.planning_time_s;
   if (plan.search.status != PlannerStatus::kExactSolution) {
-    throw InputError(w.source_path, "goal_pos", std::string("planner failed: ") + to_string(plan.search.status));
+    throw InputError(w.source_path, w.goal_field, std::string("planner failed: ") + to_string(plan.search.status));
   }
   res.planned_path = plan.search.path;
   res.path_length_m = plan.search.path_length_m;

@@ -142,6 +142,8 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
     // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
     throw InputError(path, "(document)",
                      "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
+    throw InputError(path, "(document)", std::string("not usable JSON (") + e.what() + ")");
   }
   if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");
 
@@ -266,8 +268,14 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
 World load_world(const std::string& path, const WorldOverrides& o) {
   const std::string ext = std::filesystem::path(path).extension().string();
   World w = ext == ".map" ? load_movingai_map(path, o.movingai_cell_size_m) : load_course_terrain(path);
-  if (o.start_m) w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
-  if (o.goal_m) w.goal_m = {o.goal_m->x(), w.goal_m.y(), o.goal_m->y()};
+  if (o.start_m) {
+    w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
+    w.start_field = "--start";
+  }
+  if (o.goal_m) {
+    w.goal_m = {o.goal_m->x(), w.goal_m.y(), o.goal_m->y()};
+    w.goal_field = "--goal";
+  }
   if (ext == ".map" && (!o.start_m || !o.goal_m))
     throw InputError(path, o.start_m ? "--goal" : "--start", "a MovingAI map needs --start X,Z and --goal X,Z");
   if (o.goal_tolerance_m) {
@@ -275,8 +283,8 @@ World load_world(const std::string& path, const WorldOverrides& o) {
       throw InputError(path, "--goal-tolerance", "must be a positive number of metres");
     w.goal_tolerance_m = *o.goal_tolerance_m;
   }
-  check_inside(w, w.start_m, o.start_m ? "--start" : "start_pos");
-  check_inside(w, w.goal_m, o.goal_m ? "--goal" : "goal_pos");
+  check_inside(w, w.start_m, w.start_field.c_str());
+  check_inside(w, w.goal_m, w.goal_field.c_str());
   return w;
 }
 

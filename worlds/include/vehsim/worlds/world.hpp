@@ -75,6 +75,8 @@ struct World {
   Eigen::Vector3d start_m{0, 0, 0};  ///< (x, y, z)
   Eigen::Vector3d goal_m{0, 0, 0};
   double goal_tolerance_m = 10.0;  ///< 3D distance that ends the race
+  /// Where start and goal came from, for error messages ("start_pos" or "--start").
+  std::string start_field = "start_pos", goal_field = "goal_pos";
 
   GroundPoint start_ground() const { return {start_m.x(), start_m.z()}; }
   GroundPoint goal_ground() const { return {goal_m.x(), goal_m.z()}; }

@@ -1,0 +1,124 @@
+// The vehsim command line as a user runs it: exit statuses, one-line errors, outputs.
+#include "test_util.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun run_vehsim(const std::string& args) {
+  const auto dir = vehsim::test::scratch_dir("cli");
+  const std::string err_path = (dir / "stderr.txt").string();
+  const std::string cmd = std::string(VEHSIM_BIN) + " " + args + " 2>" + err_path;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = vehsim::test::read_file(err_path);
+  return r;
+}
+
+std::string terrain(const std::string& letter) { return vehsim::test::world_path(letter); }
+
+}  // namespace
+
+TEST(Cli, RunJsonPrintsOneObjectWithTheFields) {
+  const CliRun r = run_vehsim("run --world " + terrain("C") + " --vehicle drone --seed 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"world", "vehicle", "seed", "finished", "race_time_s", "planning_time_s", "collisions",
+                          "path_length_m", "max_speed_mps", "max_accel_mps2"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["world"], "terrainC");
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["finished"], true);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+}
+
+TEST(Cli, OutWritesTrajectoryPlanAndSummary) {
+  const auto dir = vehsim::test::scratch_dir("cli_out") / "run";
+  const CliRun r = run_vehsim("run --world " + terrain("C") + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t,x,y,z,vx,vy,vz,ax,ay,az", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  const auto summary = nlohmann::json::parse(vehsim::test::read_file((dir / "summary.json").string()));
+  EXPECT_EQ(rows, summary["steps"].get<int>() + 1);
+  EXPECT_NEAR(summary["race_time_s"].get<double>(), 0.02 * summary["steps"].get<int>(), 1e-9);
+  const auto plan = nlohmann::json::parse(vehsim::test::read_file((dir / "plan.json").string()));
+  EXPECT_GE(plan["path"].size(), 2u);
+  EXPECT_GT(plan["trajectory"].size(), 10u);
+}
+
+TEST(Cli, BadInputIsOneLineExitTwo) {
+  const auto dir = vehsim::test::scratch_dir("cli_bad");
+  const std::string broken = vehsim::test::write_file(dir, "broken.json", "{\"x_low\": 50, ");
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"run --world " + broken, "broken.json: field '(document)'"},
+      {"run --world /nonexistent.json", "/nonexistent.json: field 'file'"},
+      {"run --world " + terrain("A") + " --start 55,155", "field '--start'"},  // inside a wall
+      {"run --world " + terrain("A") + " --goal 9999,0", "field '--goal'"},
+      {"run --world " + terrain("A") + " --start abc", "field '--start'"},
+      {"run --world " + terrain("A") + " --goal-tolerance -1", "field '--goal-tolerance'"},
+      {"run --world " + terrain("A") + " --goal-tolerance 2", "field 'goal_tolerance'"},  // below the 3 m altitude
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run_vehsim(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
+  EXPECT_EQ(run_vehsim("").status, 2);
+  EXPECT_EQ(run_vehsim("fly").status, 2);
+  EXPECT_EQ(run_vehsim("run").status, 2);  // --world is required
+  EXPECT_EQ(run_vehsim("run --world x --vehicle boat").status, 2);
+  EXPECT_EQ(run_vehsim("--help").status, 0);
+  EXPECT_EQ(run_vehsim("run --help").status, 0);
+  EXPECT_EQ(run_vehsim("race --help").status, 0);
+}
+
+TEST(Cli, MovingAiMapWithStartAndGoal) {
+  const std::string map = std::string(VEHSIM_TEST_CORPUS) + "/movingai/room-32-32-4.map";
+  if (!std::filesystem::exists(map)) GTEST_SKIP();
+  // 32 x 32 cells of 8 m: rooms with one-cell doors, wide enough for the 5.4 m drone.
+  const CliRun ok = run_vehsim("run --world " + map + " --cell-size 8 --start 20,20 --goal 236,236 --json");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  // 6 m doors leave 0.6 m to spare: only the thin planning margin gets through.
+  const CliRun narrow = run_vehsim("run --world " + map + " --cell-size 6 --start 15,15 --goal 177,177 --json");
+  EXPECT_EQ(narrow.status, 0) << narrow.err;
+  const CliRun missing = run_vehsim("run --world " + map + " --cell-size 8 --start 20,20");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("field '--goal'"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, RaceLeaderboardCoversEveryTerrain) {
+  const CliRun r = run_vehsim("race --vehicle drone");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* w : {"terrainA", "terrainB", "terrainC", "terrainD", "terrainE"})
+    EXPECT_NE(r.out.find(w), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("DNF"), std::string::npos) << r.out;
+}

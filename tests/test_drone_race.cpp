@@ -1,0 +1,126 @@
+#include "test_util.hpp"
+#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/sim/physics_world.hpp"
+#include "vehsim/sim/race.hpp"
+#include "vehsim/vehicles/drone.hpp"
+
+#include <btBulletDynamicsCommon.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+using namespace vehsim;
+
+TEST(BulletDrone, FreeFlightIsTheCourseUpdate) {
+  // An empty 400 m arena: nothing to touch within reach of 60 steps.
+  World w;
+  w.grid = {0, 400, 0, 400, 4, 4, std::vector<std::uint8_t>(16, 0)};
+  finish_world(w);
+  PhysicsWorld physics(w);
+  const DroneParams params;
+  BulletDrone drone(physics.dynamics(), params, {200, 3.0, 200});
+  DroneState ref{{200, 200}, {0, 0}};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-25, 25);
+  for (int k = 0; k < 500; ++k) {
+    // Random commands, some beyond the limits, so both clips are exercised.
+    const GroundPoint a(u(rng), u(rng));
+    drone.command(a, PhysicsWorld::kStepS);
+    physics.step();
+    ref = step_course_drone(ref, a, params.max_accel_mps2, params.max_speed_mps, PhysicsWorld::kStepS);
+    const DroneState s = drone.state();
+    ASSERT_NEAR(s.v_mps.x(), ref.v_mps.x(), 1e-12) << k;
+    ASSERT_NEAR(s.v_mps.y(), ref.v_mps.y(), 1e-12) << k;
+    ASSERT_NEAR(s.p_m.x(), ref.p_m.x(), 1e-9) << k;
+    ASSERT_NEAR(s.p_m.y(), ref.p_m.y(), 1e-9) << k;
+    ASSERT_EQ(drone.position_m().y(), 3.0);  // altitude held exactly
+  }
+  EXPECT_TRUE(physics.walls_touching(drone.body()).empty());
+}
+
+TEST(BulletDrone, WallContactIsCountedAndPenalised) {
+  // Fly straight at the border wall of terrain A (x = 60 is its inner face).
+  World w = load_world(test::world_path("A"));
+  PhysicsWorld physics(w);
+  BulletDrone drone(physics.dynamics(), DroneParams{}, {70, 3.0, 150});
+  bool touched = false;
+  for (int k = 0; k < 100 && !touched; ++k) {
+    drone.command({-15, 0}, PhysicsWorld::kStepS);
+    physics.step();
+    touched = !physics.walls_touching(drone.body()).empty();
+    if (touched) {
+      EXPECT_LT(drone.position_m().x() - 60.0, 2.7 + 1e-6);
+      drone.apply_collision_penalty();
+    }
+  }
+  ASSERT_TRUE(touched);
+  EXPECT_DOUBLE_EQ(drone.max_accel_mps2(), 7.5);
+  EXPECT_EQ(drone.velocity_mps().norm(), 0.0);
+}
+
+class DroneRaceOnTerrain : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DroneRaceOnTerrain, BeatsTheCourseWithoutCollisionsWithinLimits) {
+  const World w = load_world(test::world_path(GetParam()));
+  const auto ref = course_reference(w.name);
+  ASSERT_TRUE(ref);
+  for (std::uint64_t seed : {1, 2}) {
+    RaceOptions opt;
+    opt.seed = seed;
+    const RaceResult r = run_drone_race(w, opt);
+    EXPECT_TRUE(r.finished);
+    EXPECT_EQ(r.collisions, 0);
+    EXPECT_LT(r.race_time_s, ref->best_drone_s) << w.name << " seed " << seed;
+    EXPECT_GE(r.race_time_s, ref->drone_lower_bound_s) << "faster than physics allows";
+    EXPECT_LE(r.race_time_s, 1.10 * ref->drone_achievable_s) << w.name << " seed " << seed;
+    // The recorded motion obeys the course's limits at every step.
+    for (const StepRecord& s : r.steps) {
+      ASSERT_LE(s.v_mps.norm(), 15.0 + 1e-9) << "t " << s.t_s;
+      ASSERT_LE(s.a_mps2.norm(), 15.0 + 1e-9) << "t " << s.t_s;
+      ASSERT_EQ(s.p_m.y(), w.start_m.y() + 3.0);
+    }
+    EXPECT_NEAR(r.max_speed_mps, 15.0, 1e-6);
+    // The finish is the 3D tolerance, crossed on the last step and not before.
+    ASSERT_GE(r.steps.size(), 2u);
+    EXPECT_LT((r.steps.back().p_m - w.goal_m).norm(), w.goal_tolerance_m);
+    EXPECT_GE((r.steps[r.steps.size() - 2].p_m - w.goal_m).norm(), w.goal_tolerance_m);
+    EXPECT_NEAR(r.race_time_s, (r.steps.size() - 1) * 0.02, 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Course, DroneRaceOnTerrain, ::testing::Values("A", "B", "C", "D", "E"));
+
+TEST(DroneRace, SameSeedIsBitIdentical) {
+  const World w = load_world(test::world_path("E"));
+  RaceOptions opt;
+  opt.seed = 7;
+  const RaceResult a = run_drone_race(w, opt), b = run_drone_race(w, opt);
+  EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t k = 0; k < a.steps.size(); ++k) ASSERT_EQ(a.steps[k].p_m, b.steps[k].p_m);
+  opt.seed = 8;
+  EXPECT_NE(run_drone_race(w, opt).trajectory_hash, a.trajectory_hash);
+}
+
+TEST(DroneRace, CorpusTerrainsFinishOrAreRejectedCleanly) {
+  // Other course-format terrains: each either races without collisions or is refused with an
+  // InputError (start in a wall, goal unreachable, not strict JSON).
+  const std::filesystem::path dir = std::filesystem::path(VEHSIM_TEST_CORPUS) / "dd2438";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no corpus at " << dir;
+  int raced = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    World w;
+    try {
+      w = load_world(e.path().string());
+      const RaceResult r = run_drone_race(w, RaceOptions{});
+      EXPECT_TRUE(r.finished) << e.path();
+      EXPECT_EQ(r.collisions, 0) << e.path();
+      ++raced;
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find(e.path().filename().string()), std::string::npos) << err.what();
+    }
+  }
+  EXPECT_GE(raced, 20);
+}

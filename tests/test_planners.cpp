@@ -1,0 +1,148 @@
+#include "test_util.hpp"
+#include "vehsim/planners/rrt_star.hpp"
+#include "vehsim/planners/trajectory.hpp"
+#include "vehsim/sim/course_reference.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vehsim;
+
+namespace {
+
+constexpr double kDroneRadiusM = 2.7;
+constexpr double kMarginM = 0.3;  // the race plans with this margin
+constexpr double kGoalRadiusM = 9.49;
+
+struct Fixture {
+  World world;
+  WallClearance clearance;
+  DiscPlanningProblem problem;
+  explicit Fixture(const std::string& letter, double radius_m = kDroneRadiusM + kMarginM)
+      : world(load_world(test::world_path(letter))), clearance(world, radius_m) {
+    problem.clearance = &clearance;
+    problem.start_m = world.start_ground();
+    problem.goal = {world.goal_ground(), kGoalRadiusM};
+    problem.sample_bounds = clearance.bounds();
+  }
+};
+
+void expect_free(const Path2& p, const WallClearance& cc) {
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_TRUE(cc.segment_free(p[k - 1], p[k])) << "segment " << k;
+}
+
+}  // namespace
+
+class RrtStarOnTerrain : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RrtStarOnTerrain, FreeShortAndIntoTheGoal) {
+  Fixture f(GetParam());
+  const auto ref = course_reference("terrain" + std::string(GetParam()));
+  ASSERT_TRUE(ref);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    RrtStarParams p;
+    p.seed = seed;
+    const PlannerResult r = InformedRrtStar(p).solve(f.problem, {60000, 0.0, 3000});
+    ASSERT_EQ(r.status, PlannerStatus::kExactSolution) << "seed " << seed;
+    ASSERT_GE(r.path.size(), 2u);
+    EXPECT_EQ(r.path.front(), f.problem.start_m);
+    EXPECT_NEAR((r.path.back() - f.problem.goal.centre_m).norm(), kGoalRadiusM, 1e-6);
+    expect_free(r.path, f.clearance);
+    EXPECT_NEAR(r.path_length_m, path_length_m(r.path), 1e-9);
+    // Within 5% of the exact shortest path for the bare 2.7 m disc, and not (meaningfully) below it.
+    EXPECT_LE(r.path_length_m, 1.05 * ref->drone_shortest_path_m) << "seed " << seed;
+    EXPECT_GE(r.path_length_m, ref->drone_shortest_path_m - 0.1) << "seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Course, RrtStarOnTerrain, ::testing::Values("A", "B", "C", "D", "E"));
+
+TEST(RrtStar, SameSeedSamePath) {
+  Fixture f("D");
+  RrtStarParams p;
+  p.seed = 42;
+  const PlannerResult a = InformedRrtStar(p).solve(f.problem, {4000});
+  const PlannerResult b = InformedRrtStar(p).solve(f.problem, {4000});
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t k = 0; k < a.path.size(); ++k) EXPECT_EQ(a.path[k], b.path[k]);
+  EXPECT_EQ(a.iterations, 4000);
+}
+
+TEST(RrtStar, ReportsWhyItFailed) {
+  Fixture f("A");
+  f.problem.start_m = {55, 155};  // inside the border wall
+  EXPECT_EQ(InformedRrtStar().solve(f.problem, {1000}).status, PlannerStatus::kInvalidStart);
+  Fixture g("A");
+  g.problem.goal = {{55, 155}, 2.0};  // goal disc entirely inside a wall
+  EXPECT_EQ(InformedRrtStar().solve(g.problem, {1000}).status, PlannerStatus::kInvalidGoal);
+  Fixture h("B");
+  EXPECT_EQ(InformedRrtStar().solve(h.problem, {50}).status, PlannerStatus::kBudgetSpent);
+}
+
+TEST(RrtStar, UninformedAlsoConverges) {
+  Fixture f("C");
+  RrtStarParams p;
+  p.informed = false;
+  const PlannerResult r = InformedRrtStar(p).solve(f.problem, {20000});
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  EXPECT_LE(r.path_length_m, 1.05 * 73.0);
+}
+
+TEST(Trajectory, StraightLineFromRestMatchesClosedForm) {
+  const MotionLimits lim{15.0, 15.0};
+  for (double L : {3.0, 7.5, 100.0}) {
+    const Path2 line = resample({{0, 0}, {L, 0}}, 0.25);
+    const TimedTrajectory t = time_parameterize(line, lim);
+    // s = a t^2 / 2 until v_max, then cruise.
+    const double s_acc = lim.max_speed_mps * lim.max_speed_mps / (2 * lim.max_accel_mps2);
+    const double expected = L <= s_acc ? std::sqrt(2 * L / lim.max_accel_mps2)
+                                       : lim.max_speed_mps / lim.max_accel_mps2 + (L - s_acc) / lim.max_speed_mps;
+    EXPECT_NEAR(t.duration_s(), expected, 1e-9) << L;
+    const TrajectorySample mid = t.sample(expected / 2);
+    EXPECT_LE(mid.v_mps.norm(), lim.max_speed_mps + 1e-9);
+  }
+}
+
+TEST(Trajectory, CircleSpeedIsTheFrictionLimit) {
+  const double R = 10.0;
+  Path2 circle;
+  for (int k = 0; k <= 400; ++k) {
+    const double a = 2 * M_PI * k / 400;
+    circle.push_back({R * std::cos(a), R * std::sin(a)});
+  }
+  const std::vector<double> kappa = curvature(circle);
+  for (std::size_t k = 1; k + 1 < circle.size(); ++k) EXPECT_NEAR(kappa[k], 1 / R, 1e-3);
+  const MotionLimits lim{15.0, 15.0};
+  const TimedTrajectory t = time_parameterize(circle, lim);
+  const double v_circle = std::sqrt(lim.max_accel_mps2 * R);  // 12.2 m/s
+  for (const TrajectorySample& s : t.knots()) {
+    EXPECT_LE(s.v_mps.norm(), v_circle * (1 + 1e-3));
+    EXPECT_LE(s.a_mps2.norm(), lim.max_accel_mps2 * 1.02);
+  }
+  EXPECT_NEAR(t.knots()[200].v_mps.norm(), v_circle, 0.05 * v_circle);
+}
+
+TEST(Trajectory, ResampleKeepsEndsAndSpacing) {
+  const Path2 p = resample({{0, 0}, {10, 0}, {10, 7}}, 1.0);
+  EXPECT_EQ(p.front(), GroundPoint(0, 0));
+  EXPECT_EQ(p.back(), GroundPoint(10, 7));
+  EXPECT_EQ(p.size(), 18u);
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_LE((p[k] - p[k - 1]).norm(), 1.0 + 1e-9);
+}
+
+TEST(RacingLine, StaysClearAndIsNoSlowerThanThePath) {
+  Fixture f("A");
+  const PlannerResult r = InformedRrtStar().solve(f.problem, {60000, 0.0, 3000});
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  const WallClearance smooth_walls(f.world, 2.9), verify(f.world, 2.8);
+  RacingLineParams prm;
+  prm.clearance_m = 2.9;
+  const Path2 line = smooth_racing_line(r.path, smooth_walls, verify, prm);
+  ASSERT_GT(line.size(), 10u);
+  expect_free(line, verify);
+  EXPECT_EQ(line.front(), r.path.front());
+  EXPECT_EQ(line.back(), r.path.back());
+  const MotionLimits lim{15, 14};
+  EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(r.path, 1.0), lim).duration_s());
+}
