@@ -114,8 +114,8 @@ int cmd_race(const std::string& dir, const CommonOptions& c) {
     std::cout << all.dump() << "\n";
     return all_finished ? kExitFinished : kExitNotFinished;
   }
-  std::printf("%s race, seed %llu (times in seconds; course times from the DD2438 results table)\n",
-              c.vehicle.c_str(), static_cast<unsigned long long>(c.seed));
+  std::printf("%s race, seed %llu (times in seconds; course times from the DD2438 results table)\n", c.vehicle.c_str(),
+              static_cast<unsigned long long>(c.seed));
   std::printf("%-10s %8s %6s %10s %7s %11s %8s %8s %9s %10s\n", "world", "time_s", "hits", "course_s", "ratio",
               "achievable", "bound_s", "plan_ms", "path_m", "shortest_m");
   double total = 0, total_course = 0;

@@ -12,7 +12,7 @@ TEST(Pid, ProportionalIntegralDerivativeAndLimits) {
   EXPECT_DOUBLE_EQ(p.update(1.0, 0.0, 0.1), 2.0 + 0.05);
   EXPECT_DOUBLE_EQ(p.update(1.0, -1.0, 0.1), 2.0 + 0.1 - 0.1);
   for (int k = 0; k < 1000; ++k) p.update(1.0, 0.0, 0.1);
-  EXPECT_DOUBLE_EQ(p.update(0.0, 0.0, 0.1), 1.0);  // integral capped at 1
+  EXPECT_DOUBLE_EQ(p.update(0.0, 0.0, 0.1), 1.0);     // integral capped at 1
   EXPECT_DOUBLE_EQ(p.update(100.0, 0.0, 0.1), 10.0);  // output capped
   p.reset();
   EXPECT_DOUBLE_EQ(p.update(0.0, 0.0, 0.1), 0.0);

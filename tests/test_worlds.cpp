@@ -130,8 +130,8 @@ TEST(BadInput, NonFiniteAndBrokenJson) {
   std::string text = terrain_json("C").dump();
   const std::string big = text;
   // 1e999 overflows a double: refused while parsing, with the offending literal named.
-  const std::string inf_text = big.substr(0, big.find("\"x_low\":") + 8) + "1e999" +
-                               big.substr(big.find(',', big.find("\"x_low\":")));
+  const std::string inf_text =
+      big.substr(0, big.find("\"x_low\":") + 8) + "1e999" + big.substr(big.find(',', big.find("\"x_low\":")));
   EXPECT_NE(load_error(inf_text).find("field '(document)'"), std::string::npos) << load_error(inf_text);
   EXPECT_NE(load_error(inf_text).find("1e999"), std::string::npos) << load_error(inf_text);
   EXPECT_NE(load_error("{\"x_low\": 1,").find("not valid JSON"), std::string::npos);
@@ -184,7 +184,8 @@ TEST(BadInput, StartInWallAndUnreachableGoal) {
 TEST(MovingAi, ColumnsAreXRowsAreZ) {
   const auto dir = test::scratch_dir("movingai");
   // 4 wide, 3 high; '@' at column 3, row 1; 'T' at column 0, row 2. CRLF line ends.
-  const std::string path = test::write_file(dir, "tiny.map", "type octile\r\nheight 3\r\nwidth 4\r\nmap\r\n....\r\n...@\r\nT..G\r\n");
+  const std::string path =
+      test::write_file(dir, "tiny.map", "type octile\r\nheight 3\r\nwidth 4\r\nmap\r\n....\r\n...@\r\nT..G\r\n");
   const World w = load_movingai_map(path, 2.5);
   EXPECT_EQ(w.grid.x_n, 4);
   EXPECT_EQ(w.grid.z_n, 3);

@@ -12,16 +12,14 @@ GroundPoint course_drone_velocity(const GroundPoint& v, const GroundPoint& a, do
   return clip_norm(v + clip_norm(a, max_accel) * dt, max_speed);
 }
 
-DroneState step_course_drone(const DroneState& s, const GroundPoint& a, double max_accel, double max_speed,
-                             double dt) {
+DroneState step_course_drone(const DroneState& s, const GroundPoint& a, double max_accel, double max_speed, double dt) {
   DroneState out;
   out.v_mps = course_drone_velocity(s.v_mps, a, max_accel, max_speed, dt);
   out.p_m = s.p_m + out.v_mps * dt;
   return out;
 }
 
-DroneTrackingController::DroneTrackingController(const TimedTrajectory* trajectory, double max_accel_mps2,
-                                                 Gains gains)
+DroneTrackingController::DroneTrackingController(const TimedTrajectory* trajectory, double max_accel_mps2, Gains gains)
     : traj_(trajectory), max_accel_mps2_(max_accel_mps2) {
   for (Pid& p : axis_) p = Pid(PidGains{gains.kp, 0.0, gains.kd});
 }

@@ -36,9 +36,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Uniform double in [0, 1) from the top 53 bits: identical on every platform, unlike
 /// std::uniform_real_distribution.
@@ -56,11 +54,13 @@ struct Cloud {
   std::size_t kdtree_get_point_count() const { return nodes->size(); }
   double kdtree_get_pt(std::size_t i, std::size_t d) const { return (*nodes)[i].p[static_cast<int>(d)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2,
-                                                          std::size_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, std::size_t>;
 
 /// Smallest t in [0, 1] where segment q + t (n - q) meets the goal circle, from outside.
 double entry_fraction(const GroundPoint& q, const GroundPoint& n, const GoalDisc& goal) {
@@ -106,10 +106,9 @@ class Sampler {
           v = 2 * uniform01(rng_) - 1;
         } while (u * u + v * v > 1);
         const GroundPoint local(a * u, b * v);
-        x = 0.5 * (s + g) + GroundPoint(axis.x() * local.x() - axis.y() * local.y(),
-                                        axis.y() * local.x() + axis.x() * local.y());
-        if (x.x() < bb.min_m.x() || x.x() > bb.max_m.x() || x.y() < bb.min_m.y() || x.y() > bb.max_m.y())
-          continue;
+        x = 0.5 * (s + g) +
+            GroundPoint(axis.x() * local.x() - axis.y() * local.y(), axis.y() * local.x() + axis.x() * local.y());
+        if (x.x() < bb.min_m.x() || x.x() > bb.max_m.x() || x.y() < bb.min_m.y() || x.y() > bb.max_m.y()) continue;
       } else {
         x = uniform();
       }
@@ -189,9 +188,12 @@ PlannerResult InformedRrtStar::solve(const DiscPlanningProblem& pb, const Termin
     if (stop.max_time_s > 0 && (it & 63) == 0 && seconds_since(t0) >= stop.max_time_s) break;
 
     GroundPoint x_rand;
-    if (sampler.coin() < params_.goal_bias) x_rand = sampler.in_goal();
-    else if (params_.informed && best_goal >= 0) x_rand = sampler.informed(best_cost);
-    else x_rand = sampler.uniform();
+    if (sampler.coin() < params_.goal_bias)
+      x_rand = sampler.in_goal();
+    else if (params_.informed && best_goal >= 0)
+      x_rand = sampler.informed(best_cost);
+    else
+      x_rand = sampler.uniform();
 
     // Nearest node and steering.
     std::size_t near_idx = 0;
@@ -203,12 +205,14 @@ PlannerResult InformedRrtStar::solve(const DiscPlanningProblem& pb, const Termin
     }
     GroundPoint x_new = x_rand;
     const double d_near = std::sqrt(near_d2);
-    if (d_near > params_.max_edge_m) x_new = nodes[near_idx].p + (x_rand - nodes[near_idx].p) * (params_.max_edge_m / d_near);
+    if (d_near > params_.max_edge_m)
+      x_new = nodes[near_idx].p + (x_rand - nodes[near_idx].p) * (params_.max_edge_m / d_near);
     if (d_near < 1e-9 || !cc.point_free(x_new)) continue;
 
     // Neighbourhood: k-nearest with the log n schedule.
     const std::size_t n = nodes.size();
-    const std::size_t k = std::min<std::size_t>(n, static_cast<std::size_t>(std::ceil(params_.k_rrt * std::log(static_cast<double>(n) + 1))));
+    const std::size_t k = std::min<std::size_t>(
+        n, static_cast<std::size_t>(std::ceil(params_.k_rrt * std::log(static_cast<double>(n) + 1))));
     knn_idx.assign(k, 0);
     knn_d2.assign(k, 0);
     nanoflann::KNNResultSet<double, std::size_t> rs(k);
@@ -221,7 +225,8 @@ PlannerResult InformedRrtStar::solve(const DiscPlanningProblem& pb, const Termin
     std::iota(order.begin(), order.end(), 0);
     std::vector<double> via(found);
     for (std::size_t m = 0; m < found; ++m) via[m] = nodes[knn_idx[m]].cost_m + std::sqrt(knn_d2[m]);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return via[a] < via[b] || (via[a] == via[b] && knn_idx[a] < knn_idx[b]); });
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return via[a] < via[b] || (via[a] == via[b] && knn_idx[a] < knn_idx[b]); });
     int parent = -1;
     double parent_cost = 0;
     std::vector<std::int8_t> free_edge(found, -1);  // -1 unknown, 0 blocked, 1 free

@@ -107,18 +107,24 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
   if (p.size() < 4) return p;
   std::optional<FairingSystem> sys;
   const GroundPoint first = p.front(), last = p.back();
+  std::vector<double> dist;
   for (int it = 0; it < prm.iterations; ++it) {
     const int n = static_cast<int>(p.size());
     if (!sys || sys->size() != n) {
       sys.emplace(n, prm.stiffness);
       if (!sys->ok()) return {};
     }
-    if (prm.repulsion > 0) {
-      const double band = prm.clearance_m + prm.influence_m;
-      for (int i = 1; i + 1 < n; ++i) {
-        GroundPoint away;
-        const double d = walls.distance(p[i], band, &away);
-        if (d < band) p[i] += prm.repulsion * (band - d) * away;
+    // One distance query per point serves both the soft push and, after the smoothing step,
+    // the test whether the point can have come closer than the hard clearance.
+    const double band = prm.clearance_m + prm.influence_m;
+    dist.resize(n);
+    for (int i = 1; i + 1 < n; ++i) {
+      GroundPoint away;
+      dist[i] = walls.distance(p[i], band + prm.max_step_m, &away);
+      if (prm.repulsion > 0 && dist[i] < band) {
+        const double push = prm.repulsion * (band - dist[i]);
+        p[i] += push * away;
+        dist[i] -= push;  // stays a lower bound: a move of `push` changes distance by at most that
       }
     }
     const Path2 target = sys->step(p);
@@ -126,7 +132,8 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
       GroundPoint step = target[i] - p[i];
       const double len = step.norm();
       if (len > prm.max_step_m) step *= prm.max_step_m / len;
-      p[i] = project_free(p[i] + step, walls, prm.clearance_m);
+      p[i] += step;
+      if (dist[i] - std::min(len, prm.max_step_m) < prm.clearance_m) p[i] = project_free(p[i], walls, prm.clearance_m);
     }
     p.front() = first;
     p.back() = last;
@@ -148,8 +155,8 @@ TrajectorySample TimedTrajectory::sample(double t) const {
     s.t_s = t;
     return s;
   }
-  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t,
-                                   [](double v, const TrajectorySample& k) { return v < k.t_s; });
+  const auto it =
+      std::upper_bound(knots_.begin(), knots_.end(), t, [](double v, const TrajectorySample& k) { return v < k.t_s; });
   const TrajectorySample& b = *it;
   const TrajectorySample& a = *(it - 1);
   const double tau = t - a.t_s, T = b.t_s - a.t_s;

@@ -53,8 +53,8 @@ struct Rollout {
 };
 
 /// Flies `traj` with the course's exact drone model, as the race will in Bullet.
-Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj,
-                const WallClearance& verify, double altitude_m, double give_up_s) {
+Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const WallClearance& verify,
+                double altitude_m, double give_up_s) {
   Rollout r;
   DroneTrackingController ctrl(&traj, drone.max_accel_mps2);
   DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}};
@@ -62,13 +62,13 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
   const double dy = altitude_m - world.goal_m.y();
   const double tol_sq = world.goal_tolerance_m * world.goal_tolerance_m;
   for (long k = 1; k * dt <= give_up_s + 1e-9; ++k) {
-    const GroundPoint a = ctrl.command((k - 1) * dt, s, dt);
+    const GroundPoint a = ctrl.command(PhysicsWorld::time_after(k - 1), s, dt);
     const DroneState n = step_course_drone(s, a, drone.max_accel_mps2, drone.max_speed_mps, dt);
     if (!verify.segment_free(s.p_m, n.p_m)) r.clear = false;
     s = n;
     if ((s.p_m - world.goal_ground()).squaredNorm() + dy * dy < tol_sq) {
       r.finished = true;
-      r.time_s = k * dt;
+      r.time_s = PhysicsWorld::time_after(k);
       return r;
     }
   }
@@ -105,7 +105,9 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
                   w.goal_tolerance_m, vehicle, altitude_m - w.goal_m.y());
     throw InputError(w.source_path, "goal_tolerance", what);
   }
-  const FreeSpaceGrid grid(w, exact, 0.5);
+  // 0.5 m cells, coarser only on maps over 2 km across so the raster stays within 4096^2 cells.
+  const double extent_m = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
+  const FreeSpaceGrid grid(w, exact, std::max(0.5, extent_m / 4096));
   if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
     std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from the start into %.2f m of %s",
                   vehicle, radius_m, goal_r, fmt_point(w.goal_ground()).c_str());
@@ -138,8 +140,8 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
     }
     RrtStarParams rp;
     rp.seed = opt.seed;
-    plan.search =
-        InformedRrtStar(rp).solve(pb, {opt.planner_iterations, opt.planner_time_s, opt.planner_iterations_after_solution});
+    plan.search = InformedRrtStar(rp).solve(
+        pb, {opt.planner_iterations, opt.planner_time_s, opt.planner_iterations_after_solution});
     if (plan.search.status != PlannerStatus::kExactSolution) continue;
     Path2 path = plan.search.path;
     if (pb.start_m != w.start_ground()) path.insert(path.begin(), w.start_ground());
@@ -156,12 +158,10 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
       RacingLineParams lp;
       lp.stiffness = at.stiffness;
       lp.clearance_m = smooth_walls.radius_m();
-      Path2 line =
-          at.stiffness > 0 ? smooth_racing_line(path, smooth_walls, verify_walls, lp) : resample(path, 0.5);
+      Path2 line = at.stiffness > 0 ? smooth_racing_line(path, smooth_walls, verify_walls, lp) : resample(path, 0.5);
       if (line.size() < 2) return;
       line = extend_through_goal(line, verify_walls, 6.0);
-      TimedTrajectory traj =
-          time_parameterize(line, {drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2});
+      TimedTrajectory traj = time_parameterize(line, {drone.max_speed_mps, at.accel_fraction * drone.max_accel_mps2});
       const Rollout r = rollout(w, drone, traj, rollout_walls, altitude_m, opt.give_up_s);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
@@ -199,37 +199,36 @@ std::string hash_steps(const std::vector<StepRecord>& steps) {
 }
 
 RaceResult run_drone_race(const World& w, const RaceOptions& opt, const DroneParams& drone) {
+  check_race_input(w, drone.radius_m, w.start_m.y() + kDroneHoverAboveStartM, "drone");
+  const DronePlan plan = plan_drone(w, drone, opt);
+  if (plan.search.status != PlannerStatus::kExactSolution)
+    throw InputError(w.source_path, w.goal_field, std::string("planner failed: ") + to_string(plan.search.status));
+  return fly_drone(w, plan, opt, drone);
+}
+
+RaceResult fly_drone(const World& w, const DronePlan& plan, const RaceOptions& opt, const DroneParams& drone) {
   const double altitude_m = w.start_m.y() + kDroneHoverAboveStartM;
-  check_race_input(w, drone.radius_m, altitude_m, "drone");
   RaceResult res;
   res.world = w.name;
   res.vehicle = "drone";
   res.seed = opt.seed;
-  DronePlan plan = plan_drone(w, drone, opt);
   res.planning_time_s = plan.planning_time_s;
-  if (plan.search.status != PlannerStatus::kExactSolution) {
-    throw InputError(w.source_path, w.goal_field, std::string("planner failed: ") + to_string(plan.search.status));
-  }
   res.planned_path = plan.search.path;
   res.path_length_m = plan.search.path_length_m;
   res.racing_line = plan.racing_line;
   res.trajectory = plan.trajectory;
 
   PhysicsWorld physics(w);
-  const Eigen::Vector3d start3(w.start_m.x(), altitude_m, w.start_m.z());
-  BulletDrone body(physics.dynamics(), drone, start3);
+  BulletDrone body(physics.dynamics(), drone, {w.start_m.x(), altitude_m, w.start_m.z()});
   DroneTrackingController ctrl(&res.trajectory, drone.max_accel_mps2);
   const double dt = PhysicsWorld::kStepS;
-  const Eigen::Vector3d goal3 = w.goal_m;
-  const double tol = w.goal_tolerance_m;
-
+  const long max_steps = static_cast<long>(std::floor(opt.give_up_s / dt + 1e-9));
+  res.steps.reserve(static_cast<std::size_t>(plan.predicted_time_s / dt) + 2);
   res.steps.push_back({0.0, body.position_m(), body.velocity_mps(), {0, 0, 0}, 0});
   std::set<const btCollisionObject*> touching;
-  const long max_steps = static_cast<long>(std::floor(opt.give_up_s / dt + 1e-9));
   for (long k = 1; k <= max_steps; ++k) {
     const Eigen::Vector3d v_before = body.velocity_mps();
-    const GroundPoint a = ctrl.command((k - 1) * dt, body.state(), dt);
-    body.command(a, dt);
+    body.command(ctrl.command(PhysicsWorld::time_after(k - 1), body.state(), dt), dt);
     physics.step();
     const auto now = physics.walls_touching(body.body());
     for (const auto* wall : now) {
@@ -240,7 +239,7 @@ RaceResult run_drone_race(const World& w, const RaceOptions& opt, const DronePar
     }
     touching = now;
     StepRecord rec;
-    rec.t_s = k * dt;
+    rec.t_s = PhysicsWorld::time_after(k);
     rec.p_m = body.position_m();
     rec.v_mps = body.velocity_mps();
     rec.a_mps2 = (rec.v_mps - v_before) / dt;
@@ -248,7 +247,7 @@ RaceResult run_drone_race(const World& w, const RaceOptions& opt, const DronePar
     res.steps.push_back(rec);
     res.max_speed_mps = std::max(res.max_speed_mps, rec.v_mps.norm());
     res.max_accel_mps2 = std::max(res.max_accel_mps2, rec.a_mps2.norm());
-    if ((rec.p_m - goal3).norm() < tol) {
+    if ((rec.p_m - w.goal_m).norm() < w.goal_tolerance_m) {
       res.finished = true;
       res.race_time_s = rec.t_s;
       break;

@@ -33,10 +33,11 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
   m.heights.resize(hf.height_m.size());
   for (int ix = 0; ix < hf.x_nodes; ++ix)
     for (int iz = 0; iz < hf.z_nodes; ++iz)
-      m.heights[static_cast<std::size_t>(iz) * hf.x_nodes + ix] = hf.height_m[static_cast<std::size_t>(ix) * hf.z_nodes + iz];
+      m.heights[static_cast<std::size_t>(iz) * hf.x_nodes + ix] =
+          hf.height_m[static_cast<std::size_t>(ix) * hf.z_nodes + iz];
   const double h_min = hf.min_height_m(), h_max = hf.max_height_m();
-  m.ground_shape = std::make_unique<btHeightfieldTerrainShape>(hf.x_nodes, hf.z_nodes, m.heights.data(), h_min,
-                                                                h_max, 1, false);
+  m.ground_shape =
+      std::make_unique<btHeightfieldTerrainShape>(hf.x_nodes, hf.z_nodes, m.heights.data(), h_min, h_max, 1, false);
   const double sx = (w.grid.x_high_m - w.grid.x_low_m) / (hf.x_nodes - 1);
   const double sz = (w.grid.z_high_m - w.grid.z_low_m) / (hf.z_nodes - 1);
   m.ground_shape->setLocalScaling(btVector3(sx, 1.0, sz));

@@ -62,7 +62,9 @@ WallClearance::WallClearance(const World& world, double radius_m, double bucket_
   stamp_.assign(boxes_.size(), 0);
   for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
     const Box2& b = boxes_[k];
-    auto lo = [&](double v, double o) { return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30); };
+    auto lo = [&](double v, double o) {
+      return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30);
+    };
     const int i0 = lo(b.min_m.x() - radius_m_, g.x_low_m), j0 = lo(b.min_m.y() - radius_m_, g.z_low_m);
     const int i1 = std::min(nbx_ - 1, lo(b.max_m.x() + radius_m_, g.x_low_m));
     const int j1 = std::min(nbz_ - 1, lo(b.max_m.y() + radius_m_, g.z_low_m));
@@ -108,8 +110,8 @@ bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) con
   const double r = radius_m_;
   // The outside of the map is wall: both endpoints at least r inside the edge (convexity).
   for (const GroundPoint* p : {&a, &b}) {
-    if (!(p->x() >= bounds_.min_m.x() + r && p->x() <= bounds_.max_m.x() - r &&
-          p->y() >= bounds_.min_m.y() + r && p->y() <= bounds_.max_m.y() - r))
+    if (!(p->x() >= bounds_.min_m.x() + r && p->x() <= bounds_.max_m.x() - r && p->y() >= bounds_.min_m.y() + r &&
+          p->y() <= bounds_.max_m.y() - r))
       return false;
   }
   const double r_sq = r * r;

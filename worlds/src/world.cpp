@@ -40,8 +40,8 @@ std::vector<Box2> merge_wall_cells(const TerrainGrid& g) {
   std::vector<Run> open;  // runs of the previous row that may still grow along x
   const double dx = g.dx_m(), dz = g.dz_m();
   auto close = [&](const Run& r, int i_end) {
-    boxes.push_back({{g.x_low_m + dx * r.i0, g.z_low_m + dz * r.j0},
-                     {g.x_low_m + dx * i_end, g.z_low_m + dz * (r.j1 + 1)}});
+    boxes.push_back(
+        {{g.x_low_m + dx * r.i0, g.z_low_m + dz * r.j0}, {g.x_low_m + dx * i_end, g.z_low_m + dz * (r.j1 + 1)}});
   };
   for (int i = 0; i <= g.x_n; ++i) {
     std::vector<Run> row;
@@ -59,8 +59,7 @@ std::vector<Box2> merge_wall_cells(const TerrainGrid& g) {
     }
     std::vector<Run> next;
     for (Run r : row) {
-      auto same = std::find_if(open.begin(), open.end(),
-                               [&](const Run& o) { return o.j0 == r.j0 && o.j1 == r.j1; });
+      auto same = std::find_if(open.begin(), open.end(), [&](const Run& o) { return o.j0 == r.j0 && o.j1 == r.j1; });
       if (same != open.end()) {
         r.i0 = same->i0;
         open.erase(same);
@@ -94,8 +93,7 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-double number_field(const json& obj, const char* key, const std::string& file,
-                    const std::string& field_name) {
+double number_field(const json& obj, const char* key, const std::string& file, const std::string& field_name) {
   auto it = obj.find(key);
   if (it == obj.end()) throw InputError(file, field_name, "missing");
   if (!it->is_number()) throw InputError(file, field_name, "expected a number, got " + it->dump());
@@ -126,8 +124,8 @@ Eigen::Vector3d point_field(const json& obj, const char* key, const std::string&
 void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
   if (!w.grid.contains({p.x(), p.z()})) {
     std::ostringstream s;
-    s << "(" << p.x() << ", " << p.z() << ") lies outside the map x [" << w.grid.x_low_m << ", "
-      << w.grid.x_high_m << "], z [" << w.grid.z_low_m << ", " << w.grid.z_high_m << "]";
+    s << "(" << p.x() << ", " << p.z() << ") lies outside the map x [" << w.grid.x_low_m << ", " << w.grid.x_high_m
+      << "], z [" << w.grid.z_low_m << ", " << w.grid.z_high_m << "]";
     throw InputError(w.source_path, field, s.str());
   }
 }
@@ -140,8 +138,7 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
     // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
-    throw InputError(path, "(document)",
-                     "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
+    throw InputError(path, "(document)", "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
   } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
     throw InputError(path, "(document)", std::string("not usable JSON (") + e.what() + ")");
   }
@@ -162,7 +159,8 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
 
   auto trav = doc.find("traversability");
   if (trav == doc.end()) throw InputError(path, "traversability", "missing");
-  if (!trav->is_array() || trav->empty()) throw InputError(path, "traversability", "expected a non-empty array of rows");
+  if (!trav->is_array() || trav->empty())
+    throw InputError(path, "traversability", "expected a non-empty array of rows");
   if (static_cast<int>(trav->size()) != g.x_n)
     throw InputError(path, "traversability",
                      "has " + std::to_string(trav->size()) + " rows, x_N is " + std::to_string(g.x_n));
@@ -229,7 +227,7 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
   w.source_path = path;
   w.name = stem_of(path);
   TerrainGrid& g = w.grid;
-  g.x_n = width;  // column c -> x
+  g.x_n = width;   // column c -> x
   g.z_n = height;  // row r -> z
   g.x_low_m = 0;
   g.z_low_m = 0;
@@ -247,8 +245,10 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
     for (int c = 0; c < width; ++c) {
       const char ch = line[c];
       bool blocked;
-      if (ch == '.' || ch == 'G' || ch == 'S') blocked = false;
-      else if (ch == '@' || ch == 'O' || ch == 'T' || ch == 'W') blocked = true;
+      if (ch == '.' || ch == 'G' || ch == 'S')
+        blocked = false;
+      else if (ch == '@' || ch == 'O' || ch == 'T' || ch == 'W')
+        blocked = true;
       else
         throw InputError(path, "map row " + std::to_string(r),
                          std::string("unknown cell character '") + ch + "' at column " + std::to_string(c));

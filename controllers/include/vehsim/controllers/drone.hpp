@@ -22,8 +22,8 @@ struct DroneState {
 GroundPoint clip_norm(const GroundPoint& v, double limit);
 
 /// The velocity the course's update gives after one step: clip(v + clip(a, a_max) dt, v_max).
-GroundPoint course_drone_velocity(const GroundPoint& v_mps, const GroundPoint& accel_cmd_mps2,
-                                  double max_accel_mps2, double max_speed_mps, double dt_s);
+GroundPoint course_drone_velocity(const GroundPoint& v_mps, const GroundPoint& accel_cmd_mps2, double max_accel_mps2,
+                                  double max_speed_mps, double dt_s);
 
 /// One step of the course's exact drone update: v += a dt, clip |v|, x += v dt.
 DroneState step_course_drone(const DroneState& s, const GroundPoint& accel_cmd_mps2, double max_accel_mps2,

@@ -10,12 +10,12 @@ namespace vehsim {
 
 struct RrtStarParams {
   std::uint64_t seed = 1;
-  double max_edge_m = 30.0;  ///< steering range
+  double max_edge_m = 20.0;  ///< steering range
   double goal_bias = 0.05;   ///< probability of sampling the goal region
   /// k-nearest rewiring, k = ceil(k_rrt * log(n)); k_rrt > e (1 + 1/d) = 4.08 for d = 2.
   double k_rrt = 6.0;
-  bool informed = true;      ///< sample the informed set once a solution exists
-  bool simplify = true;      ///< shortcut and tighten the solution before returning it
+  bool informed = true;  ///< sample the informed set once a solution exists
+  bool simplify = true;  ///< shortcut and tighten the solution before returning it
 };
 
 class InformedRrtStar {

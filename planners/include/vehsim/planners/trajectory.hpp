@@ -15,11 +15,11 @@ struct MotionLimits {
 };
 
 struct RacingLineParams {
-  double spacing_m = 1.0;       ///< point spacing of the smoothed curve
-  double clearance_m = 2.9;     ///< smoothing keeps every point at least this far from walls
-  double stiffness = 0.02;      ///< proximal weight of one implicit smoothing step (smaller: smoother)
+  double spacing_m = 1.0;    ///< point spacing of the smoothed curve
+  double clearance_m = 2.9;  ///< smoothing keeps every point at least this far from walls
+  double stiffness = 0.02;   ///< proximal weight of one implicit smoothing step (smaller: smoother)
   int iterations = 300;
-  double max_step_m = 0.5;      ///< largest move of a point in one iteration (keeps homotopy)
+  double max_step_m = 0.5;  ///< largest move of a point in one iteration (keeps homotopy)
   /// Soft walls: points closer than clearance_m + influence_m are pushed out by
   /// repulsion * (penetration of that band) each iteration, so the curve bends smoothly
   /// instead of clinging to the clearance boundary. Hard projection only below clearance_m.

@@ -15,7 +15,10 @@ namespace vehsim {
 
 class PhysicsWorld {
  public:
-  static constexpr double kStepS = 0.02;  ///< the course's physics step (50 Hz)
+  static constexpr int kStepHz = 50;               ///< the course's physics rate
+  static constexpr double kStepS = 1.0 / kStepHz;  ///< 0.02 s
+  /// Time after k steps, k / 50 rounded once (k * 0.02 would accumulate the error of 0.02).
+  static double time_after(long k) { return static_cast<double>(k) / kStepHz; }
 
   explicit PhysicsWorld(const World& world);
   ~PhysicsWorld();

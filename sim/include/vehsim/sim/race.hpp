@@ -17,11 +17,11 @@ namespace vehsim {
 
 struct RaceOptions {
   std::uint64_t seed = 1;
-  bool collision_penalty = true;  ///< the course's: each collision halves the acceleration limit
-  double give_up_s = 150.0;       ///< counted as did-not-finish
-  long planner_iterations = 60000;         ///< deterministic budget (hard cap)
+  bool collision_penalty = true;                  ///< the course's: each collision halves the acceleration limit
+  double give_up_s = 150.0;                       ///< counted as did-not-finish
+  long planner_iterations = 60000;                ///< deterministic budget (hard cap)
   long planner_iterations_after_solution = 3000;  ///< stop this long after the first solution
-  double planner_time_s = 0.0;    ///< optional wall-clock cap (breaks bit-identical replays)
+  double planner_time_s = 0.0;                    ///< optional wall-clock cap (breaks bit-identical replays)
 };
 
 /// One physics step of the race as recorded; the frame is the course's (y up), metres.
@@ -38,7 +38,7 @@ struct RaceResult {
   double race_time_s = 0;      ///< release to goal, or the give-up time
   double planning_time_s = 0;  ///< wall clock, before the release
   int collisions = 0;
-  double path_length_m = 0;    ///< planned path up to where it enters the goal region
+  double path_length_m = 0;  ///< planned path up to where it enters the goal region
   double max_speed_mps = 0;
   double max_accel_mps2 = 0;
   Path2 planned_path;          ///< planner output (shortest-path estimate)
@@ -68,7 +68,11 @@ double goal_radius_in_plane_m(const World& world, double altitude_m);
 void check_race_input(const World& world, double radius_m, double altitude_m, const char* vehicle);
 
 DronePlan plan_drone(const World& world, const DroneParams& drone, const RaceOptions& options);
+/// Checks the input, plans and flies. Throws InputError when the race cannot be run.
 RaceResult run_drone_race(const World& world, const RaceOptions& options, const DroneParams& drone = {});
+/// Flies a plan in Bullet from the release to the finish or the give-up time.
+RaceResult fly_drone(const World& world, const DronePlan& plan, const RaceOptions& options,
+                     const DroneParams& drone = {});
 
 /// FNV-1a 64-bit hash of the recorded steps, as 16 hex digits.
 std::string hash_steps(const std::vector<StepRecord>& steps);

@@ -33,8 +33,7 @@ class WallClearance {
 
  private:
   template <class Visit>
-  void for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m,
-                                Visit&& visit) const;
+  void for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m, Visit&& visit) const;
 
   std::vector<Box2> boxes_;  // walls plus four slabs outside the map
   Box2 bounds_;

@@ -1,0 +1,109 @@
+// Planning time per terrain and simulation speed of the drone race.
+//   build/bin/vehsim_bench                      all benchmarks
+//   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
+#include "vehsim/sim/physics_world.hpp"
+#include "vehsim/sim/race.hpp"
+
+#include <benchmark/benchmark.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <map>
+
+using namespace vehsim;
+
+namespace {
+
+const char* const kTerrains[] = {"A", "B", "C", "D", "E"};
+
+const World& terrain(int index) {
+  static std::map<int, World> cache;
+  auto it = cache.find(index);
+  if (it == cache.end())
+    it = cache.emplace(index, load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + kTerrains[index] + ".json"))
+             .first;
+  return it->second;
+}
+
+// RRT* alone, with the race's problem and budget.
+void BM_RrtStar(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const WallClearance cc(w, 3.0);
+  DiscPlanningProblem pb;
+  pb.clearance = &cc;
+  pb.start_m = w.start_ground();
+  pb.goal = {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + 3.0) - 0.05};
+  pb.sample_bounds = cc.bounds();
+  const RaceOptions opt;
+  std::uint64_t seed = 1;
+  double length = 0, first = 0;
+  for (auto _ : state) {
+    RrtStarParams p;
+    p.seed = seed++;
+    const PlannerResult r =
+        InformedRrtStar(p).solve(pb, {opt.planner_iterations, 0, opt.planner_iterations_after_solution});
+    length += r.path_length_m;
+    first += r.first_solution_s;
+  }
+  state.counters["path_m"] = length / state.iterations();
+  state.counters["first_solution_ms"] = 1e3 * first / state.iterations();
+  state.SetLabel(w.name);
+}
+
+// Everything before the release: RRT*, racing lines, speed profiles and their rollouts.
+void BM_DronePlan(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  double predicted = 0;
+  for (auto _ : state) {
+    const DronePlan plan = plan_drone(w, DroneParams{}, RaceOptions{});
+    predicted = plan.predicted_time_s;
+  }
+  state.counters["race_s"] = predicted;
+  state.SetLabel(w.name);
+}
+
+// The race after the release: Bullet physics, contact checks, control and recording.
+void BM_DroneSim(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const RaceOptions opt;
+  const DronePlan plan = plan_drone(w, DroneParams{}, opt);
+  double simulated_s = 0;
+  long steps = 0;
+  for (auto _ : state) {
+    const RaceResult r = fly_drone(w, plan, opt);
+    simulated_s += r.race_time_s;
+    steps += static_cast<long>(r.steps.size()) - 1;
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.SetLabel(w.name);
+}
+
+// Baseline: a bare Bullet sphere in an empty world at the same step.
+void BM_BareBulletSphere(benchmark::State& state) {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  btSphereShape shape(2.7);
+  btDefaultMotionState motion;
+  btRigidBody body(btRigidBody::btRigidBodyConstructionInfo(1.0, &motion, &shape));
+  body.setActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&body);
+  long steps = 0;
+  for (auto _ : state) {
+    world.stepSimulation(0.02, 0, 0.02);
+    ++steps;
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(0.02 * steps, benchmark::Counter::kIsRate);
+  world.removeRigidBody(&body);
+}
+
+}  // namespace
+
+BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
