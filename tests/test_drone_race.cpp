@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <map>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 using namespace vehsim;
 
@@ -123,4 +125,42 @@ TEST(DroneRace, CorpusTerrainsFinishOrAreRejectedCleanly) {
     }
   }
   EXPECT_GE(raced, 20);
+}
+
+TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
+  // Benchmark scenarios (start and goal cells) on a real game map at 8 m per cell: every one
+  // either races without collisions into the goal or is refused before planning.
+  const std::string dir = std::string(VEHSIM_TEST_CORPUS) + "/movingai";
+  if (!std::filesystem::exists(dir + "/den201d.map")) GTEST_SKIP();
+  const double cell_m = 8.0;
+  std::ifstream scen(dir + "/den201d.map.scen");
+  std::string line;
+  std::getline(scen, line);  // version
+  int finished = 0, refused = 0, n = 0;
+  while (std::getline(scen, line) && n < 100) {
+    if (line.empty() || ++n % 10 != 0) continue;  // every tenth scenario
+    std::istringstream in(line);
+    int bucket, w, h, sx, sy, gx, gy;
+    std::string map;
+    double optimal;
+    in >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> optimal;
+    WorldOverrides ov;
+    ov.movingai_cell_size_m = cell_m;
+    ov.start_m = GroundPoint((sx + 0.5) * cell_m, (sy + 0.5) * cell_m);
+    ov.goal_m = GroundPoint((gx + 0.5) * cell_m, (gy + 0.5) * cell_m);
+    const World world = load_world(dir + "/den201d.map", ov);
+    try {
+      const RaceResult r = run_drone_race(world, RaceOptions{});
+      EXPECT_EQ(r.collisions, 0) << line;
+      // Either at the goal, or (long routes) still flying when the 150 s are up.
+      if (r.finished) ++finished;
+      else EXPECT_GT(r.path_length_m, 15.0 * 100) << line;
+    } catch (const InputError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("--"), std::string::npos) << e.what();  // names --start or --goal
+    }
+  }
+  EXPECT_GE(finished, 5);
+  RecordProperty("finished", finished);
+  RecordProperty("refused", refused);
 }

@@ -152,7 +152,7 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
       double stiffness;  // 0: no smoothing
       double accel_fraction;
     };
-    constexpr Attempt kLines[] = {{0.02, 0.94}, {0.05, 0.94}};
+    constexpr Attempt kLines[] = {{0.02, 0.99}, {0.05, 0.99}};
     constexpr Attempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
     auto attempt = [&](const Attempt& at) {
       RacingLineParams lp;
