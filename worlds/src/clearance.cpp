@@ -123,6 +123,28 @@ bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) con
   return free;
 }
 
+bool WallClearance::rectangle_free(const GroundPoint& c, double heading, double half_len, double half_wid) const {
+  const double hl = half_len + radius_m_, hw = half_wid + radius_m_;
+  const GroundPoint u(std::cos(heading), std::sin(heading)), v(-u.y(), u.x());
+  // Extent of the rectangle along x and z.
+  const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw;
+  const double ez = std::abs(u.y()) * hl + std::abs(v.y()) * hw;
+  if (c.x() - ex < bounds_.min_m.x() || c.x() + ex > bounds_.max_m.x() || c.y() - ez < bounds_.min_m.y() ||
+      c.y() + ez > bounds_.max_m.y())
+    return false;
+  bool free = true;
+  for_buckets_near_segment(c, c, std::max(ex, ez), [&](const Box2& b) {
+    const GroundPoint bc = b.centre(), bh = 0.5 * b.size(), d = bc - c;
+    // Separating axes: x and z (the box's), u and v (the rectangle's). Touching counts as free.
+    if (std::abs(d.x()) >= ex + bh.x() || std::abs(d.y()) >= ez + bh.y()) return true;
+    if (std::abs(d.dot(u)) >= hl + std::abs(u.x()) * bh.x() + std::abs(u.y()) * bh.y()) return true;
+    if (std::abs(d.dot(v)) >= hw + std::abs(v.x()) * bh.x() + std::abs(v.y()) * bh.y()) return true;
+    free = false;
+    return false;
+  });
+  return free;
+}
+
 double WallClearance::distance(const GroundPoint& p, double cap_m, GroundPoint* away) const {
   double best_sq = cap_m * cap_m;
   const Box2* nearest = nullptr;

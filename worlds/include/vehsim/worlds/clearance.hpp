@@ -27,6 +27,10 @@ class WallClearance {
 
   bool point_free(const GroundPoint& p) const;
   bool segment_free(const GroundPoint& a, const GroundPoint& b) const;
+  /// Is the rectangle centred at `centre` with its length axis at `heading_rad` (0 = +x, toward
+  /// +z positive), inflated by radius_m() on every side, clear of all walls and inside the map?
+  /// Exact separating-axis test against every nearby wall box.
+  bool rectangle_free(const GroundPoint& centre, double heading_rad, double half_length_m, double half_width_m) const;
   /// Distance from p to the nearest wall, capped at `cap_m`; also the unit direction pointing
   /// away from that wall (zero when nothing is within the cap or p is inside a wall).
   double distance(const GroundPoint& p, double cap_m, GroundPoint* away = nullptr) const;

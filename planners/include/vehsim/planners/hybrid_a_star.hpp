@@ -1,0 +1,78 @@
+// Hybrid A* (Dolgov, Thrun, Montemerlo & Diebel 2008) for a car-like vehicle on the ground plane:
+// continuous (x, z, heading) states binned on a grid, forward and reverse arcs at full and partial
+// steer, a rectangle footprint, and analytic Reeds–Shepp expansions toward the goal region.
+#pragma once
+
+#include "vehsim/planners/planning_problem.hpp"
+#include "vehsim/planners/reeds_shepp.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace vehsim {
+
+/// The car as the planner sees it. Poses are of the rear-axle centre, where a fixed steering
+/// angle gives a circle of radius wheelbase / tan(steer).
+struct CarShape {
+  double wheelbase_m = 2.87;
+  double max_steer_rad = 25.0 * M_PI / 180.0;
+  double length_m = 4.5;
+  double width_m = 2.0;
+  double rear_axle_to_centre_m = 1.6;  ///< body centre lies this far ahead of the rear axle
+  double min_turn_radius_m() const;
+};
+
+struct HybridAStarParams {
+  double xy_resolution_m = 1.0;
+  int headings = 72;
+  double primitive_length_m = 2.2;  ///< arc length of one expansion (four heading bins at full steer)
+  double footprint_margin_m = 0.3;  ///< added on every side of the rectangle
+  double reverse_penalty = 2.0;     ///< cost factor on reversing arcs
+  double direction_change_penalty_m = 5.0;
+  double steer_penalty = 0.05;         ///< cost factor per unit of |steer fraction|
+  double steer_change_penalty = 0.05;  ///< cost factor per unit of steer fraction change
+  /// f = g + w h. w > 1 trades optimality for far fewer expansions (weighted A*).
+  double heuristic_weight = 1.2;
+  bool allow_reverse = true;
+  long max_expansions = 200000;
+};
+
+/// One pose of the result and the direction it is driven in (+1 forward, -1 reverse).
+struct CarPathPoint {
+  Pose2 pose;
+  int direction = 1;
+};
+
+struct HybridAStarResult {
+  PlannerStatus status = PlannerStatus::kBudgetSpent;
+  std::vector<CarPathPoint> path;  ///< rear-axle poses, about 0.25 m apart
+  double length_m = 0;
+  long expansions = 0;
+  double solve_time_s = 0;
+};
+
+/// Plans for one world. What does not depend on the start (footprint checker, goal-distance
+/// field) is built once and reused by every solve with the same goal.
+class HybridAStar {
+ public:
+  HybridAStar(const World& world, const CarShape& car, const HybridAStarParams& params = {});
+  ~HybridAStar();
+
+  /// Plans from `start` (rear axle) until the body centre (rear_axle_to_centre_m ahead of the
+  /// rear axle, where the race measures the car's position) is inside `goal`.
+  HybridAStarResult solve(const Pose2& start, const GoalDisc& goal);
+
+  /// Is the car's footprint (with margin) at this rear-axle pose clear of the walls?
+  bool pose_free(const Pose2& p) const;
+  /// Body centre of the car at rear-axle pose p.
+  GroundPoint centre_of(const Pose2& p) const;
+  const CarShape& car() const { return car_; }
+
+ private:
+  struct Impl;
+  CarShape car_;
+  HybridAStarParams params_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vehsim

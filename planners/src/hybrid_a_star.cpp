@@ -1,0 +1,262 @@
+#include "vehsim/planners/hybrid_a_star.hpp"
+
+#include "vehsim/worlds/free_space_grid.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+namespace vehsim {
+
+double CarShape::min_turn_radius_m() const { return wheelbase_m / std::tan(max_steer_rad); }
+
+namespace {
+
+constexpr double kSubstepM = 0.25;  // footprint checks along arcs and shots
+constexpr double kSteerFractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+constexpr int kRsTableHeadings = 36;  // goal headings tried for the Reeds–Shepp part of h
+
+/// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`.
+Pose2 drive(const Pose2& p, double kappa, double s_m) {
+  Pose2 q = p;
+  if (std::abs(kappa) < 1e-9) {
+    q.x_m += s_m * std::cos(p.heading_rad);
+    q.z_m += s_m * std::sin(p.heading_rad);
+  } else {
+    const double dth = kappa * s_m;
+    q.x_m += (std::sin(p.heading_rad + dth) - std::sin(p.heading_rad)) / kappa;
+    q.z_m += (std::cos(p.heading_rad) - std::cos(p.heading_rad + dth)) / kappa;
+    q.heading_rad = p.heading_rad + dth;
+  }
+  q.heading_rad = wrap_angle(q.heading_rad);
+  return q;
+}
+
+struct Node {
+  Pose2 pose;
+  double g = 0;
+  int parent = -1;
+  int direction = 1;
+  int steer = 2;  // index into kSteerFractions
+  bool closed = false;
+};
+
+}  // namespace
+
+struct HybridAStar::Impl {
+  const World& world;
+  WallClearance footprint;  // radius = footprint margin, used for rectangles
+  WallClearance disc;       // radius = half the car's width, for the 2D heuristic
+  FreeSpaceGrid grid;
+  // Cached goal-distance field.
+  GroundPoint field_goal{NAN, NAN};
+  double field_radius = -1;
+  std::vector<double> field;
+  // Memoised Reeds–Shepp part of the heuristic over the goal's position in the car's frame.
+  double rs_radius_m = 0;
+  double rs_table_res_m = 0.5;
+  int rs_table_half = 0;
+  std::vector<float> rs_table;
+
+  Impl(const World& w, const CarShape& car, const HybridAStarParams& p)
+      : world(w),
+        footprint(w, p.footprint_margin_m),
+        disc(w, car.width_m / 2),
+        grid(w, disc, p.xy_resolution_m),
+        rs_radius_m(car.min_turn_radius_m()) {
+    rs_table_half = static_cast<int>(std::ceil(4 * rs_radius_m / rs_table_res_m));
+    rs_table.assign(static_cast<std::size_t>(2 * rs_table_half + 1) * (rs_table_half + 1), -1.0f);
+  }
+
+  void prepare_goal(const GoalDisc& goal) {
+    if (goal.centre_m == field_goal && goal.radius_m == field_radius) return;
+    field = grid.distance_to_goal(goal.centre_m, goal.radius_m);
+    field_goal = goal.centre_m;
+    field_radius = goal.radius_m;
+  }
+
+  double grid_distance(const Pose2& p) const {
+    int ix, iz;
+    if (!grid.cell_of({p.x_m, p.z_m}, &ix, &iz)) return std::numeric_limits<double>::infinity();
+    return field[static_cast<std::size_t>(ix) * grid.nz() + iz];
+  }
+
+  /// Shortest Reeds–Shepp length from the origin, heading +x, to (x, z) with any heading.
+  double rs_to_point(double x, double z) {
+    const int i = static_cast<int>(std::lround(x / rs_table_res_m));
+    const int j = static_cast<int>(std::lround(std::abs(z) / rs_table_res_m));  // mirror symmetric
+    if (std::abs(i) > rs_table_half || j > rs_table_half) return std::hypot(x, z);
+    float& v = rs_table[static_cast<std::size_t>(i + rs_table_half) * (rs_table_half + 1) + j];
+    if (v < 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < kRsTableHeadings; ++k)
+        best = std::min(best, reeds_shepp_distance(
+                                  {0, 0, 0}, {i * rs_table_res_m, j * rs_table_res_m, 2 * M_PI * k / kRsTableHeadings},
+                                  rs_radius_m));
+      v = static_cast<float>(best);
+    }
+    return v;
+  }
+
+  double heuristic(const Pose2& p, const GoalDisc& goal) {
+    const double d2 = grid_distance(p);
+    const double dx = goal.centre_m.x() - p.x_m, dz = goal.centre_m.y() - p.z_m;
+    const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad);
+    const double rs = rs_to_point(c * dx + s * dz, -s * dx + c * dz) - goal.radius_m;
+    return std::max({d2, rs, 0.0});
+  }
+};
+
+HybridAStar::HybridAStar(const World& world, const CarShape& car, const HybridAStarParams& params)
+    : car_(car), params_(params), impl_(std::make_unique<Impl>(world, car, params)) {}
+
+HybridAStar::~HybridAStar() = default;
+
+GroundPoint HybridAStar::centre_of(const Pose2& p) const {
+  return {p.x_m + car_.rear_axle_to_centre_m * std::cos(p.heading_rad),
+          p.z_m + car_.rear_axle_to_centre_m * std::sin(p.heading_rad)};
+}
+
+bool HybridAStar::pose_free(const Pose2& p) const {
+  return impl_->footprint.rectangle_free(centre_of(p), p.heading_rad, car_.length_m / 2, car_.width_m / 2);
+}
+
+HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HybridAStarResult res;
+  auto finish = [&](PlannerStatus st) {
+    res.status = st;
+    res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  if (!pose_free(start)) return finish(PlannerStatus::kInvalidStart);
+  impl_->prepare_goal(goal);
+  if (!std::isfinite(impl_->grid_distance(start))) return finish(PlannerStatus::kInvalidGoal);
+
+  const HybridAStarParams& P = params_;
+  const double kappa_max = std::tan(car_.max_steer_rad) / car_.wheelbase_m;
+  const double heading_bin = 2 * M_PI / P.headings;
+  const int nz = impl_->grid.nz(), nh = P.headings;
+  auto key_of = [&](const Pose2& p) -> std::int64_t {
+    int ix, iz;
+    impl_->grid.cell_of({p.x_m, p.z_m}, &ix, &iz);
+    int ih = static_cast<int>(std::floor((p.heading_rad + M_PI) / heading_bin)) % nh;
+    if (ih < 0) ih += nh;
+    return (static_cast<std::int64_t>(ix) * nz + iz) * nh + ih;
+  };
+
+  std::vector<Node> nodes;
+  nodes.reserve(1 << 16);
+  std::unordered_map<std::int64_t, int> best_in_bin;
+  using Entry = std::tuple<double, long, int>;  // f, insertion order (deterministic ties), node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  long pushes = 0;
+  nodes.push_back({start, 0.0, -1, 1, 2, false});
+  best_in_bin[key_of(start)] = 0;
+  open.push({P.heuristic_weight * impl_->heuristic(start, goal), pushes++, 0});
+
+  // Finishes a path: the chain of nodes, then `tail` (already checked) to the goal region.
+  auto build = [&](int last, const std::vector<CarPathPoint>& tail) {
+    std::vector<int> chain;
+    for (int v = last; v >= 0; v = nodes[v].parent) chain.push_back(v);
+    std::reverse(chain.begin(), chain.end());
+    std::vector<CarPathPoint> path{{start, chain.size() > 1 ? nodes[chain[1]].direction : 1}};
+    for (std::size_t k = 1; k < chain.size(); ++k) {
+      const Node& n = nodes[chain[k]];
+      const Node& from = nodes[chain[k - 1]];
+      const double kappa = kSteerFractions[n.steer] * kappa_max;
+      const int steps = static_cast<int>(std::round(P.primitive_length_m / kSubstepM));
+      for (int m = 1; m <= steps; ++m)
+        path.push_back({drive(from.pose, kappa, n.direction * P.primitive_length_m * m / steps), n.direction});
+      path.back().pose = n.pose;
+    }
+    path.insert(path.end(), tail.begin(), tail.end());
+    res.path = std::move(path);
+    res.length_m = 0;
+    for (std::size_t k = 1; k < res.path.size(); ++k)
+      res.length_m +=
+          std::hypot(res.path[k].pose.x_m - res.path[k - 1].pose.x_m, res.path[k].pose.z_m - res.path[k - 1].pose.z_m);
+  };
+
+  // Reeds–Shepp shot from `p` to the goal centre, heading along the line to it; cut where it
+  // enters the goal region. Empty when it hits a wall.
+  auto shoot = [&](const Pose2& p, std::vector<CarPathPoint>& tail) {
+    const double toward = std::atan2(goal.centre_m.y() - p.z_m, goal.centre_m.x() - p.x_m);
+    const ReedsSheppPath rs =
+        reeds_shepp_shortest(p, {goal.centre_m.x(), goal.centre_m.y(), toward}, car_.min_turn_radius_m());
+    std::vector<int> dirs;
+    const std::vector<Pose2> poses = reeds_shepp_sample(p, rs, kSubstepM, &dirs);
+    tail.clear();
+    for (std::size_t k = 1; k < poses.size(); ++k) {
+      if (!P.allow_reverse && dirs[k] < 0) return false;
+      if (!pose_free(poses[k])) return false;
+      tail.push_back({poses[k], dirs[k]});
+      if (goal.contains(centre_of(poses[k]))) return true;
+    }
+    return false;
+  };
+
+  std::vector<CarPathPoint> tail;
+  while (!open.empty()) {
+    const auto [f, order, id] = open.top();
+    open.pop();
+    (void)order;
+    if (nodes[id].closed) continue;
+    nodes[id].closed = true;
+    const Node cur = nodes[id];
+    if (++res.expansions > P.max_expansions) return finish(PlannerStatus::kBudgetSpent);
+    if (goal.contains(centre_of(cur.pose))) {
+      build(id, {});
+      return finish(PlannerStatus::kExactSolution);
+    }
+    // Analytic expansion, more often as the goal gets near.
+    const double h = (f - cur.g) / P.heuristic_weight;
+    const long every = std::clamp(static_cast<long>(h / 10.0), 1L, 20L);
+    if (res.expansions % every == 0 && shoot(cur.pose, tail)) {
+      build(id, tail);
+      return finish(PlannerStatus::kExactSolution);
+    }
+    for (int dir : {1, -1}) {
+      if (dir < 0 && !P.allow_reverse) continue;
+      for (int si = 0; si < 5; ++si) {
+        const double kappa = kSteerFractions[si] * kappa_max;
+        const int steps = static_cast<int>(std::round(P.primitive_length_m / kSubstepM));
+        Pose2 q = cur.pose;
+        bool ok = true;
+        for (int m = 1; m <= steps && ok; ++m) {
+          q = drive(cur.pose, kappa, dir * P.primitive_length_m * m / steps);
+          ok = pose_free(q);
+        }
+        if (!ok) continue;
+        double cost = P.primitive_length_m * (dir < 0 ? P.reverse_penalty : 1.0) *
+                      (1 + P.steer_penalty * std::abs(kSteerFractions[si]) +
+                       P.steer_change_penalty * std::abs(kSteerFractions[si] - kSteerFractions[cur.steer]));
+        if (cur.parent >= 0 && dir != cur.direction) cost += P.direction_change_penalty_m;
+        const double g = cur.g + cost;
+        const std::int64_t key = key_of(q);
+        auto it = best_in_bin.find(key);
+        if (it != best_in_bin.end()) {
+          Node& other = nodes[it->second];
+          if (other.closed || other.g <= g + 1e-9) continue;
+        }
+        const double hq = impl_->heuristic(q, goal);
+        if (!std::isfinite(hq)) continue;
+        const int nid = static_cast<int>(nodes.size());
+        nodes.push_back({q, g, id, dir, si, false});
+        if (it != best_in_bin.end()) {
+          nodes[it->second].closed = true;  // superseded
+          it->second = nid;
+        } else {
+          best_in_bin.emplace(key, nid);
+        }
+        open.push({g + P.heuristic_weight * hq, pushes++, nid});
+      }
+    }
+  }
+  return finish(PlannerStatus::kBudgetSpent);
+}
+
+}  // namespace vehsim
