@@ -140,8 +140,13 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
     // Keep spacing even, or the energy would let points bunch up at corners.
     if (it % 5 == 4) p = resample(p, prm.spacing_m);
   }
-  for (std::size_t i = 1; i < p.size(); ++i)
+  // The ends were given: a segment at an end that is itself closer to a wall than `verify`
+  // allows is the caller's to vouch for.
+  const bool first_free = verify.point_free(p.front()), last_free = verify.point_free(p.back());
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if ((i == 1 && !first_free) || (i + 1 == p.size() && !last_free)) continue;
     if (!verify.segment_free(p[i - 1], p[i])) return {};
+  }
   return p;
 }
 
@@ -185,16 +190,17 @@ TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, doubl
     const double k = std::abs(kappa[i]);
     v[i] = k > 1e-9 ? std::min(lim.max_speed_mps, std::sqrt(a_max / k)) : lim.max_speed_mps;
   }
-  auto tangential = [&](double speed, double k) {
+  auto tangential = [&](double speed, double k, double cap) {
     const double lat = speed * speed * std::abs(k);
-    return std::sqrt(std::max(0.0, a_max * a_max - lat * lat));
+    const double t = std::sqrt(std::max(0.0, a_max * a_max - lat * lat));
+    return cap > 0 ? std::min(t, cap) : t;
   };
   v[0] = std::min(v[0], v_start);
   for (std::size_t i = 0; i + 1 < n; ++i)
-    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i]) * ds[i]));
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i], lim.max_drive_accel_mps2) * ds[i]));
   if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
   for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * tangential(v[i + 1], kappa[i + 1]) * ds[i]));
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2) * ds[i]));
 
   std::vector<TrajectorySample> knots(n);
   double t = 0;

@@ -3,6 +3,8 @@
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
+
 namespace vehsim {
 
 namespace {
@@ -18,7 +20,17 @@ struct PhysicsWorld::Impl {
   std::vector<double> heights;  // the heightfield shape reads this in place
   std::unique_ptr<btHeightfieldTerrainShape> ground_shape;
   std::vector<std::unique_ptr<btBoxShape>> box_shapes;
-  std::vector<std::unique_ptr<btCollisionObject>> objects;
+  std::vector<std::unique_ptr<btRigidBody>> objects;
+
+  /// Static bodies are rigid bodies of zero mass: the raycast vehicle's wheels only see those.
+  btRigidBody* add_static(btCollisionShape* shape, const btTransform& t) {
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape);
+    info.m_startWorldTransform = t;
+    info.m_friction = 1.0;
+    objects.push_back(std::make_unique<btRigidBody>(info));
+    world.addRigidBody(objects.back().get());
+    return objects.back().get();
+  }
 };
 
 PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
@@ -41,37 +53,28 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
   const double sx = (w.grid.x_high_m - w.grid.x_low_m) / (hf.x_nodes - 1);
   const double sz = (w.grid.z_high_m - w.grid.z_low_m) / (hf.z_nodes - 1);
   m.ground_shape->setLocalScaling(btVector3(sx, 1.0, sz));
-  auto ground = std::make_unique<btCollisionObject>();
   btTransform t;
   t.setIdentity();
   t.setOrigin(btVector3(0.5 * (w.grid.x_low_m + w.grid.x_high_m), 0.5 * (h_min + h_max),
                         0.5 * (w.grid.z_low_m + w.grid.z_high_m)));
-  ground->setWorldTransform(t);
-  ground->setCollisionShape(m.ground_shape.get());
-  ground->setFriction(1.0);
-  m.world.addCollisionObject(ground.get());
-  m.objects.push_back(std::move(ground));
+  m.add_static(m.ground_shape.get(), t);
 
   // Walls: one static box per merged rectangle, centred on y = 0.
   for (const Box2& b : w.walls) {
     const GroundPoint c = b.centre(), half = 0.5 * b.size();
     auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * w.wall_height_m, half.y()));
-    auto obj = std::make_unique<btCollisionObject>();
     btTransform bt;
     bt.setIdentity();
     bt.setOrigin(btVector3(c.x(), 0.0, c.y()));
-    obj->setWorldTransform(bt);
-    obj->setCollisionShape(shape.get());
-    obj->setUserIndex(kWallTag);
-    m.world.addCollisionObject(obj.get());
-    walls_.push_back(obj.get());
+    btRigidBody* wall = m.add_static(shape.get(), bt);
+    wall->setUserIndex(kWallTag);
+    walls_.push_back(wall);
     m.box_shapes.push_back(std::move(shape));
-    m.objects.push_back(std::move(obj));
   }
 }
 
 PhysicsWorld::~PhysicsWorld() {
-  for (auto& o : impl_->objects) impl_->world.removeCollisionObject(o.get());
+  for (auto& o : impl_->objects) impl_->world.removeRigidBody(o.get());
 }
 
 btDiscreteDynamicsWorld& PhysicsWorld::dynamics() { return impl_->world; }

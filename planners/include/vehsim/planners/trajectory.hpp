@@ -12,6 +12,9 @@ namespace vehsim {
 struct MotionLimits {
   double max_speed_mps = 15.0;
   double max_accel_mps2 = 15.0;  ///< total: tangential and centripetal together
+  /// Tangential caps inside the friction circle (traction and brakes); 0 = max_accel_mps2.
+  double max_drive_accel_mps2 = 0.0;
+  double max_brake_decel_mps2 = 0.0;
 };
 
 struct RacingLineParams {
@@ -29,7 +32,8 @@ struct RacingLineParams {
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
 /// second differences), projecting points back to `clearance_m` after every step. The ends stay
-/// put. Returns an empty path if the result is not free for `verify`.
+/// put. Returns an empty path if the result is not free for `verify` (segments at an end that is
+/// itself too close to a wall are not checked: the caller chose that end).
 Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
                          const RacingLineParams& params = {});
 

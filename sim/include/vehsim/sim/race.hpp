@@ -2,7 +2,9 @@
 // at the fixed step until the goal tolerance is reached or the race is given up.
 #pragma once
 
+#include "vehsim/controllers/car.hpp"
 #include "vehsim/controllers/drone.hpp"
+#include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/worlds/world.hpp"
@@ -46,6 +48,8 @@ struct RaceResult {
   TimedTrajectory trajectory;  ///< timed reference
   std::vector<StepRecord> steps;
   std::vector<Eigen::Vector3d> collision_points_m;
+  double min_turn_radius_m = 0;  ///< car: tightest radius of curvature of the planned path
+  double reversing_s = 0;        ///< car: time spent driving backward
   std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, hex
 };
 
@@ -73,6 +77,23 @@ RaceResult run_drone_race(const World& world, const RaceOptions& options, const 
 /// Flies a plan in Bullet from the release to the finish or the give-up time.
 RaceResult fly_drone(const World& world, const DronePlan& plan, const RaceOptions& options,
                      const DroneParams& drone = {});
+
+/// The car's plan: Hybrid A* path, smoothed forward segments, speed profile, and the speed
+/// scale at which a simulated run of it stayed clear of every wall.
+struct CarPlan {
+  HybridAStarResult search;
+  std::vector<CarReference> reference;
+  double speed_scale = 1.0;
+  bool verified = false;
+  double planning_time_s = 0;
+  double min_turn_radius_m = 0;
+};
+
+CarPlan plan_car(const World& world, const RaceOptions& options);
+/// Drives a plan in Bullet from the release to the finish or the give-up time.
+RaceResult drive_car(const World& world, const CarPlan& plan, const RaceOptions& options);
+/// Checks the input, plans and drives. Throws InputError when the race cannot be run.
+RaceResult run_car_race(const World& world, const RaceOptions& options);
 
 /// FNV-1a 64-bit hash of the recorded steps, as 16 hex digits.
 std::string hash_steps(const std::vector<StepRecord>& steps);
