@@ -27,7 +27,7 @@ constexpr int kExitUsage = 2;
 constexpr int kExitNotFinished = 3;
 
 struct CommonOptions {
-  std::string vehicle = "drone";
+  std::string vehicle;  ///< "drone", "car"; empty: both (race), drone (run)
   std::uint64_t seed = 1;
   bool json = false;
   long iterations = RaceOptions{}.planner_iterations;
@@ -52,13 +52,14 @@ RaceOptions race_options(const CommonOptions& c) {
   return o;
 }
 
-RaceResult race(const World& w, const CommonOptions& c) {
-  if (c.vehicle != "drone") throw InputError("(command line)", "--vehicle", "unknown vehicle '" + c.vehicle + "'");
+RaceResult race(const World& w, const std::string& vehicle, const CommonOptions& c) {
+  if (vehicle == "car") return run_car_race(w, race_options(c));
   return run_drone_race(w, race_options(c));
 }
 
 void add_common(CLI::App* cmd, CommonOptions& c) {
-  cmd->add_option("--vehicle", c.vehicle, "Vehicle to race")->check(CLI::IsMember({"drone"}))->capture_default_str();
+  cmd->add_option("--vehicle", c.vehicle, "Vehicle to race: drone or car (run: drone; race: both)")
+      ->check(CLI::IsMember({"drone", "car"}));
   cmd->add_option("--seed", c.seed, "Planner seed; the same seed gives a bit-identical run")->capture_default_str();
   cmd->add_option("--iterations", c.iterations, "RRT* iteration budget (hard cap)")
       ->check(CLI::Range(1L, 10000000L))
@@ -79,7 +80,7 @@ std::string fmt(double v, const char* f = "%.2f") {
 
 int cmd_run(const std::string& world_path, const WorldOverrides& ov, const CommonOptions& c, const std::string& out) {
   const World w = load_world(world_path, ov);
-  const RaceResult r = race(w, c);
+  const RaceResult r = race(w, c.vehicle.empty() ? "drone" : c.vehicle, c);
   if (!out.empty()) write_race_outputs(r, out);
   if (c.json) {
     std::cout << summary_json(r).dump() << "\n";
@@ -91,6 +92,37 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
   return r.finished ? kExitFinished : kExitNotFinished;
 }
 
+void print_leaderboard(const std::string& vehicle, const std::vector<RaceResult>& results, std::uint64_t seed) {
+  const bool car = vehicle == "car";
+  std::printf("%s race, seed %llu (times in seconds; course times from the DD2438 results table)\n", vehicle.c_str(),
+              static_cast<unsigned long long>(seed));
+  if (car)
+    std::printf("%-10s %8s %6s %10s %7s %8s %9s %10s %8s %8s\n", "world", "time_s", "hits", "course_s", "ratio",
+                "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m");
+  else
+    std::printf("%-10s %8s %6s %10s %7s %11s %8s %8s %9s %10s\n", "world", "time_s", "hits", "course_s", "ratio",
+                "achievable", "bound_s", "plan_ms", "path_m", "shortest_m");
+  double total = 0, total_course = 0;
+  for (const RaceResult& r : results) {
+    const auto ref = course_reference(r.world);
+    const double course = ref ? (car ? ref->best_car_s : ref->best_drone_s) : NAN;
+    total += r.race_time_s;
+    total_course += course;
+    const std::string time = r.finished ? fmt(r.race_time_s) : std::string("DNF");
+    const std::string course_s = ref ? fmt(course) : "-", ratio = ref ? fmt(r.race_time_s / course, "%.3f") : "-";
+    if (car)
+      std::printf("%-10s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f\n", r.world.c_str(), time.c_str(), r.collisions,
+                  course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000, r.path_length_m,
+                  ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-", r.reversing_s, r.min_turn_radius_m);
+    else
+      std::printf("%-10s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s\n", r.world.c_str(), time.c_str(), r.collisions,
+                  course_s.c_str(), ratio.c_str(), ref ? fmt(ref->drone_achievable_s).c_str() : "-",
+                  ref ? fmt(ref->drone_lower_bound_s).c_str() : "-", r.planning_time_s * 1000, r.path_length_m,
+                  ref ? fmt(ref->drone_shortest_path_m, "%.1f").c_str() : "-");
+  }
+  std::printf("%-10s %8.2f %6s %10s\n", "total", total, "", std::isnan(total_course) ? "-" : fmt(total_course).c_str());
+}
+
 int cmd_race(const std::string& dir, const CommonOptions& c) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -100,37 +132,25 @@ int cmd_race(const std::string& dir, const CommonOptions& c) {
   if (files.empty()) throw InputError(dir, "--worlds", "no .json terrains in this directory");
   std::sort(files.begin(), files.end());
 
+  const std::vector<std::string> vehicles =
+      c.vehicle.empty() ? std::vector<std::string>{"drone", "car"} : std::vector<std::string>{c.vehicle};
   nlohmann::json all = nlohmann::json::array();
   bool all_finished = true;
-  std::vector<RaceResult> results;
-  for (const std::string& f : files) {
-    std::cerr << "racing " << c.vehicle << " on " << f << "\n";
-    const World w = load_world(f);
-    results.push_back(race(w, c));
-    all_finished = all_finished && results.back().finished;
-    all.push_back(summary_json(results.back()));
+  for (const std::string& vehicle : vehicles) {
+    std::vector<RaceResult> results;
+    for (const std::string& f : files) {
+      std::cerr << "racing " << vehicle << " on " << f << "\n";
+      const World w = load_world(f);
+      results.push_back(race(w, vehicle, c));
+      all_finished = all_finished && results.back().finished;
+      all.push_back(summary_json(results.back()));
+    }
+    if (!c.json) {
+      if (vehicle != vehicles.front()) std::printf("\n");
+      print_leaderboard(vehicle, results, c.seed);
+    }
   }
-  if (c.json) {
-    std::cout << all.dump() << "\n";
-    return all_finished ? kExitFinished : kExitNotFinished;
-  }
-  std::printf("%s race, seed %llu (times in seconds; course times from the DD2438 results table)\n", c.vehicle.c_str(),
-              static_cast<unsigned long long>(c.seed));
-  std::printf("%-10s %8s %6s %10s %7s %11s %8s %8s %9s %10s\n", "world", "time_s", "hits", "course_s", "ratio",
-              "achievable", "bound_s", "plan_ms", "path_m", "shortest_m");
-  double total = 0, total_course = 0;
-  for (const RaceResult& r : results) {
-    const auto ref = course_reference(r.world);
-    const double course = ref ? ref->best_drone_s : NAN;
-    total += r.race_time_s;
-    total_course += course;
-    std::printf("%-10s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s\n", r.world.c_str(),
-                (r.finished ? fmt(r.race_time_s) : std::string("DNF")).c_str(), r.collisions,
-                ref ? fmt(course).c_str() : "-", ref ? fmt(r.race_time_s / course, "%.3f").c_str() : "-",
-                ref ? fmt(ref->drone_achievable_s).c_str() : "-", ref ? fmt(ref->drone_lower_bound_s).c_str() : "-",
-                r.planning_time_s * 1000, r.path_length_m, ref ? fmt(ref->drone_shortest_path_m, "%.1f").c_str() : "-");
-  }
-  std::printf("%-10s %8.2f %6s %10s\n", "total", total, "", std::isnan(total_course) ? "-" : fmt(total_course).c_str());
+  if (c.json) std::cout << all.dump() << "\n";
   return all_finished ? kExitFinished : kExitNotFinished;
 }
 

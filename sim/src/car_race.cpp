@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace vehsim {
@@ -17,10 +18,11 @@ namespace {
 
 constexpr double kDropM = 3.0;             // released at start_pos + 3 m up
 constexpr double kGoalInsetM = 0.1;        // plan a little inside the finish circle
-constexpr double kSmoothMarginM = 0.3;   // racing line keeps the disc around the body this far from walls
-// Limits of the course car in Bullet, measured with this model (see tests/test_car.cpp): it
-// holds a 10 m circle at 12 m/s^2, pulls 6 m/s^2 from rest and brakes at well over 9 m/s^2.
-constexpr MotionLimits kForwardLimits{35.0, 11.0, 5.0, 8.0};
+// Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
+// accelerations well beyond mu g (tests/test_car.cpp measures it), pulls about 6 m/s^2 from
+// rest and brakes harder than it accelerates. The profile asks for that much; the planner then
+// drives the plan in the simulator and scales the speeds down until no wall is touched.
+constexpr MotionLimits kForwardLimits{40.0, 18.0, 6.5, 11.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
 
@@ -56,9 +58,10 @@ void append_segment(const Path2& line, int dir, const MotionLimits& lim, bool st
   }
 }
 
-/// Every pose of the line, with its heading from the tangent, keeps the footprint clear.
+/// Every pose of the line, with its heading from the tangent, keeps the footprint clear. The
+/// ends are the planner's own poses (smoothing pins them), checked there with their own heading.
 bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
-  for (std::size_t i = 0; i < line.size(); ++i) {
+  for (std::size_t i = 1; i + 1 < line.size(); ++i) {
     const GroundPoint d = line[std::min(i + 1, line.size() - 1)] - line[i == 0 ? 0 : i - 1];
     double heading = std::atan2(d.y(), d.x());
     if (dir < 0) heading += M_PI;
@@ -69,9 +72,9 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
 /// the footprint check afterwards catches corners this cuts too tightly.
-Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w) {
-  const double r = planner.car().width_m / 2 + kSmoothMarginM;
-  const WallClearance smooth_walls(w, r), verify_walls(w, r - kSmoothMarginM / 2);
+Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m) {
+  const double r = planner.car().width_m / 2 + margin_m;
+  const WallClearance smooth_walls(w, r), verify_walls(w, r - margin_m / 2);
   RacingLineParams lp;
   lp.clearance_m = r;
   return smooth_racing_line(rear, smooth_walls, verify_walls, lp);
@@ -79,17 +82,17 @@ Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w)
 
 /// Smooths a forward segment as the path of the body centre, whose covering disc (radius: half
 /// the body's diagonal) keeps the whole footprint clear, then maps it back to the rear axle.
-Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w) {
+Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m) {
   const CarShape& car = planner.car();
   const double cover_m = std::hypot(car.length_m / 2, car.width_m / 2);
-  const WallClearance smooth_walls(w, cover_m + kSmoothMarginM), verify_walls(w, cover_m + kSmoothMarginM / 2);
+  const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
   Path2 centre;
   for (std::size_t i = 0; i < rear.size(); ++i) {
     const GroundPoint d = (rear[std::min(i + 1, rear.size() - 1)] - rear[i == 0 ? 0 : i - 1]).normalized();
     centre.push_back(rear[i] + car.rear_axle_to_centre_m * d);
   }
   RacingLineParams lp;
-  lp.clearance_m = cover_m + kSmoothMarginM;
+  lp.clearance_m = cover_m + margin_m;
   const Path2 smooth = smooth_racing_line(centre, smooth_walls, verify_walls, lp);
   if (smooth.size() < 2) return {};
   Path2 out;
@@ -102,8 +105,13 @@ Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World&
 
 enum class Smoothing { kNone, kRearAxle, kBodyCentre };
 
+struct LineChoice {
+  Smoothing how;
+  double margin_m;
+};
+
 std::vector<CarReference> build_reference(const HybridAStarResult& search, const HybridAStar& planner,
-                                          const World& w, double scale, Smoothing how) {
+                                          const World& w, double scale, LineChoice choice) {
   std::vector<CarReference> ref;
   const auto& path = search.path;
   std::size_t a = 0;
@@ -115,8 +123,9 @@ std::vector<CarReference> build_reference(const HybridAStarResult& search, const
     // A segment starts where the previous one ended (the cusp).
     for (std::size_t k = a == 0 ? 0 : a - 1; k <= b; ++k) raw.push_back({path[k].pose.x_m, path[k].pose.z_m});
     Path2 line = raw;
-    if (dir > 0 && raw.size() > 20 && how != Smoothing::kNone) {
-      Path2 smooth = how == Smoothing::kRearAxle ? smooth_rear(raw, planner, w) : smooth_forward(raw, planner, w);
+    if (dir > 0 && raw.size() > 20 && choice.how != Smoothing::kNone) {
+      Path2 smooth = choice.how == Smoothing::kRearAxle ? smooth_rear(raw, planner, w, choice.margin_m)
+                                                        : smooth_forward(raw, planner, w, choice.margin_m);
       if (smooth.size() >= 2 && footprint_clear(smooth, dir, planner)) line = std::move(smooth);
     }
     if (line.size() >= 2) {
@@ -130,16 +139,6 @@ std::vector<CarReference> build_reference(const HybridAStarResult& search, const
     a = b + 1;
   }
   return ref;
-}
-
-double min_radius(const std::vector<CarReference>& ref) {
-  Path2 pts;
-  for (const CarReference& r : ref) pts.push_back({r.pose.x_m, r.pose.z_m});
-  const std::vector<double> k = curvature(pts);
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 1; i + 1 < k.size(); ++i)
-    if (ref[i - 1].direction == ref[i + 1].direction && std::abs(k[i]) > 1e-9) best = std::min(best, 1 / std::abs(k[i]));
-  return best;
 }
 
 }  // namespace
@@ -161,27 +160,25 @@ CarPlan plan_car(const World& w, const RaceOptions& opt) {
   // run that finishes without touching a wall wins. Without one, the slowest raw run is kept.
   double best_s = std::numeric_limits<double>::infinity();
   CarPlan trial = plan;
-  for (Smoothing how : {Smoothing::kBodyCentre, Smoothing::kRearAxle, Smoothing::kNone}) {
-    for (double scale : kSpeedScales) {
-      trial.reference = build_reference(plan.search, planner, w, scale, how);
+  constexpr LineChoice kChoices[] = {{Smoothing::kBodyCentre, 0.3}, {Smoothing::kBodyCentre, 1.0},
+                                     {Smoothing::kRearAxle, 0.3},   {Smoothing::kRearAxle, 1.0},
+                                     {Smoothing::kNone, 0.0}};
+  // Scales from fast to slow; at each, every line is driven and the fastest clean run wins.
+  for (double scale : kSpeedScales) {
+    for (const LineChoice& choice : kChoices) {
+      trial.reference = build_reference(plan.search, planner, w, scale, choice);
       trial.speed_scale = scale;
       const RaceResult r = drive_car_until(w, trial, opt, true);
-      if (r.finished && r.collisions == 0) {
-        if (r.race_time_s < best_s) {
-          best_s = r.race_time_s;
-          plan.reference = trial.reference;
-          plan.speed_scale = scale;
-          plan.verified = true;
-        }
-        break;
-      }
-      if (!plan.verified) {
+      const bool clean = r.finished && r.collisions == 0;
+      if ((clean && r.race_time_s < best_s) || plan.reference.empty()) {
+        if (clean) best_s = r.race_time_s;
         plan.reference = trial.reference;
         plan.speed_scale = scale;
+        plan.verified = clean;
       }
     }
+    if (plan.verified) break;
   }
-  plan.min_turn_radius_m = min_radius(plan.reference);
   plan.planning_time_s = seconds_since(t0);
   return plan;
 }
@@ -198,7 +195,6 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
   res.seed = opt.seed;
   res.planning_time_s = plan.planning_time_s;
   res.path_length_m = plan.search.length_m;
-  res.min_turn_radius_m = plan.min_turn_radius_m;
   for (const CarPathPoint& p : plan.search.path) res.planned_path.push_back({p.pose.x_m, p.pose.z_m});
   for (const CarReference& r : plan.reference) res.racing_line.push_back({r.pose.x_m, r.pose.z_m});
 
@@ -212,6 +208,7 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
   const long max_steps = static_cast<long>(std::floor(opt.give_up_s / dt + 1e-9));
   res.steps.push_back({0.0, car.origin_m(), car.velocity_mps(), {0, 0, 0}, 0});
   std::set<const btCollisionObject*> touching;
+  double min_radius_m = std::numeric_limits<double>::infinity();
   for (long k = 1; k <= max_steps; ++k) {
     const Eigen::Vector3d v_before = car.velocity_mps();
     const double v = car.forward_speed_mps();
@@ -227,6 +224,17 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
     touching = now;
     if (stop_at_collision && res.collisions > 0) break;
     if (car.forward_speed_mps() < -0.1) res.reversing_s += dt;
+    // Tightest turn actually driven: course change over the last 10 steps at speed.
+    constexpr int kTurnWindow = 10;
+    if (res.steps.size() > kTurnWindow) {
+      const StepRecord& old = res.steps[res.steps.size() - kTurnWindow];
+      const Eigen::Vector3d v_now = car.velocity_mps();
+      if (old.v_mps.norm() > 2.0 && v_now.norm() > 2.0) {
+        const double turn = std::abs(wrap_angle(std::atan2(v_now.z(), v_now.x()) - std::atan2(old.v_mps.z(), old.v_mps.x())));
+        const double arc = (car.origin_m() - old.p_m).norm();
+        if (turn > 1e-3) min_radius_m = std::min(min_radius_m, arc / turn);
+      }
+    }
     StepRecord rec;
     rec.t_s = PhysicsWorld::time_after(k);
     rec.p_m = car.origin_m();
@@ -243,6 +251,7 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
     }
   }
   if (!res.finished) res.race_time_s = opt.give_up_s;
+  res.min_turn_radius_m = std::isfinite(min_radius_m) ? min_radius_m : 0.0;
   res.trajectory_hash = hash_steps(res.steps);
   return res;
 }

@@ -10,7 +10,7 @@ namespace vehsim {
 using nlohmann::json;
 
 json summary_json(const RaceResult& r) {
-  return json{{"world", r.world},
+  json j{{"world", r.world},
               {"vehicle", r.vehicle},
               {"seed", r.seed},
               {"finished", r.finished},
@@ -22,6 +22,11 @@ json summary_json(const RaceResult& r) {
               {"max_accel_mps2", r.max_accel_mps2},
               {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
               {"trajectory_hash", r.trajectory_hash}};
+  if (r.vehicle == "car") {
+    j["min_turn_radius_m"] = r.min_turn_radius_m;
+    j["reversing_s"] = r.reversing_s;
+  }
+  return j;
 }
 
 namespace {

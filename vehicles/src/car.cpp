@@ -171,11 +171,12 @@ void BulletCar::move(const CarInput& in, double dt) {
   m.body->applyCentralForce(-up * (p.downforce_n_per_mps * m.body->getLinearVelocity().length()));
 
   // Traction control, per wheel as the course's controller does: torque down while a wheel
-  // slides, up while it grips.
+  // slides, up otherwise (a wheel in the air reports no slip, so the torque also builds up
+  // while the car drops after its release).
   for (int i = 0; i < 4; ++i) {
     const btWheelInfo& wi = m.vehicle->getWheelInfo(i);
-    if (!wi.m_raycastInfo.m_isInContact) continue;
-    if (wi.m_skidInfo < kSlipSkid && torque_nm_ >= 0) torque_nm_ -= 10 * p.traction_control;
+    const bool slipping = wi.m_raycastInfo.m_isInContact && wi.m_skidInfo < kSlipSkid;
+    if (slipping && torque_nm_ >= 0) torque_nm_ -= 10 * p.traction_control;
     else torque_nm_ = std::min(p.full_torque_nm, torque_nm_ + 10 * p.traction_control);
   }
   torque_nm_ = std::max(0.0, torque_nm_);

@@ -48,7 +48,7 @@ struct RaceResult {
   TimedTrajectory trajectory;  ///< timed reference
   std::vector<StepRecord> steps;
   std::vector<Eigen::Vector3d> collision_points_m;
-  double min_turn_radius_m = 0;  ///< car: tightest radius of curvature of the planned path
+  double min_turn_radius_m = 0;  ///< car: tightest turn driven (course change over 0.2 s at > 2 m/s)
   double reversing_s = 0;        ///< car: time spent driving backward
   std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, hex
 };
@@ -86,7 +86,6 @@ struct CarPlan {
   double speed_scale = 1.0;
   bool verified = false;
   double planning_time_s = 0;
-  double min_turn_radius_m = 0;
 };
 
 CarPlan plan_car(const World& world, const RaceOptions& options);
