@@ -122,3 +122,23 @@ TEST(Cli, RaceLeaderboardCoversEveryTerrain) {
     EXPECT_NE(r.out.find(w), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("DNF"), std::string::npos) << r.out;
 }
+
+TEST(Cli, CarRunReportsTurnRadiusAndReversing) {
+  const CliRun r = run_vehsim("run --world " + terrain("D") + " --vehicle car --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vehicle"], "car");
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_GT(j["min_turn_radius_m"].get<double>(), 0.0);
+  EXPECT_GT(j["reversing_s"].get<double>(), 0.0);  // D's start faces a wall: the car backs up first
+}
+
+TEST(Cli, RaceWithoutVehicleRacesBoth) {
+  const CliRun r = run_vehsim("race --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 10u);
+  int cars = 0;
+  for (const auto& e : j) cars += e["vehicle"] == "car";
+  EXPECT_EQ(cars, 5);
+}

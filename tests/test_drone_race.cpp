@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -153,8 +153,10 @@ TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
       const RaceResult r = run_drone_race(world, RaceOptions{});
       EXPECT_EQ(r.collisions, 0) << line;
       // Either at the goal, or (long routes) still flying when the 150 s are up.
-      if (r.finished) ++finished;
-      else EXPECT_GT(r.path_length_m, 15.0 * 100) << line;
+      if (r.finished)
+        ++finished;
+      else
+        EXPECT_GT(r.path_length_m, 15.0 * 100) << line;
     } catch (const InputError& e) {
       ++refused;
       EXPECT_NE(std::string(e.what()).find("--"), std::string::npos) << e.what();  // names --start or --goal

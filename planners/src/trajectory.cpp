@@ -197,10 +197,12 @@ TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, doubl
   };
   v[0] = std::min(v[0], v_start);
   for (std::size_t i = 0; i + 1 < n; ++i)
-    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i], lim.max_drive_accel_mps2) * ds[i]));
+    v[i + 1] =
+        std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i], lim.max_drive_accel_mps2) * ds[i]));
   if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
   for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2) * ds[i]));
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] +
+                                    2 * tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2) * ds[i]));
 
   std::vector<TrajectorySample> knots(n);
   double t = 0;

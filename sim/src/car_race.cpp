@@ -16,8 +16,8 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
 
 namespace {
 
-constexpr double kDropM = 3.0;             // released at start_pos + 3 m up
-constexpr double kGoalInsetM = 0.1;        // plan a little inside the finish circle
+constexpr double kDropM = 3.0;       // released at start_pos + 3 m up
+constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
 // accelerations well beyond mu g (tests/test_car.cpp measures it), pulls about 6 m/s^2 from
 // rest and brakes harder than it accelerates. The profile asks for that much; the planner then
@@ -110,8 +110,8 @@ struct LineChoice {
   double margin_m;
 };
 
-std::vector<CarReference> build_reference(const HybridAStarResult& search, const HybridAStar& planner,
-                                          const World& w, double scale, LineChoice choice) {
+std::vector<CarReference> build_reference(const HybridAStarResult& search, const HybridAStar& planner, const World& w,
+                                          double scale, LineChoice choice) {
   std::vector<CarReference> ref;
   const auto& path = search.path;
   std::size_t a = 0;
@@ -160,8 +160,10 @@ CarPlan plan_car(const World& w, const RaceOptions& opt) {
   // run that finishes without touching a wall wins. Without one, the slowest raw run is kept.
   double best_s = std::numeric_limits<double>::infinity();
   CarPlan trial = plan;
-  constexpr LineChoice kChoices[] = {{Smoothing::kBodyCentre, 0.3}, {Smoothing::kBodyCentre, 1.0},
-                                     {Smoothing::kRearAxle, 0.3},   {Smoothing::kRearAxle, 1.0},
+  constexpr LineChoice kChoices[] = {{Smoothing::kBodyCentre, 0.3},
+                                     {Smoothing::kBodyCentre, 1.0},
+                                     {Smoothing::kRearAxle, 0.3},
+                                     {Smoothing::kRearAxle, 1.0},
                                      {Smoothing::kNone, 0.0}};
   // Scales from fast to slow; at each, every line is driven and the fastest clean run wins.
   for (double scale : kSpeedScales) {
@@ -229,9 +231,10 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
     if (res.steps.size() > kTurnWindow) {
       const StepRecord& old = res.steps[res.steps.size() - kTurnWindow];
       const Eigen::Vector3d v_now = car.velocity_mps();
-      if (old.v_mps.norm() > 2.0 && v_now.norm() > 2.0) {
-        const double turn = std::abs(wrap_angle(std::atan2(v_now.z(), v_now.x()) - std::atan2(old.v_mps.z(), old.v_mps.x())));
-        const double arc = (car.origin_m() - old.p_m).norm();
+      if (std::hypot(old.v_mps.x(), old.v_mps.z()) > 2.0 && std::hypot(v_now.x(), v_now.z()) > 2.0) {
+        const double turn =
+            std::abs(wrap_angle(std::atan2(v_now.z(), v_now.x()) - std::atan2(old.v_mps.z(), old.v_mps.x())));
+        const double arc = std::hypot(car.origin_m().x() - old.p_m.x(), car.origin_m().z() - old.p_m.z());
         if (turn > 1e-3) min_radius_m = std::min(min_radius_m, arc / turn);
       }
     }

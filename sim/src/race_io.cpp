@@ -11,17 +11,17 @@ using nlohmann::json;
 
 json summary_json(const RaceResult& r) {
   json j{{"world", r.world},
-              {"vehicle", r.vehicle},
-              {"seed", r.seed},
-              {"finished", r.finished},
-              {"race_time_s", r.race_time_s},
-              {"planning_time_s", r.planning_time_s},
-              {"collisions", r.collisions},
-              {"path_length_m", r.path_length_m},
-              {"max_speed_mps", r.max_speed_mps},
-              {"max_accel_mps2", r.max_accel_mps2},
-              {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
-              {"trajectory_hash", r.trajectory_hash}};
+         {"vehicle", r.vehicle},
+         {"seed", r.seed},
+         {"finished", r.finished},
+         {"race_time_s", r.race_time_s},
+         {"planning_time_s", r.planning_time_s},
+         {"collisions", r.collisions},
+         {"path_length_m", r.path_length_m},
+         {"max_speed_mps", r.max_speed_mps},
+         {"max_accel_mps2", r.max_accel_mps2},
+         {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
+         {"trajectory_hash", r.trajectory_hash}};
   if (r.vehicle == "car") {
     j["min_turn_radius_m"] = r.min_turn_radius_m;
     j["reversing_s"] = r.reversing_s;

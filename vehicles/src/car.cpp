@@ -26,8 +26,7 @@ struct BulletCar::Impl {
   Impl(btDiscreteDynamicsWorld& w, const btVector3& half) : world(w), box(half), raycaster(&w) {}
 };
 
-BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const Eigen::Vector3d& origin,
-                     double heading)
+BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const Eigen::Vector3d& origin, double heading)
     : impl_(std::make_unique<Impl>(world, btVector3(p.chassis_half_m.x(), p.chassis_half_m.y(), p.chassis_half_m.z()))),
       params_(p),
       // The course's controller starts at full torque less the traction-control share (zero at
@@ -46,7 +45,8 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const E
   // Body +z (forward) must point along (cos heading, sin heading) on the ground: a rotation about
   // +y by pi/2 - heading.
   start.setRotation(btQuaternion(btVector3(0, 1, 0), M_PI / 2 - heading));
-  start.setOrigin(btVector3(origin.x(), origin.y(), origin.z()) + start.getBasis() * btVector3(0, p.centre_of_mass_y_m, 0));
+  start.setOrigin(btVector3(origin.x(), origin.y(), origin.z()) +
+                  start.getBasis() * btVector3(0, p.centre_of_mass_y_m, 0));
   m.motion.setWorldTransform(start);
   btRigidBody::btRigidBodyConstructionInfo info(p.mass_kg, &m.motion, &m.shape, inertia);
   info.m_linearDamping = p.linear_drag;
@@ -77,7 +77,8 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const E
                        {p.wheel_x_m, p.rear_wheel_y_m, p.rear_wheel_z_m, p.rear_wheel_radius_m, false},
                        {-p.wheel_x_m, p.rear_wheel_y_m, p.rear_wheel_z_m, p.rear_wheel_radius_m, false}};
   for (const W& w : wheels) {
-    btWheelInfo& wi = m.vehicle->addWheel(btVector3(w.x, w.y - cy, w.z), down, axle, p.suspension_rest_m, w.r, tuning, w.front);
+    btWheelInfo& wi =
+        m.vehicle->addWheel(btVector3(w.x, w.y - cy, w.z), down, axle, p.suspension_rest_m, w.r, tuning, w.front);
     wi.m_rollInfluence = p.roll_influence;
   }
   world.addVehicle(m.vehicle.get());
@@ -142,8 +143,8 @@ void BulletCar::move(const CarInput& in, double dt) {
   if (all_wheels_grounded() && std::abs(dyaw) < 10.0 * M_PI / 180.0) {
     const double b = dyaw * p.steer_helper;
     const btVector3 v = m.body->getLinearVelocity();
-    m.body->setLinearVelocity(btVector3(v.x() * std::cos(b) - v.z() * std::sin(b), v.y(),
-                                        v.x() * std::sin(b) + v.z() * std::cos(b)));
+    m.body->setLinearVelocity(
+        btVector3(v.x() * std::cos(b) - v.z() * std::sin(b), v.y(), v.x() * std::sin(b) + v.z() * std::cos(b)));
   }
   old_yaw_rad_ = yaw;
 
@@ -156,8 +157,10 @@ void BulletCar::move(const CarInput& in, double dt) {
   for (int i = 0; i < 4; ++i) {
     const double r = m.vehicle->getWheelInfo(i).m_wheelsRadius;
     double motor = accel * torque_nm_ / 4, brake = 0;
-    if (rolling_forward) brake = p.brake_torque_nm * footbrake;
-    else if (footbrake > 0) motor = -p.reverse_torque_nm * footbrake;
+    if (rolling_forward)
+      brake = p.brake_torque_nm * footbrake;
+    else if (footbrake > 0)
+      motor = -p.reverse_torque_nm * footbrake;
     if (i >= 2 && handbrake > 0) brake = std::max(brake, handbrake * kHandbrakeImpulse * r / dt);
     m.vehicle->applyEngineForce(motor / r, i);
     // Bullet's brake is the largest rolling-friction impulse of one step.
@@ -176,8 +179,10 @@ void BulletCar::move(const CarInput& in, double dt) {
   for (int i = 0; i < 4; ++i) {
     const btWheelInfo& wi = m.vehicle->getWheelInfo(i);
     const bool slipping = wi.m_raycastInfo.m_isInContact && wi.m_skidInfo < kSlipSkid;
-    if (slipping && torque_nm_ >= 0) torque_nm_ -= 10 * p.traction_control;
-    else torque_nm_ = std::min(p.full_torque_nm, torque_nm_ + 10 * p.traction_control);
+    if (slipping && torque_nm_ >= 0)
+      torque_nm_ -= 10 * p.traction_control;
+    else
+      torque_nm_ = std::min(p.full_torque_nm, torque_nm_ + 10 * p.traction_control);
   }
   torque_nm_ = std::max(0.0, torque_nm_);
 }

@@ -25,11 +25,11 @@ struct CarCommand {
 struct CarTrackingParams {
   double wheelbase_m = 2.87;
   double max_steer_rad = 25.0 * M_PI / 180.0;
-  double lookahead_base_m = 3.0;     ///< look-ahead at standstill
-  double lookahead_per_mps = 0.3;    ///< growth with speed (s)
+  double lookahead_base_m = 3.0;   ///< look-ahead at standstill
+  double lookahead_per_mps = 0.3;  ///< growth with speed (s)
   double lookahead_max_m = 14.0;
-  double drive_accel_mps2 = 6.0;     ///< full throttle, for the feed-forward
-  double brake_decel_mps2 = 9.0;     ///< full footbrake
+  double drive_accel_mps2 = 6.0;            ///< full throttle, for the feed-forward
+  double brake_decel_mps2 = 9.0;            ///< full footbrake
   PidGains speed{0.4, 0.1, 0.0, 0.3, 1.0};  ///< on speed error (m/s) -> pedal fraction
 };
 

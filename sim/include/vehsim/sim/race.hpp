@@ -50,7 +50,7 @@ struct RaceResult {
   std::vector<Eigen::Vector3d> collision_points_m;
   double min_turn_radius_m = 0;  ///< car: tightest turn driven (course change over 0.2 s at > 2 m/s)
   double reversing_s = 0;        ///< car: time spent driving backward
-  std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, hex
+  std::string trajectory_hash;   ///< FNV-1a 64 of every recorded number, hex
 };
 
 /// The drone's plan: geometric path, racing line and timed trajectory, checked by a rollout of

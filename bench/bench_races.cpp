@@ -1,4 +1,4 @@
-// Planning time per terrain and simulation speed of the drone race.
+// Planning time per terrain and simulation speed of the drone and car races.
 //   build/bin/vehsim_bench                      all benchmarks
 //   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
 #include "vehsim/sim/physics_world.hpp"
@@ -78,6 +78,45 @@ void BM_DroneSim(benchmark::State& state) {
   state.SetLabel(w.name);
 }
 
+// Hybrid A* for the car, first solve of a fresh planner (goal field included) and warm solves.
+void BM_HybridAStar(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const CarShape car;
+  const Pose2 start{w.start_m.x(), w.start_m.z() - car.rear_axle_to_centre_m, M_PI / 2};
+  const GoalDisc goal{w.goal_ground(), 9.9};
+  long expansions = 0;
+  double length = 0;
+  for (auto _ : state) {
+    HybridAStar planner(w, car);
+    const HybridAStarResult r = planner.solve(start, goal);
+    expansions = r.expansions;
+    length = r.length_m;
+  }
+  state.counters["expansions"] = static_cast<double>(expansions);
+  state.counters["path_m"] = length;
+  state.SetLabel(w.name);
+}
+
+// Everything before the car's release: Hybrid A*, smoothing, profiles, verifying drives.
+void BM_CarPlan(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  double scale = 0;
+  for (auto _ : state) scale = plan_car(w, RaceOptions{}).speed_scale;
+  state.counters["speed_scale"] = scale;
+  state.SetLabel(w.name);
+}
+
+// The car race after the release: raycast vehicle, contacts, control, recording.
+void BM_CarSim(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const RaceOptions opt;
+  const CarPlan plan = plan_car(w, opt);
+  double simulated_s = 0;
+  for (auto _ : state) simulated_s += drive_car(w, plan, opt).race_time_s;
+  state.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.SetLabel(w.name);
+}
+
 // Baseline: a bare Bullet sphere in an empty world at the same step.
 void BM_BareBulletSphere(benchmark::State& state) {
   btDefaultCollisionConfiguration config;
@@ -104,6 +143,9 @@ void BM_BareBulletSphere(benchmark::State& state) {
 BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CarPlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

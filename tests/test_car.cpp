@@ -1,0 +1,147 @@
+// The course car on Bullet against its parameters, and the car race on the course terrains.
+#include "test_util.hpp"
+#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/sim/physics_world.hpp"
+#include "vehsim/sim/race.hpp"
+#include "vehsim/vehicles/car.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vehsim;
+
+namespace {
+
+World arena() {
+  World w;
+  w.grid = {0, 3000, 0, 3000, 4, 4, std::vector<std::uint8_t>(16, 0)};
+  finish_world(w);
+  return w;
+}
+
+/// Drives `steps` physics steps with `input(car)` from rest on an empty arena.
+template <class Input, class Watch>
+void drive(double heading, int steps, Input&& input, Watch&& watch) {
+  const World w = arena();
+  PhysicsWorld physics(w);
+  BulletCar car(physics.dynamics(), CarParams{}, {1500, 0.3, 1500}, heading);
+  for (int k = 1; k <= steps; ++k) {
+    car.move(input(car), PhysicsWorld::kStepS);
+    physics.step();
+    watch(k, car);
+  }
+}
+
+}  // namespace
+
+TEST(Car, StraightLineAccelerationMatchesTheDrive) {
+  // 2500 N m over four wheels of 0.335/0.37 m radius push 1000 kg at about 7.1 m/s^2, less drag.
+  double t5 = -1, t15 = -1;
+  drive(
+      0.0, 600,
+      [](const BulletCar&) {
+        return CarInput{0, 1, 0, 0};
+      },
+      [&](int k, const BulletCar& car) {
+        const double v = car.forward_speed_mps();
+        if (t5 < 0 && v >= 5) t5 = k * 0.02;
+        if (t15 < 0 && v >= 15) t15 = k * 0.02;
+        EXPECT_NEAR(car.heading_rad(), 0.0, 1e-3);  // straight
+      });
+  ASSERT_GT(t5, 0);
+  ASSERT_GT(t15, 0);
+  const double a = 10.0 / (t15 - t5);
+  EXPECT_GT(a, 5.0);
+  EXPECT_LT(a, 7.2);
+}
+
+TEST(Car, TopSpeedIsCapped) {
+  double v_max = 0;
+  drive(
+      0.0, 3500,
+      [](const BulletCar&) {
+        return CarInput{0, 1, 0, 0};
+      },
+      [&](int, const BulletCar& car) { v_max = std::max(v_max, car.velocity_mps().norm()); });
+  EXPECT_LE(v_max, CarParams{}.top_speed_mps + 0.5);  // capped before each step, gains < a dt after
+  EXPECT_GT(v_max, 60.0);
+}
+
+TEST(Car, MinimumTurningCircleAndSteeringSign) {
+  double min_x = 1e9, max_x = -1e9, min_z = 1e9, max_z = -1e9, first_turn = 0;
+  drive(
+      M_PI / 2, 2500,
+      [](const BulletCar& car) {
+        return CarInput{1.0, car.forward_speed_mps() < 3 ? 0.3 : 0.0, 0, 0};
+      },
+      [&](int k, const BulletCar& car) {
+        const Pose2 p = car.rear_axle_pose();
+        if (k == 300) first_turn = wrap_angle(car.heading_rad() - M_PI / 2);
+        if (k > 1000) {
+          min_x = std::min(min_x, p.x_m), max_x = std::max(max_x, p.x_m);
+          min_z = std::min(min_z, p.z_m), max_z = std::max(max_z, p.z_m);
+        }
+      });
+  EXPECT_GT(first_turn, 0.1);  // +1 steers left: heading grows
+  const double radius = (max_x - min_x + max_z - min_z) / 4;
+  const double expected = CarParams{}.min_turn_radius_m();  // wheelbase / tan(25 deg) = 6.15 m
+  EXPECT_NEAR(radius, expected, 0.05 * expected);
+}
+
+TEST(Car, HoldsACircleAtSpeed) {
+  // Lateral grip used by the speed profile: a 30 m circle at 16 m/s (8.5 m/s^2) holds its radius.
+  const CarParams p;
+  const double R = 30, steer = std::atan(p.wheelbase_m() / R) / p.max_steer_rad;
+  double yaw_rate = 0, speed = 0;
+  double prev = 0;
+  drive(
+      M_PI / 2, 2000,
+      [&](const BulletCar& car) {
+        const double v = car.forward_speed_mps();
+        return CarInput{steer, std::clamp(0.3 * (16.8 - v), 0.0, 1.0), std::clamp(0.3 * (v - 16.8), 0.0, 1.0), 0};
+      },
+      [&](int k, const BulletCar& car) {
+        if (k > 1500) {
+          yaw_rate += wrap_angle(car.heading_rad() - prev) / 0.02 / 500;
+          speed += car.forward_speed_mps() / 500;
+        }
+        prev = car.heading_rad();
+      });
+  EXPECT_GT(speed, 15.5);
+  EXPECT_NEAR(speed / yaw_rate, R, 0.03 * R);
+}
+
+TEST(Car, FootbrakeAtRestReverses) {
+  double v_min = 0;
+  drive(
+      0.0, 200,
+      [](const BulletCar&) {
+        return CarInput{0, 0, 1, 0};
+      },
+      [&](int, const BulletCar& car) { v_min = std::min(v_min, car.forward_speed_mps()); });
+  EXPECT_LT(v_min, -1.0);
+}
+
+class CarRaceOnTerrain : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CarRaceOnTerrain, BeatsTheCourseWithoutCollisions) {
+  const World w = load_world(test::world_path(GetParam()));
+  const auto ref = course_reference(w.name);
+  ASSERT_TRUE(ref);
+  const RaceResult r = run_car_race(w, RaceOptions{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LT(r.race_time_s, ref->best_car_s) << w.name;
+  EXPECT_LT((r.steps.back().p_m - w.goal_m).norm(), w.goal_tolerance_m);
+  EXPECT_GE(r.path_length_m, ref->car_shortest_path_m - 0.1);
+  // Same input, same trajectory.
+  EXPECT_EQ(run_car_race(w, RaceOptions{}).trajectory_hash, r.trajectory_hash);
+}
+
+INSTANTIATE_TEST_SUITE_P(Course, CarRaceOnTerrain, ::testing::Values("A", "B", "C", "D", "E"));
+
+TEST(CarRace, StartInAWallIsRefused) {
+  const World w = load_world(test::world_path("A"), {GroundPoint(55, 155), std::nullopt, std::nullopt});
+  EXPECT_THROW(run_car_race(w, RaceOptions{}), InputError);
+}
