@@ -124,13 +124,16 @@ TEST(Cli, RaceLeaderboardCoversEveryTerrain) {
 }
 
 TEST(Cli, CarRunReportsTurnRadiusAndReversing) {
-  const CliRun r = run_vehsim("run --world " + terrain("D") + " --vehicle car --json");
+  // Start 6 m short of terrain A's border wall, facing it: too close to turn without backing up.
+  const CliRun r = run_vehsim("run --world " + terrain("A") + " --vehicle car --start 230,234 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["vehicle"], "car");
   EXPECT_EQ(j["collisions"], 0);
   EXPECT_GT(j["min_turn_radius_m"].get<double>(), 0.0);
-  EXPECT_GT(j["reversing_s"].get<double>(), 0.0);  // D's start faces a wall: the car backs up first
+  EXPECT_GT(j["reversing_s"].get<double>(), 0.0);
+  EXPECT_LT(j["reversing_s"].get<double>(), j["race_time_s"].get<double>());
+  EXPECT_EQ(j["finished"], true);
 }
 
 TEST(Cli, RaceWithoutVehicleRacesBoth) {

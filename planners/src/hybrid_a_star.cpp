@@ -168,7 +168,7 @@ HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
       const Node& n = nodes[chain[k]];
       const Node& from = nodes[chain[k - 1]];
       const double kappa = kSteerFractions[n.steer] * kappa_max;
-      const int steps = static_cast<int>(std::round(P.primitive_length_m / kSubstepM));
+      const int steps = static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM));
       for (int m = 1; m <= steps; ++m)
         path.push_back({drive(from.pose, kappa, n.direction * P.primitive_length_m * m / steps), n.direction});
       path.back().pose = n.pose;
@@ -223,7 +223,7 @@ HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
       if (dir < 0 && !P.allow_reverse) continue;
       for (int si = 0; si < 5; ++si) {
         const double kappa = kSteerFractions[si] * kappa_max;
-        const int steps = static_cast<int>(std::round(P.primitive_length_m / kSubstepM));
+        const int steps = static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM));
         Pose2 q = cur.pose;
         bool ok = true;
         for (int m = 1; m <= steps && ok; ++m) {

@@ -146,40 +146,48 @@ std::vector<CarReference> build_reference(const HybridAStarResult& search, const
 CarPlan plan_car(const World& w, const RaceOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const CarParams params;
-  CarPlan plan;
-  HybridAStar planner(w, shape_of(params));
   // Heading +z: the rear axle lies rear_wheel_z_m (negative) along z from the body origin.
   const Pose2 start{w.start_m.x(), w.start_m.z() + params.rear_wheel_z_m, M_PI / 2};
   const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y()) - kGoalInsetM};
-  plan.search = planner.solve(start, goal);
-  if (plan.search.status != PlannerStatus::kExactSolution) {
-    plan.planning_time_s = seconds_since(t0);
-    return plan;
-  }
-  // Each smoothing of the path is driven in the simulator at falling speed scales; the fastest
-  // run that finishes without touching a wall wins. Without one, the slowest raw run is kept.
-  double best_s = std::numeric_limits<double>::infinity();
-  CarPlan trial = plan;
   constexpr LineChoice kChoices[] = {{Smoothing::kBodyCentre, 0.3},
                                      {Smoothing::kBodyCentre, 1.0},
                                      {Smoothing::kRearAxle, 0.3},
                                      {Smoothing::kRearAxle, 1.0},
                                      {Smoothing::kNone, 0.0}};
-  // Scales from fast to slow; at each, every line is driven and the fastest clean run wins.
-  for (double scale : kSpeedScales) {
-    for (const LineChoice& choice : kChoices) {
-      trial.reference = build_reference(plan.search, planner, w, scale, choice);
-      trial.speed_scale = scale;
-      const RaceResult r = drive_car_until(w, trial, opt, true);
-      const bool clean = r.finished && r.collisions == 0;
-      if ((clean && r.race_time_s < best_s) || plan.reference.empty()) {
-        if (clean) best_s = r.race_time_s;
-        plan.reference = trial.reference;
-        plan.speed_scale = scale;
-        plan.verified = clean;
-      }
+  // Two search resolutions find different routes (a coarse one may avoid a short reversal a
+  // fine one takes, and the other way round): each route's lines are driven in the simulator at
+  // falling speed scales, and the fastest run that finishes without touching a wall wins.
+  HybridAStarParams fine, coarse;
+  coarse.xy_resolution_m = 1.0;
+  coarse.primitive_length_m = 2.2;
+  CarPlan plan;
+  double best_s = std::numeric_limits<double>::infinity();
+  bool solved = false;
+  for (const HybridAStarParams& hp : {fine, coarse}) {
+    HybridAStar planner(w, shape_of(params), hp);
+    CarPlan trial;
+    trial.search = planner.solve(start, goal);
+    if (trial.search.status != PlannerStatus::kExactSolution) {
+      if (!solved) plan.search = trial.search;
+      continue;
     }
-    if (plan.verified) break;
+    bool route_clean = false;
+    for (double scale : kSpeedScales) {
+      for (const LineChoice& choice : kChoices) {
+        trial.reference = build_reference(trial.search, planner, w, scale, choice);
+        trial.speed_scale = scale;
+        const RaceResult r = drive_car_until(w, trial, opt, true);
+        const bool clean = r.finished && r.collisions == 0;
+        route_clean = route_clean || clean;
+        if ((clean && r.race_time_s < best_s) || !solved) {
+          if (clean) best_s = r.race_time_s;
+          plan = trial;
+          plan.verified = clean;
+          solved = true;
+        }
+      }
+      if (route_clean) break;
+    }
   }
   plan.planning_time_s = seconds_since(t0);
   return plan;

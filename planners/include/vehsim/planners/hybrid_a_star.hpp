@@ -23,12 +23,12 @@ struct CarShape {
 };
 
 struct HybridAStarParams {
-  double xy_resolution_m = 1.0;
+  double xy_resolution_m = 0.5;
   int headings = 72;
-  double primitive_length_m = 2.2;  ///< arc length of one expansion (four heading bins at full steer)
+  double primitive_length_m = 3.3;  ///< arc length of one expansion (six heading bins at full steer)
   double footprint_margin_m = 0.3;  ///< added on every side of the rectangle
   double reverse_penalty = 2.0;     ///< cost factor on reversing arcs
-  double direction_change_penalty_m = 5.0;
+  double direction_change_penalty_m = 10.0;
   double steer_penalty = 0.05;         ///< cost factor per unit of |steer fraction|
   double steer_change_penalty = 0.05;  ///< cost factor per unit of steer fraction change
   /// f = g + w h. w > 1 trades optimality for far fewer expansions (weighted A*).
