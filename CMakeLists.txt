@@ -34,6 +34,7 @@ add_subdirectory(planners)
 add_subdirectory(controllers)
 add_subdirectory(vehicles)
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(apps)
 
 if(VEHSIM_BUILD_TESTS)

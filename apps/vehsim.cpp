@@ -1,6 +1,7 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage.
+#include "vehsim/render/snapshot.hpp"
 #include "vehsim/sim/course_reference.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -11,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #ifndef VEHSIM_WORLDS_DIR
@@ -25,6 +28,79 @@ using namespace vehsim;
 constexpr int kExitFinished = 0;
 constexpr int kExitUsage = 2;
 constexpr int kExitNotFinished = 3;
+
+struct PictureOptions {
+  std::string view = "top";
+  std::string size = "1600x1200";
+  SnapshotOptions parsed() const {
+    SnapshotOptions o;
+    o.view = view == "oblique" ? SnapshotView::kOblique : SnapshotView::kTop;
+    char x = 0, tail = 0;
+    if (std::sscanf(size.c_str(), "%d%c%d%c", &o.width, &x, &o.height, &tail) != 3 || (x != 'x' && x != 'X') ||
+        o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
+      throw InputError("(command line)", "--size", "expected WxH with sides of 64 to 8192 pixels, got '" + size + "'");
+    return o;
+  }
+};
+
+void add_picture(CLI::App* cmd, PictureOptions& p) {
+  cmd->add_option("--view", p.view, "Snapshot view")->check(CLI::IsMember({"top", "oblique"}))->capture_default_str();
+  cmd->add_option("--size", p.size, "Snapshot size WxH in pixels")->capture_default_str();
+}
+
+std::string title_of(const RaceResult& r) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.vehicle.c_str(),
+                r.finished ? "FINISHED IN" : "DID NOT FINISH,", r.race_time_s, r.collisions);
+  return buf;
+}
+
+SnapshotScene scene_of(const World& w, const RaceResult& r) {
+  SnapshotScene s;
+  s.world = &w;
+  s.title = title_of(r);
+  s.vehicle = r.vehicle;
+  s.goal_radius_m = w.goal_tolerance_m;
+  s.planned_path = r.planned_path;
+  for (const StepRecord& st : r.steps)
+    s.driven.push_back({st.t_s,
+                        {st.p_m.x(), st.p_m.z()},
+                        std::hypot(st.v_mps.x(), st.v_mps.z()),
+                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+  for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
+  return s;
+}
+
+void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p) {
+  write_png(render_snapshot(scene_of(w, r), p.parsed()), png);
+}
+
+/// A trajectory.csv written by `run --out`, as a scene's driven samples and collision points.
+void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "file", "cannot open for reading");
+  std::string header;
+  std::getline(in, header);
+  if (header.rfind("t,x,y,z,vx,vy,vz", 0) != 0)
+    throw InputError(path, "header", "expected a vehsim trajectory.csv (t,x,y,z,vx,vy,vz,...)");
+  std::string line;
+  int row = 1, last_collisions = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    double v[10];
+    int collisions = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &v[0], &v[1], &v[2], &v[3], &v[4],
+                    &v[5], &v[6], &v[7], &v[8], &v[9], &collisions) < 7)
+      throw InputError(path, "row " + std::to_string(row), "expected numbers t,x,y,z,vx,vy,vz,...");
+    for (int k = 0; k < 7; ++k)
+      if (!std::isfinite(v[k])) throw InputError(path, "row " + std::to_string(row), "not a finite number");
+    s.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4])});
+    if (collisions > last_collisions) s.collisions_m.push_back({v[1], v[3]});
+    last_collisions = collisions;
+  }
+  if (s.driven.empty()) throw InputError(path, "rows", "no trajectory rows");
+}
 
 struct CommonOptions {
   std::string vehicle;  ///< "drone", "car"; empty: both (race), drone (run)
@@ -78,10 +154,13 @@ std::string fmt(double v, const char* f = "%.2f") {
   return buf;
 }
 
-int cmd_run(const std::string& world_path, const WorldOverrides& ov, const CommonOptions& c, const std::string& out) {
+int cmd_run(const std::string& world_path, const WorldOverrides& ov, const CommonOptions& c, const std::string& out,
+            const std::string& png, const PictureOptions& pic) {
   const World w = load_world(world_path, ov);
+  if (!png.empty()) pic.parsed();  // reject a bad --size before racing
   const RaceResult r = race(w, c.vehicle.empty() ? "drone" : c.vehicle, c);
   if (!out.empty()) write_race_outputs(r, out);
+  if (!png.empty()) write_snapshot(w, r, png, pic);
   if (c.json) {
     std::cout << summary_json(r).dump() << "\n";
   } else {
@@ -123,7 +202,13 @@ void print_leaderboard(const std::string& vehicle, const std::vector<RaceResult>
   std::printf("%-10s %8.2f %6s %10s\n", "total", total, "", std::isnan(total_course) ? "-" : fmt(total_course).c_str());
 }
 
-int cmd_race(const std::string& dir, const CommonOptions& c) {
+int cmd_race(const std::string& dir, const CommonOptions& c, const std::string& png_dir, const PictureOptions& pic) {
+  if (!png_dir.empty()) {
+    pic.parsed();
+    std::error_code mk;
+    std::filesystem::create_directories(png_dir, mk);
+    if (mk) throw InputError(png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
+  }
   std::vector<std::string> files;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
@@ -143,6 +228,7 @@ int cmd_race(const std::string& dir, const CommonOptions& c) {
       const World w = load_world(f);
       results.push_back(race(w, vehicle, c));
       all_finished = all_finished && results.back().finished;
+      if (!png_dir.empty()) write_snapshot(w, results.back(), png_dir + "/" + w.name + "_" + vehicle + ".png", pic);
       all.push_back(summary_json(results.back()));
     }
     if (!c.json) {
@@ -152,6 +238,38 @@ int cmd_race(const std::string& dir, const CommonOptions& c) {
   }
   if (c.json) std::cout << all.dump() << "\n";
   return all_finished ? kExitFinished : kExitNotFinished;
+}
+
+int cmd_render(const std::string& world_path, const WorldOverrides& ov, const std::string& csv,
+               const std::string& plan_path, const std::string& png, std::string vehicle, const PictureOptions& pic) {
+  const World w = load_world(world_path, ov);
+  SnapshotScene s;
+  s.world = &w;
+  s.goal_radius_m = w.goal_tolerance_m;
+  read_trajectory_csv(csv, s);
+  if (!plan_path.empty()) {
+    std::ifstream in(plan_path);
+    if (!in) throw InputError(plan_path, "file", "cannot open for reading");
+    nlohmann::json plan;
+    try {
+      plan = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(plan_path, "(document)", "not valid JSON");
+    }
+    if (!plan.contains("path") || !plan["path"].is_array()) throw InputError(plan_path, "path", "missing");
+    for (const auto& q : plan["path"]) {
+      if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
+        throw InputError(plan_path, "path", "expected [x, z] pairs");
+      s.planned_path.push_back({q[0].get<double>(), q[1].get<double>()});
+    }
+    if (vehicle.empty() && plan.contains("vehicle") && plan["vehicle"].is_string()) vehicle = plan["vehicle"];
+  }
+  s.vehicle = vehicle.empty() ? "drone" : vehicle;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s  %s  REPLAY %.2f S", w.name.c_str(), s.vehicle.c_str(), s.driven.back().t_s);
+  s.title = buf;
+  write_png(render_snapshot(s, pic.parsed()), png);
+  return kExitFinished;
 }
 
 }  // namespace
@@ -173,11 +291,29 @@ int main(int argc, char** argv) {
   run->add_option("--goal", goal_text, "Goal X,Z in metres (overrides the world's)");
   auto* tol_opt = run->add_option("--goal-tolerance", goal_tol, "Goal tolerance in metres (default 10)");
   run->add_option("--cell-size", cell_size, "MovingAI cell size in metres")->capture_default_str();
+  std::string run_png;
+  PictureOptions run_pic, race_pic, render_pic;
+  run->add_option("--png", run_png, "Write a snapshot of the run to this PNG file");
+  add_picture(run, run_pic);
 
   std::string worlds_dir = VEHSIM_WORLDS_DIR;
   CLI::App* race_cmd = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
   add_common(race_cmd, race_opt);
   race_cmd->add_option("--worlds", worlds_dir, "Directory of course terrains")->capture_default_str();
+  std::string png_dir;
+  race_cmd->add_option("--png-dir", png_dir, "Write one snapshot per terrain and vehicle here");
+  add_picture(race_cmd, race_pic);
+
+  CLI::App* render_cmd = app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to PNG");
+  std::string render_world, render_csv, render_plan, render_png, render_vehicle;
+  render_cmd->add_option("--world", render_world, "Course terrain (.json) or MovingAI map (.map)")->required();
+  render_cmd->add_option("--trajectory", render_csv, "trajectory.csv from run --out")->required();
+  render_cmd->add_option("--plan", render_plan, "plan.json from run --out (draws the planned path)");
+  render_cmd->add_option("--png", render_png, "PNG file to write")->required();
+  render_cmd->add_option("--vehicle", render_vehicle, "drone or car (default: from the plan, else drone)")
+      ->check(CLI::IsMember({"drone", "car"}));
+  render_cmd->add_option("--cell-size", cell_size, "MovingAI cell size in metres");
+  add_picture(render_cmd, render_pic);
 
   try {
     app.parse(argc, argv);
@@ -191,9 +327,14 @@ int main(int argc, char** argv) {
       if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
       if (*tol_opt) ov.goal_tolerance_m = goal_tol;
       ov.movingai_cell_size_m = cell_size;
-      return cmd_run(world_path, ov, run_opt, out_dir);
+      return cmd_run(world_path, ov, run_opt, out_dir, run_png, run_pic);
     }
-    return cmd_race(worlds_dir, race_opt);
+    if (*render_cmd) {
+      WorldOverrides rov;
+      rov.movingai_cell_size_m = cell_size;
+      return cmd_render(render_world, rov, render_csv, render_plan, render_png, render_vehicle, render_pic);
+    }
+    return cmd_race(worlds_dir, race_opt, png_dir, race_pic);
   } catch (const InputError& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";
     return kExitUsage;

@@ -1,12 +1,15 @@
 // Planning time per terrain and simulation speed of the drone and car races.
 //   build/bin/vehsim_bench                      all benchmarks
 //   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
+#include "vehsim/render/snapshot.hpp"
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/sim/race.hpp"
 
 #include <benchmark/benchmark.h>
 #include <btBulletDynamicsCommon.h>
 
+#include <cmath>
+#include <filesystem>
 #include <map>
 
 using namespace vehsim;
@@ -117,6 +120,27 @@ void BM_CarSim(benchmark::State& state) {
   state.SetLabel(w.name);
 }
 
+// A 1600 x 1200 top-down snapshot of a terrain with its drone trajectory, PNG file included.
+void BM_Snapshot(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const RaceResult r = run_drone_race(w, RaceOptions{});
+  SnapshotScene s;
+  s.world = &w;
+  s.title = "BENCHMARK";
+  s.planned_path = r.planned_path;
+  for (const StepRecord& st : r.steps)
+    s.driven.push_back({st.t_s,
+                        {st.p_m.x(), st.p_m.z()},
+                        std::hypot(st.v_mps.x(), st.v_mps.z()),
+                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+  const std::string path = (std::filesystem::temp_directory_path() / "vehsim_bench_snapshot.png").string();
+  SnapshotOptions opt;
+  opt.view = state.range(1) ? SnapshotView::kOblique : SnapshotView::kTop;
+  write_png(render_snapshot(s, opt), path);  // warm-up: llvmpipe compiles its shaders on first use
+  for (auto _ : state) write_png(render_snapshot(s, opt), path);
+  state.SetLabel(w.name + (state.range(1) ? " oblique" : " top"));
+}
+
 // Baseline: a bare Bullet sphere in an empty world at the same step.
 void BM_BareBulletSphere(benchmark::State& state) {
   btDefaultCollisionConfiguration config;
@@ -146,6 +170,7 @@ BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarPlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Snapshot)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -145,3 +145,24 @@ TEST(Cli, RaceWithoutVehicleRacesBoth) {
   for (const auto& e : j) cars += e["vehicle"] == "car";
   EXPECT_EQ(cars, 5);
 }
+
+TEST(Cli, SnapshotsFromRunAndFromSavedFiles) {
+  const auto dir = vehsim::test::scratch_dir("cli_png");
+  const std::string run_png = (dir / "run.png").string(), replay_png = (dir / "replay.png").string();
+  const CliRun r = run_vehsim("run --world " + terrain("C") + " --out " + (dir / "out").string() + " --png " + run_png +
+                              " --size 400x300");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(run_png));
+  const CliRun re =
+      run_vehsim("render --world " + terrain("C") + " --trajectory " + (dir / "out/trajectory.csv").string() +
+                 " --plan " + (dir / "out/plan.json").string() + " --png " + replay_png + " --view oblique");
+  ASSERT_EQ(re.status, 0) << re.err;
+  EXPECT_GT(std::filesystem::file_size(replay_png), 1000u);
+  const CliRun bad = run_vehsim("run --world " + terrain("C") + " --png " + run_png + " --size 12xbig");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("field '--size'"), std::string::npos) << bad.err;
+  const CliRun missing =
+      run_vehsim("render --world " + terrain("C") + " --trajectory /nonexistent.csv --png " + replay_png);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.csv: field 'file'"), std::string::npos) << missing.err;
+}

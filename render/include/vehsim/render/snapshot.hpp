@@ -1,0 +1,71 @@
+// Off-screen snapshots of a world, a plan and a driven trajectory, written as PNG.
+//
+// Rendering runs in an off-screen OpenGL context (OSMesa, Mesa's llvmpipe) with no window system
+// and no GPU. The context sits behind OffscreenContext so another backend (EGL surfaceless) can
+// replace it.
+#pragma once
+
+#include "vehsim/worlds/world.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vehsim {
+
+/// 8-bit RGB image, rows top to bottom.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;
+  const std::uint8_t* pixel(int col, int row) const { return &rgb[(static_cast<std::size_t>(row) * width + col) * 3]; }
+};
+
+enum class SnapshotView { kTop, kOblique };
+
+struct SnapshotOptions {
+  int width = 1600, height = 1200;
+  SnapshotView view = SnapshotView::kTop;
+  int supersample = 2;  ///< render at this multiple and average down (antialiasing)
+};
+
+/// What a snapshot shows. Points are on the ground plane (x, z), metres.
+struct SnapshotScene {
+  const World* world = nullptr;
+  std::string title;
+  std::string vehicle = "drone";  ///< "drone" (disc poses) or "car" (rectangle poses)
+  double vehicle_radius_m = 2.7;  ///< drone disc
+  double goal_radius_m = 10.0;    ///< drawn around the goal
+  std::vector<GroundPoint> planned_path;
+  struct Sample {
+    double t_s;
+    GroundPoint p_m;
+    double speed_mps;
+    double heading_rad;
+  };
+  std::vector<Sample> driven;
+  std::vector<GroundPoint> collisions_m;
+  double pose_every_s = 3.0;  ///< vehicle outline drawn this often along the driven trajectory
+};
+
+/// Maps ground points to pixels of the top view of `options` (what the tests probe).
+struct TopViewProjection {
+  double x0, z0, scale_px_per_m;  ///< pixel = ((x - x0) * s, (z0 - z) * s), rows downward
+  int width, height;
+  void to_pixel(const GroundPoint& p, double* col, double* row) const {
+    *col = (p.x() - x0) * scale_px_per_m;
+    *row = (z0 - p.y()) * scale_px_per_m;
+  }
+};
+TopViewProjection top_view_projection(const World& world, int width, int height);
+
+/// Renders the scene. Throws std::runtime_error when no off-screen backend is available.
+Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& options);
+
+void write_png(const Image& image, const std::string& path);
+Image read_png(const std::string& path);
+
+/// Colours of the legend, exposed for tests: speed colour map from 0 to vmax.
+void speed_colour(double speed_mps, double max_speed_mps, double rgb[3]);
+
+}  // namespace vehsim

@@ -1,0 +1,470 @@
+#include "vehsim/render/snapshot.hpp"
+
+#include "font5x7.hpp"
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <png.h>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace vehsim {
+
+namespace {
+
+/// An off-screen OpenGL context with an RGBA colour buffer of its own.
+class OffscreenContext {
+ public:
+  virtual ~OffscreenContext() = default;
+  /// Rows bottom to top, RGBA.
+  virtual const std::vector<std::uint8_t>& pixels() const = 0;
+  static std::unique_ptr<OffscreenContext> create(int width, int height);
+};
+
+class OsMesaContext : public OffscreenContext {
+ public:
+  OsMesaContext(int w, int h) : buffer_(static_cast<std::size_t>(w) * h * 4) {
+    ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (!ctx_) throw std::runtime_error("off-screen rendering: OSMesa could not create a context");
+    if (!OSMesaMakeCurrent(ctx_, buffer_.data(), GL_UNSIGNED_BYTE, w, h)) {
+      OSMesaDestroyContext(ctx_);
+      throw std::runtime_error("off-screen rendering: OSMesa could not bind a " + std::to_string(w) + "x" +
+                               std::to_string(h) + " buffer");
+    }
+  }
+  ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
+  const std::vector<std::uint8_t>& pixels() const override {
+    glFinish();
+    return buffer_;
+  }
+
+ private:
+  OSMesaContext ctx_ = nullptr;
+  std::vector<std::uint8_t> buffer_;
+};
+
+std::unique_ptr<OffscreenContext> OffscreenContext::create(int w, int h) {
+  // The only backend in this build; an EGL surfaceless one would be tried here first.
+  return std::make_unique<OsMesaContext>(w, h);
+}
+
+struct Rgb {
+  double r, g, b;
+};
+constexpr Rgb kBackground{0.93, 0.94, 0.96};
+constexpr Rgb kGround{0.80, 0.86, 0.72};
+constexpr Rgb kGridLine{0.70, 0.76, 0.62};
+constexpr Rgb kWall{0.30, 0.31, 0.35};
+constexpr Rgb kStart{0.10, 0.70, 0.20};
+constexpr Rgb kGoal{0.85, 0.10, 0.10};
+constexpr Rgb kPlan{0.15, 0.35, 0.95};
+constexpr Rgb kPose{0.05, 0.05, 0.05};
+constexpr Rgb kCollision{1.0, 0.0, 0.9};
+constexpr Rgb kText{0.05, 0.05, 0.08};
+
+void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
+
+/// Drawing in pixel coordinates of the (supersampled) frame: x right, y down.
+class Canvas {
+ public:
+  Canvas(int w, int h, double ss) : w_(w), h_(h), ss_(ss) {}
+  double ss() const { return ss_; }
+  void pixel_space() const {
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, w_, h_, 0, -1, 1);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_DEPTH_TEST);
+  }
+  void rect(double x0, double y0, double x1, double y1) const {
+    glBegin(GL_QUADS);
+    glVertex2d(x0, y0);
+    glVertex2d(x1, y0);
+    glVertex2d(x1, y1);
+    glVertex2d(x0, y1);
+    glEnd();
+  }
+  void disc(double cx, double cy, double r) const {
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex2d(cx, cy);
+    for (int k = 0; k <= 48; ++k)
+      glVertex2d(cx + r * std::cos(2 * M_PI * k / 48), cy + r * std::sin(2 * M_PI * k / 48));
+    glEnd();
+  }
+  void ring(double cx, double cy, double r, double width) const {
+    glBegin(GL_TRIANGLE_STRIP);
+    for (int k = 0; k <= 96; ++k) {
+      const double a = 2 * M_PI * k / 96;
+      glVertex2d(cx + (r - width / 2) * std::cos(a), cy + (r - width / 2) * std::sin(a));
+      glVertex2d(cx + (r + width / 2) * std::cos(a), cy + (r + width / 2) * std::sin(a));
+    }
+    glEnd();
+  }
+  void segment(double x0, double y0, double x1, double y1, double width) const {
+    const double dx = x1 - x0, dy = y1 - y0, l = std::hypot(dx, dy);
+    if (l <= 0) return;
+    const double nx = -dy / l * width / 2, ny = dx / l * width / 2;
+    glBegin(GL_QUADS);
+    glVertex2d(x0 + nx, y0 + ny);
+    glVertex2d(x1 + nx, y1 + ny);
+    glVertex2d(x1 - nx, y1 - ny);
+    glVertex2d(x0 - nx, y0 - ny);
+    glEnd();
+  }
+  /// Text with its top-left corner at (x, y), `px` pixels per font pixel.
+  void text(double x, double y, const std::string& s, double px) const {
+    glBegin(GL_QUADS);
+    for (char c : s) {
+      const char* g = font::glyph(c);
+      for (int row = 0; row < font::kHeight; ++row)
+        for (int col = 0; col < font::kWidth; ++col)
+          if (font::set(g, col, row)) {
+            const double x0 = x + col * px, y0 = y + row * px;
+            glVertex2d(x0, y0);
+            glVertex2d(x0 + px, y0);
+            glVertex2d(x0 + px, y0 + px);
+            glVertex2d(x0, y0 + px);
+          }
+      x += (font::kWidth + 1) * px;
+    }
+    glEnd();
+  }
+  static double text_width(const std::string& s, double px) { return s.size() * (font::kWidth + 1) * px; }
+
+ private:
+  int w_, h_;
+  double ss_;
+};
+
+constexpr double kTitleBandPx = 56;  // at 1x
+constexpr double kPadPx = 24;
+
+double max_speed(const SnapshotScene& s) {
+  double v = 1.0;
+  for (const auto& d : s.driven) v = std::max(v, d.speed_mps);
+  return std::ceil(v);
+}
+
+/// World (x, z, y) to pixels of the oblique view: a simple perspective camera.
+struct ObliqueCamera {
+  Eigen::Vector3d eye, fwd, right, up;
+  double focal_px, cx, cy;
+  bool project(const Eigen::Vector3d& p, double* px, double* py) const {
+    const Eigen::Vector3d d = p - eye;
+    const double z = d.dot(fwd);
+    if (z < 1e-3) return false;
+    *px = cx + focal_px * d.dot(right) / z;
+    *py = cy - focal_px * d.dot(up) / z;
+    return true;
+  }
+};
+
+}  // namespace
+
+void speed_colour(double speed, double vmax, double rgb[3]) {
+  // Blue (slow) -> cyan -> green -> yellow -> red (fast).
+  static const double stops[5][3] = {
+      {0.15, 0.20, 0.85}, {0.0, 0.75, 0.95}, {0.10, 0.80, 0.20}, {0.98, 0.85, 0.05}, {0.90, 0.10, 0.05}};
+  const double u = std::clamp(speed / std::max(vmax, 1e-9), 0.0, 1.0) * 4;
+  const int k = std::min(3, static_cast<int>(u));
+  const double f = u - k;
+  for (int c = 0; c < 3; ++c) rgb[c] = stops[k][c] + f * (stops[k + 1][c] - stops[k][c]);
+}
+
+TopViewProjection top_view_projection(const World& w, int width, int height) {
+  const TerrainGrid& g = w.grid;
+  const double wm = g.x_high_m - g.x_low_m, hm = g.z_high_m - g.z_low_m;
+  const double aw = width - 2 * kPadPx, ah = height - kTitleBandPx - 2 * kPadPx;
+  const double s = std::min(aw / wm, ah / hm);
+  const double cx = width / 2.0, cy = kTitleBandPx + kPadPx + ah / 2;
+  const double xc = 0.5 * (g.x_low_m + g.x_high_m), zc = 0.5 * (g.z_low_m + g.z_high_m);
+  return {xc - cx / s, zc + cy / s, s, width, height};
+}
+
+Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
+  if (!scene.world) throw std::invalid_argument("render_snapshot: no world");
+  if (opt.width < 64 || opt.height < 64 || opt.width > 8192 || opt.height > 8192)
+    throw std::invalid_argument("render_snapshot: size must be 64..8192 pixels a side");
+  const World& w = *scene.world;
+  const int ss = std::clamp(opt.supersample, 1, 4);
+  const int W = opt.width * ss, H = opt.height * ss;
+  auto ctx = OffscreenContext::create(W, H);
+  glViewport(0, 0, W, H);
+  glClearColor(kBackground.r, kBackground.g, kBackground.b, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  Canvas cv(W, H, ss);
+  cv.pixel_space();
+
+  // One mapping from the ground plane (and height) to frame pixels, per view.
+  const TopViewProjection top = top_view_projection(w, opt.width, opt.height);
+  const TerrainGrid& g = w.grid;
+  ObliqueCamera cam;
+  if (opt.view == SnapshotView::kOblique) {
+    const double wm = g.x_high_m - g.x_low_m, hm = g.z_high_m - g.z_low_m;
+    const Eigen::Vector3d centre(0.5 * (g.x_low_m + g.x_high_m), 0, 0.5 * (g.z_low_m + g.z_high_m));
+    const double span = std::max(wm, hm);
+    cam.eye = centre + Eigen::Vector3d(-0.35 * span, 0.75 * span, -0.95 * span);  // (x, y up, z)
+    cam.fwd = (centre - cam.eye).normalized();
+    cam.right = cam.fwd.cross(Eigen::Vector3d(0, 1, 0)).normalized() * -1.0;
+    cam.up = cam.right.cross(cam.fwd).normalized() * -1.0;
+    cam.focal_px = 1.05 * std::min(W, H);
+    cam.cx = W / 2.0;
+    cam.cy = (kTitleBandPx * ss + H) / 2.0;
+  }
+  auto to_px = [&](const GroundPoint& p, double y_m, double* px, double* py) {
+    if (opt.view == SnapshotView::kTop) {
+      top.to_pixel(p, px, py);
+      *px *= ss;
+      *py *= ss;
+      return true;
+    }
+    // Oblique world frame: camera uses (x, y, z) with y up; ground point (x, z).
+    return cam.project({p.x(), y_m, p.y()}, px, py);
+  };
+  auto quad = [&](const GroundPoint& a, const GroundPoint& b, const GroundPoint& c, const GroundPoint& d, double y) {
+    double x[4], yy[4];
+    const GroundPoint* q[4] = {&a, &b, &c, &d};
+    for (int k = 0; k < 4; ++k)
+      if (!to_px(*q[k], y, &x[k], &yy[k])) return;
+    glBegin(GL_QUADS);
+    for (int k = 0; k < 4; ++k) glVertex2d(x[k], yy[k]);
+    glEnd();
+  };
+  auto line = [&](const GroundPoint& a, const GroundPoint& b, double y, double width_px) {
+    double x0, y0, x1, y1;
+    if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv.segment(x0, y0, x1, y1, width_px * ss);
+  };
+  auto dot = [&](const GroundPoint& p, double y, double r_px) {
+    double x, yy;
+    if (to_px(p, y, &x, &yy)) cv.disc(x, yy, r_px * ss);
+  };
+  // A ground-plane circle (metres), drawn as a polyline so it follows the view.
+  auto circle_m = [&](const GroundPoint& c, double r_m, double y, double width_px) {
+    for (int k = 0; k < 96; ++k) {
+      const double a0 = 2 * M_PI * k / 96, a1 = 2 * M_PI * (k + 1) / 96;
+      line(c + r_m * GroundPoint(std::cos(a0), std::sin(a0)), c + r_m * GroundPoint(std::cos(a1), std::sin(a1)), y,
+           width_px);
+    }
+  };
+
+  // Ground: the heightfield's cells, shaded by height and slope.
+  {
+    const HeightField& hf = w.ground;
+    const double dx = (g.x_high_m - g.x_low_m) / std::max(1, hf.x_nodes - 1);
+    const double dz = (g.z_high_m - g.z_low_m) / std::max(1, hf.z_nodes - 1);
+    const double hmin = hf.min_height_m(), hmax = hf.max_height_m();
+    for (int ix = 0; ix + 1 < hf.x_nodes; ++ix)
+      for (int iz = 0; iz + 1 < hf.z_nodes; ++iz) {
+        auto h = [&](int a, int b) { return hf.height_m[static_cast<std::size_t>(a) * hf.z_nodes + b]; };
+        const double mean = 0.25 * (h(ix, iz) + h(ix + 1, iz) + h(ix, iz + 1) + h(ix + 1, iz + 1));
+        const double sx = (h(ix + 1, iz) - h(ix, iz)) / dx, sz = (h(ix, iz + 1) - h(ix, iz)) / dz;
+        const double lit =
+            1.0 / std::sqrt(1 + sx * sx + sz * sz) * (1 - 0.3 * (sx + sz) / std::sqrt(2.0 + sx * sx + sz * sz));
+        const double hn = hmax > hmin ? (mean - hmin) / (hmax - hmin) : 0.0;
+        colour({kGround.r * (0.9 + 0.2 * hn), kGround.g * (0.95 + 0.05 * hn), kGround.b * (0.9 + 0.1 * hn)},
+               std::clamp(lit, 0.6, 1.1));
+        const GroundPoint a(g.x_low_m + ix * dx, g.z_low_m + iz * dz);
+        quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
+      }
+    // Light grid every 10 m.
+    colour(kGridLine);
+    for (double x = std::ceil(g.x_low_m / 10) * 10; x <= g.x_high_m; x += 10)
+      line({x, g.z_low_m}, {x, g.z_high_m}, 0.01, 1.0);
+    for (double z = std::ceil(g.z_low_m / 10) * 10; z <= g.z_high_m; z += 10)
+      line({g.x_low_m, z}, {g.x_high_m, z}, 0.01, 1.0);
+  }
+
+  // Walls: tops in the top view; lit side faces and tops in the oblique view.
+  for (const Box2& b : w.walls) {
+    const GroundPoint c0 = b.min_m, c2 = b.max_m, c1(c2.x(), c0.y()), c3(c0.x(), c2.y());
+    if (opt.view == SnapshotView::kOblique) {
+      const double top_y = 0.5 * w.wall_height_m;
+      const GroundPoint corners[4] = {c0, c1, c2, c3};
+      const double shade[4] = {0.75, 1.0, 0.85, 0.6};  // faces -z, +x, +z, -x
+      for (int k = 0; k < 4; ++k) {
+        const GroundPoint &p = corners[k], &q = corners[(k + 1) % 4];
+        double x[4], y[4];
+        if (!cam.project({p.x(), 0, p.y()}, &x[0], &y[0]) || !cam.project({q.x(), 0, q.y()}, &x[1], &y[1]) ||
+            !cam.project({q.x(), top_y, q.y()}, &x[2], &y[2]) || !cam.project({p.x(), top_y, p.y()}, &x[3], &y[3]))
+          continue;
+        colour(kWall, shade[k] * 1.3);
+        glBegin(GL_QUADS);
+        for (int m = 0; m < 4; ++m) glVertex2d(x[m], y[m]);
+        glEnd();
+      }
+    }
+    colour(kWall);
+    quad(c0, c1, c2, c3, opt.view == SnapshotView::kOblique ? 0.5 * w.wall_height_m : 0.0);
+  }
+  if (opt.view == SnapshotView::kOblique) {
+    // Painter's order is not exact for boxes; redraw the tops nearest the camera last.
+    std::vector<const Box2*> order;
+    for (const Box2& b : w.walls) order.push_back(&b);
+    std::sort(order.begin(), order.end(), [&](const Box2* a, const Box2* b) {
+      const auto d = [&](const Box2* x) {
+        return (Eigen::Vector3d(x->centre().x(), 0, x->centre().y()) - cam.eye).norm();
+      };
+      return d(a) > d(b);
+    });
+    colour(kWall);
+    for (const Box2* b : order)
+      quad(b->min_m, {b->max_m.x(), b->min_m.y()}, b->max_m, {b->min_m.x(), b->max_m.y()}, 0.5 * w.wall_height_m);
+  }
+
+  const double y_lines = 0.2;  // lines float just above the ground in the oblique view
+  // Goal tolerance circle (its markers go on top of everything, below).
+  colour(kGoal);
+  circle_m(w.goal_ground(), scene.goal_radius_m, y_lines, 3.0);
+
+  // Planned path.
+  colour(kPlan);
+  for (std::size_t k = 1; k < scene.planned_path.size(); ++k)
+    line(scene.planned_path[k - 1], scene.planned_path[k], y_lines, 2.0);
+
+  // Driven trajectory coloured by speed.
+  const double vmax = max_speed(scene);
+  for (std::size_t k = 1; k < scene.driven.size(); ++k) {
+    double rgb[3];
+    speed_colour(scene.driven[k].speed_mps, vmax, rgb);
+    glColor3d(rgb[0], rgb[1], rgb[2]);
+    line(scene.driven[k - 1].p_m, scene.driven[k].p_m, y_lines + 0.05, 5.0);
+  }
+
+  // Vehicle poses every few seconds.
+  colour(kPose);
+  double next_pose = 0;
+  for (const auto& d : scene.driven) {
+    if (d.t_s + 1e-9 < next_pose) continue;
+    next_pose = d.t_s + scene.pose_every_s;
+    if (scene.vehicle == "car") {
+      const GroundPoint f(std::cos(d.heading_rad), std::sin(d.heading_rad)), l(-f.y(), f.x());
+      const GroundPoint c = d.p_m;  // body origin; the box spans +-2.25 m along, +-1 m across
+      const GroundPoint q[4] = {c + 2.25 * f + l, c + 2.25 * f - l, c - 2.25 * f - l, c - 2.25 * f + l};
+      for (int k = 0; k < 4; ++k) line(q[k], q[(k + 1) % 4], y_lines + 0.1, 2.0);
+      line(c, c + 2.25 * f, y_lines + 0.1, 2.0);  // heading tick
+    } else {
+      circle_m(d.p_m, scene.vehicle_radius_m, y_lines + 0.1, 2.0);
+    }
+  }
+
+  // Start and goal markers.
+  colour(kGoal);
+  dot(w.goal_ground(), y_lines + 0.2, 7.0);
+  colour(kStart);
+  dot(w.start_ground(), y_lines + 0.2, 8.0);
+
+  // Collisions: crosses.
+  colour(kCollision);
+  for (const GroundPoint& c : scene.collisions_m) {
+    double x, y;
+    if (!to_px(c, y_lines + 0.2, &x, &y)) continue;
+    const double r = 9 * ss;
+    cv.segment(x - r, y - r, x + r, y + r, 3 * ss);
+    cv.segment(x - r, y + r, x + r, y - r, 3 * ss);
+  }
+
+  // Overlay: title, speed legend, scale bar.
+  cv.pixel_space();
+  colour(kText);
+  const double title_px = 4.0 * ss;
+  cv.text(kPadPx * ss, (kTitleBandPx * ss - 7 * title_px) / 2, scene.title, title_px);
+  {
+    const double lx = W - (kPadPx + 260) * ss, ly = (kTitleBandPx - 40) * ss / 2, lw = 200 * ss, lh = 12 * ss;
+    for (int k = 0; k < 100; ++k) {
+      double rgb[3];
+      speed_colour(vmax * (k + 0.5) / 100, vmax, rgb);
+      glColor3d(rgb[0], rgb[1], rgb[2]);
+      cv.rect(lx + lw * k / 100, ly, lx + lw * (k + 1) / 100 + 0.5, ly + lh);
+    }
+    colour(kText);
+    const double px = 2.0 * ss;
+    cv.text(lx, ly + lh + 4 * ss, "0", px);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f M/S", vmax);
+    cv.text(lx + lw - Canvas::text_width(buf, px), ly + lh + 4 * ss, buf, px);
+    cv.text(lx + lw + 10 * ss, ly, "SPEED", px);
+  }
+  if (opt.view == SnapshotView::kTop) {
+    // Scale bar: a round length near a sixth of the map's width, bottom left of the map.
+    const double span = (g.x_high_m - g.x_low_m) / 6;
+    const double p10 = std::pow(10, std::floor(std::log10(span)));
+    const double len_m = span >= 5 * p10 ? 5 * p10 : span >= 2 * p10 ? 2 * p10 : p10;
+    const double len_px = len_m * top.scale_px_per_m * ss;
+    const double x0 = kPadPx * ss, y0 = H - kPadPx * ss * 0.6;
+    colour(kText);
+    cv.rect(x0, y0 - 4 * ss, x0 + len_px, y0);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f M", len_m);
+    cv.text(x0 + len_px + 8 * ss, y0 - 10 * ss, buf, 2.0 * ss);
+  }
+
+  // Average ss x ss blocks into the output, flipping rows (GL's origin is the bottom left).
+  const std::vector<std::uint8_t>& px = ctx->pixels();
+  Image img;
+  img.width = opt.width;
+  img.height = opt.height;
+  img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  std::vector<int> sum(static_cast<std::size_t>(img.width) * 3);
+  for (int row = 0; row < img.height; ++row) {
+    std::fill(sum.begin(), sum.end(), 0);
+    for (int a = 0; a < ss; ++a) {
+      const std::uint8_t* src = &px[static_cast<std::size_t>(H - 1 - (row * ss + a)) * W * 4];
+      for (int col = 0; col < img.width; ++col)
+        for (int b = 0; b < ss; ++b, src += 4) {
+          sum[col * 3] += src[0];
+          sum[col * 3 + 1] += src[1];
+          sum[col * 3 + 2] += src[2];
+        }
+    }
+    std::uint8_t* dst = &img.rgb[static_cast<std::size_t>(row) * img.width * 3];
+    const int n = ss * ss;
+    for (int k = 0; k < img.width * 3; ++k) dst[k] = static_cast<std::uint8_t>((sum[k] + n / 2) / n);
+  }
+  return img;
+}
+
+void write_png(const Image& img, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(f);
+    throw std::runtime_error(path + ": PNG encoding failed");
+  }
+  png_init_io(png, f);
+  png_set_compression_level(png, 2);  // fast; snapshots are mostly flat colour
+  png_set_filter(png, 0, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int row = 0; row < img.height; ++row)
+    png_write_row(png, const_cast<png_bytep>(&img.rgb[static_cast<std::size_t>(row) * img.width * 3]));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+}
+
+Image read_png(const std::string& path) {
+  png_image pi{};
+  pi.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&pi, path.c_str())) throw std::runtime_error(path + ": not a readable PNG");
+  pi.format = PNG_FORMAT_RGB;
+  Image img;
+  img.width = static_cast<int>(pi.width);
+  img.height = static_cast<int>(pi.height);
+  img.rgb.resize(PNG_IMAGE_SIZE(pi));
+  if (!png_image_finish_read(&pi, nullptr, img.rgb.data(), 0, nullptr)) {
+    png_image_free(&pi);
+    throw std::runtime_error(path + ": PNG decoding failed");
+  }
+  return img;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,150 @@
+// Snapshots decoded and probed where the scene puts things.
+#include "test_util.hpp"
+#include "vehsim/render/snapshot.hpp"
+#include "vehsim/sim/race.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vehsim;
+
+namespace {
+
+struct Probe {
+  const Image& img;
+  const TopViewProjection& proj;
+  const std::uint8_t* at(const GroundPoint& p) const {
+    double c, r;
+    proj.to_pixel(p, &c, &r);
+    return img.pixel(static_cast<int>(std::lround(c)), static_cast<int>(std::lround(r)));
+  }
+};
+
+bool near(const std::uint8_t* px, double r, double g, double b, int tol = 40) {
+  return std::abs(px[0] - r * 255) <= tol && std::abs(px[1] - g * 255) <= tol && std::abs(px[2] - b * 255) <= tol;
+}
+
+int count_magenta(const Image& img) {
+  int n = 0;
+  for (int row = 0; row < img.height; ++row)
+    for (int col = 0; col < img.width; ++col) {
+      const std::uint8_t* p = img.pixel(col, row);
+      n += p[0] > 200 && p[1] < 60 && p[2] > 180;
+    }
+  return n;
+}
+
+SnapshotScene scene_for(const World& w, const RaceResult& r) {
+  SnapshotScene s;
+  s.world = &w;
+  s.title = "TEST";
+  s.vehicle = r.vehicle;
+  s.planned_path = r.planned_path;
+  for (const StepRecord& st : r.steps)
+    s.driven.push_back({st.t_s,
+                        {st.p_m.x(), st.p_m.z()},
+                        std::hypot(st.v_mps.x(), st.v_mps.z()),
+                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+  for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
+  return s;
+}
+
+}  // namespace
+
+class RenderTerrainA : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    world_ = new World(load_world(test::world_path("A")));
+    result_ = new RaceResult(run_drone_race(*world_, RaceOptions{}));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete world_;
+  }
+  static World* world_;
+  static RaceResult* result_;
+};
+World* RenderTerrainA::world_ = nullptr;
+RaceResult* RenderTerrainA::result_ = nullptr;
+
+TEST_F(RenderTerrainA, TopViewShowsWhatIsWhere) {
+  SnapshotOptions opt;
+  opt.width = 800;
+  opt.height = 600;
+  const Image img = render_snapshot(scene_for(*world_, *result_), opt);
+  ASSERT_EQ(img.width, 800);
+  ASSERT_EQ(img.height, 600);
+  const TopViewProjection proj = top_view_projection(*world_, 800, 600);
+  const Probe probe{img, proj};
+  EXPECT_TRUE(near(probe.at(world_->start_ground()), 0.10, 0.70, 0.20)) << "start marker";
+  EXPECT_TRUE(near(probe.at(world_->goal_ground()), 0.85, 0.10, 0.10)) << "goal marker";
+  // Centre of wall cell (0, 10) on the border, and of free cell (10, 1).
+  EXPECT_TRUE(near(probe.at(world_->grid.cell_centre(0, 10)), 0.30, 0.31, 0.35)) << "wall";
+  const std::uint8_t* ground = probe.at(world_->grid.cell_centre(10, 1) + GroundPoint(2.5, 2.5));
+  EXPECT_TRUE(near(ground, 0.80, 0.86, 0.72, 30))
+      << "ground " << int(ground[0]) << "," << int(ground[1]) << "," << int(ground[2]);
+  // A trajectory sample in the middle of the run wears its speed colour.
+  const StepRecord& mid = result_->steps[result_->steps.size() / 2];
+  double rgb[3];
+  double vmax = 1;
+  for (const StepRecord& s : result_->steps) vmax = std::max(vmax, std::hypot(s.v_mps.x(), s.v_mps.z()));
+  speed_colour(std::hypot(mid.v_mps.x(), mid.v_mps.z()), std::ceil(vmax), rgb);
+  EXPECT_TRUE(near(probe.at({mid.p_m.x(), mid.p_m.z()}), rgb[0], rgb[1], rgb[2], 60)) << "trajectory";
+  // No collisions, no collision marks.
+  EXPECT_EQ(result_->collisions, 0);
+  EXPECT_EQ(count_magenta(img), 0);
+}
+
+TEST_F(RenderTerrainA, CollisionsAreMarked) {
+  SnapshotScene s = scene_for(*world_, *result_);
+  s.collisions_m.push_back(world_->grid.cell_centre(10, 1));
+  SnapshotOptions opt;
+  opt.width = 800;
+  opt.height = 600;
+  EXPECT_GT(count_magenta(render_snapshot(s, opt)), 50);
+}
+
+TEST_F(RenderTerrainA, StableAcrossRunsAndThroughPng) {
+  SnapshotOptions opt;
+  opt.width = 640;
+  opt.height = 480;
+  const Image a = render_snapshot(scene_for(*world_, *result_), opt);
+  const Image b = render_snapshot(scene_for(*world_, *result_), opt);
+  EXPECT_EQ(a.rgb, b.rgb);
+  const auto dir = test::scratch_dir("render");
+  const std::string path = (dir / "a.png").string();
+  write_png(a, path);
+  const Image c = read_png(path);
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_EQ(c.rgb, a.rgb);
+}
+
+TEST_F(RenderTerrainA, ObliqueViewRendersTheScene) {
+  SnapshotOptions opt;
+  opt.width = 640;
+  opt.height = 480;
+  opt.view = SnapshotView::kOblique;
+  const Image img = render_snapshot(scene_for(*world_, *result_), opt);
+  // Walls and ground both visible: many wall-grey and many ground-green pixels.
+  int wall = 0, ground = 0;
+  for (int row = 0; row < img.height; ++row)
+    for (int col = 0; col < img.width; ++col) {
+      const std::uint8_t* p = img.pixel(col, row);
+      wall += near(p, 0.30, 0.31, 0.35, 25);
+      ground += near(p, 0.80, 0.86, 0.72, 25);
+    }
+  EXPECT_GT(wall, 10000);
+  EXPECT_GT(ground, 10000);
+}
+
+TEST(Render, RejectsBadSizes) {
+  const World w = load_world(test::world_path("C"));
+  SnapshotScene s;
+  s.world = &w;
+  SnapshotOptions opt;
+  opt.width = 10;
+  EXPECT_THROW(render_snapshot(s, opt), std::invalid_argument);
+  EXPECT_THROW(read_png("/nonexistent.png"), std::runtime_error);
+}
