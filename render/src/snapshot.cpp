@@ -371,10 +371,14 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
   // Overlay: title, speed legend, scale bar.
   cv.pixel_space();
   colour(kText);
-  const double title_px = 4.0 * ss;
+  // Title font and legend scale with the frame (4 px per font pixel at 1600 wide, at least 2).
+  const double unit = std::clamp(opt.width / 400.0, 2.0, 4.0);
+  const double title_px = unit * ss;
   cv.text(kPadPx * ss, (kTitleBandPx * ss - 7 * title_px) / 2, scene.title, title_px);
   {
-    const double lx = W - (kPadPx + 260) * ss, ly = (kTitleBandPx - 40) * ss / 2, lw = 200 * ss, lh = 12 * ss;
+    // Speed legend at the bottom right, clear of the title.
+    const double px = unit / 2 * ss, lw = 50 * unit * ss, lh = 3 * unit * ss;
+    const double lx = W - kPadPx * ss - lw - Canvas::text_width("SPEED ", px), ly = H - kPadPx * ss * 0.6 - lh;
     for (int k = 0; k < 100; ++k) {
       double rgb[3];
       speed_colour(vmax * (k + 0.5) / 100, vmax, rgb);
@@ -382,12 +386,12 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
       cv.rect(lx + lw * k / 100, ly, lx + lw * (k + 1) / 100 + 0.5, ly + lh);
     }
     colour(kText);
-    const double px = 2.0 * ss;
-    cv.text(lx, ly + lh + 4 * ss, "0", px);
+    const double label_y = ly - 9 * px;
+    cv.text(lx, label_y, "0", px);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.0f M/S", vmax);
-    cv.text(lx + lw - Canvas::text_width(buf, px), ly + lh + 4 * ss, buf, px);
-    cv.text(lx + lw + 10 * ss, ly, "SPEED", px);
+    cv.text(lx + lw - Canvas::text_width(buf, px), label_y, buf, px);
+    cv.text(lx + lw + 6 * px, ly, "SPEED", px);
   }
   if (opt.view == SnapshotView::kTop) {
     // Scale bar: a round length near a sixth of the map's width, bottom left of the map.
