@@ -1,6 +1,7 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
-// Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage.
+// Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
+#include "regression.hpp"
 #include "vehsim/render/snapshot.hpp"
 #include "vehsim/sim/course_reference.hpp"
 #include "vehsim/sim/race.hpp"
@@ -28,6 +29,7 @@ using namespace vehsim;
 constexpr int kExitFinished = 0;
 constexpr int kExitUsage = 2;
 constexpr int kExitNotFinished = 3;
+constexpr int kExitRegression = 4;
 
 struct PictureOptions {
   std::string view = "top";
@@ -202,13 +204,14 @@ void print_leaderboard(const std::string& vehicle, const std::vector<RaceResult>
   std::printf("%-10s %8.2f %6s %10s\n", "total", total, "", std::isnan(total_course) ? "-" : fmt(total_course).c_str());
 }
 
-int cmd_race(const std::string& dir, const CommonOptions& c, const std::string& png_dir, const PictureOptions& pic) {
-  if (!png_dir.empty()) {
-    pic.parsed();
-    std::error_code mk;
-    std::filesystem::create_directories(png_dir, mk);
-    if (mk) throw InputError(png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
-  }
+struct RaceSelection {
+  std::string worlds_dir, png_dir, check, write_baseline;
+  std::vector<std::string> only;  ///< world names; empty: all
+  std::vector<std::uint64_t> seeds;
+  double tolerance = -1;  ///< < 0: the baseline's
+};
+
+std::vector<std::string> terrain_files(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
@@ -216,25 +219,93 @@ int cmd_race(const std::string& dir, const CommonOptions& c, const std::string& 
   if (ec) throw InputError(dir, "--worlds", "cannot read directory (" + ec.message() + ")");
   if (files.empty()) throw InputError(dir, "--worlds", "no .json terrains in this directory");
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// `race --check`: runs what the baseline holds (within --vehicle and --only) and compares.
+int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
+  const Baseline base = read_baseline(sel.check);
+  const double tol = sel.tolerance >= 0 ? sel.tolerance : base.tolerance;
+  std::printf("%-10s %-6s %5s %9s %9s %8s  %s\n", "world", "vehicle", "seed", "old_s", "new_s", "delta", "verdict");
+  int regressions = 0, compared = 0;
+  for (const BaselineRun& old_run : base.runs) {
+    if (!c.vehicle.empty() && old_run.vehicle != c.vehicle) continue;
+    if (!sel.only.empty() && std::find(sel.only.begin(), sel.only.end(), old_run.world) == sel.only.end()) continue;
+    const std::string file = sel.worlds_dir + "/" + old_run.world + ".json";
+    std::cerr << "checking " << old_run.vehicle << " on " << file << " seed " << old_run.seed << "\n";
+    CommonOptions one = c;
+    one.seed = old_run.seed;
+    const BaselineRun now = baseline_run(race(load_world(file), old_run.vehicle, one));
+    const Comparison cmp = compare_run(old_run, now, tol);
+    const double delta = old_run.race_time_s > 0 ? (now.race_time_s / old_run.race_time_s - 1) * 100 : 0.0;
+    std::printf("%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(), old_run.vehicle.c_str(),
+                static_cast<unsigned long long>(old_run.seed), old_run.race_time_s, now.race_time_s, delta,
+                cmp.verdict.c_str());
+    regressions += cmp.regression;
+    ++compared;
+  }
+  if (compared == 0) throw InputError(sel.check, "runs", "no baseline run matches --vehicle/--only");
+  std::printf("%d of %d runs regressed (tolerance %.1f%%)\n", regressions, compared, tol * 100);
+  if (regressions > 0)
+    std::fprintf(stderr, "vehsim: %d lap-time regression(s) against %s; see the table above\n", regressions,
+                 sel.check.c_str());
+  return regressions > 0 ? kExitRegression : kExitFinished;
+}
+
+int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOptions& pic) {
+  if (!sel.check.empty()) return check_baseline(sel, c);
+  if (!sel.png_dir.empty()) {
+    pic.parsed();
+    std::error_code mk;
+    std::filesystem::create_directories(sel.png_dir, mk);
+    if (mk) throw InputError(sel.png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
+  }
+  std::vector<std::string> files = terrain_files(sel.worlds_dir);
+  if (!sel.only.empty())
+    files.erase(std::remove_if(files.begin(), files.end(),
+                               [&](const std::string& f) {
+                                 const std::string n = std::filesystem::path(f).stem().string();
+                                 return std::find(sel.only.begin(), sel.only.end(), n) == sel.only.end();
+                               }),
+                files.end());
+  if (files.empty()) throw InputError(sel.worlds_dir, "--only", "no terrain of that name in this directory");
 
   const std::vector<std::string> vehicles =
       c.vehicle.empty() ? std::vector<std::string>{"drone", "car"} : std::vector<std::string>{c.vehicle};
   nlohmann::json all = nlohmann::json::array();
   bool all_finished = true;
+  Baseline baseline;
+  if (sel.tolerance >= 0) baseline.tolerance = sel.tolerance;
   for (const std::string& vehicle : vehicles) {
+    // The car's planner draws no random numbers: one seed says all there is to say about it.
+    std::vector<std::uint64_t> seeds{c.seed};
+    if (!sel.write_baseline.empty())
+      seeds = !sel.seeds.empty()   ? sel.seeds
+              : vehicle == "drone" ? std::vector<std::uint64_t>{1, 2, 3}
+                                   : std::vector<std::uint64_t>{1};
     std::vector<RaceResult> results;
     for (const std::string& f : files) {
-      std::cerr << "racing " << vehicle << " on " << f << "\n";
       const World w = load_world(f);
-      results.push_back(race(w, vehicle, c));
-      all_finished = all_finished && results.back().finished;
-      if (!png_dir.empty()) write_snapshot(w, results.back(), png_dir + "/" + w.name + "_" + vehicle + ".png", pic);
-      all.push_back(summary_json(results.back()));
+      for (std::uint64_t seed : seeds) {
+        std::cerr << "racing " << vehicle << " on " << f << " seed " << seed << "\n";
+        CommonOptions one = c;
+        one.seed = seed;
+        RaceResult r = race(w, vehicle, one);
+        all_finished = all_finished && r.finished;
+        all.push_back(summary_json(r));
+        baseline.runs.push_back(baseline_run(r));
+        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + vehicle + ".png", pic);
+        if (seed == seeds.front()) results.push_back(std::move(r));
+      }
     }
     if (!c.json) {
       if (vehicle != vehicles.front()) std::printf("\n");
-      print_leaderboard(vehicle, results, c.seed);
+      print_leaderboard(vehicle, results, seeds.front());
     }
+  }
+  if (!sel.write_baseline.empty()) {
+    write_baseline(baseline, sel.write_baseline);
+    std::cerr << "wrote " << baseline.runs.size() << " runs to " << sel.write_baseline << "\n";
   }
   if (c.json) std::cout << all.dump() << "\n";
   return all_finished ? kExitFinished : kExitNotFinished;
@@ -296,12 +367,19 @@ int main(int argc, char** argv) {
   run->add_option("--png", run_png, "Write a snapshot of the run to this PNG file");
   add_picture(run, run_pic);
 
-  std::string worlds_dir = VEHSIM_WORLDS_DIR;
+  RaceSelection sel;
+  sel.worlds_dir = VEHSIM_WORLDS_DIR;
   CLI::App* race_cmd = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
   add_common(race_cmd, race_opt);
-  race_cmd->add_option("--worlds", worlds_dir, "Directory of course terrains")->capture_default_str();
-  std::string png_dir;
-  race_cmd->add_option("--png-dir", png_dir, "Write one snapshot per terrain and vehicle here");
+  race_cmd->add_option("--worlds", sel.worlds_dir, "Directory of course terrains")->capture_default_str();
+  race_cmd->add_option("--only", sel.only, "Race only these terrains (file names without .json)");
+  race_cmd->add_option("--png-dir", sel.png_dir, "Write one snapshot per terrain and vehicle here");
+  race_cmd->add_option("--check", sel.check,
+                       "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
+  race_cmd->add_option("--write-baseline", sel.write_baseline, "Record a lap-time baseline to this file");
+  race_cmd->add_option("--seeds", sel.seeds, "Seeds to record with --write-baseline (default: drone 1 2 3, car 1)");
+  race_cmd->add_option("--tolerance", sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")
+      ->check(CLI::Range(0.0, 10.0));
   add_picture(race_cmd, race_pic);
 
   CLI::App* render_cmd = app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to PNG");
@@ -334,7 +412,7 @@ int main(int argc, char** argv) {
       rov.movingai_cell_size_m = cell_size;
       return cmd_render(render_world, rov, render_csv, render_plan, render_png, render_vehicle, render_pic);
     }
-    return cmd_race(worlds_dir, race_opt, png_dir, race_pic);
+    return cmd_race(sel, race_opt, race_pic);
   } catch (const InputError& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";
     return kExitUsage;

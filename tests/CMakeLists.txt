@@ -36,3 +36,14 @@ vehsim_test(test_hybrid_a_star test_hybrid_a_star.cpp)
 vehsim_test(test_car test_car.cpp)
 vehsim_test(test_render test_render.cpp)
 target_link_libraries(test_render PRIVATE vehsim_render)
+
+# Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
+# baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.
+set(VEHSIM_BASELINE "${CMAKE_CURRENT_SOURCE_DIR}/regression/laptimes.json")
+foreach(world A B C D E)
+  foreach(vehicle drone car)
+    add_test(NAME regression.terrain${world}.${vehicle}
+             COMMAND vehsim race --vehicle ${vehicle} --only terrain${world} --check ${VEHSIM_BASELINE})
+    set_tests_properties(regression.terrain${world}.${vehicle} PROPERTIES LABELS regression TIMEOUT 300)
+  endforeach()
+endforeach()

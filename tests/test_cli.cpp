@@ -166,3 +166,33 @@ TEST(Cli, SnapshotsFromRunAndFromSavedFiles) {
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("/nonexistent.csv: field 'file'"), std::string::npos) << missing.err;
 }
+
+TEST(Cli, BaselineCheckFlagsSlowerRunsAndPassesFasterOnes) {
+  const auto dir = vehsim::test::scratch_dir("cli_baseline");
+  const std::string base = (dir / "base.json").string();
+  ASSERT_EQ(run_vehsim("race --vehicle drone --only terrainC --write-baseline " + base + " --seeds 1").status, 0);
+  auto doc = nlohmann::json::parse(vehsim::test::read_file(base));
+  ASSERT_EQ(doc["runs"].size(), 1u);
+  const double t = doc["runs"][0]["race_time_s"].get<double>();
+  auto check = [&](double old_time, const std::string& hash) {
+    doc["runs"][0]["race_time_s"] = old_time;
+    if (!hash.empty()) doc["runs"][0]["trajectory_hash"] = hash;
+    std::ofstream(base) << doc.dump();
+    return run_vehsim("race --check " + base);
+  };
+  const CliRun same = check(t, "");
+  EXPECT_EQ(same.status, 0) << same.out;
+  EXPECT_NE(same.out.find(" ok"), std::string::npos) << same.out;
+  const CliRun slower = check(t / 1.02, "");  // the baseline was 2% faster: we regressed
+  EXPECT_EQ(slower.status, 4) << slower.out;
+  EXPECT_NE(slower.out.find("SLOWER"), std::string::npos) << slower.out;
+  EXPECT_NE(slower.err.find("regression"), std::string::npos) << slower.err;
+  const CliRun within = check(t / 1.005, "");  // within the 1% tolerance
+  EXPECT_EQ(within.status, 0) << within.out;
+  const CliRun faster = check(t * 1.1, "");
+  EXPECT_EQ(faster.status, 0);
+  EXPECT_NE(faster.out.find("faster"), std::string::npos) << faster.out;
+  const CliRun other = check(t, "0000000000000000");
+  EXPECT_EQ(other.status, 0);
+  EXPECT_NE(other.out.find("note: same time, different trajectory"), std::string::npos) << other.out;
+}

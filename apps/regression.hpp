@@ -1,0 +1,40 @@
+// Lap-time baselines: what `vehsim race --write-baseline` records and `--check` compares.
+#pragma once
+
+#include "vehsim/sim/race.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vehsim {
+
+struct BaselineRun {
+  std::string world, vehicle;
+  std::uint64_t seed = 1;
+  bool finished = false;
+  double race_time_s = 0;
+  int collisions = 0;
+  double path_length_m = 0;
+  std::string trajectory_hash;
+};
+
+struct Baseline {
+  double tolerance = 0.01;  ///< a run slower than its baseline by more than this share regresses
+  std::vector<BaselineRun> runs;
+};
+
+Baseline read_baseline(const std::string& path);
+void write_baseline(const Baseline& b, const std::string& path);
+BaselineRun baseline_run(const RaceResult& r);
+
+struct Comparison {
+  bool regression = false;
+  std::string verdict;  ///< "ok", "faster", "SLOWER", "DNF", "COLLIDED", plus notes
+};
+
+/// Compares a new run with its baseline. Slower by more than `tolerance`, not finishing or any
+/// collision is a regression; faster passes; the same time with another trajectory is a note.
+Comparison compare_run(const BaselineRun& old_run, const BaselineRun& new_run, double tolerance);
+
+}  // namespace vehsim
