@@ -1,3 +1,3 @@
 add_executable(vehsim vehsim.cpp regression.cpp)
-target_link_libraries(vehsim PRIVATE vehsim_sim vehsim_render CLI11::CLI11)
+target_link_libraries(vehsim PRIVATE vehsim_sim vehsim_race_snapshot CLI11::CLI11)
 target_compile_definitions(vehsim PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")

@@ -2,7 +2,7 @@
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
 #include "regression.hpp"
-#include "vehsim/render/snapshot.hpp"
+#include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/course_reference.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -50,31 +50,8 @@ void add_picture(CLI::App* cmd, PictureOptions& p) {
   cmd->add_option("--size", p.size, "Snapshot size WxH in pixels")->capture_default_str();
 }
 
-std::string title_of(const RaceResult& r) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.vehicle.c_str(),
-                r.finished ? "FINISHED IN" : "DID NOT FINISH,", r.race_time_s, r.collisions);
-  return buf;
-}
-
-SnapshotScene scene_of(const World& w, const RaceResult& r) {
-  SnapshotScene s;
-  s.world = &w;
-  s.title = title_of(r);
-  s.vehicle = r.vehicle;
-  s.goal_radius_m = w.goal_tolerance_m;
-  s.planned_path = r.planned_path;
-  for (const StepRecord& st : r.steps)
-    s.driven.push_back({st.t_s,
-                        {st.p_m.x(), st.p_m.z()},
-                        std::hypot(st.v_mps.x(), st.v_mps.z()),
-                        std::atan2(st.v_mps.z(), st.v_mps.x())});
-  for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
-  return s;
-}
-
 void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p) {
-  write_png(render_snapshot(scene_of(w, r), p.parsed()), png);
+  write_png(render_snapshot(race_scene(w, r), p.parsed()), png);
 }
 
 /// A trajectory.csv written by `run --out`, as a scene's driven samples and collision points.

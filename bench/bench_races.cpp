@@ -1,7 +1,7 @@
 // Planning time per terrain and simulation speed of the drone and car races.
 //   build/bin/vehsim_bench                      all benchmarks
 //   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
-#include "vehsim/render/snapshot.hpp"
+#include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/sim/race.hpp"
 
@@ -124,15 +124,7 @@ void BM_CarSim(benchmark::State& state) {
 void BM_Snapshot(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   const RaceResult r = run_drone_race(w, RaceOptions{});
-  SnapshotScene s;
-  s.world = &w;
-  s.title = "BENCHMARK";
-  s.planned_path = r.planned_path;
-  for (const StepRecord& st : r.steps)
-    s.driven.push_back({st.t_s,
-                        {st.p_m.x(), st.p_m.z()},
-                        std::hypot(st.v_mps.x(), st.v_mps.z()),
-                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+  const SnapshotScene s = race_scene(w, r);
   const std::string path = (std::filesystem::temp_directory_path() / "vehsim_bench_snapshot.png").string();
   SnapshotOptions opt;
   opt.view = state.range(1) ? SnapshotView::kOblique : SnapshotView::kTop;

@@ -35,7 +35,7 @@ endif()
 vehsim_test(test_hybrid_a_star test_hybrid_a_star.cpp)
 vehsim_test(test_car test_car.cpp)
 vehsim_test(test_render test_render.cpp)
-target_link_libraries(test_render PRIVATE vehsim_render)
+target_link_libraries(test_render PRIVATE vehsim_race_snapshot)
 
 # Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
 # baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.

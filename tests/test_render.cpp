@@ -1,6 +1,6 @@
 // Snapshots decoded and probed where the scene puts things.
 #include "test_util.hpp"
-#include "vehsim/render/snapshot.hpp"
+#include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/race.hpp"
 
 #include <gtest/gtest.h>
@@ -35,20 +35,7 @@ int count_magenta(const Image& img) {
   return n;
 }
 
-SnapshotScene scene_for(const World& w, const RaceResult& r) {
-  SnapshotScene s;
-  s.world = &w;
-  s.title = "TEST";
-  s.vehicle = r.vehicle;
-  s.planned_path = r.planned_path;
-  for (const StepRecord& st : r.steps)
-    s.driven.push_back({st.t_s,
-                        {st.p_m.x(), st.p_m.z()},
-                        std::hypot(st.v_mps.x(), st.v_mps.z()),
-                        std::atan2(st.v_mps.z(), st.v_mps.x())});
-  for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
-  return s;
-}
+SnapshotScene scene_for(const World& w, const RaceResult& r) { return race_scene(w, r); }
 
 }  // namespace
 

@@ -246,20 +246,7 @@ RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOption
         if (turn > 1e-3) min_radius_m = std::min(min_radius_m, arc / turn);
       }
     }
-    StepRecord rec;
-    rec.t_s = PhysicsWorld::time_after(k);
-    rec.p_m = car.origin_m();
-    rec.v_mps = car.velocity_mps();
-    rec.a_mps2 = (rec.v_mps - v_before) / dt;
-    rec.collisions = res.collisions;
-    res.steps.push_back(rec);
-    res.max_speed_mps = std::max(res.max_speed_mps, rec.v_mps.norm());
-    res.max_accel_mps2 = std::max(res.max_accel_mps2, rec.a_mps2.norm());
-    if ((rec.p_m - w.goal_m).norm() < w.goal_tolerance_m) {
-      res.finished = true;
-      res.race_time_s = rec.t_s;
-      break;
-    }
+    if (record_step(res, w, k, car.origin_m(), car.velocity_mps(), v_before)) break;
   }
   if (!res.finished) res.race_time_s = opt.give_up_s;
   res.min_turn_radius_m = std::isfinite(min_radius_m) ? min_radius_m : 0.0;

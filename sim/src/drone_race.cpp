@@ -181,6 +181,24 @@ DronePlan plan_drone(const World& w, const DroneParams& drone, const RaceOptions
   return plan;
 }
 
+bool record_step(RaceResult& res, const World& w, long k, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                 const Eigen::Vector3d& v_before) {
+  StepRecord rec;
+  rec.t_s = PhysicsWorld::time_after(k);
+  rec.p_m = p;
+  rec.v_mps = v;
+  rec.a_mps2 = (v - v_before) / PhysicsWorld::kStepS;
+  rec.collisions = res.collisions;
+  res.steps.push_back(rec);
+  res.max_speed_mps = std::max(res.max_speed_mps, v.norm());
+  res.max_accel_mps2 = std::max(res.max_accel_mps2, rec.a_mps2.norm());
+  if ((p - w.goal_m).norm() < w.goal_tolerance_m) {
+    res.finished = true;
+    res.race_time_s = rec.t_s;
+  }
+  return res.finished;
+}
+
 std::string hash_steps(const std::vector<StepRecord>& steps) {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](double v) {
@@ -238,20 +256,7 @@ RaceResult fly_drone(const World& w, const DronePlan& plan, const RaceOptions& o
       if (opt.collision_penalty) body.apply_collision_penalty();
     }
     touching = now;
-    StepRecord rec;
-    rec.t_s = PhysicsWorld::time_after(k);
-    rec.p_m = body.position_m();
-    rec.v_mps = body.velocity_mps();
-    rec.a_mps2 = (rec.v_mps - v_before) / dt;
-    rec.collisions = res.collisions;
-    res.steps.push_back(rec);
-    res.max_speed_mps = std::max(res.max_speed_mps, rec.v_mps.norm());
-    res.max_accel_mps2 = std::max(res.max_accel_mps2, rec.a_mps2.norm());
-    if ((rec.p_m - w.goal_m).norm() < w.goal_tolerance_m) {
-      res.finished = true;
-      res.race_time_s = rec.t_s;
-      break;
-    }
+    if (record_step(res, w, k, body.position_m(), body.velocity_mps(), v_before)) break;
   }
   if (!res.finished) res.race_time_s = opt.give_up_s;
   res.trajectory_hash = hash_steps(res.steps);

@@ -94,6 +94,11 @@ RaceResult drive_car(const World& world, const CarPlan& plan, const RaceOptions&
 /// Checks the input, plans and drives. Throws InputError when the race cannot be run.
 RaceResult run_car_race(const World& world, const RaceOptions& options);
 
+/// Appends physics step k (position, velocity, the velocity before the step) to `r`, updates
+/// its maxima, and marks it finished when the 3D goal tolerance is reached; returns that.
+bool record_step(RaceResult& r, const World& world, long k, const Eigen::Vector3d& p_m, const Eigen::Vector3d& v_mps,
+                 const Eigen::Vector3d& v_before_mps);
+
 /// FNV-1a 64-bit hash of the recorded steps, as 16 hex digits.
 std::string hash_steps(const std::vector<StepRecord>& steps);
 

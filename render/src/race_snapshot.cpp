@@ -1,0 +1,27 @@
+#include "vehsim/render/race_snapshot.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace vehsim {
+
+SnapshotScene race_scene(const World& w, const RaceResult& r) {
+  SnapshotScene s;
+  s.world = &w;
+  char title[160];
+  std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.vehicle.c_str(),
+                r.finished ? "FINISHED IN" : "DID NOT FINISH,", r.race_time_s, r.collisions);
+  s.title = title;
+  s.vehicle = r.vehicle;
+  s.goal_radius_m = w.goal_tolerance_m;
+  s.planned_path = r.planned_path;
+  for (const StepRecord& st : r.steps)
+    s.driven.push_back({st.t_s,
+                        {st.p_m.x(), st.p_m.z()},
+                        std::hypot(st.v_mps.x(), st.v_mps.z()),
+                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+  for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
+  return s;
+}
+
+}  // namespace vehsim
