@@ -150,19 +150,49 @@ double max_speed(const SnapshotScene& s) {
   return std::ceil(v);
 }
 
-/// World (x, z, y) to pixels of the oblique view: a simple perspective camera.
+/// Perspective camera of the oblique view, as OpenGL matrices. A ground point (x, z) at height y
+/// goes to GL's (x, y, -z), so that the picture is not the mirror image of the top view.
 struct ObliqueCamera {
-  Eigen::Vector3d eye, fwd, right, up;
-  double focal_px, cx, cy;
-  bool project(const Eigen::Vector3d& p, double* px, double* py) const {
-    const Eigen::Vector3d d = p - eye;
-    const double z = d.dot(fwd);
-    if (z < 1e-3) return false;
-    *px = cx + focal_px * d.dot(right) / z;
-    *py = cy - focal_px * d.dot(up) / z;
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity(), proj = Eigen::Matrix4d::Identity();
+  double width = 1, height = 1, metres_per_px = 1;
+  static Eigen::Vector3d gl(const GroundPoint& p, double y) { return {p.x(), y, -p.y()}; }
+  void load() const {
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(proj.data());
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(view.data());
+  }
+  /// Frame pixel (x right, y down) of a ground point at height y; false behind the camera.
+  bool project(const GroundPoint& p, double y, double* px, double* py) const {
+    const Eigen::Vector4d c = proj * view * gl(p, y).homogeneous();
+    if (c.w() <= 1e-9) return false;
+    *px = (c.x() / c.w() + 1) / 2 * width;
+    *py = (1 - (c.y() / c.w() + 1) / 2) * height;
     return true;
   }
 };
+
+ObliqueCamera oblique_camera(const World& w, int W, int H, double title_px) {
+  const TerrainGrid& g = w.grid;
+  const double span = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
+  const Eigen::Vector3d centre = ObliqueCamera::gl({0.5 * (g.x_low_m + g.x_high_m), 0.5 * (g.z_low_m + g.z_high_m)}, 0);
+  const Eigen::Vector3d eye = ObliqueCamera::gl(
+      {0.5 * (g.x_low_m + g.x_high_m) - 0.35 * span, 0.5 * (g.z_low_m + g.z_high_m) - 0.95 * span}, 0.75 * span);
+  const Eigen::Vector3d f = (centre - eye).normalized(), s = f.cross(Eigen::Vector3d::UnitY()).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  ObliqueCamera cam;
+  cam.view << s.x(), s.y(), s.z(), -s.dot(eye), u.x(), u.y(), u.z(), -u.dot(eye), -f.x(), -f.y(), -f.z(), f.dot(eye), 0,
+      0, 0, 1;
+  const double focal = 1.05 * std::min(W, H), cx = W / 2.0, cy = (title_px + H) / 2.0;
+  const double n = 0.05 * span, fa = 5 * span;
+  const double l = -n * cx / focal, r = n * (W - cx) / focal, t = n * cy / focal, b = -n * (H - cy) / focal;
+  cam.proj << 2 * n / (r - l), 0, (r + l) / (r - l), 0, 0, 2 * n / (t - b), (t + b) / (t - b), 0, 0, 0,
+      -(fa + n) / (fa - n), -2 * fa * n / (fa - n), 0, 0, -1, 0;
+  cam.width = W;
+  cam.height = H;
+  cam.metres_per_px = (centre - eye).norm() / focal;
+  return cam;
+}
 
 }  // namespace
 
@@ -203,43 +233,60 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
   // One mapping from the ground plane (and height) to frame pixels, per view.
   const TopViewProjection top = top_view_projection(w, opt.width, opt.height);
   const TerrainGrid& g = w.grid;
-  ObliqueCamera cam;
-  if (opt.view == SnapshotView::kOblique) {
-    const double wm = g.x_high_m - g.x_low_m, hm = g.z_high_m - g.z_low_m;
-    const Eigen::Vector3d centre(0.5 * (g.x_low_m + g.x_high_m), 0, 0.5 * (g.z_low_m + g.z_high_m));
-    const double span = std::max(wm, hm);
-    cam.eye = centre + Eigen::Vector3d(-0.35 * span, 0.75 * span, -0.95 * span);  // (x, y up, z)
-    cam.fwd = (centre - cam.eye).normalized();
-    cam.right = cam.fwd.cross(Eigen::Vector3d(0, 1, 0)).normalized() * -1.0;
-    cam.up = cam.right.cross(cam.fwd).normalized() * -1.0;
-    cam.focal_px = 1.05 * std::min(W, H);
-    cam.cx = W / 2.0;
-    cam.cy = (kTitleBandPx * ss + H) / 2.0;
+  const bool oblique = opt.view == SnapshotView::kOblique;
+  const ObliqueCamera cam = oblique_camera(w, W, H, kTitleBandPx * ss);
+  if (oblique) {
+    cam.load();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
   }
+  // Ground-plane drawing: pixels in the top view, depth-tested 3D in the oblique view (widths
+  // in pixels become metres at the scene's centre).
   auto to_px = [&](const GroundPoint& p, double y_m, double* px, double* py) {
-    if (opt.view == SnapshotView::kTop) {
-      top.to_pixel(p, px, py);
-      *px *= ss;
-      *py *= ss;
-      return true;
-    }
-    // Oblique world frame: camera uses (x, y, z) with y up; ground point (x, z).
-    return cam.project({p.x(), y_m, p.y()}, px, py);
+    if (oblique) return cam.project(p, y_m, px, py);
+    top.to_pixel(p, px, py);
+    *px *= ss;
+    *py *= ss;
+    return true;
+  };
+  auto vertex = [&](const GroundPoint& p, double y) {
+    const Eigen::Vector3d v = ObliqueCamera::gl(p, y);
+    glVertex3d(v.x(), v.y(), v.z());
   };
   auto quad = [&](const GroundPoint& a, const GroundPoint& b, const GroundPoint& c, const GroundPoint& d, double y) {
-    double x[4], yy[4];
-    const GroundPoint* q[4] = {&a, &b, &c, &d};
-    for (int k = 0; k < 4; ++k)
-      if (!to_px(*q[k], y, &x[k], &yy[k])) return;
     glBegin(GL_QUADS);
-    for (int k = 0; k < 4; ++k) glVertex2d(x[k], yy[k]);
+    for (const GroundPoint* q : {&a, &b, &c, &d}) {
+      if (oblique) {
+        vertex(*q, y);
+      } else {
+        double x = 0, yy = 0;
+        to_px(*q, y, &x, &yy);
+        glVertex2d(x, yy);
+      }
+    }
     glEnd();
   };
   auto line = [&](const GroundPoint& a, const GroundPoint& b, double y, double width_px) {
+    if (oblique) {
+      const GroundPoint d = b - a;
+      if (d.norm() <= 0) return;
+      const GroundPoint n = GroundPoint(-d.y(), d.x()).normalized() * (width_px * ss * cam.metres_per_px / 2);
+      quad(a + n, b + n, b - n, a - n, y);
+      return;
+    }
     double x0, y0, x1, y1;
     if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv.segment(x0, y0, x1, y1, width_px * ss);
   };
   auto dot = [&](const GroundPoint& p, double y, double r_px) {
+    if (oblique) {
+      const double r = r_px * ss * cam.metres_per_px;
+      glBegin(GL_TRIANGLE_FAN);
+      vertex(p, y);
+      for (int k = 0; k <= 48; ++k)
+        vertex(p + r * GroundPoint(std::cos(2 * M_PI * k / 48), std::sin(2 * M_PI * k / 48)), y);
+      glEnd();
+      return;
+    }
     double x, yy;
     if (to_px(p, y, &x, &yy)) cv.disc(x, yy, r_px * ss);
   };
@@ -279,41 +326,26 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
       line({g.x_low_m, z}, {g.x_high_m, z}, 0.01, 1.0);
   }
 
-  // Walls: tops in the top view; lit side faces and tops in the oblique view.
+  // Walls: tops in the top view; boxes with lit sides in the oblique view.
   for (const Box2& b : w.walls) {
     const GroundPoint c0 = b.min_m, c2 = b.max_m, c1(c2.x(), c0.y()), c3(c0.x(), c2.y());
-    if (opt.view == SnapshotView::kOblique) {
-      const double top_y = 0.5 * w.wall_height_m;
+    const double top_y = oblique ? 0.5 * w.wall_height_m : 0.0;
+    if (oblique) {
       const GroundPoint corners[4] = {c0, c1, c2, c3};
       const double shade[4] = {0.75, 1.0, 0.85, 0.6};  // faces -z, +x, +z, -x
       for (int k = 0; k < 4; ++k) {
         const GroundPoint &p = corners[k], &q = corners[(k + 1) % 4];
-        double x[4], y[4];
-        if (!cam.project({p.x(), 0, p.y()}, &x[0], &y[0]) || !cam.project({q.x(), 0, q.y()}, &x[1], &y[1]) ||
-            !cam.project({q.x(), top_y, q.y()}, &x[2], &y[2]) || !cam.project({p.x(), top_y, p.y()}, &x[3], &y[3]))
-          continue;
         colour(kWall, shade[k] * 1.3);
         glBegin(GL_QUADS);
-        for (int m = 0; m < 4; ++m) glVertex2d(x[m], y[m]);
+        vertex(p, 0);
+        vertex(q, 0);
+        vertex(q, top_y);
+        vertex(p, top_y);
         glEnd();
       }
     }
     colour(kWall);
-    quad(c0, c1, c2, c3, opt.view == SnapshotView::kOblique ? 0.5 * w.wall_height_m : 0.0);
-  }
-  if (opt.view == SnapshotView::kOblique) {
-    // Painter's order is not exact for boxes; redraw the tops nearest the camera last.
-    std::vector<const Box2*> order;
-    for (const Box2& b : w.walls) order.push_back(&b);
-    std::sort(order.begin(), order.end(), [&](const Box2* a, const Box2* b) {
-      const auto d = [&](const Box2* x) {
-        return (Eigen::Vector3d(x->centre().x(), 0, x->centre().y()) - cam.eye).norm();
-      };
-      return d(a) > d(b);
-    });
-    colour(kWall);
-    for (const Box2* b : order)
-      quad(b->min_m, {b->max_m.x(), b->min_m.y()}, b->max_m, {b->min_m.x(), b->max_m.y()}, 0.5 * w.wall_height_m);
+    quad(c0, c1, c2, c3, top_y);
   }
 
   const double y_lines = 0.2;  // lines float just above the ground in the oblique view
@@ -358,7 +390,8 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
   colour(kStart);
   dot(w.start_ground(), y_lines + 0.2, 8.0);
 
-  // Collisions: crosses.
+  // Collisions: crosses, in pixels on top of everything.
+  cv.pixel_space();
   colour(kCollision);
   for (const GroundPoint& c : scene.collisions_m) {
     double x, y;
