@@ -2,3 +2,12 @@ add_executable(vehsim_bench bench_races.cpp)
 target_link_libraries(vehsim_bench PRIVATE vehsim_sim vehsim_race_snapshot benchmark::benchmark)
 target_compile_definitions(vehsim_bench PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 
+
+# Rivals from OMPL (Debian libompl-dev), where it is installed.
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  add_executable(vehsim_bench_ompl bench_ompl.cpp)
+  target_include_directories(vehsim_bench_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(vehsim_bench_ompl PRIVATE vehsim_sim ${OMPL_LIBRARIES})
+  target_compile_definitions(vehsim_bench_ompl PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
+endif()

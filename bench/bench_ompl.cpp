@@ -1,0 +1,251 @@
+// Our informed RRT* beside OMPL's RRTstar, InformedRRTstar and BITstar on the course terrains:
+// the same exact clearance checker (wrapped as an OMPL StateValidityChecker and MotionValidator),
+// the same start and goal region. Prints a Markdown table with, per planner and terrain (median
+// over seeds): the time until its path is within 5% of the exact shortest path (course.md), and
+// the length it reaches with a 50 ms budget. Lengths run to where a path enters the goal region.
+#include "vehsim/planners/rrt_star.hpp"
+#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/sim/race.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using namespace vehsim;
+
+namespace {
+
+constexpr double kBudgetToFiveS = 2.0;  // stop looking for the 5% mark after this long
+constexpr double kShortBudgetS = 0.05;
+constexpr int kSeeds = 3;
+
+GroundPoint point(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return {v->values[0], v->values[1]};
+}
+
+class DiscValidity : public ob::StateValidityChecker {
+ public:
+  DiscValidity(const ob::SpaceInformationPtr& si, const WallClearance& cc) : ob::StateValidityChecker(si), cc_(cc) {}
+  bool isValid(const ob::State* s) const override { return cc_.point_free(point(s)); }
+
+ private:
+  const WallClearance& cc_;
+};
+
+class DiscMotion : public ob::MotionValidator {
+ public:
+  DiscMotion(const ob::SpaceInformationPtr& si, const WallClearance& cc) : ob::MotionValidator(si), cc_(cc) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = cc_.segment_free(point(a), point(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    if (checkMotion(a, b)) return true;
+    double lo = 0, hi = 1;  // bisect for the last free point
+    for (int k = 0; k < 20; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (cc_.segment_free(point(a), point(a) + mid * (point(b) - point(a))) ? lo : hi) = mid;
+    }
+    if (last.first) si_->getStateSpace()->interpolate(a, b, lo, last.first);
+    last.second = lo;
+    return false;
+  }
+
+ private:
+  const WallClearance& cc_;
+};
+
+/// The goal disc for OMPL. GoalRegion tests distance < threshold, so the threshold is a hair
+/// above zero to mean "inside". Goal samples lie on the boundary, where shortest paths enter;
+/// OMPL's informed sampler builds its informed set from a finite number of them.
+class DiscGoal : public ob::GoalSampleableRegion {
+ public:
+  DiscGoal(const ob::SpaceInformationPtr& si, const GoalDisc& g, const WallClearance& cc)
+      : ob::GoalSampleableRegion(si), g_(g), cc_(cc) {
+    setThreshold(1e-9);
+  }
+  double distanceGoal(const ob::State* s) const override {
+    return std::max(0.0, (point(s) - g_.centre_m).norm() - g_.radius_m);
+  }
+  void sampleGoal(ob::State* s) const override {
+    auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    for (int k = 0; k < 1000; ++k) {
+      const double a = rng_.uniformReal(0, 2 * M_PI), r = g_.radius_m * (1 - 1e-6);
+      v->values[0] = g_.centre_m.x() + r * std::cos(a);
+      v->values[1] = g_.centre_m.y() + r * std::sin(a);
+      if (cc_.point_free(point(s))) return;
+    }
+  }
+  unsigned int maxSampleCount() const override { return 32; }
+
+ private:
+  GoalDisc g_;
+  const WallClearance& cc_;
+  mutable ompl::RNG rng_;
+};
+
+struct Problem {
+  World world;
+  WallClearance cc;
+  GoalDisc goal;
+  double shortest_m;
+  explicit Problem(const std::string& path)
+      : world(load_world(path)),
+        cc(world, 3.0),
+        goal{world.goal_ground(), goal_radius_in_plane_m(world, world.start_m.y() + 3.0) - 0.05},
+        shortest_m(course_reference(world.name)->drone_shortest_path_m) {}
+};
+
+double entry_length(const std::vector<GroundPoint>& pts, const GoalDisc& goal) {
+  return path_length_m(truncate_at_goal(pts, goal));
+}
+
+struct Outcome {
+  double time_to_5pct_s = INFINITY;
+  double length_at_short_m = INFINITY;
+};
+
+template <class PlannerT>
+Outcome run_ompl(const Problem& pb, unsigned seed) {
+  Outcome out;
+  for (int pass = 0; pass < 2; ++pass) {
+    ompl::RNG::setSeed(seed);
+    auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+    ob::RealVectorBounds bounds(2);
+    bounds.setLow(0, pb.cc.bounds().min_m.x());
+    bounds.setHigh(0, pb.cc.bounds().max_m.x());
+    bounds.setLow(1, pb.cc.bounds().min_m.y());
+    bounds.setHigh(1, pb.cc.bounds().max_m.y());
+    space->setBounds(bounds);
+    auto si = std::make_shared<ob::SpaceInformation>(space);
+    si->setStateValidityChecker(std::make_shared<DiscValidity>(si, pb.cc));
+    si->setMotionValidator(std::make_shared<DiscMotion>(si, pb.cc));
+    si->setup();
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<ob::RealVectorStateSpace> start(space);
+    start[0] = pb.world.start_m.x();
+    start[1] = pb.world.start_m.z();
+    pdef->addStartState(start);
+    pdef->setGoal(std::make_shared<DiscGoal>(si, pb.goal, pb.cc));
+    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    double hit = INFINITY;
+    if (pass == 0)
+      pdef->setIntermediateSolutionCallback(
+          [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost&) {
+            std::vector<GroundPoint> pts;
+            for (auto it = states.rbegin(); it != states.rend(); ++it) pts.push_back(point(*it));
+            if (!std::isfinite(hit) && entry_length(pts, pb.goal) <= 1.05 * pb.shortest_m) hit = elapsed();
+          });
+    auto planner = std::make_shared<PlannerT>(si);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    if (pass == 0) {
+      planner->solve(ob::PlannerTerminationCondition([&] { return std::isfinite(hit) || elapsed() > kBudgetToFiveS; }));
+      out.time_to_5pct_s = hit;
+    } else {
+      planner->solve(ob::timedPlannerTerminationCondition(kShortBudgetS));
+      if (pdef->hasExactSolution()) {
+        std::vector<GroundPoint> pts;
+        for (const ob::State* s : pdef->getSolutionPath()->as<og::PathGeometric>()->getStates()) pts.push_back(point(s));
+        out.length_at_short_m = entry_length(pts, pb.goal);
+      }
+    }
+  }
+  return out;
+}
+
+Outcome run_ours(const Problem& pb, unsigned seed) {
+  DiscPlanningProblem p;
+  p.clearance = &pb.cc;
+  p.start_m = pb.world.start_ground();
+  p.goal = pb.goal;
+  p.sample_bounds = pb.cc.bounds();
+  RrtStarParams prm;
+  prm.seed = seed;
+  const InformedRrtStar planner(prm);
+  Outcome out;
+  // Our planner returns its path shortened, so the 5% mark is found by growing the budget.
+  for (double budget_s : {0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0, 2.0}) {
+    const PlannerResult r = planner.solve(p, {0, budget_s, 0});
+    if (r.status == PlannerStatus::kExactSolution && r.path_length_m <= 1.05 * pb.shortest_m) {
+      out.time_to_5pct_s = r.solve_time_s;
+      break;
+    }
+  }
+  const PlannerResult r = planner.solve(p, {0, kShortBudgetS, 0});
+  if (r.status == PlannerStatus::kExactSolution) out.length_at_short_m = r.path_length_m;
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+std::string ms(double s) {
+  char buf[32];
+  if (!std::isfinite(s)) std::snprintf(buf, sizeof buf, "> %.0f", kBudgetToFiveS * 1000);
+  else std::snprintf(buf, sizeof buf, "%.1f", s * 1000);
+  return buf;
+}
+
+std::string metres(double m) {
+  if (!std::isfinite(m)) return "no solution";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", m);
+  return buf;
+}
+
+}  // namespace
+
+int main() {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  std::printf("| terrain | shortest m | planner | time to within 5%% (ms) | length after %.0f ms (m) |\n",
+              kShortBudgetS * 1000);
+  std::printf("|---|---|---|---|---|\n");
+  for (const char* letter : {"A", "B", "C", "D", "E"}) {
+    const Problem pb(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
+    struct Row {
+      const char* name;
+      Outcome (*run)(const Problem&, unsigned);
+    };
+    const Row rows[] = {{"vehsim InformedRrtStar", run_ours},
+                        {"OMPL RRTstar", run_ompl<og::RRTstar>},
+                        {"OMPL InformedRRTstar", run_ompl<og::InformedRRTstar>},
+                        {"OMPL BITstar", run_ompl<og::BITstar>}};
+    for (const Row& row : rows) {
+      std::vector<double> t, len;
+      for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+        const Outcome o = row.run(pb, seed);
+        t.push_back(o.time_to_5pct_s);
+        len.push_back(o.length_at_short_m);
+      }
+      std::printf("| %s | %.1f | %s | %s | %s |\n", letter, pb.shortest_m, row.name, ms(median(t)).c_str(),
+                  metres(median(len)).c_str());
+      std::fflush(stdout);
+    }
+  }
+}
