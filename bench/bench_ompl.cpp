@@ -2,7 +2,8 @@
 // the same exact clearance checker (wrapped as an OMPL StateValidityChecker and MotionValidator),
 // the same start and goal region. Prints a Markdown table with, per planner and terrain (median
 // over seeds): the time until its path is within 5% of the exact shortest path (course.md), and
-// the length it reaches with a 50 ms budget. Lengths run to where a path enters the goal region.
+// the lengths it reaches with 25, 50, 100 and 200 ms budgets. Lengths run to where a path enters the goal region.
+#include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/sim/course_reference.hpp"
 #include "vehsim/sim/race.hpp"
@@ -14,6 +15,7 @@
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
@@ -34,8 +36,8 @@ using namespace vehsim;
 
 namespace {
 
-constexpr double kBudgetToFiveS = 2.0;  // stop looking for the 5% mark after this long
-constexpr double kShortBudgetS = 0.05;
+constexpr double kBudgetToFiveS = 2.0;                   // stop looking for the 5% mark after this long
+constexpr double kBudgetsS[] = {0.025, 0.05, 0.1, 0.2};  // lengths are reported after these
 constexpr int kSeeds = 3;
 
 GroundPoint point(const ob::State* s) {
@@ -123,13 +125,13 @@ double entry_length(const std::vector<GroundPoint>& pts, const GoalDisc& goal) {
 
 struct Outcome {
   double time_to_5pct_s = INFINITY;
-  double length_at_short_m = INFINITY;
+  double length_m[4] = {INFINITY, INFINITY, INFINITY, INFINITY};  // after each of kBudgetsS
 };
 
 template <class PlannerT>
 Outcome run_ompl(const Problem& pb, unsigned seed) {
   Outcome out;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < 5; ++pass) {
     ompl::RNG::setSeed(seed);
     auto space = std::make_shared<ob::RealVectorStateSpace>(2);
     ob::RealVectorBounds bounds(2);
@@ -166,11 +168,12 @@ Outcome run_ompl(const Problem& pb, unsigned seed) {
       planner->solve(ob::PlannerTerminationCondition([&] { return std::isfinite(hit) || elapsed() > kBudgetToFiveS; }));
       out.time_to_5pct_s = hit;
     } else {
-      planner->solve(ob::timedPlannerTerminationCondition(kShortBudgetS));
+      planner->solve(ob::timedPlannerTerminationCondition(kBudgetsS[pass - 1]));
       if (pdef->hasExactSolution()) {
         std::vector<GroundPoint> pts;
-        for (const ob::State* s : pdef->getSolutionPath()->as<og::PathGeometric>()->getStates()) pts.push_back(point(s));
-        out.length_at_short_m = entry_length(pts, pb.goal);
+        for (const ob::State* s : pdef->getSolutionPath()->as<og::PathGeometric>()->getStates())
+          pts.push_back(point(s));
+        out.length_m[pass - 1] = entry_length(pts, pb.goal);
       }
     }
   }
@@ -195,9 +198,126 @@ Outcome run_ours(const Problem& pb, unsigned seed) {
       break;
     }
   }
-  const PlannerResult r = planner.solve(p, {0, kShortBudgetS, 0});
-  if (r.status == PlannerStatus::kExactSolution) out.length_at_short_m = r.path_length_m;
+  for (int k = 0; k < 4; ++k) {
+    const PlannerResult r = planner.solve(p, {0, kBudgetsS[k], 0});
+    if (r.status == PlannerStatus::kExactSolution) out.length_m[k] = r.path_length_m;
+  }
   return out;
+}
+
+double median(std::vector<double> v);
+std::string ms(double s, double cap_s = kBudgetToFiveS);
+std::string metres(double m);
+
+// ---- Car: OMPL's Reeds-Shepp space with RRTstar and BITstar against our Hybrid A* ----
+
+constexpr double kCarBudgetS = 1.0;
+
+Pose2 pose(const ob::State* s) {
+  const auto* v = s->as<ob::SE2StateSpace::StateType>();
+  return {v->getX(), v->getY(), v->getYaw()};
+}
+
+/// Body centre inside the goal disc; goal samples are poses with the centre on its boundary.
+class CarGoal : public ob::GoalSampleableRegion {
+ public:
+  CarGoal(const ob::SpaceInformationPtr& si, const GoalDisc& g, const HybridAStar& car)
+      : ob::GoalSampleableRegion(si), g_(g), car_(car) {
+    setThreshold(1e-9);
+  }
+  double distanceGoal(const ob::State* s) const override {
+    return std::max(0.0, (car_.centre_of(pose(s)) - g_.centre_m).norm() - g_.radius_m);
+  }
+  void sampleGoal(ob::State* s) const override {
+    auto* v = s->as<ob::SE2StateSpace::StateType>();
+    for (int k = 0; k < 1000; ++k) {
+      const double a = rng_.uniformReal(0, 2 * M_PI), h = rng_.uniformReal(-M_PI, M_PI);
+      const GroundPoint c = g_.centre_m + g_.radius_m * (1 - 1e-6) * GroundPoint(std::cos(a), std::sin(a));
+      const double back = car_.car().rear_axle_to_centre_m;
+      v->setXY(c.x() - back * std::cos(h), c.y() - back * std::sin(h));
+      v->setYaw(h);
+      if (car_.pose_free(pose(s))) return;
+    }
+  }
+  unsigned int maxSampleCount() const override { return 32; }
+
+ private:
+  GoalDisc g_;
+  const HybridAStar& car_;
+  mutable ompl::RNG rng_;
+};
+
+struct CarOutcome {
+  double first_s = INFINITY, length_m = INFINITY;
+};
+
+template <class PlannerT>
+CarOutcome run_ompl_car(const World& w, const HybridAStar& car, const Pose2& start, const GoalDisc& goal,
+                        unsigned seed) {
+  ompl::RNG::setSeed(seed);
+  auto space = std::make_shared<ob::ReedsSheppStateSpace>(car.car().min_turn_radius_m());
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, w.grid.x_low_m);
+  bounds.setHigh(0, w.grid.x_high_m);
+  bounds.setLow(1, w.grid.z_low_m);
+  bounds.setHigh(1, w.grid.z_high_m);
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&](const ob::State* s) { return car.pose_free(pose(s)); });
+  si->setStateValidityCheckingResolution(0.25 / space->getMaximumExtent());  // every 0.25 m, like ours
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<ob::SE2StateSpace> st(space);
+  st->setXY(start.x_m, start.z_m);
+  st->setYaw(start.heading_rad);
+  pdef->addStartState(st);
+  pdef->setGoal(std::make_shared<CarGoal>(si, goal, car));
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  const auto t0 = std::chrono::steady_clock::now();
+  CarOutcome out;
+  pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {
+    if (!std::isfinite(out.first_s))
+      out.first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  auto planner = std::make_shared<PlannerT>(si);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  planner->solve(ob::timedPlannerTerminationCondition(kCarBudgetS));
+  if (pdef->hasExactSolution()) out.length_m = pdef->getSolutionPath()->as<og::PathGeometric>()->length();
+  return out;
+}
+
+void car_table() {
+  std::printf("\n| terrain | planner | time to first solution (ms) | path length after %.0f s (m) |\n", kCarBudgetS);
+  std::printf("|---|---|---|---|\n");
+  for (const char* letter : {"A", "B", "C", "D", "E"}) {
+    const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
+    const CarShape shape;
+    HybridAStar car(w, shape);
+    const Pose2 start{w.start_m.x(), w.start_m.z() - shape.rear_axle_to_centre_m, M_PI / 2};
+    const GoalDisc goal{w.goal_ground(), 9.9};
+    {
+      HybridAStar fresh(w, shape);
+      const HybridAStarResult r = fresh.solve(start, goal);
+      std::printf("| %s | vehsim Hybrid A* | %.1f | %s |\n", letter, r.solve_time_s * 1000, metres(r.length_m).c_str());
+    }
+    struct Row {
+      const char* name;
+      CarOutcome (*run)(const World&, const HybridAStar&, const Pose2&, const GoalDisc&, unsigned);
+    };
+    for (const Row& row : {Row{"OMPL Reeds-Shepp RRTstar", run_ompl_car<og::RRTstar>},
+                           Row{"OMPL Reeds-Shepp BITstar", run_ompl_car<og::BITstar>}}) {
+      std::vector<double> t, len;
+      for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+        const CarOutcome o = row.run(w, car, start, goal, seed);
+        t.push_back(o.first_s);
+        len.push_back(o.length_m);
+      }
+      std::printf("| %s | %s | %s | %s |\n", letter, row.name, ms(median(t), kCarBudgetS).c_str(),
+                  metres(median(len)).c_str());
+      std::fflush(stdout);
+    }
+  }
 }
 
 double median(std::vector<double> v) {
@@ -205,15 +325,17 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::string ms(double s) {
+std::string ms(double s, double cap_s) {
   char buf[32];
-  if (!std::isfinite(s)) std::snprintf(buf, sizeof buf, "> %.0f", kBudgetToFiveS * 1000);
-  else std::snprintf(buf, sizeof buf, "%.1f", s * 1000);
+  if (!std::isfinite(s))
+    std::snprintf(buf, sizeof buf, "> %.0f", cap_s * 1000);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f", s * 1000);
   return buf;
 }
 
 std::string metres(double m) {
-  if (!std::isfinite(m)) return "no solution";
+  if (!std::isfinite(m)) return "none";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f", m);
   return buf;
@@ -223,8 +345,8 @@ std::string metres(double m) {
 
 int main() {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  std::printf("| terrain | shortest m | planner | time to within 5%% (ms) | length after %.0f ms (m) |\n",
-              kShortBudgetS * 1000);
+  std::printf(
+      "| terrain | shortest m | planner | time to within 5%% (ms) | length after 25 / 50 / 100 / 200 ms (m) |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const Problem pb(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
@@ -237,15 +359,18 @@ int main() {
                         {"OMPL InformedRRTstar", run_ompl<og::InformedRRTstar>},
                         {"OMPL BITstar", run_ompl<og::BITstar>}};
     for (const Row& row : rows) {
-      std::vector<double> t, len;
+      std::vector<double> t, len[4];
       for (unsigned seed = 1; seed <= kSeeds; ++seed) {
         const Outcome o = row.run(pb, seed);
         t.push_back(o.time_to_5pct_s);
-        len.push_back(o.length_at_short_m);
+        for (int k = 0; k < 4; ++k) len[k].push_back(o.length_m[k]);
       }
+      std::string lengths;
+      for (int k = 0; k < 4; ++k) lengths += (k ? " / " : "") + metres(median(len[k]));
       std::printf("| %s | %.1f | %s | %s | %s |\n", letter, pb.shortest_m, row.name, ms(median(t)).c_str(),
-                  metres(median(len)).c_str());
+                  lengths.c_str());
       std::fflush(stdout);
     }
   }
+  car_table();
 }
