@@ -110,9 +110,18 @@ struct LineChoice {
   double margin_m;
 };
 
-std::vector<CarReference> build_reference(const HybridAStarResult& search, const HybridAStar& planner, const World& w,
-                                          double scale, LineChoice choice) {
-  std::vector<CarReference> ref;
+/// One drive-direction stretch of the route: its (maybe smoothed) line, direction, and whether a
+/// cusp follows (the car must stop at its end).
+struct Stretch {
+  Path2 line;
+  int direction;
+  bool stop_at_end;
+};
+
+/// The route's stretches under one line choice; they do not depend on the speed scale.
+std::vector<Stretch> build_stretches(const HybridAStarResult& search, const HybridAStar& planner, const World& w,
+                                     LineChoice choice) {
+  std::vector<Stretch> out;
   const auto& path = search.path;
   std::size_t a = 0;
   while (a < path.size()) {
@@ -128,15 +137,21 @@ std::vector<CarReference> build_reference(const HybridAStarResult& search, const
                                                         : smooth_forward(raw, planner, w, choice.margin_m);
       if (smooth.size() >= 2 && footprint_clear(smooth, dir, planner)) line = std::move(smooth);
     }
-    if (line.size() >= 2) {
-      if (!ref.empty() && !line.empty()) line.erase(line.begin());  // the cusp is already in
-      Path2 full = line;
-      if (!ref.empty()) full.insert(full.begin(), {ref.back().pose.x_m, ref.back().pose.z_m});
-      std::vector<CarReference> seg;
-      append_segment(full, dir, dir > 0 ? kForwardLimits : kReverseLimits, b + 1 < path.size(), scale, seg);
-      ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
-    }
+    if (line.size() >= 2) out.push_back({std::move(line), dir, b + 1 < path.size()});
     a = b + 1;
+  }
+  return out;
+}
+
+/// Speed-profiled reference along the stretches, speeds scaled by `scale`.
+std::vector<CarReference> build_reference(const std::vector<Stretch>& stretches, double scale) {
+  std::vector<CarReference> ref;
+  for (const Stretch& st : stretches) {
+    Path2 full = st.line;
+    if (!ref.empty()) full.front() = {ref.back().pose.x_m, ref.back().pose.z_m};  // join at the cusp
+    std::vector<CarReference> seg;
+    append_segment(full, st.direction, st.direction > 0 ? kForwardLimits : kReverseLimits, st.stop_at_end, scale, seg);
+    ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
   }
   return ref;
 }
@@ -171,10 +186,12 @@ CarPlan plan_car(const World& w, const RaceOptions& opt) {
       if (!solved) plan.search = trial.search;
       continue;
     }
+    std::vector<std::vector<Stretch>> lines;  // one set per line choice, reused at every scale
+    for (const LineChoice& choice : kChoices) lines.push_back(build_stretches(trial.search, planner, w, choice));
     bool route_clean = false;
     for (double scale : kSpeedScales) {
-      for (const LineChoice& choice : kChoices) {
-        trial.reference = build_reference(trial.search, planner, w, scale, choice);
+      for (const auto& stretches : lines) {
+        trial.reference = build_reference(stretches, scale);
         trial.speed_scale = scale;
         const RaceResult r = drive_car_until(w, trial, opt, true);
         const bool clean = r.finished && r.collisions == 0;
