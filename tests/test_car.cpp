@@ -147,21 +147,5 @@ TEST(CarRace, StartInAWallIsRefused) {
 }
 
 TEST(CarRace, CorpusTerrainsFinishOrAreRefusedCleanly) {
-  // Other course-format terrains: each car race finishes without touching a wall, or the input
-  // is refused with an InputError naming the file (start in a wall, not strict JSON, ...).
-  const std::filesystem::path dir = std::filesystem::path(VEHSIM_TEST_CORPUS) / "dd2438";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no corpus at " << dir;
-  int raced = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    try {
-      const World w = load_world(e.path().string());
-      const RaceResult r = run_car_race(w, RaceOptions{});
-      EXPECT_TRUE(r.finished) << e.path();
-      EXPECT_EQ(r.collisions, 0) << e.path();
-      ++raced;
-    } catch (const InputError& err) {
-      EXPECT_NE(std::string(err.what()).find(e.path().filename().string()), std::string::npos) << err.what();
-    }
-  }
-  EXPECT_GE(raced, 20);
+  test::expect_corpus_races_clean([](const World& w) { return run_car_race(w, RaceOptions{}); });
 }

@@ -107,24 +107,7 @@ TEST(DroneRace, SameSeedIsBitIdentical) {
 }
 
 TEST(DroneRace, CorpusTerrainsFinishOrAreRejectedCleanly) {
-  // Other course-format terrains: each either races without collisions or is refused with an
-  // InputError (start in a wall, goal unreachable, not strict JSON).
-  const std::filesystem::path dir = std::filesystem::path(VEHSIM_TEST_CORPUS) / "dd2438";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no corpus at " << dir;
-  int raced = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    World w;
-    try {
-      w = load_world(e.path().string());
-      const RaceResult r = run_drone_race(w, RaceOptions{});
-      EXPECT_TRUE(r.finished) << e.path();
-      EXPECT_EQ(r.collisions, 0) << e.path();
-      ++raced;
-    } catch (const InputError& err) {
-      EXPECT_NE(std::string(err.what()).find(e.path().filename().string()), std::string::npos) << err.what();
-    }
-  }
-  EXPECT_GE(raced, 20);
+  test::expect_corpus_races_clean([](const World& w) { return run_drone_race(w, RaceOptions{}); });
 }
 
 TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
