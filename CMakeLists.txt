@@ -1,18 +1,26 @@
 cmake_minimum_required(VERSION 3.20)
-project(vehsim VERSION 0.1.0 DESCRIPTION "Headless vehicle racing simulator on Bullet" LANGUAGES CXX)
+project(vehsim VERSION 0.2.0 DESCRIPTION "Headless vehicle racing simulator on Bullet" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(VEHSIM_BUILD_TESTS "Build the test suite" ON)
 option(VEHSIM_BUILD_BENCH "Build the benchmarks" ON)
+# Shared libraries, so that plugins and the vehsim binary share one copy of every library (and
+# one racer registry).
+option(BUILD_SHARED_LIBS "Build vehsim's libraries as shared libraries" ON)
 set(VEHSIM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(GNUInstallDirs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 
 # Determinism: no fused multiply-add contraction, so results do not depend on the optimiser.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
@@ -29,6 +37,24 @@ find_package(PkgConfig REQUIRED)
 # Double-precision Bullet, so the drone's physics matches the course's update to rounding.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
+# One library per folder: vehsim_<name>, vehsim::<name> to users, headers under include/vehsim/<name>.
+function(vehsim_library name)
+  add_library(vehsim_${name} ${ARGN})
+  add_library(vehsim::${name} ALIAS vehsim_${name})
+  target_include_directories(vehsim_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(vehsim_${name} PROPERTIES EXPORT_NAME ${name} VERSION ${PROJECT_VERSION}
+                                                  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  install(TARGETS vehsim_${name} EXPORT vehsimTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+add_subdirectory(core)
+if(VEHSIM_SANITIZE)
+  # Whatever links a sanitized vehsim must load the sanitizer runtime first.
+  target_link_options(vehsim_core INTERFACE -fsanitize=${VEHSIM_SANITIZE})
+endif()
 add_subdirectory(worlds)
 add_subdirectory(planners)
 add_subdirectory(controllers)
@@ -36,6 +62,22 @@ add_subdirectory(vehicles)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(apps)
+
+# vehsim::vehsim: everything a plugin or a program of its own needs.
+add_library(vehsim_umbrella INTERFACE)
+add_library(vehsim::vehsim ALIAS vehsim_umbrella)
+target_link_libraries(vehsim_umbrella INTERFACE vehsim_sim vehsim_race_snapshot)
+set_target_properties(vehsim_umbrella PROPERTIES EXPORT_NAME vehsim)
+install(TARGETS vehsim_umbrella EXPORT vehsimTargets)
+
+include(CMakePackageConfigHelpers)
+set(VEHSIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vehsim)
+install(EXPORT vehsimTargets NAMESPACE vehsim:: DESTINATION ${VEHSIM_CMAKE_DIR})
+configure_package_config_file(cmake/vehsimConfig.cmake.in ${CMAKE_BINARY_DIR}/vehsimConfig.cmake
+                              INSTALL_DESTINATION ${VEHSIM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/vehsimConfig.cmake ${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake
+        DESTINATION ${VEHSIM_CMAKE_DIR})
 
 if(VEHSIM_BUILD_TESTS)
   enable_testing()

@@ -27,6 +27,7 @@ Baseline read_baseline(const std::string& path) {
       BaselineRun run;
       run.world = r.at("world").get<std::string>();
       run.vehicle = r.at("vehicle").get<std::string>();
+      run.racer = r.contains("racer") ? r.at("racer").get<std::string>() : run.vehicle;
       run.seed = r.at("seed").get<std::uint64_t>();
       run.finished = r.at("finished").get<bool>();
       run.race_time_s = r.at("race_time_s").get<double>();
@@ -46,6 +47,7 @@ void write_baseline(const Baseline& b, const std::string& path) {
   json runs = json::array();
   for (const BaselineRun& r : b.runs)
     runs.push_back({{"world", r.world},
+                    {"racer", r.racer},
                     {"vehicle", r.vehicle},
                     {"seed", r.seed},
                     {"finished", r.finished},
@@ -59,7 +61,8 @@ void write_baseline(const Baseline& b, const std::string& path) {
 }
 
 BaselineRun baseline_run(const RaceResult& r) {
-  return {r.world, r.vehicle, r.seed, r.finished, r.race_time_s, r.collisions, r.path_length_m, r.trajectory_hash};
+  return {r.world, r.racer, r.vehicle, r.seed, r.finished, r.race_time_s, r.collisions, r.path_length_m,
+          r.trajectory_hash};
 }
 
 Comparison compare_run(const BaselineRun& old_run, const BaselineRun& now, double tolerance) {

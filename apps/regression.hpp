@@ -1,7 +1,7 @@
 // Lap-time baselines: what `vehsim race --write-baseline` records and `--check` compares.
 #pragma once
 
-#include "vehsim/sim/race.hpp"
+#include "vehsim/sim/simulation.hpp"
 
 #include <cstdint>
 #include <string>
@@ -10,7 +10,9 @@
 namespace vehsim {
 
 struct BaselineRun {
-  std::string world, vehicle;
+  std::string world;
+  std::string racer;    ///< registered name ("vehicle" in files written before racers had names)
+  std::string vehicle;  ///< kind, "drone" or "car"
   std::uint64_t seed = 1;
   bool finished = false;
   double race_time_s = 0;

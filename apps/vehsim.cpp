@@ -4,10 +4,12 @@
 #include "regression.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/course_reference.hpp"
+#include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -82,7 +84,9 @@ void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
 }
 
 struct CommonOptions {
-  std::string vehicle;  ///< "drone", "car"; empty: both (race), drone (run)
+  std::string vehicle;                 ///< --vehicle: a built-in racer, "drone" or "car"
+  std::vector<std::string> racers;     ///< --racer; empty: --vehicle, else drone (run) or both (race)
+  std::vector<std::string> plugins;    ///< --plugin libraries, loaded before anything races
   std::uint64_t seed = 1;
   bool json = false;
   long iterations = RaceOptions{}.planner_iterations;
@@ -107,14 +111,34 @@ RaceOptions race_options(const CommonOptions& c) {
   return o;
 }
 
-RaceResult race(const World& w, const std::string& vehicle, const CommonOptions& c) {
-  if (vehicle == "car") return run_car_race(w, race_options(c));
-  return run_drone_race(w, race_options(c));
+RaceResult race(const World& w, const std::string& racer, const CommonOptions& c) {
+  return run_race(w, RacerRegistry::global().get(racer), race_options(c));
+}
+
+void load_plugins(const std::vector<std::string>& plugins) {
+  for (const std::string& p : plugins) load_plugin(p, RacerRegistry::global());
+}
+
+/// The racers a command races: --racer, else --vehicle's built-in, else `fallback`.
+std::vector<std::string> chosen_racers(const CommonOptions& c, const std::vector<std::string>& fallback) {
+  if (!c.racers.empty() && !c.vehicle.empty())
+    throw InputError("(command line)", "--vehicle", "give either --racer or --vehicle, not both");
+  std::vector<std::string> names = !c.racers.empty()   ? c.racers
+                                   : !c.vehicle.empty() ? std::vector<std::string>{c.vehicle}
+                                                        : fallback;
+  for (const std::string& n : names) RacerRegistry::global().get(n);  // unknown names fail here
+  return names;
+}
+
+void add_plugin_option(CLI::App* cmd, std::vector<std::string>& plugins) {
+  cmd->add_option("--plugin", plugins, "Shared library that registers racers (repeatable)");
 }
 
 void add_common(CLI::App* cmd, CommonOptions& c) {
-  cmd->add_option("--vehicle", c.vehicle, "Vehicle to race: drone or car (run: drone; race: both)")
+  cmd->add_option("--vehicle", c.vehicle, "Built-in racer: drone or car (run: drone; race: both)")
       ->check(CLI::IsMember({"drone", "car"}));
+  cmd->add_option("--racer", c.racers, "Racer by name, built-in or from a --plugin (see vehsim racers)");
+  add_plugin_option(cmd, c.plugins);
   cmd->add_option("--seed", c.seed, "Planner seed; the same seed gives a bit-identical run")->capture_default_str();
   cmd->add_option("--iterations", c.iterations, "RRT* iteration budget (hard cap)")
       ->check(CLI::Range(1L, 10000000L))
@@ -135,25 +159,28 @@ std::string fmt(double v, const char* f = "%.2f") {
 
 int cmd_run(const std::string& world_path, const WorldOverrides& ov, const CommonOptions& c, const std::string& out,
             const std::string& png, const PictureOptions& pic) {
+  load_plugins(c.plugins);
+  const std::vector<std::string> racers = chosen_racers(c, {"drone"});
+  if (racers.size() != 1) throw InputError("(command line)", "--racer", "run races one racer; use race for several");
   const World w = load_world(world_path, ov);
   if (!png.empty()) pic.parsed();  // reject a bad --size before racing
-  const RaceResult r = race(w, c.vehicle.empty() ? "drone" : c.vehicle, c);
+  const RaceResult r = race(w, racers.front(), c);
   if (!out.empty()) write_race_outputs(r, out);
   if (!png.empty()) write_snapshot(w, r, png, pic);
   if (c.json) {
-    std::cout << summary_json(r).dump() << "\n";
+    std::cout << summary_json(r) << "\n";
   } else {
-    std::cout << r.world << " " << r.vehicle << ": " << (r.finished ? "finished" : "did not finish") << " in "
+    std::cout << r.world << " " << r.racer << ": " << (r.finished ? "finished" : "did not finish") << " in "
               << fmt(r.race_time_s) << " s, " << r.collisions << " collisions, planned in "
               << fmt(r.planning_time_s * 1000, "%.1f") << " ms, path " << fmt(r.path_length_m, "%.1f") << " m\n";
   }
   return r.finished ? kExitFinished : kExitNotFinished;
 }
 
-void print_leaderboard(const std::string& vehicle, const std::vector<RaceResult>& results, std::uint64_t seed) {
-  const bool car = vehicle == "car";
-  std::printf("%s race, seed %llu (times in seconds; course times from the DD2438 results table)\n", vehicle.c_str(),
-              static_cast<unsigned long long>(seed));
+void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& results, std::uint64_t seed) {
+  const bool car = racer.vehicle().kind() == "car";
+  std::printf("%s race (%s), seed %llu (times in seconds; course times from the DD2438 results table)\n",
+              racer.name().c_str(), racer.vehicle().kind().c_str(), static_cast<unsigned long long>(seed));
   if (car)
     std::printf("%-10s %8s %6s %10s %7s %8s %9s %10s %8s %8s\n", "world", "time_s", "hits", "course_s", "ratio",
                 "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m");
@@ -171,7 +198,8 @@ void print_leaderboard(const std::string& vehicle, const std::vector<RaceResult>
     if (car)
       std::printf("%-10s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f\n", r.world.c_str(), time.c_str(), r.collisions,
                   course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000, r.path_length_m,
-                  ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-", r.reversing_s, r.min_turn_radius_m);
+                  ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-", r.metric("reversing_s").value_or(NAN),
+                  r.metric("min_turn_radius_m").value_or(NAN));
     else
       std::printf("%-10s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s\n", r.world.c_str(), time.c_str(), r.collisions,
                   course_s.c_str(), ratio.c_str(), ref ? fmt(ref->drone_achievable_s).c_str() : "-",
@@ -199,29 +227,30 @@ std::vector<std::string> terrain_files(const std::string& dir) {
   return files;
 }
 
-/// `race --check`: runs what the baseline holds (within --vehicle and --only) and compares.
+/// `race --check`: runs what the baseline holds (within --racer, --vehicle and --only) and compares.
 int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   const Baseline base = read_baseline(sel.check);
   const double tol = sel.tolerance >= 0 ? sel.tolerance : base.tolerance;
-  std::printf("%-10s %-6s %5s %9s %9s %8s  %s\n", "world", "vehicle", "seed", "old_s", "new_s", "delta", "verdict");
+  std::printf("%-10s %-6s %5s %9s %9s %8s  %s\n", "world", "racer", "seed", "old_s", "new_s", "delta", "verdict");
   int regressions = 0, compared = 0;
+  const std::vector<std::string> racers = chosen_racers(c, {});
   for (const BaselineRun& old_run : base.runs) {
-    if (!c.vehicle.empty() && old_run.vehicle != c.vehicle) continue;
+    if (!racers.empty() && std::find(racers.begin(), racers.end(), old_run.racer) == racers.end()) continue;
     if (!sel.only.empty() && std::find(sel.only.begin(), sel.only.end(), old_run.world) == sel.only.end()) continue;
     const std::string file = sel.worlds_dir + "/" + old_run.world + ".json";
-    std::cerr << "checking " << old_run.vehicle << " on " << file << " seed " << old_run.seed << "\n";
+    std::cerr << "checking " << old_run.racer << " on " << file << " seed " << old_run.seed << "\n";
     CommonOptions one = c;
     one.seed = old_run.seed;
-    const BaselineRun now = baseline_run(race(load_world(file), old_run.vehicle, one));
+    const BaselineRun now = baseline_run(race(load_world(file), old_run.racer, one));
     const Comparison cmp = compare_run(old_run, now, tol);
     const double delta = old_run.race_time_s > 0 ? (now.race_time_s / old_run.race_time_s - 1) * 100 : 0.0;
-    std::printf("%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(), old_run.vehicle.c_str(),
+    std::printf("%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(), old_run.racer.c_str(),
                 static_cast<unsigned long long>(old_run.seed), old_run.race_time_s, now.race_time_s, delta,
                 cmp.verdict.c_str());
     regressions += cmp.regression;
     ++compared;
   }
-  if (compared == 0) throw InputError(sel.check, "runs", "no baseline run matches --vehicle/--only");
+  if (compared == 0) throw InputError(sel.check, "runs", "no baseline run matches --racer/--vehicle/--only");
   std::printf("%d of %d runs regressed (tolerance %.1f%%)\n", regressions, compared, tol * 100);
   if (regressions > 0)
     std::fprintf(stderr, "vehsim: %d lap-time regression(s) against %s; see the table above\n", regressions,
@@ -230,6 +259,7 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
 }
 
 int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOptions& pic) {
+  load_plugins(c.plugins);
   if (!sel.check.empty()) return check_baseline(sel, c);
   if (!sel.png_dir.empty()) {
     pic.parsed();
@@ -247,44 +277,44 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
                 files.end());
   if (files.empty()) throw InputError(sel.worlds_dir, "--only", "no terrain of that name in this directory");
 
-  const std::vector<std::string> vehicles =
-      c.vehicle.empty() ? std::vector<std::string>{"drone", "car"} : std::vector<std::string>{c.vehicle};
-  nlohmann::json all = nlohmann::json::array();
+  const std::vector<std::string> racers = chosen_racers(c, {"drone", "car"});
+  std::string all_json;
   bool all_finished = true;
   Baseline baseline;
   if (sel.tolerance >= 0) baseline.tolerance = sel.tolerance;
-  for (const std::string& vehicle : vehicles) {
+  for (const std::string& name : racers) {
+    const Racer& racer = RacerRegistry::global().get(name);
     // The car's planner draws no random numbers: one seed says all there is to say about it.
     std::vector<std::uint64_t> seeds{c.seed};
     if (!sel.write_baseline.empty())
-      seeds = !sel.seeds.empty()   ? sel.seeds
-              : vehicle == "drone" ? std::vector<std::uint64_t>{1, 2, 3}
-                                   : std::vector<std::uint64_t>{1};
+      seeds = !sel.seeds.empty()                    ? sel.seeds
+              : racer.vehicle().kind() == "drone" ? std::vector<std::uint64_t>{1, 2, 3}
+                                                  : std::vector<std::uint64_t>{1};
     std::vector<RaceResult> results;
     for (const std::string& f : files) {
       const World w = load_world(f);
       for (std::uint64_t seed : seeds) {
-        std::cerr << "racing " << vehicle << " on " << f << " seed " << seed << "\n";
+        std::cerr << "racing " << name << " on " << f << " seed " << seed << "\n";
         CommonOptions one = c;
         one.seed = seed;
-        RaceResult r = race(w, vehicle, one);
+        RaceResult r = race(w, name, one);
         all_finished = all_finished && r.finished;
-        all.push_back(summary_json(r));
+        all_json += (all_json.empty() ? "" : ",") + summary_json(r);
         baseline.runs.push_back(baseline_run(r));
-        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + vehicle + ".png", pic);
+        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + name + ".png", pic);
         if (seed == seeds.front()) results.push_back(std::move(r));
       }
     }
     if (!c.json) {
-      if (vehicle != vehicles.front()) std::printf("\n");
-      print_leaderboard(vehicle, results, seeds.front());
+      if (name != racers.front()) std::printf("\n");
+      print_leaderboard(racer, results, seeds.front());
     }
   }
   if (!sel.write_baseline.empty()) {
     write_baseline(baseline, sel.write_baseline);
     std::cerr << "wrote " << baseline.runs.size() << " runs to " << sel.write_baseline << "\n";
   }
-  if (c.json) std::cout << all.dump() << "\n";
+  if (c.json) std::cout << "[" << all_json << "]\n";
   return all_finished ? kExitFinished : kExitNotFinished;
 }
 
@@ -320,56 +350,100 @@ int cmd_render(const std::string& world_path, const WorldOverrides& ov, const st
   return kExitFinished;
 }
 
+int cmd_racers(const std::vector<std::string>& plugins) {
+  load_plugins(plugins);
+  for (const Racer* r : RacerRegistry::global().racers())
+    std::printf("%s\t%s\t%s\n", r->name().c_str(), r->vehicle().kind().c_str(), r->description().c_str());
+  return kExitFinished;
+}
+
+/// Every subcommand's options, filled by CLI11.
+struct Cli {
+  CommonOptions run_opt, race_opt;
+  std::string world_path, out_dir, start_text, goal_text, run_png;
+  double goal_tol = 0, cell_size = 1.0;
+  CLI::Option* tol_opt = nullptr;
+  PictureOptions run_pic, race_pic, render_pic;
+  RaceSelection sel;
+  std::string render_world, render_csv, render_plan, render_png, render_vehicle;
+  std::vector<std::string> racers_plugins;
+  CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr;
+};
+
+void add_run_command(CLI::App& app, Cli& o) {
+  o.run = app.add_subcommand("run", "Run one race and report it");
+  o.run->add_option("--world", o.world_path, "Course terrain (.json) or MovingAI map (.map)")->required();
+  add_common(o.run, o.run_opt);
+  o.run->add_option("--out", o.out_dir, "Write trajectory.csv, plan.json and summary.json here");
+  o.run->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
+  o.run->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
+  o.tol_opt = o.run->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
+  o.run->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres")->capture_default_str();
+  o.run->add_option("--png", o.run_png, "Write a snapshot of the run to this PNG file");
+  add_picture(o.run, o.run_pic);
+}
+
+void add_race_command(CLI::App& app, Cli& o) {
+  o.sel.worlds_dir = VEHSIM_WORLDS_DIR;
+  CLI::App* r = o.race = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
+  add_common(r, o.race_opt);
+  r->add_option("--worlds", o.sel.worlds_dir, "Directory of course terrains")->capture_default_str();
+  r->add_option("--only", o.sel.only, "Race only these terrains (file names without .json)");
+  r->add_option("--png-dir", o.sel.png_dir, "Write one snapshot per terrain and racer here");
+  r->add_option("--check", o.sel.check, "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
+  r->add_option("--write-baseline", o.sel.write_baseline, "Record a lap-time baseline to this file");
+  r->add_option("--seeds", o.sel.seeds, "Seeds to record with --write-baseline (default: drones 1 2 3, cars 1)");
+  r->add_option("--tolerance", o.sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")
+      ->check(CLI::Range(0.0, 10.0));
+  add_picture(r, o.race_pic);
+}
+
+void add_render_command(CLI::App& app, Cli& o) {
+  CLI::App* r = o.render = app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to PNG");
+  r->add_option("--world", o.render_world, "Course terrain (.json) or MovingAI map (.map)")->required();
+  r->add_option("--trajectory", o.render_csv, "trajectory.csv from run --out")->required();
+  r->add_option("--plan", o.render_plan, "plan.json from run --out (draws the planned path)");
+  r->add_option("--png", o.render_png, "PNG file to write")->required();
+  r->add_option("--vehicle", o.render_vehicle, "drone or car (default: from the plan, else drone)")
+      ->check(CLI::IsMember({"drone", "car"}));
+  r->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres");
+  add_picture(r, o.render_pic);
+}
+
+void add_racers_command(CLI::App& app, Cli& o) {
+  o.racers = app.add_subcommand("racers", "List the racers: NAME<TAB>VEHICLE<TAB>description, one per line");
+  add_plugin_option(o.racers, o.racers_plugins);
+}
+
+int dispatch(Cli& o) {
+  if (*o.run) {
+    WorldOverrides ov;
+    if (!o.start_text.empty()) ov.start_m = parse_xz(o.start_text, "--start");
+    if (!o.goal_text.empty()) ov.goal_m = parse_xz(o.goal_text, "--goal");
+    if (*o.tol_opt) ov.goal_tolerance_m = o.goal_tol;
+    ov.movingai_cell_size_m = o.cell_size;
+    return cmd_run(o.world_path, ov, o.run_opt, o.out_dir, o.run_png, o.run_pic);
+  }
+  if (*o.render) {
+    WorldOverrides rov;
+    rov.movingai_cell_size_m = o.cell_size;
+    return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_vehicle, o.render_pic);
+  }
+  if (*o.racers) return cmd_racers(o.racers_plugins);
+  return cmd_race(o.sel, o.race_opt, o.race_pic);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vehsim: headless, deterministic drone and car races on Bullet physics"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every command");
-
-  CommonOptions run_opt, race_opt;
-  std::string world_path, out_dir, start_text, goal_text;
-  WorldOverrides ov;
-  double goal_tol = 0, cell_size = 1.0;
-  CLI::App* run = app.add_subcommand("run", "Run one race and report it");
-  run->add_option("--world", world_path, "Course terrain (.json) or MovingAI map (.map)")->required();
-  add_common(run, run_opt);
-  run->add_option("--out", out_dir, "Write trajectory.csv, plan.json and summary.json here");
-  run->add_option("--start", start_text, "Start X,Z in metres (overrides the world's)");
-  run->add_option("--goal", goal_text, "Goal X,Z in metres (overrides the world's)");
-  auto* tol_opt = run->add_option("--goal-tolerance", goal_tol, "Goal tolerance in metres (default 10)");
-  run->add_option("--cell-size", cell_size, "MovingAI cell size in metres")->capture_default_str();
-  std::string run_png;
-  PictureOptions run_pic, race_pic, render_pic;
-  run->add_option("--png", run_png, "Write a snapshot of the run to this PNG file");
-  add_picture(run, run_pic);
-
-  RaceSelection sel;
-  sel.worlds_dir = VEHSIM_WORLDS_DIR;
-  CLI::App* race_cmd = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
-  add_common(race_cmd, race_opt);
-  race_cmd->add_option("--worlds", sel.worlds_dir, "Directory of course terrains")->capture_default_str();
-  race_cmd->add_option("--only", sel.only, "Race only these terrains (file names without .json)");
-  race_cmd->add_option("--png-dir", sel.png_dir, "Write one snapshot per terrain and vehicle here");
-  race_cmd->add_option("--check", sel.check,
-                       "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
-  race_cmd->add_option("--write-baseline", sel.write_baseline, "Record a lap-time baseline to this file");
-  race_cmd->add_option("--seeds", sel.seeds, "Seeds to record with --write-baseline (default: drone 1 2 3, car 1)");
-  race_cmd->add_option("--tolerance", sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")
-      ->check(CLI::Range(0.0, 10.0));
-  add_picture(race_cmd, race_pic);
-
-  CLI::App* render_cmd = app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to PNG");
-  std::string render_world, render_csv, render_plan, render_png, render_vehicle;
-  render_cmd->add_option("--world", render_world, "Course terrain (.json) or MovingAI map (.map)")->required();
-  render_cmd->add_option("--trajectory", render_csv, "trajectory.csv from run --out")->required();
-  render_cmd->add_option("--plan", render_plan, "plan.json from run --out (draws the planned path)");
-  render_cmd->add_option("--png", render_png, "PNG file to write")->required();
-  render_cmd->add_option("--vehicle", render_vehicle, "drone or car (default: from the plan, else drone)")
-      ->check(CLI::IsMember({"drone", "car"}));
-  render_cmd->add_option("--cell-size", cell_size, "MovingAI cell size in metres");
-  add_picture(render_cmd, render_pic);
-
+  Cli o;
+  add_run_command(app, o);
+  add_race_command(app, o);
+  add_render_command(app, o);
+  add_racers_command(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -377,22 +451,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitUsage;
   }
   try {
-    if (*run) {
-      if (!start_text.empty()) ov.start_m = parse_xz(start_text, "--start");
-      if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
-      if (*tol_opt) ov.goal_tolerance_m = goal_tol;
-      ov.movingai_cell_size_m = cell_size;
-      return cmd_run(world_path, ov, run_opt, out_dir, run_png, run_pic);
-    }
-    if (*render_cmd) {
-      WorldOverrides rov;
-      rov.movingai_cell_size_m = cell_size;
-      return cmd_render(render_world, rov, render_csv, render_plan, render_png, render_vehicle, render_pic);
-    }
-    return cmd_race(sel, race_opt, race_pic);
-  } catch (const InputError& e) {
-    std::cerr << "vehsim: error: " << e.what() << "\n";
-    return kExitUsage;
+    return dispatch(o);
   } catch (const std::exception& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";
     return kExitUsage;

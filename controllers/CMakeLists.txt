@@ -1,4 +1,3 @@
-# PID and tracking controllers, and the course's vehicle update laws (no physics engine).
-add_library(vehsim_controllers src/drone.cpp src/car.cpp)
-target_include_directories(vehsim_controllers PUBLIC include)
-target_link_libraries(vehsim_controllers PUBLIC vehsim_planners Eigen3::Eigen)
+# PID and tracking controllers behind the Controller interface (no physics engine).
+vehsim_library(controllers src/drone.cpp src/car.cpp)
+target_link_libraries(vehsim_controllers PUBLIC vehsim_core Eigen3::Eigen)

@@ -1,4 +1,3 @@
-# Vehicles as Bullet bodies.
-add_library(vehsim_vehicles src/drone.cpp src/car.cpp)
-target_include_directories(vehsim_vehicles PUBLIC include)
-target_link_libraries(vehsim_vehicles PUBLIC vehsim_controllers PkgConfig::BULLET)
+# Vehicles as Bullet bodies, behind the Vehicle interface.
+vehsim_library(vehicles src/drone.cpp src/car.cpp src/vehicle.cpp)
+target_link_libraries(vehsim_vehicles PUBLIC vehsim_core vehsim_worlds PkgConfig::BULLET)

@@ -5,32 +5,42 @@
 
 namespace vehsim {
 
-CarTrackingController::CarTrackingController(const std::vector<CarReference>* path, CarTrackingParams params)
-    : path_(path), prm_(params), speed_pid_(params.speed) {}
+namespace {
+constexpr double kMinPursuitDistanceM = 1.0;  // pure pursuit's chord is never taken shorter
+constexpr double kSegmentEndM = 0.5;          // this close to a segment's end, hold its heading
+}  // namespace
 
-CarCommand CarTrackingController::command(const Pose2& p, double v, double dt) {
+CarTrackingController::CarTrackingController(const std::vector<CarReference>* path, const CarParams& car,
+                                             CarTrackingParams params)
+    : path_(path), car_(car), prm_(params), speed_pid_(params.speed) {}
+
+Command CarTrackingController::command(const Observation& o) {
+  return track(car_.rear_axle_pose(o.position_m, o.heading_rad), o.forward_speed_mps, o.dt_s);
+}
+
+std::size_t CarTrackingController::segment_end() const {
   const std::vector<CarReference>& ref = *path_;
-  CarCommand cmd;
-  if (ref.empty()) return cmd;
-  auto dist = [&](std::size_t k) { return std::hypot(ref[k].pose.x_m - p.x_m, ref[k].pose.z_m - p.z_m); };
-  // Progress: nearest point ahead within a short window, never past a cusp until stopped there.
   std::size_t seg_end = index_;
   while (seg_end + 1 < ref.size() && ref[seg_end + 1].direction == ref[index_].direction) ++seg_end;
-  const std::size_t window = std::min(seg_end, index_ + 80);
+  return seg_end;
+}
+
+/// Progress: nearest point ahead within a short window, never past a cusp.
+void CarTrackingController::update_progress(const Pose2& p, std::size_t seg_end) {
+  const std::vector<CarReference>& ref = *path_;
+  auto dist = [&](std::size_t k) { return std::hypot(ref[k].pose.x_m - p.x_m, ref[k].pose.z_m - p.z_m); };
+  const std::size_t window = std::min(seg_end, index_ + prm_.progress_window);
   std::size_t best = index_;
   for (std::size_t k = index_; k <= window; ++k)
     if (dist(k) < dist(best)) best = k;
   index_ = best;
-  if (seg_end + 1 < ref.size() && std::abs(v) < 0.5 && dist(seg_end) < 1.5) {
-    index_ = seg_end;
-    ++index_;  // stopped at the cusp: take the next segment
-    speed_pid_.reset();
-    return command(p, v, dt);
-  }
-  const CarReference& here = ref[index_];
-  const int dir = here.direction;
+}
 
-  // Pure pursuit toward the point one look-ahead along the path (or the cusp, if nearer).
+/// Pure pursuit toward the point one look-ahead along the path (or the cusp, if nearer), as a
+/// steering fraction in the course's sign (+1 right).
+double CarTrackingController::pursuit_steering(const Pose2& p, double v, std::size_t seg_end) const {
+  const std::vector<CarReference>& ref = *path_;
+  const int dir = ref[index_].direction;
   const double ld = std::clamp(prm_.lookahead_base_m + prm_.lookahead_per_mps * std::abs(v), prm_.lookahead_base_m,
                                prm_.lookahead_max_m);
   std::size_t t = index_;
@@ -41,31 +51,52 @@ CarCommand CarTrackingController::command(const Pose2& p, double v, double dt) {
   }
   double dx = ref[t].pose.x_m - p.x_m, dz = ref[t].pose.z_m - p.z_m;
   double l = std::hypot(dx, dz);
-  if (l < 0.5 && t + 1 < ref.size()) {  // at the end of a segment: keep the path's heading
+  if (l < kSegmentEndM && t + 1 < ref.size()) {  // at the end of a segment: keep the path's heading
     dx = std::cos(ref[t].pose.heading_rad) * dir;
     dz = std::sin(ref[t].pose.heading_rad) * dir;
     l = 1.0;
   }
   const double travel = p.heading_rad + (dir < 0 ? M_PI : 0.0);
   const double alpha = wrap_angle(std::atan2(dz, dx) - travel);
-  const double delta = std::atan2(2 * prm_.wheelbase_m * std::sin(alpha), std::max(l, 1.0));
-  // Backing up, the same steering angle turns the direction of travel the other way.
-  cmd.steering = std::clamp(dir * delta / prm_.max_steer_rad, -1.0, 1.0);
+  const double delta = std::atan2(2 * car_.wheelbase_m() * std::sin(alpha), std::max(l, kMinPursuitDistanceM));
+  // delta > 0 turns the heading up (left); backing up, the same wheel angle turns the direction
+  // of travel the other way. The course's steering is +1 to the right.
+  return -std::clamp(dir * delta / car_.max_steer_rad, -1.0, 1.0);
+}
 
-  // Speed along the direction of travel, reference taken a little ahead to cover pedal lag.
-  const std::size_t ahead = std::min(seg_end, index_ + 2);
+/// Speed along the direction of travel, the reference taken a little ahead to cover pedal lag.
+void CarTrackingController::speed_pedals(double v, std::size_t seg_end, double dt, CarCommand& cmd) {
+  const std::vector<CarReference>& ref = *path_;
+  const int dir = ref[index_].direction;
+  const std::size_t ahead = std::min(seg_end, index_ + prm_.speed_lead_points);
   const double v_ref = ref[ahead].speed_mps, a_ref = ref[ahead].accel_mps2;
   const double v_travel = dir * v;
   const double ff = a_ref >= 0 ? a_ref / prm_.drive_accel_mps2 : a_ref / prm_.brake_decel_mps2;
   const double u = std::clamp(ff + speed_pid_.update(v_ref - v_travel, 0.0, dt), -1.0, 1.0);
   if (dir > 0) {
     cmd.accel = std::max(0.0, u);
-    cmd.footbrake = std::max(0.0, -u);
+    cmd.footbrake = -std::max(0.0, -u);
   } else {
     // Reverse: the footbrake drives backward, the throttle slows a backward roll.
-    cmd.footbrake = std::max(0.0, u);
+    cmd.footbrake = -std::max(0.0, u);
     cmd.accel = std::max(0.0, -u);
   }
+}
+
+CarCommand CarTrackingController::track(const Pose2& p, double v, double dt) {
+  const std::vector<CarReference>& ref = *path_;
+  CarCommand cmd;
+  if (ref.empty()) return cmd;
+  const std::size_t seg_end = segment_end();
+  update_progress(p, seg_end);
+  if (seg_end + 1 < ref.size() && std::abs(v) < prm_.cusp_stop_mps &&
+      std::hypot(ref[seg_end].pose.x_m - p.x_m, ref[seg_end].pose.z_m - p.z_m) < prm_.cusp_reach_m) {
+    index_ = seg_end + 1;  // stopped at the cusp: take the next segment
+    speed_pid_.reset();
+    return track(p, v, dt);
+  }
+  cmd.steering = pursuit_steering(p, v, seg_end);
+  speed_pedals(v, seg_end, dt, cmd);
   return cmd;
 }
 

@@ -11,7 +11,6 @@
 
 namespace vehsim {
 
-double CarShape::min_turn_radius_m() const { return wheelbase_m / std::tan(max_steer_rad); }
 
 namespace {
 

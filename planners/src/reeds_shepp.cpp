@@ -204,12 +204,6 @@ void ccscc(double x, double y, double phi, Best& b) {
 
 }  // namespace
 
-double wrap_angle(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
-
 double ReedsSheppPath::length_m() const {
   double s = 0;
   for (double l : lengths) s += std::abs(l);

@@ -16,22 +16,6 @@
 
 namespace vehsim {
 
-const char* to_string(PlannerStatus s) {
-  switch (s) {
-    case PlannerStatus::kExactSolution: return "exact solution";
-    case PlannerStatus::kInvalidStart: return "start state is in collision";
-    case PlannerStatus::kInvalidGoal: return "goal region has no free state";
-    case PlannerStatus::kBudgetSpent: return "planning budget spent without a solution";
-  }
-  return "unknown";
-}
-
-double path_length_m(const Path2& path) {
-  double len = 0;
-  for (std::size_t k = 1; k < path.size(); ++k) len += (path[k] - path[k - 1]).norm();
-  return len;
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;

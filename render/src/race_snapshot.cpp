@@ -9,7 +9,7 @@ SnapshotScene race_scene(const World& w, const RaceResult& r) {
   SnapshotScene s;
   s.world = &w;
   char title[160];
-  std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.vehicle.c_str(),
+  std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.racer.c_str(),
                 r.finished ? "FINISHED IN" : "DID NOT FINISH,", r.race_time_s, r.collisions);
   s.title = title;
   s.vehicle = r.vehicle;

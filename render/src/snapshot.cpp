@@ -441,11 +441,12 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
     if (d.t_s + 1e-9 < next_pose) continue;
     next_pose = d.t_s + scene.pose_every_s;
     if (scene.vehicle == "car") {
-      const GroundPoint f(std::cos(d.heading_rad), std::sin(d.heading_rad)), l(-f.y(), f.x());
-      const GroundPoint c = d.p_m;  // body origin; the box spans +-2.25 m along, +-1 m across
-      const GroundPoint q[4] = {c + 2.25 * f + l, c + 2.25 * f - l, c - 2.25 * f - l, c - 2.25 * f + l};
+      const GroundPoint f = scene.car_half_length_m * GroundPoint(std::cos(d.heading_rad), std::sin(d.heading_rad));
+      const GroundPoint l = scene.car_half_width_m * GroundPoint(-std::sin(d.heading_rad), std::cos(d.heading_rad));
+      const GroundPoint c = d.p_m;  // body origin, the box's centre on the ground
+      const GroundPoint q[4] = {c + f + l, c + f - l, c - f - l, c - f + l};
       for (int k = 0; k < 4; ++k) line(q[k], q[(k + 1) % 4], y_lines + 0.1, 2.0);
-      line(c, c + 2.25 * f, y_lines + 0.1, 2.0);  // heading tick
+      line(c, c + f, y_lines + 0.1, 2.0);  // heading tick
     } else {
       circle_m(d.p_m, scene.vehicle_radius_m, y_lines + 0.1, 2.0);
     }

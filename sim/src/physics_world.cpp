@@ -35,7 +35,7 @@ struct PhysicsWorld::Impl {
 
 PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.world.setGravity(btVector3(0, -9.81, 0));
+  m.world.setGravity(btVector3(0, -rules::kGravityMps2, 0));
   m.world.getSolverInfo().m_splitImpulse = 1;
 
   // Ground. Bullet's heightfield is indexed (width along x, length along z) with unit spacing,
@@ -79,7 +79,7 @@ PhysicsWorld::~PhysicsWorld() {
 
 btDiscreteDynamicsWorld& PhysicsWorld::dynamics() { return impl_->world; }
 
-void PhysicsWorld::step() { impl_->world.stepSimulation(kStepS, 0, kStepS); }
+void PhysicsWorld::step() { impl_->world.stepSimulation(rules::kStepS, 0, rules::kStepS); }
 
 std::set<const btCollisionObject*> PhysicsWorld::walls_touching(const btCollisionObject* body) const {
   std::set<const btCollisionObject*> out;

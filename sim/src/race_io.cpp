@@ -1,5 +1,7 @@
 #include "vehsim/sim/race_io.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,8 +11,11 @@ namespace vehsim {
 
 using nlohmann::json;
 
-json summary_json(const RaceResult& r) {
+namespace {
+
+json summary_object(const RaceResult& r) {
   json j{{"world", r.world},
+         {"racer", r.racer},
          {"vehicle", r.vehicle},
          {"seed", r.seed},
          {"finished", r.finished},
@@ -22,33 +27,34 @@ json summary_json(const RaceResult& r) {
          {"max_accel_mps2", r.max_accel_mps2},
          {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
          {"trajectory_hash", r.trajectory_hash}};
-  if (r.vehicle == "car") {
-    j["min_turn_radius_m"] = r.min_turn_radius_m;
-    j["reversing_s"] = r.reversing_s;
-  }
+  for (const Metric& m : r.metrics) j[m.name] = m.value;
   return j;
 }
 
-namespace {
 json points(const Path2& p) {
   json a = json::array();
   for (const GroundPoint& q : p) a.push_back({q.x(), q.y()});
   return a;
 }
-}  // namespace
 
-json plan_json(const RaceResult& r) {
+json plan_object(const RaceResult& r) {
   json knots = json::array();
   for (const TrajectorySample& k : r.trajectory.knots())
     knots.push_back({k.t_s, k.p_m.x(), k.p_m.y(), k.v_mps.x(), k.v_mps.y(), k.a_mps2.x(), k.a_mps2.y()});
   return json{{"frame", "ground plane (x, z), metres; trajectory rows: t_s, x, z, vx, vz, ax, az"},
               {"world", r.world},
+              {"racer", r.racer},
               {"vehicle", r.vehicle},
               {"path_length_m", r.path_length_m},
               {"path", points(r.planned_path)},
               {"racing_line", points(r.racing_line)},
               {"trajectory", knots}};
 }
+
+}  // namespace
+
+std::string summary_json(const RaceResult& r) { return summary_object(r).dump(); }
+std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
 
 void write_trajectory_csv(const RaceResult& r, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -66,13 +72,13 @@ void write_race_outputs(const RaceResult& r, const std::string& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create directory (" + ec.message() + ")");
   write_trajectory_csv(r, dir + "/trajectory.csv");
-  auto dump = [&](const json& j, const std::string& name) {
+  auto dump = [&](const std::string& text, const std::string& name) {
     std::ofstream out(dir + "/" + name);
     if (!out) throw std::runtime_error(dir + "/" + name + ": cannot open for writing");
-    out << j.dump(2) << "\n";
+    out << text << "\n";
   };
-  dump(plan_json(r), "plan.json");
-  dump(summary_json(r), "summary.json");
+  dump(plan_object(r).dump(2), "plan.json");
+  dump(summary_object(r).dump(2), "summary.json");
 }
 
 }  // namespace vehsim

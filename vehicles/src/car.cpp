@@ -1,5 +1,7 @@
 #include "vehsim/vehicles/car.hpp"
 
+#include "vehsim/core/rules.hpp"
+
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -11,9 +13,15 @@ namespace {
 constexpr double kMphToMps = 0.44704;
 constexpr double kHandbrakeImpulse = 1e5;  // the course's handbrake is effectively unbounded
 constexpr double kSlipSkid = 0.99;         // Bullet skid info below this: friction saturated
+constexpr double kMaxSuspensionForceG = 20;  // largest suspension force, in car weights
+// The course's CarController: the steer helper acts only on yaw changes below this per step,
+// the footbrake brakes only while rolling forward (velocity within this cone of the heading)
+// faster than 5 mph, and traction control moves the torque by this much per wheel and step.
+constexpr double kSteerHelperMaxYawRad = 10.0 * M_PI / 180.0;
+constexpr double kBrakeAboveSpeedMps = 5 * kMphToMps;
+constexpr double kForwardConeRad = 50.0 * M_PI / 180.0;
+constexpr double kTractionStepNm = 10;
 }  // namespace
-
-double CarParams::min_turn_radius_m() const { return wheelbase_m() / std::tan(max_steer_rad); }
 
 struct BulletCar::Impl {
   btDiscreteDynamicsWorld& world;
@@ -63,7 +71,7 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const E
   tuning.m_suspensionDamping = p.damper_ns_per_m / p.mass_kg;
   tuning.m_maxSuspensionTravelCm = p.suspension_travel_m * 100;
   tuning.m_frictionSlip = p.tyre_friction;  // friction impulse <= mu * normal impulse
-  tuning.m_maxSuspensionForce = 20 * p.mass_kg * 9.81;
+  tuning.m_maxSuspensionForce = kMaxSuspensionForceG * p.mass_kg * rules::kGravityMps2;
   m.vehicle = std::make_unique<btRaycastVehicle>(tuning, m.body.get(), &m.raycaster);
   m.vehicle->setCoordinateSystem(0, 1, 2);
   const btVector3 down(0, -1, 0), axle(-1, 0, 0);
@@ -125,22 +133,29 @@ bool BulletCar::all_wheels_grounded() const {
   return true;
 }
 
-void BulletCar::move(const CarInput& in, double dt) {
+std::array<double, 4> BulletCar::wheel_speeds_radps(double dt) const {
+  std::array<double, 4> w{};
+  for (int i = 0; i < 4; ++i) w[i] = impl_->vehicle->getWheelInfo(i).m_deltaRotation / dt;
+  return w;
+}
+
+void BulletCar::move(const CarCommand& in, double dt) {
   Impl& m = *impl_;
   const CarParams& p = params_;
   const double steering = std::clamp(in.steering, -1.0, 1.0);
   const double accel = std::clamp(in.accel, 0.0, 1.0);
-  const double footbrake = std::clamp(in.footbrake, 0.0, 1.0);
+  const double footbrake = -std::clamp(in.footbrake, -1.0, 0.0);  // the course's: -1 is full
   const double handbrake = std::clamp(in.handbrake, 0.0, 1.0);
 
   // Steering: Bullet's positive steering value yaws the wheel about +y, which turns the car to
-  // the right (heading shrinks) in this frame; the input's +1 is a left turn.
-  for (int i = 0; i < 2; ++i) m.vehicle->setSteeringValue(-steering * p.max_steer_rad, i);
+  // the right (heading shrinks) in this frame, as the course's +1 does.
+  steering_ = steering;
+  for (int i = 0; i < 2; ++i) m.vehicle->setSteeringValue(steering * p.max_steer_rad, i);
 
   // Steer helper: turn the velocity with the body by a share of this step's yaw change.
   const double yaw = heading_rad();
   const double dyaw = wrap_angle(yaw - old_yaw_rad_);
-  if (all_wheels_grounded() && std::abs(dyaw) < 10.0 * M_PI / 180.0) {
+  if (all_wheels_grounded() && std::abs(dyaw) < kSteerHelperMaxYawRad) {
     const double b = dyaw * p.steer_helper;
     const btVector3 v = m.body->getLinearVelocity();
     m.body->setLinearVelocity(
@@ -153,7 +168,7 @@ void BulletCar::move(const CarInput& in, double dt) {
   const btVector3 vel = m.body->getLinearVelocity();
   const btVector3 fwd = m.body->getCenterOfMassTransform().getBasis().getColumn(2);
   const double speed = vel.length();
-  const bool rolling_forward = speed > 5 * kMphToMps && vel.dot(fwd) > std::cos(50.0 * M_PI / 180.0) * speed;
+  const bool rolling_forward = speed > kBrakeAboveSpeedMps && vel.dot(fwd) > std::cos(kForwardConeRad) * speed;
   for (int i = 0; i < 4; ++i) {
     const double r = m.vehicle->getWheelInfo(i).m_wheelsRadius;
     double motor = accel * torque_nm_ / 4, brake = 0;
@@ -180,9 +195,9 @@ void BulletCar::move(const CarInput& in, double dt) {
     const btWheelInfo& wi = m.vehicle->getWheelInfo(i);
     const bool slipping = wi.m_raycastInfo.m_isInContact && wi.m_skidInfo < kSlipSkid;
     if (slipping && torque_nm_ >= 0)
-      torque_nm_ -= 10 * p.traction_control;
+      torque_nm_ -= kTractionStepNm * p.traction_control;
     else
-      torque_nm_ = std::min(p.full_torque_nm, torque_nm_ + 10 * p.traction_control);
+      torque_nm_ = std::min(p.full_torque_nm, torque_nm_ + kTractionStepNm * p.traction_control);
   }
   torque_nm_ = std::max(0.0, torque_nm_);
 }

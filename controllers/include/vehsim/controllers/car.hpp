@@ -1,9 +1,9 @@
-// Path tracking for the course's car: pure pursuit with a speed-dependent look-ahead for the
-// steering, and a PID on speed error with acceleration feed-forward for throttle and brakes.
+// Path tracking for the course's car.
 #pragma once
 
 #include "vehsim/controllers/pid.hpp"
-#include "vehsim/planners/reeds_shepp.hpp"
+#include "vehsim/core/car.hpp"
+#include "vehsim/core/control.hpp"
 
 #include <vector>
 
@@ -17,32 +17,42 @@ struct CarReference {
   double accel_mps2 = 0;  ///< planned rate of change of the speed magnitude
 };
 
-/// Actuator command in the course's Move() ranges (see CarInput in vehicles/).
-struct CarCommand {
-  double steering = 0, accel = 0, footbrake = 0;
-};
-
 struct CarTrackingParams {
-  double wheelbase_m = 2.87;
-  double max_steer_rad = 25.0 * M_PI / 180.0;
   double lookahead_base_m = 3.0;   ///< look-ahead at standstill
   double lookahead_per_mps = 0.3;  ///< growth with speed (s)
   double lookahead_max_m = 14.0;
   double drive_accel_mps2 = 6.0;            ///< full throttle, for the feed-forward
   double brake_decel_mps2 = 9.0;            ///< full footbrake
   PidGains speed{0.4, 0.1, 0.0, 0.3, 1.0};  ///< on speed error (m/s) -> pedal fraction
+  std::size_t progress_window = 80;         ///< reference points searched ahead for the nearest
+  double cusp_stop_mps = 0.5;               ///< below this speed near a cusp, take the next segment
+  double cusp_reach_m = 1.5;                ///< "near a cusp"
+  std::size_t speed_lead_points = 2;        ///< speed reference taken this far ahead (pedal lag)
 };
 
-class CarTrackingController {
+/// Pure pursuit with a speed-dependent look-ahead ld = clamp(base + k |v|, base, max) for the
+/// steering, delta = atan(2 L sin(alpha) / max(l, 1 m)) toward the point ld ahead on the
+/// reference; a PID on the speed error with acceleration feed-forward for throttle and brakes.
+/// Stops at every cusp before driving on in the other direction. The reference is not owned and
+/// must outlive the controller. One controller per race; not thread-safe.
+class CarTrackingController final : public Controller {
  public:
-  CarTrackingController(const std::vector<CarReference>* path, CarTrackingParams params = {});
-  /// Command for the car at rear-axle pose `p` moving at signed forward speed `v_mps`.
-  CarCommand command(const Pose2& p, double v_mps, double dt_s);
+  CarTrackingController(const std::vector<CarReference>* path, const CarParams& car, CarTrackingParams params = {});
+  /// Command (course ranges) for the car at rear-axle pose `p` moving at signed forward speed `v_mps`.
+  CarCommand track(const Pose2& p, double v_mps, double dt_s);
+  /// track() at the observation's rear-axle pose and forward speed.
+  Command command(const Observation& observation) override;
   /// Index of the reference point the car is at.
   std::size_t progress() const { return index_; }
 
  private:
+  std::size_t segment_end() const;
+  void update_progress(const Pose2& p, std::size_t seg_end);
+  double pursuit_steering(const Pose2& p, double v_mps, std::size_t seg_end) const;
+  void speed_pedals(double v_mps, std::size_t seg_end, double dt_s, CarCommand& cmd);
+
   const std::vector<CarReference>* path_;
+  CarParams car_;
   CarTrackingParams prm_;
   Pid speed_pid_;
   std::size_t index_ = 0;

@@ -3,6 +3,7 @@
 // steer, a rectangle footprint, and analytic Reeds–Shepp expansions toward the goal region.
 #pragma once
 
+#include "vehsim/core/car.hpp"
 #include "vehsim/planners/planning_problem.hpp"
 #include "vehsim/planners/reeds_shepp.hpp"
 
@@ -10,17 +11,6 @@
 #include <vector>
 
 namespace vehsim {
-
-/// The car as the planner sees it. Poses are of the rear-axle centre, where a fixed steering
-/// angle gives a circle of radius wheelbase / tan(steer).
-struct CarShape {
-  double wheelbase_m = 2.87;
-  double max_steer_rad = 25.0 * M_PI / 180.0;
-  double length_m = 4.5;
-  double width_m = 2.0;
-  double rear_axle_to_centre_m = 1.6;  ///< body centre lies this far ahead of the rear axle
-  double min_turn_radius_m() const;
-};
 
 struct HybridAStarParams {
   double xy_resolution_m = 0.5;

@@ -5,17 +5,12 @@
 // Poses are (x, z, heading) on the ground plane; heading 0 points along +x and grows toward +z.
 #pragma once
 
-#include "vehsim/worlds/world.hpp"
+#include "vehsim/core/geometry.hpp"
 
 #include <array>
 #include <vector>
 
 namespace vehsim {
-
-struct Pose2 {
-  double x_m = 0, z_m = 0;
-  double heading_rad = 0;
-};
 
 struct ReedsSheppPath {
   enum class Segment : char { kLeft, kStraight, kRight, kNone };
@@ -39,8 +34,5 @@ Pose2 reeds_shepp_pose_at(const Pose2& from, const ReedsSheppPath& path, double 
 /// `directions[k]` tells whether pose k is reached driving forward (+1) or backward (-1).
 std::vector<Pose2> reeds_shepp_sample(const Pose2& from, const ReedsSheppPath& path, double step_m,
                                       std::vector<int>* directions = nullptr);
-
-/// Angle wrapped to [-pi, pi).
-double wrap_angle(double a);
 
 }  // namespace vehsim

@@ -2,6 +2,7 @@
 // then a speed profile under a speed limit and a friction circle |a_tangential, a_centripetal| <= a_max.
 #pragma once
 
+#include "vehsim/core/trajectory.hpp"
 #include "vehsim/planners/planning_problem.hpp"
 
 #include <optional>
@@ -42,27 +43,6 @@ Path2 resample(const Path2& path, double spacing_m);
 
 /// Signed curvature (1/m, > 0 turning left from +x toward +z) at each point, from its neighbours.
 std::vector<double> curvature(const Path2& path);
-
-struct TrajectorySample {
-  double t_s = 0;
-  GroundPoint p_m{0, 0}, v_mps{0, 0}, a_mps2{0, 0};
-};
-
-/// Time-parameterised curve; between knots the motion is linear in arc length with constant
-/// tangential acceleration.
-class TimedTrajectory {
- public:
-  TimedTrajectory() = default;
-  explicit TimedTrajectory(std::vector<TrajectorySample> knots) : knots_(std::move(knots)) {}
-  const std::vector<TrajectorySample>& knots() const { return knots_; }
-  double duration_s() const { return knots_.empty() ? 0.0 : knots_.back().t_s; }
-  bool empty() const { return knots_.empty(); }
-  /// State at time t; before 0 the first knot, after the end it coasts at the final velocity.
-  TrajectorySample sample(double t_s) const;
-
- private:
-  std::vector<TrajectorySample> knots_;
-};
 
 /// Fastest speed profile along `curve` from `v_start_mps` under `limits` (forward pass for
 /// traction, backward pass for braking). The end speed is free unless `v_end_mps` is given.

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "vehsim/render/snapshot.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/sim/simulation.hpp"
 
 namespace vehsim {
 

@@ -5,6 +5,8 @@
 // replace it.
 #pragma once
 
+#include "vehsim/core/car.hpp"
+#include "vehsim/core/drone.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <cstdint>
@@ -29,12 +31,15 @@ struct SnapshotOptions {
   int supersample = 2;  ///< render at this multiple and average down (antialiasing)
 };
 
-/// What a snapshot shows. Points are on the ground plane (x, z), metres.
+/// What a snapshot shows. Points are on the ground plane (x, z), metres. Vehicle sizes default
+/// to the course's drone and car.
 struct SnapshotScene {
   const World* world = nullptr;
   std::string title;
   std::string vehicle = "drone";  ///< "drone" (disc poses) or "car" (rectangle poses)
-  double vehicle_radius_m = 2.7;  ///< drone disc
+  double vehicle_radius_m = DroneParams{}.radius_m;            ///< drone disc
+  double car_half_length_m = CarParams{}.chassis_half_m.z();  ///< car rectangle, along the heading
+  double car_half_width_m = CarParams{}.chassis_half_m.x();
   double goal_radius_m = 10.0;    ///< drawn around the goal
   std::vector<GroundPoint> planned_path;
   struct Sample {

@@ -1,7 +1,8 @@
 // A Bullet dynamics world built from a vehsim World: heightfield ground and static wall boxes,
-// stepped at the course's fixed 0.02 s.
+// stepped at the course's fixed 0.02 s. Not thread-safe; separate instances are independent.
 #pragma once
 
+#include "vehsim/core/rules.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <memory>
@@ -15,18 +16,13 @@ namespace vehsim {
 
 class PhysicsWorld {
  public:
-  static constexpr int kStepHz = 50;               ///< the course's physics rate
-  static constexpr double kStepS = 1.0 / kStepHz;  ///< 0.02 s
-  /// Time after k steps, k / 50 rounded once (k * 0.02 would accumulate the error of 0.02).
-  static double time_after(long k) { return static_cast<double>(k) / kStepHz; }
-
   explicit PhysicsWorld(const World& world);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
 
   btDiscreteDynamicsWorld& dynamics();
-  /// Advances exactly one fixed step (no sub-stepping, no interpolation).
+  /// Advances exactly one fixed step of rules::kStepS (no sub-stepping, no interpolation).
   void step();
   int wall_count() const { return static_cast<int>(walls_.size()); }
   /// Wall objects touching `body` (contact distance <= 0) after the last step.

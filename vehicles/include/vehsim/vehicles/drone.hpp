@@ -2,7 +2,7 @@
 // commanded horizontal acceleration with the course's acceleration and speed clips.
 #pragma once
 
-#include "vehsim/controllers/drone.hpp"
+#include "vehsim/core/drone.hpp"
 
 #include <Eigen/Core>
 

@@ -1,34 +1,19 @@
-// World model shared by every part of vehsim.
-//
-// Frame: the course's (Unity) convention. The ground is the x–z plane, y points up, all lengths
-// are metres. A point on the ground plane is a GroundPoint (x, z); GroundPoint::y() holds z.
+// World model: the place a race runs in, and its file formats. Frames and units are those of
+// vehsim/core/geometry.hpp (x–z ground, y up, metres).
 #pragma once
+
+#include "vehsim/core/error.hpp"
+#include "vehsim/core/geometry.hpp"
+#include "vehsim/core/rules.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace vehsim {
-
-/// Ground-plane point or vector: (x, z) in metres.
-using GroundPoint = Eigen::Vector2d;
-
-/// Bad input: names the file and the field so that the message alone tells the user what to fix.
-class InputError : public std::runtime_error {
- public:
-  InputError(const std::string& file, const std::string& field, const std::string& what)
-      : std::runtime_error(file + ": field '" + field + "': " + what), file_(file), field_(field) {}
-  const std::string& file() const { return file_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_;
-  std::string field_;
-};
 
 /// Occupancy grid in the course's indexing: cell (i, j) has i along x, j along z.
 struct TerrainGrid {
@@ -49,13 +34,6 @@ struct TerrainGrid {
   }
 };
 
-/// Axis-aligned rectangle on the ground plane, [min, max] in (x, z).
-struct Box2 {
-  GroundPoint min_m, max_m;
-  GroundPoint centre() const { return 0.5 * (min_m + max_m); }
-  GroundPoint size() const { return max_m - min_m; }
-};
-
 /// Ground heights on a regular node lattice covering the grid's extent (flat for course maps).
 struct HeightField {
   int x_nodes = 0, z_nodes = 0;
@@ -71,10 +49,10 @@ struct World {
   TerrainGrid grid;
   HeightField ground;
   std::vector<Box2> walls;           ///< wall cells merged into larger rectangles
-  double wall_height_m = 15.0;       ///< wall boxes are centred on y = 0
+  double wall_height_m = rules::kWallHeightM;  ///< wall boxes are centred on y = 0
   Eigen::Vector3d start_m{0, 0, 0};  ///< (x, y, z)
   Eigen::Vector3d goal_m{0, 0, 0};
-  double goal_tolerance_m = 10.0;  ///< 3D distance that ends the race
+  double goal_tolerance_m = rules::kGoalToleranceM;  ///< 3D distance that ends the race
   /// Where start and goal came from, for error messages ("start_pos" or "--start").
   std::string start_field = "start_pos", goal_field = "goal_pos";
 

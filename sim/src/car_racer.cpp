@@ -1,22 +1,17 @@
-#include "vehsim/sim/physics_world.hpp"
-#include "vehsim/sim/race.hpp"
-#include "vehsim/vehicles/car.hpp"
+// The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
+#include "vehsim/planners/hybrid_a_star.hpp"
+#include "vehsim/planners/trajectory.hpp"
+#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/worlds/clearance.hpp"
 
-#include <btBulletDynamicsCommon.h>
-
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <set>
 
 namespace vehsim {
 
-/// drive_car, optionally cut short at the first wall contact (for verifying plans).
-RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOptions& opt, bool stop_at_collision);
-
 namespace {
 
-constexpr double kDropM = 3.0;       // released at start_pos + 3 m up
+
 constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
 // accelerations well beyond mu g (tests/test_car.cpp measures it), pulls about 6 m/s^2 from
@@ -25,20 +20,6 @@ constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 constexpr MotionLimits kForwardLimits{40.0, 18.0, 6.5, 11.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-CarShape shape_of(const CarParams& p) {
-  CarShape s;
-  s.wheelbase_m = p.wheelbase_m();
-  s.max_steer_rad = p.max_steer_rad;
-  s.length_m = 2 * p.chassis_half_m.z();
-  s.width_m = 2 * p.chassis_half_m.x();
-  s.rear_axle_to_centre_m = -p.rear_wheel_z_m;
-  return s;
-}
 
 /// Reference for one drive direction: positions with headings along the motion, and speeds.
 void append_segment(const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
@@ -156,129 +137,115 @@ std::vector<CarReference> build_reference(const std::vector<Stretch>& stretches,
   return ref;
 }
 
-}  // namespace
 
-CarPlan plan_car(const World& w, const RaceOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const CarParams params;
-  // Heading +z: the rear axle lies rear_wheel_z_m (negative) along z from the body origin.
-  const Pose2 start{w.start_m.x(), w.start_m.z() + params.rear_wheel_z_m, M_PI / 2};
-  const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y()) - kGoalInsetM};
-  constexpr LineChoice kChoices[] = {{Smoothing::kBodyCentre, 0.3},
-                                     {Smoothing::kBodyCentre, 1.0},
-                                     {Smoothing::kRearAxle, 0.3},
-                                     {Smoothing::kRearAxle, 1.0},
-                                     {Smoothing::kNone, 0.0}};
-  // Two search resolutions find different routes (a coarse one may avoid a short reversal a
-  // fine one takes, and the other way round): each route's lines are driven in the simulator at
-  // falling speed scales, and the fastest run that finishes without touching a wall wins.
-  HybridAStarParams fine, coarse;
-  coarse.xy_resolution_m = 1.0;
-  coarse.primitive_length_m = 2.2;
-  CarPlan plan;
-  double best_s = std::numeric_limits<double>::infinity();
-  bool solved = false;
-  for (const HybridAStarParams& hp : {fine, coarse}) {
-    HybridAStar planner(w, shape_of(params), hp);
-    CarPlan trial;
-    trial.search = planner.solve(start, goal);
-    if (trial.search.status != PlannerStatus::kExactSolution) {
-      if (!solved) plan.search = trial.search;
-      continue;
+constexpr LineChoice kLineChoices[] = {{Smoothing::kBodyCentre, 0.3},
+                                       {Smoothing::kBodyCentre, 1.0},
+                                       {Smoothing::kRearAxle, 0.3},
+                                       {Smoothing::kRearAxle, 1.0},
+                                       {Smoothing::kNone, 0.0}};
+
+/// Hybrid A* resolutions tried: the default (0.5 m, 3.3 m primitives) and a coarse one. Two
+/// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,
+/// and the other way round).
+HybridAStarParams coarse_search() {
+  HybridAStarParams p;
+  p.xy_resolution_m = 1.0;
+  p.primitive_length_m = 2.2;
+  return p;
+}
+
+class CarRacer final : public Racer {
+ public:
+  explicit CarRacer(const CarParams& p) : p_(p), vehicle_(make_car_vehicle(p)) {}
+  std::string name() const override { return "car"; }
+  std::string description() const override {
+    return "course car: Hybrid A*, smoothed line and speed profile verified in Bullet, pure pursuit";
+  }
+  const Vehicle& vehicle() const override { return *vehicle_; }
+
+  /// Each route's lines are driven in the simulator at falling speed scales, and the fastest run
+  /// that finishes without touching a wall wins.
+  std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
+    auto best = std::make_unique<CarRacePlan>();
+    Candidate state{best.get(), std::numeric_limits<double>::infinity(), false};
+    for (const HybridAStarParams& hp : {HybridAStarParams{}, coarse_search()}) try_route(w, opt, hp, state);
+    return best;
+  }
+
+  std::unique_ptr<Controller> controller(const World&, const RacePlan& plan) const override {
+    return std::make_unique<CarTrackingController>(&static_cast<const CarRacePlan&>(plan).reference, p_);
+  }
+
+ private:
+  struct Candidate {
+    CarRacePlan* best;
+    double best_s;
+    bool solved;
+  };
+
+  /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
+  Pose2 start_pose(const World& w) const {
+    return {w.start_m.x(), w.start_m.z() + p_.rear_wheel_z_m, M_PI / 2};
+  }
+  GoalDisc goal(const World& w) const {
+    return {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + vehicle_->ride_height_m()) - kGoalInsetM};
+  }
+
+  void try_route(const World& w, const RaceOptions& opt, const HybridAStarParams& hp, Candidate& c) const {
+    HybridAStar planner(w, p_.shape(), hp);
+    CarRacePlan trial;
+    const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
+    describe_search(search, trial);
+    if (search.status != PlannerStatus::kExactSolution) {
+      if (!c.solved) *c.best = trial;
+      return;
     }
     std::vector<std::vector<Stretch>> lines;  // one set per line choice, reused at every scale
-    for (const LineChoice& choice : kChoices) lines.push_back(build_stretches(trial.search, planner, w, choice));
-    bool route_clean = false;
+    for (const LineChoice& choice : kLineChoices) lines.push_back(build_stretches(search, planner, w, choice));
     for (double scale : kSpeedScales) {
+      bool clean_at_scale = false;
       for (const auto& stretches : lines) {
         trial.reference = build_reference(stretches, scale);
         trial.speed_scale = scale;
-        const RaceResult r = drive_car_until(w, trial, opt, true);
-        const bool clean = r.finished && r.collisions == 0;
-        route_clean = route_clean || clean;
-        if ((clean && r.race_time_s < best_s) || !solved) {
-          if (clean) best_s = r.race_time_s;
-          plan = trial;
-          plan.verified = clean;
-          solved = true;
-        }
+        trial.racing_line.clear();
+        for (const CarReference& r : trial.reference) trial.racing_line.push_back({r.pose.x_m, r.pose.z_m});
+        clean_at_scale = keep_if_faster(w, opt, trial, c) || clean_at_scale;
       }
-      if (route_clean) break;
+      if (clean_at_scale) break;
     }
   }
-  plan.planning_time_s = seconds_since(t0);
-  return plan;
-}
 
-RaceResult drive_car(const World& w, const CarPlan& plan, const RaceOptions& opt) {
-  return drive_car_until(w, plan, opt, false);
-}
-
-RaceResult drive_car_until(const World& w, const CarPlan& plan, const RaceOptions& opt, bool stop_at_collision) {
-  const CarParams params;
-  RaceResult res;
-  res.world = w.name;
-  res.vehicle = "car";
-  res.seed = opt.seed;
-  res.planning_time_s = plan.planning_time_s;
-  res.path_length_m = plan.search.length_m;
-  for (const CarPathPoint& p : plan.search.path) res.planned_path.push_back({p.pose.x_m, p.pose.z_m});
-  for (const CarReference& r : plan.reference) res.racing_line.push_back({r.pose.x_m, r.pose.z_m});
-
-  PhysicsWorld physics(w);
-  BulletCar car(physics.dynamics(), params, {w.start_m.x(), w.start_m.y() + kDropM, w.start_m.z()}, M_PI / 2);
-  CarTrackingParams tp;
-  tp.wheelbase_m = params.wheelbase_m();
-  tp.max_steer_rad = params.max_steer_rad;
-  CarTrackingController ctrl(&plan.reference, tp);
-  const double dt = PhysicsWorld::kStepS;
-  const long max_steps = static_cast<long>(std::floor(opt.give_up_s / dt + 1e-9));
-  res.steps.push_back({0.0, car.origin_m(), car.velocity_mps(), {0, 0, 0}, 0});
-  std::set<const btCollisionObject*> touching;
-  double min_radius_m = std::numeric_limits<double>::infinity();
-  for (long k = 1; k <= max_steps; ++k) {
-    const Eigen::Vector3d v_before = car.velocity_mps();
-    const double v = car.forward_speed_mps();
-    const CarCommand c = ctrl.command(car.rear_axle_pose(), v, dt);
-    car.move({c.steering, c.accel, c.footbrake, 0.0}, dt);
-    physics.step();
-    const auto now = physics.walls_touching(car.body());
-    for (const auto* wall : now)
-      if (!touching.count(wall)) {
-        ++res.collisions;
-        res.collision_points_m.push_back(car.origin_m());
-      }
-    touching = now;
-    if (stop_at_collision && res.collisions > 0) break;
-    if (car.forward_speed_mps() < -0.1) res.reversing_s += dt;
-    // Tightest turn actually driven: course change over the last 10 steps at speed.
-    constexpr int kTurnWindow = 10;
-    if (res.steps.size() > kTurnWindow) {
-      const StepRecord& old = res.steps[res.steps.size() - kTurnWindow];
-      const Eigen::Vector3d v_now = car.velocity_mps();
-      if (std::hypot(old.v_mps.x(), old.v_mps.z()) > 2.0 && std::hypot(v_now.x(), v_now.z()) > 2.0) {
-        const double turn =
-            std::abs(wrap_angle(std::atan2(v_now.z(), v_now.x()) - std::atan2(old.v_mps.z(), old.v_mps.x())));
-        const double arc = std::hypot(car.origin_m().x() - old.p_m.x(), car.origin_m().z() - old.p_m.z());
-        if (turn > 1e-3) min_radius_m = std::min(min_radius_m, arc / turn);
-      }
-    }
-    if (record_step(res, w, k, car.origin_m(), car.velocity_mps(), v_before)) break;
+  static void describe_search(const HybridAStarResult& search, CarRacePlan& plan) {
+    plan.status = search.status;
+    plan.path_length_m = search.length_m;
+    plan.expansions = search.expansions;
+    plan.path.clear();
+    for (const CarPathPoint& p : search.path) plan.path.push_back({p.pose.x_m, p.pose.z_m});
   }
-  if (!res.finished) res.race_time_s = opt.give_up_s;
-  res.min_turn_radius_m = std::isfinite(min_radius_m) ? min_radius_m : 0.0;
-  res.trajectory_hash = hash_steps(res.steps);
-  return res;
-}
 
-RaceResult run_car_race(const World& w, const RaceOptions& opt) {
-  const CarParams params;
-  check_race_input(w, params.chassis_half_m.x(), w.start_m.y(), "car");
-  CarPlan plan = plan_car(w, opt);
-  if (plan.search.status != PlannerStatus::kExactSolution)
-    throw InputError(w.source_path, plan.search.status == PlannerStatus::kInvalidStart ? w.start_field : w.goal_field,
-                     std::string("car planner failed: ") + to_string(plan.search.status));
-  return drive_car(w, plan, opt);
-}
+  /// Drives `trial` until its first wall contact; keeps it when it is the fastest clean run yet
+  /// (or the first solved route at all). Returns whether it drove clean.
+  bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Candidate& c) const {
+    SimulationOptions so = opt.simulation();
+    so.stop_at_first_collision = true;
+    CarTrackingController ctrl(&trial.reference, p_);
+    const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
+    const bool clean = r.finished && r.collisions == 0;
+    if ((clean && r.race_time_s < c.best_s) || !c.solved) {
+      if (clean) c.best_s = r.race_time_s;
+      *c.best = trial;
+      c.best->verified = clean;
+      c.solved = true;
+    }
+    return clean;
+  }
+
+  CarParams p_;
+  std::shared_ptr<const Vehicle> vehicle_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Racer> make_car_racer(const CarParams& params) { return std::make_shared<CarRacer>(params); }
 
 }  // namespace vehsim

@@ -1,0 +1,39 @@
+// Frames, units and the plain geometric vocabulary every part of vehsim shares.
+//
+// Frame: the course's (Unity) convention. The ground is the x–z plane, y points up, all lengths
+// are metres, angles radians, times seconds. A point on the ground plane is a GroundPoint (x, z);
+// GroundPoint::y() holds z. A heading is measured on the ground plane from +x toward +z.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace vehsim {
+
+/// Ground-plane point or vector: (x, z) in metres.
+using GroundPoint = Eigen::Vector2d;
+
+/// Position and heading on the ground plane; heading 0 points along +x and grows toward +z.
+struct Pose2 {
+  double x_m = 0, z_m = 0;
+  double heading_rad = 0;
+};
+
+/// Axis-aligned rectangle on the ground plane, [min, max] in (x, z).
+struct Box2 {
+  GroundPoint min_m, max_m;
+  GroundPoint centre() const { return 0.5 * (min_m + max_m); }
+  GroundPoint size() const { return max_m - min_m; }
+};
+
+/// Polyline on the ground plane, start first.
+using Path2 = std::vector<GroundPoint>;
+
+/// Sum of the segment lengths, metres.
+double path_length_m(const Path2& path);
+
+/// Angle wrapped to [-pi, pi).
+double wrap_angle(double a_rad);
+
+}  // namespace vehsim

@@ -1,0 +1,37 @@
+#include "vehsim/core/car.hpp"
+#include "vehsim/core/drone.hpp"
+
+namespace vehsim {
+
+GroundPoint clip_norm(const GroundPoint& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? GroundPoint(v * (limit / n)) : v;
+}
+
+GroundPoint course_drone_velocity(const GroundPoint& v, const GroundPoint& a, double max_accel, double max_speed,
+                                  double dt) {
+  return clip_norm(v + clip_norm(a, max_accel) * dt, max_speed);
+}
+
+DroneState step_course_drone(const DroneState& s, const GroundPoint& a, double max_accel, double max_speed, double dt) {
+  DroneState out;
+  out.v_mps = course_drone_velocity(s.v_mps, a, max_accel, max_speed, dt);
+  out.p_m = s.p_m + out.v_mps * dt;
+  return out;
+}
+
+CarShape CarParams::shape() const {
+  CarShape s;
+  s.wheelbase_m = wheelbase_m();
+  s.max_steer_rad = max_steer_rad;
+  s.length_m = 2 * chassis_half_m.z();
+  s.width_m = 2 * chassis_half_m.x();
+  s.rear_axle_to_centre_m = -rear_wheel_z_m;
+  return s;
+}
+
+Pose2 CarParams::rear_axle_pose(const Eigen::Vector3d& o, double th) const {
+  return {o.x() + rear_wheel_z_m * std::cos(th), o.z() + rear_wheel_z_m * std::sin(th), th};
+}
+
+}  // namespace vehsim

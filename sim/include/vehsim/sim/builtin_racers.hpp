@@ -1,0 +1,37 @@
+// The built-in racers, registered as "drone" and "car" in RacerRegistry::global(). Made through
+// the same Racer interface a plugin implements.
+#pragma once
+
+#include "vehsim/controllers/car.hpp"
+#include "vehsim/sim/racer.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace vehsim {
+
+/// Informed RRT* path (0.3 m margin, 0.06 m for narrower passages), racing line with soft wall
+/// repulsion, friction-circle speed profile at 99% of the limits, each candidate checked by a
+/// rollout of the course's exact drone model; PD + feed-forward tracking.
+std::shared_ptr<const Racer> make_drone_racer(const DroneParams& params = {});
+
+/// Hybrid A* at two resolutions, smoothed forward stretches, traction-limited speed profile,
+/// every candidate driven in Bullet at falling speed scales, the fastest clean run kept; pure
+/// pursuit and speed PID.
+std::shared_ptr<const Racer> make_car_racer(const CarParams& params = {});
+
+/// The car racer's plan: the RacePlan plus the speed-profiled reference its controller follows.
+struct CarRacePlan : RacePlan {
+  std::vector<CarReference> reference;
+  double speed_scale = 1.0;  ///< of the speed profile that drove clean
+  bool verified = false;     ///< a simulated run of it finished without touching a wall
+  long expansions = 0;       ///< Hybrid A* expansions of the chosen route
+};
+
+/// The drone racer's plan: the RacePlan plus its exact-model rollout.
+struct DroneRacePlan : RacePlan {
+  double predicted_time_s = 0;  ///< race time of the rollout
+  bool rollout_clear = false;   ///< the rollout finished and kept its clearance
+};
+
+}  // namespace vehsim

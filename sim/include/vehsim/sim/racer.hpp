@@ -1,0 +1,85 @@
+// Racers: a named pairing of a vehicle, its planning and its controller, and the registry that
+// the command line, the regression suite and plugins choose them from by name. The built-in
+// "drone" and "car" are racers like any other (vehsim/sim/builtin_racers.hpp).
+#pragma once
+
+#include "vehsim/core/control.hpp"
+#include "vehsim/sim/simulation.hpp"
+#include "vehsim/vehicles/vehicle.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vehsim {
+
+/// How one race is run; planner budgets for racers that plan by iterations.
+struct RaceOptions {
+  std::uint64_t seed = 1;
+  bool collision_penalty = true;                  ///< the course's: each collision halves the acceleration limit
+  double give_up_s = rules::kGiveUpS;             ///< counted as did-not-finish
+  long planner_iterations = 60000;                ///< deterministic budget (hard cap)
+  long planner_iterations_after_solution = 3000;  ///< stop this long after the first solution
+  double planner_time_s = 0.0;                    ///< optional wall-clock cap (breaks bit-identical replays)
+  SimulationOptions simulation() const { return {collision_penalty, give_up_s, false}; }
+  Termination planner_budget() const {
+    return {planner_iterations, planner_time_s, planner_iterations_after_solution};
+  }
+};
+
+/// A vehicle with its planning and control. Implementations are immutable once registered:
+/// check(), plan() and controller() may be called from several threads at once (each race gets
+/// its own plan and controller).
+class Racer {
+ public:
+  virtual ~Racer() = default;
+  /// Registry name: letters, digits, '_', '-' and '.'; "drone" and "car" are the built-ins.
+  virtual std::string name() const = 0;
+  /// One line for `vehsim racers`.
+  virtual std::string description() const = 0;
+  virtual const Vehicle& vehicle() const = 0;
+  /// Refuses a world this racer cannot race. The default is check_race_input() for the
+  /// vehicle's footprint radius and ride height. @throws InputError naming the file and field.
+  virtual void check(const World& world) const;
+  /// Everything before the release. A plan whose status is not kExactSolution ends the race
+  /// with an InputError that quotes plan->failure.
+  virtual std::unique_ptr<RacePlan> plan(const World& world, const RaceOptions& options) const = 0;
+  /// A fresh controller for one race of `plan` (made by this racer's plan()).
+  virtual std::unique_ptr<Controller> controller(const World& world, const RacePlan& plan) const = 0;
+};
+
+/// Racers by name, in registration order. add() is not thread-safe; lookups are, once every
+/// racer is added.
+class RacerRegistry {
+ public:
+  /// The registry of the command line, holding the built-in racers from the start.
+  static RacerRegistry& global();
+
+  /// @throws std::invalid_argument for an empty or malformed name or one already registered.
+  void add(std::shared_ptr<const Racer> racer);
+  const Racer* find(std::string_view name) const;
+  /// @throws InputError("(command line)", "--racer", ...) listing the known names.
+  const Racer& get(std::string_view name) const;
+  std::vector<const Racer*> racers() const;
+
+ private:
+  std::vector<std::shared_ptr<const Racer>> racers_;
+};
+
+/// Ground-plane radius of the goal region for a vehicle whose measured position is at
+/// `altitude_m`: sqrt(tolerance^2 - (altitude - goal_y)^2), 0 when out of reach.
+double goal_radius_in_plane_m(const World& world, double altitude_m);
+
+/// Rejects a race that cannot be run: start overlapping a wall, goal region unreachable for a
+/// disc of `radius_m` at `altitude_m`. @throws InputError naming the world's file and the field.
+void check_race_input(const World& world, double radius_m, double altitude_m, const std::string& vehicle);
+
+/// Checks, plans (timed) and races. @throws InputError when the race cannot be run.
+RaceResult run_race(const World& world, const Racer& racer, const RaceOptions& options);
+/// Races a plan made by `racer`, from the release to the finish or the give-up time.
+RaceResult race_plan(const World& world, const Racer& racer, const RacePlan& plan, const RaceOptions& options);
+
+}  // namespace vehsim

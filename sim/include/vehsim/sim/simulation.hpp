@@ -1,0 +1,91 @@
+// The step-by-step simulation: one vehicle in a Bullet world built from a World, advanced one
+// 0.02 s physics step per command, the way the course's FixedUpdate ran a controller. Every race
+// vehsim runs goes through this one loop (release, step, contacts, goal test, give-up, recording,
+// trajectory hash).
+//
+//   Simulation sim(world, *make_drone_vehicle());
+//   while (!sim.done()) sim.step(my_controller.command(sim.observation()));
+//   RaceResult r = sim.take_result();
+#pragma once
+
+#include "vehsim/core/control.hpp"
+#include "vehsim/core/record.hpp"
+#include "vehsim/core/rules.hpp"
+#include "vehsim/vehicles/vehicle.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vehsim {
+
+struct SimulationOptions {
+  bool collision_penalty = true;  ///< the course's: each collision halves the drone's acceleration limit
+  double give_up_s = rules::kGiveUpS;  ///< the race ends unfinished after this long
+  bool stop_at_first_collision = false;  ///< end at the first wall contact (for checking plans)
+};
+
+/// A race's outcome. Frames and units as in vehsim/core/geometry.hpp.
+struct RaceResult {
+  std::string world;    ///< the world's short name
+  std::string racer;    ///< the racer's registered name ("drone", "car", or a user's)
+  std::string vehicle;  ///< the vehicle kind, "drone" or "car"
+  std::uint64_t seed = 0;
+  bool finished = false;
+  double race_time_s = 0;      ///< release to goal, or the give-up time
+  double planning_time_s = 0;  ///< wall clock, before the release
+  int collisions = 0;
+  double path_length_m = 0;  ///< planned path up to where it enters the goal region
+  double max_speed_mps = 0;
+  double max_accel_mps2 = 0;
+  Path2 planned_path;          ///< planner output
+  Path2 racing_line;           ///< the curve the vehicle was meant to follow
+  TimedTrajectory trajectory;  ///< timed reference
+  std::vector<StepRecord> steps;  ///< the release (t = 0) and every physics step after it
+  std::vector<Eigen::Vector3d> collision_points_m;
+  std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"
+  std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, 16 hex digits
+
+  /// The named metric, if the vehicle has it.
+  std::optional<double> metric(std::string_view name) const;
+};
+
+/// One vehicle racing in one world. Not thread-safe; separate simulations may run on separate
+/// threads at once, and give bit-identical results for the same commands.
+class Simulation {
+ public:
+  /// Builds the physics world and releases the vehicle at rest 3 m above start_pos, heading +z.
+  /// `world`, `vehicle` and `plan` (handed to controllers in every observation) must outlive
+  /// the simulation.
+  Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options = {},
+             const RacePlan* plan = nullptr);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// The state after the last step (at the release before the first).
+  const Observation& observation() const;
+  /// Holds `command` for one physics step, then records and tests for the goal and the give-up.
+  /// @throws std::logic_error when done(); std::invalid_argument for another vehicle's command.
+  const Observation& step(const Command& command);
+  /// Finished, given up, or stopped at a collision.
+  bool done() const;
+  /// The result so far (hash included); the whole race once done().
+  RaceResult result() const;
+  /// As result(), moving the recorded steps out; the simulation is done afterwards.
+  RaceResult take_result();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs `controller` from the release until the simulation is done.
+RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller, const RacePlan* plan,
+                 const SimulationOptions& options);
+
+}  // namespace vehsim

@@ -1,0 +1,143 @@
+#include "vehsim/sim/racer.hpp"
+
+#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/worlds/clearance.hpp"
+#include "vehsim/worlds/free_space_grid.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace vehsim {
+
+namespace {
+
+constexpr double kGoalInsetM = 0.05;          // a goal region thinner than this cannot be planned into
+constexpr double kReachabilityCellM = 0.5;    // free-space raster for the reachability proof
+constexpr int kReachabilityMaxCells = 4096;   // per side; coarser cells on maps over 2 km across
+
+std::string fmt_point(const GroundPoint& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+bool valid_name(const std::string& n) {
+  if (n.empty()) return false;
+  return std::all_of(n.begin(), n.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.';
+  });
+}
+
+}  // namespace
+
+RacerRegistry& RacerRegistry::global() {
+  static RacerRegistry* registry = [] {
+    auto* r = new RacerRegistry;  // never destroyed: plugins' racers may outlive static destruction
+    r->add(make_drone_racer());
+    r->add(make_car_racer());
+    return r;
+  }();
+  return *registry;
+}
+
+void RacerRegistry::add(std::shared_ptr<const Racer> racer) {
+  if (!racer) throw std::invalid_argument("cannot register a null racer");
+  const std::string name = racer->name();
+  if (!valid_name(name))
+    throw std::invalid_argument("racer name '" + name + "' must be letters, digits, '_', '-' or '.'");
+  if (find(name)) throw std::invalid_argument("a racer named '" + name + "' is already registered");
+  racers_.push_back(std::move(racer));
+}
+
+const Racer* RacerRegistry::find(std::string_view name) const {
+  for (const auto& r : racers_)
+    if (r->name() == name) return r.get();
+  return nullptr;
+}
+
+const Racer& RacerRegistry::get(std::string_view name) const {
+  if (const Racer* r = find(name)) return *r;
+  std::string known;
+  for (const auto& r : racers_) known += (known.empty() ? "" : ", ") + r->name();
+  throw InputError("(command line)", "--racer", "unknown racer '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::vector<const Racer*> RacerRegistry::racers() const {
+  std::vector<const Racer*> out;
+  for (const auto& r : racers_) out.push_back(r.get());
+  return out;
+}
+
+double goal_radius_in_plane_m(const World& w, double altitude_m) {
+  const double dy = altitude_m - w.goal_m.y();
+  const double r_sq = w.goal_tolerance_m * w.goal_tolerance_m - dy * dy;
+  return r_sq > 0 ? std::sqrt(r_sq) : 0.0;
+}
+
+void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle) {
+  const GroundPoint s = w.start_ground();
+  const TerrainGrid& g = w.grid;
+  char what[200];
+  if (g.is_wall(g.index_x(s.x()), g.index_z(s.y()))) {
+    std::snprintf(what, sizeof what, "%s lies inside wall cell (%d, %d)", fmt_point(s).c_str(), g.index_x(s.x()),
+                  g.index_z(s.y()));
+    throw InputError(w.source_path, w.start_field, what);
+  }
+  const WallClearance exact(w, radius_m);
+  if (!exact.point_free(s)) {
+    std::snprintf(what, sizeof what, "a %s of radius %.2f m at %s overlaps a wall or the map edge", vehicle.c_str(),
+                  radius_m, fmt_point(s).c_str());
+    throw InputError(w.source_path, w.start_field, what);
+  }
+  const double goal_r = goal_radius_in_plane_m(w, altitude_m);
+  if (goal_r <= kGoalInsetM) {
+    std::snprintf(what, sizeof what, "%.2f m cannot be reached from the %s's height %.2f m above goal_pos",
+                  w.goal_tolerance_m, vehicle.c_str(), altitude_m - w.goal_m.y());
+    throw InputError(w.source_path, "goal_tolerance", what);
+  }
+  const double extent_m = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
+  const FreeSpaceGrid grid(w, exact, std::max(kReachabilityCellM, extent_m / kReachabilityMaxCells));
+  if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
+    std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from the start into %.2f m of %s",
+                  vehicle.c_str(), radius_m, goal_r, fmt_point(w.goal_ground()).c_str());
+    throw InputError(w.source_path, w.goal_field, what);
+  }
+}
+
+void Racer::check(const World& w) const {
+  const Vehicle& v = vehicle();
+  check_race_input(w, v.footprint_radius_m(), w.start_m.y() + v.ride_height_m(), v.kind());
+}
+
+RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
+  const std::unique_ptr<Controller> ctrl = racer.controller(w, plan);
+  RaceResult r = drive(w, racer.vehicle(), *ctrl, &plan, opt.simulation());
+  r.racer = racer.name();
+  r.seed = opt.seed;
+  r.planning_time_s = plan.planning_time_s;
+  r.planned_path = plan.path;
+  r.path_length_m = plan.path_length_m;
+  r.racing_line = plan.racing_line;
+  r.trajectory = plan.trajectory;
+  return r;
+}
+
+RaceResult run_race(const World& w, const Racer& racer, const RaceOptions& opt) {
+  racer.check(w);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<RacePlan> plan = racer.plan(w, opt);
+  if (!plan) throw std::logic_error("racer '" + racer.name() + "' returned no plan");
+  plan->planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (plan->status != PlannerStatus::kExactSolution) {
+    const std::string why = plan->failure.empty() ? to_string(plan->status) : plan->failure;
+    throw InputError(w.source_path, plan->status == PlannerStatus::kInvalidStart ? w.start_field : w.goal_field,
+                     racer.name() + " planner failed: " + why);
+  }
+  return race_plan(w, racer, *plan, opt);
+}
+
+}  // namespace vehsim

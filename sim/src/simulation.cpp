@@ -1,0 +1,158 @@
+#include "vehsim/sim/simulation.hpp"
+
+#include "vehsim/sim/physics_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+
+namespace vehsim {
+
+namespace {
+
+/// FNV-1a 64-bit hash of every recorded number, as 16 hex digits.
+std::string hash_steps(const std::vector<StepRecord>& steps) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](double v) {
+    unsigned char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+  };
+  for (const StepRecord& s : steps) {
+    mix(s.t_s);
+    for (int k = 0; k < 3; ++k) mix(s.p_m[k]), mix(s.v_mps[k]), mix(s.a_mps2[k]);
+    mix(s.collisions);
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+std::optional<double> RaceResult::metric(std::string_view name) const {
+  for (const Metric& m : metrics)
+    if (m.name == name) return m.value;
+  return std::nullopt;
+}
+
+struct Simulation::Impl {
+  const World& world;
+  SimulationOptions options;
+  const RacePlan* plan;
+  PhysicsWorld physics;
+  std::unique_ptr<VehicleBody> body;
+  std::vector<std::unique_ptr<StepMetric>> metrics;
+  std::set<const btCollisionObject*> touching;
+  RaceResult result;
+  Observation obs;
+  long max_steps;
+  bool done = false;
+
+  Impl(const World& w, const Vehicle& v, const SimulationOptions& o, const RacePlan* p)
+      : world(w),
+        options(o),
+        plan(p),
+        physics(w),
+        body(v.spawn(physics.dynamics(), w)),
+        metrics(v.metrics()),
+        max_steps(static_cast<long>(std::floor(o.give_up_s / rules::kStepS + 1e-9))) {
+    result.world = w.name;
+    result.vehicle = v.kind();
+    obs.plan = p;
+    body->observe(obs);
+    if (p && !p->trajectory.empty())
+      result.steps.reserve(static_cast<std::size_t>(p->trajectory.duration_s() / rules::kStepS) + 2);
+    result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0});
+    done = max_steps <= 0;
+  }
+
+  /// New wall contacts of the last step: counted, and penalised when the race says so.
+  int count_new_contacts() {
+    auto now = physics.walls_touching(body->collision_object());
+    int fresh = 0;
+    for (const auto* wall : now) {
+      if (touching.count(wall)) continue;
+      ++fresh;
+      if (options.collision_penalty) body->apply_collision_penalty();
+    }
+    touching = std::move(now);
+    return fresh;
+  }
+
+  /// Appends the step, updates the maxima and tests the 3D goal tolerance.
+  void record(const Eigen::Vector3d& v_before) {
+    StepRecord rec;
+    rec.t_s = obs.time_s;
+    rec.p_m = obs.position_m;
+    rec.v_mps = obs.velocity_mps;
+    rec.a_mps2 = (obs.velocity_mps - v_before) / rules::kStepS;
+    rec.collisions = result.collisions;
+    result.steps.push_back(rec);
+    result.max_speed_mps = std::max(result.max_speed_mps, rec.v_mps.norm());
+    result.max_accel_mps2 = std::max(result.max_accel_mps2, rec.a_mps2.norm());
+    if ((rec.p_m - world.goal_m).norm() < world.goal_tolerance_m) {
+      result.finished = true;
+      result.race_time_s = rec.t_s;
+    }
+  }
+
+  void step(const Command& command) {
+    if (done) throw std::logic_error("Simulation::step called after the race ended");
+    const Eigen::Vector3d v_before = obs.velocity_mps;
+    body->apply(command);
+    physics.step();
+    const long k = obs.step + 1;
+    const int fresh = count_new_contacts();
+    obs.step = k;
+    obs.time_s = rules::time_after(k);
+    body->observe(obs);
+    result.collisions += fresh;
+    obs.collisions = result.collisions;
+    for (int c = 0; c < fresh; ++c) result.collision_points_m.push_back(obs.position_m);
+    if (options.stop_at_first_collision && result.collisions > 0) {
+      done = true;
+      return;
+    }
+    for (auto& m : metrics) m->update(result.steps, obs);
+    record(v_before);
+    done = result.finished || k >= max_steps;
+  }
+
+  RaceResult finish(RaceResult r) const {
+    if (!r.finished) r.race_time_s = options.give_up_s;
+    for (const auto& m : metrics) r.metrics.push_back({m->name(), m->value()});
+    r.trajectory_hash = hash_steps(r.steps);
+    return r;
+  }
+};
+
+Simulation::Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options,
+                       const RacePlan* plan)
+    : impl_(std::make_unique<Impl>(world, vehicle, options, plan)) {}
+Simulation::~Simulation() = default;
+
+const Observation& Simulation::observation() const { return impl_->obs; }
+const Observation& Simulation::step(const Command& command) {
+  impl_->step(command);
+  return impl_->obs;
+}
+bool Simulation::done() const { return impl_->done; }
+RaceResult Simulation::result() const { return impl_->finish(impl_->result); }
+RaceResult Simulation::take_result() {
+  impl_->done = true;
+  return impl_->finish(std::move(impl_->result));
+}
+
+RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller, const RacePlan* plan,
+                 const SimulationOptions& options) {
+  Simulation sim(world, vehicle, options, plan);
+  while (!sim.done()) sim.step(controller.command(sim.observation()));
+  return sim.take_result();
+}
+
+}  // namespace vehsim

@@ -1,0 +1,69 @@
+// The vehicle interface: a kind of vehicle that can be put into a Bullet world at a race's
+// release and driven one physics step at a time by Commands.
+#pragma once
+
+#include "vehsim/core/control.hpp"
+#include "vehsim/core/record.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+class btCollisionObject;
+class btDiscreteDynamicsWorld;
+
+namespace vehsim {
+
+/// One vehicle in one physics world, from its release to the end of the race. Not thread-safe:
+/// it lives inside one simulation.
+class VehicleBody {
+ public:
+  virtual ~VehicleBody() = default;
+  /// Holds `command` for the next physics step (called once per step, before stepping).
+  /// @throws std::invalid_argument when the command is for another kind of vehicle.
+  virtual void apply(const Command& command) = 0;
+  /// Fills the vehicle's part of `obs`: position, velocity, heading, forward speed and the
+  /// kind's own fields. The step loop fills step, time, collisions and plan.
+  virtual void observe(Observation& obs) const = 0;
+  /// The body whose contacts with walls count as collisions.
+  virtual const btCollisionObject* collision_object() const = 0;
+  /// Called once per new wall contact when the race's collision penalty is on.
+  virtual void apply_collision_penalty() {}
+};
+
+/// A figure computed along the race from the recorded steps (a car's reversing time, say).
+class StepMetric {
+ public:
+  virtual ~StepMetric() = default;
+  virtual std::string name() const = 0;
+  /// After each physics step: the steps recorded so far (not yet `now`) and the new observation.
+  virtual void update(const std::vector<StepRecord>& recorded, const Observation& now) = 0;
+  virtual double value() const = 0;
+};
+
+/// A kind of vehicle with its parameters. Immutable: spawn() and metrics() may be called from
+/// several threads at once.
+class Vehicle {
+ public:
+  virtual ~Vehicle() = default;
+  /// "drone" or "car": how snapshots draw it and which Command it takes.
+  virtual std::string kind() const = 0;
+  /// Radius of a disc inside the vehicle's footprint, for the start and reachability checks.
+  virtual double footprint_radius_m() const = 0;
+  /// Height of the race's measured position above the ground under start_pos while racing (the
+  /// drone flies at its release height, the car's body origin rides near the ground).
+  virtual double ride_height_m() const = 0;
+  /// Adds the vehicle at rest at the world's release pose: rules::kReleaseHeightM above
+  /// start_pos, heading +z.
+  virtual std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& world) const = 0;
+  /// Fresh metrics for one race (none by default).
+  virtual std::vector<std::unique_ptr<StepMetric>> metrics() const { return {}; }
+};
+
+/// The course's drone with `params`.
+std::shared_ptr<const Vehicle> make_drone_vehicle(const DroneParams& params = {});
+/// The course's car on Bullet's raycast vehicle with `params`.
+std::shared_ptr<const Vehicle> make_car_vehicle(const CarParams& params = {});
+
+}  // namespace vehsim
