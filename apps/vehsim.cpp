@@ -3,10 +3,10 @@
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
 #include "regression.hpp"
 #include "vehsim/render/race_snapshot.hpp"
-#include "vehsim/sim/course_reference.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -84,9 +84,9 @@ void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
 }
 
 struct CommonOptions {
-  std::string vehicle;                 ///< --vehicle: a built-in racer, "drone" or "car"
-  std::vector<std::string> racers;     ///< --racer; empty: --vehicle, else drone (run) or both (race)
-  std::vector<std::string> plugins;    ///< --plugin libraries, loaded before anything races
+  std::string vehicle;               ///< --vehicle: a built-in racer, "drone" or "car"
+  std::vector<std::string> racers;   ///< --racer; empty: --vehicle, else drone (run) or both (race)
+  std::vector<std::string> plugins;  ///< --plugin libraries, loaded before anything races
   std::uint64_t seed = 1;
   bool json = false;
   long iterations = RaceOptions{}.planner_iterations;
@@ -123,7 +123,7 @@ void load_plugins(const std::vector<std::string>& plugins) {
 std::vector<std::string> chosen_racers(const CommonOptions& c, const std::vector<std::string>& fallback) {
   if (!c.racers.empty() && !c.vehicle.empty())
     throw InputError("(command line)", "--vehicle", "give either --racer or --vehicle, not both");
-  std::vector<std::string> names = !c.racers.empty()   ? c.racers
+  std::vector<std::string> names = !c.racers.empty()    ? c.racers
                                    : !c.vehicle.empty() ? std::vector<std::string>{c.vehicle}
                                                         : fallback;
   for (const std::string& n : names) RacerRegistry::global().get(n);  // unknown names fail here
@@ -287,7 +287,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
     // The car's planner draws no random numbers: one seed says all there is to say about it.
     std::vector<std::uint64_t> seeds{c.seed};
     if (!sel.write_baseline.empty())
-      seeds = !sel.seeds.empty()                    ? sel.seeds
+      seeds = !sel.seeds.empty()                  ? sel.seeds
               : racer.vehicle().kind() == "drone" ? std::vector<std::uint64_t>{1, 2, 3}
                                                   : std::vector<std::uint64_t>{1};
     std::vector<RaceResult> results;
@@ -390,7 +390,8 @@ void add_race_command(CLI::App& app, Cli& o) {
   r->add_option("--worlds", o.sel.worlds_dir, "Directory of course terrains")->capture_default_str();
   r->add_option("--only", o.sel.only, "Race only these terrains (file names without .json)");
   r->add_option("--png-dir", o.sel.png_dir, "Write one snapshot per terrain and racer here");
-  r->add_option("--check", o.sel.check, "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
+  r->add_option("--check", o.sel.check,
+                "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
   r->add_option("--write-baseline", o.sel.write_baseline, "Record a lap-time baseline to this file");
   r->add_option("--seeds", o.sel.seeds, "Seeds to record with --write-baseline (default: drones 1 2 3, cars 1)");
   r->add_option("--tolerance", o.sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")

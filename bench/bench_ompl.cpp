@@ -5,7 +5,7 @@
 // the lengths it reaches with 25, 50, 100 and 200 ms budgets. Lengths run to where a path enters the goal region.
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/rrt_star.hpp"
-#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 #include "vehsim/sim/race.hpp"
 
 #include <ompl/base/MotionValidator.h>
@@ -292,7 +292,7 @@ void car_table() {
   std::printf("|---|---|---|---|\n");
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
-    const CarShape shape;
+    const CarShape shape = CarParams{}.shape();
     HybridAStar car(w, shape);
     const Pose2 start{w.start_m.x(), w.start_m.z() - shape.rear_axle_to_centre_m, M_PI / 2};
     const GoalDisc goal{w.goal_ground(), 9.9};

@@ -1,6 +1,8 @@
 // Planning time per terrain and simulation speed of the drone and car races.
 //   build/bin/vehsim_bench                      all benchmarks
 //   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
+#include "vehsim/planners/hybrid_a_star.hpp"
+#include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/sim/race.hpp"
@@ -57,8 +59,8 @@ void BM_DronePlan(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   double predicted = 0;
   for (auto _ : state) {
-    const DronePlan plan = plan_drone(w, DroneParams{}, RaceOptions{});
-    predicted = plan.predicted_time_s;
+    const auto plan = make_drone_racer()->plan(w, RaceOptions{});
+    predicted = static_cast<const DroneRacePlan&>(*plan).predicted_time_s;
   }
   state.counters["race_s"] = predicted;
   state.SetLabel(w.name);
@@ -68,11 +70,12 @@ void BM_DronePlan(benchmark::State& state) {
 void BM_DroneSim(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   const RaceOptions opt;
-  const DronePlan plan = plan_drone(w, DroneParams{}, opt);
+  const auto racer = make_drone_racer();
+  const auto plan = racer->plan(w, opt);
   double simulated_s = 0;
   long steps = 0;
   for (auto _ : state) {
-    const RaceResult r = fly_drone(w, plan, opt);
+    const RaceResult r = race_plan(w, *racer, *plan, opt);
     simulated_s += r.race_time_s;
     steps += static_cast<long>(r.steps.size()) - 1;
   }
@@ -84,7 +87,7 @@ void BM_DroneSim(benchmark::State& state) {
 // Hybrid A* for the car, first solve of a fresh planner (goal field included) and warm solves.
 void BM_HybridAStar(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
-  const CarShape car;
+  const CarShape car = CarParams{}.shape();
   const Pose2 start{w.start_m.x(), w.start_m.z() - car.rear_axle_to_centre_m, M_PI / 2};
   const GoalDisc goal{w.goal_ground(), 9.9};
   long expansions = 0;
@@ -104,7 +107,8 @@ void BM_HybridAStar(benchmark::State& state) {
 void BM_CarPlan(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   double scale = 0;
-  for (auto _ : state) scale = plan_car(w, RaceOptions{}).speed_scale;
+  const auto racer = make_car_racer();
+  for (auto _ : state) scale = static_cast<const CarRacePlan&>(*racer->plan(w, RaceOptions{})).speed_scale;
   state.counters["speed_scale"] = scale;
   state.SetLabel(w.name);
 }
@@ -113,9 +117,10 @@ void BM_CarPlan(benchmark::State& state) {
 void BM_CarSim(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   const RaceOptions opt;
-  const CarPlan plan = plan_car(w, opt);
+  const auto racer = make_car_racer();
+  const auto plan = racer->plan(w, opt);
   double simulated_s = 0;
-  for (auto _ : state) simulated_s += drive_car(w, plan, opt).race_time_s;
+  for (auto _ : state) simulated_s += race_plan(w, *racer, *plan, opt).race_time_s;
   state.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   state.SetLabel(w.name);
 }
@@ -123,7 +128,7 @@ void BM_CarSim(benchmark::State& state) {
 // A 1600 x 1200 top-down snapshot of a terrain with its drone trajectory, PNG file included.
 void BM_Snapshot(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
-  const RaceResult r = run_drone_race(w, RaceOptions{});
+  const RaceResult r = run_race(w, *make_drone_racer(), RaceOptions{});
   const SnapshotScene s = race_scene(w, r);
   const std::string path = (std::filesystem::temp_directory_path() / "vehsim_bench_snapshot.png").string();
   SnapshotOptions opt;

@@ -4,38 +4,56 @@ include(GoogleTest)
 set(VEHSIM_TEST_WORLDS "${PROJECT_SOURCE_DIR}/worlds/dd2438")
 set(VEHSIM_TEST_CORPUS "${PROJECT_SOURCE_DIR}/../shared/corpus")
 
+# vehsim_test(NAME LIBS lib... SOURCES file...): one test program for one library, linked with
+# only what that library needs.
 function(vehsim_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE vehsim_sim GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VEHSIM_TEST_WORLDS="${VEHSIM_TEST_WORLDS}"
-                                             VEHSIM_TEST_CORPUS="${VEHSIM_TEST_CORPUS}"
-                                             VEHSIM_BIN="$<TARGET_FILE:vehsim>")
+                                             VEHSIM_TEST_CORPUS="${VEHSIM_TEST_CORPUS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-vehsim_test(test_worlds test_worlds.cpp)
-vehsim_test(test_clearance test_clearance.cpp)
-vehsim_test(test_planners test_planners.cpp)
-vehsim_test(test_controllers test_controllers.cpp)
-vehsim_test(test_drone_race test_drone_race.cpp)
-vehsim_test(test_cli test_cli.cpp)
-add_dependencies(test_cli vehsim)
+vehsim_test(test_worlds LIBS vehsim_worlds SOURCES test_worlds.cpp)
+vehsim_test(test_clearance LIBS vehsim_worlds SOURCES test_clearance.cpp)
+vehsim_test(test_planners LIBS vehsim_planners SOURCES test_planners.cpp)
+vehsim_test(test_hybrid_a_star LIBS vehsim_planners SOURCES test_hybrid_a_star.cpp)
+vehsim_test(test_controllers LIBS vehsim_controllers vehsim_planners SOURCES test_controllers.cpp)
+vehsim_test(test_drone_race LIBS vehsim_sim SOURCES test_drone_race.cpp)
+vehsim_test(test_car LIBS vehsim_sim SOURCES test_car.cpp)
+vehsim_test(test_simulation LIBS vehsim_sim SOURCES test_simulation.cpp)
+vehsim_test(test_render LIBS vehsim_race_snapshot SOURCES test_render.cpp)
+vehsim_test(test_cli LIBS vehsim_worlds nlohmann_json::nlohmann_json SOURCES test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
+                                            VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
+add_dependencies(test_cli vehsim vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin)
+
+# Plugins for the plugin tests: a good one, one without entry points, one for another ABI, one
+# that registers a taken name.
+foreach(p good no_entry old_abi clash)
+  add_library(vehsim_test_${p}_plugin MODULE plugins/${p}_plugin.cpp)
+  set_target_properties(vehsim_test_${p}_plugin PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY
+                                                           ${CMAKE_BINARY_DIR}/test_plugins)
+endforeach()
+target_link_libraries(vehsim_test_good_plugin PRIVATE vehsim::vehsim)
+target_link_libraries(vehsim_test_clash_plugin PRIVATE vehsim::vehsim)
+target_link_libraries(vehsim_test_old_abi_plugin PRIVATE vehsim::sim)
+vehsim_test(test_plugins LIBS vehsim_sim SOURCES test_plugins.cpp)
+target_compile_definitions(test_plugins PRIVATE VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+add_dependencies(test_plugins vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin
+                 vehsim_test_clash_plugin)
 
 # OMPL is only a test oracle (Debian libompl-dev, installed by .ci/install-deps).
 find_package(ompl QUIET)
+vehsim_test(test_reeds_shepp LIBS vehsim_planners SOURCES test_reeds_shepp.cpp)
 if(ompl_FOUND OR OMPL_FOUND)
-  vehsim_test(test_reeds_shepp test_reeds_shepp.cpp)
   target_include_directories(test_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(test_reeds_shepp PRIVATE ${OMPL_LIBRARIES})
   target_compile_definitions(test_reeds_shepp PRIVATE VEHSIM_HAVE_OMPL=1)
 else()
   message(WARNING "OMPL not found: Reeds-Shepp lengths are tested without the OMPL oracle")
-  vehsim_test(test_reeds_shepp test_reeds_shepp.cpp)
 endif()
-vehsim_test(test_hybrid_a_star test_hybrid_a_star.cpp)
-vehsim_test(test_car test_car.cpp)
-vehsim_test(test_render test_render.cpp)
-target_link_libraries(test_render PRIVATE vehsim_race_snapshot)
 
 # Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
 # baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.

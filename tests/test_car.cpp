@@ -1,9 +1,9 @@
 // The course car on Bullet against its parameters, and the car race on the course terrains.
-#include "test_util.hpp"
-#include "vehsim/sim/course_reference.hpp"
+#include "race_util.hpp"
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/vehicles/car.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ void drive(double heading, int steps, Input&& input, Watch&& watch) {
   PhysicsWorld physics(w);
   BulletCar car(physics.dynamics(), CarParams{}, {1500, 0.3, 1500}, heading);
   for (int k = 1; k <= steps; ++k) {
-    car.move(input(car), PhysicsWorld::kStepS);
+    car.move(input(car), rules::kStepS);
     physics.step();
     watch(k, car);
   }
@@ -41,7 +41,7 @@ TEST(Car, StraightLineAccelerationMatchesTheDrive) {
   drive(
       0.0, 600,
       [](const BulletCar&) {
-        return CarInput{0, 1, 0, 0};
+        return CarCommand{0, 1, 0, 0};
       },
       [&](int k, const BulletCar& car) {
         const double v = car.forward_speed_mps();
@@ -61,7 +61,7 @@ TEST(Car, TopSpeedIsCapped) {
   drive(
       0.0, 3500,
       [](const BulletCar&) {
-        return CarInput{0, 1, 0, 0};
+        return CarCommand{0, 1, 0, 0};
       },
       [&](int, const BulletCar& car) { v_max = std::max(v_max, car.velocity_mps().norm()); });
   EXPECT_LE(v_max, CarParams{}.top_speed_mps + 0.5);  // capped before each step, gains < a dt after
@@ -73,7 +73,7 @@ TEST(Car, MinimumTurningCircleAndSteeringSign) {
   drive(
       M_PI / 2, 2500,
       [](const BulletCar& car) {
-        return CarInput{1.0, car.forward_speed_mps() < 3 ? 0.3 : 0.0, 0, 0};
+        return CarCommand{1.0, car.forward_speed_mps() < 3 ? 0.3 : 0.0, 0, 0};
       },
       [&](int k, const BulletCar& car) {
         const Pose2 p = car.rear_axle_pose();
@@ -83,7 +83,7 @@ TEST(Car, MinimumTurningCircleAndSteeringSign) {
           min_z = std::min(min_z, p.z_m), max_z = std::max(max_z, p.z_m);
         }
       });
-  EXPECT_GT(first_turn, 0.1);  // +1 steers left: heading grows
+  EXPECT_LT(first_turn, -0.1);  // the course's +1 steers right: heading shrinks
   const double radius = (max_x - min_x + max_z - min_z) / 4;
   const double expected = CarParams{}.min_turn_radius_m();  // wheelbase / tan(25 deg) = 6.15 m
   EXPECT_NEAR(radius, expected, 0.05 * expected);
@@ -99,7 +99,8 @@ TEST(Car, HoldsACircleAtSpeed) {
       M_PI / 2, 2000,
       [&](const BulletCar& car) {
         const double v = car.forward_speed_mps();
-        return CarInput{steer, std::clamp(0.3 * (16.8 - v), 0.0, 1.0), std::clamp(0.3 * (v - 16.8), 0.0, 1.0), 0};
+        // Left (-steer), throttle below 16.8 m/s, footbrake (negative) above.
+        return CarCommand{-steer, std::clamp(0.3 * (16.8 - v), 0.0, 1.0), -std::clamp(0.3 * (v - 16.8), 0.0, 1.0), 0};
       },
       [&](int k, const BulletCar& car) {
         if (k > 1500) {
@@ -112,12 +113,38 @@ TEST(Car, HoldsACircleAtSpeed) {
   EXPECT_NEAR(speed / yaw_rate, R, 0.03 * R);
 }
 
+TEST(Car, ObservesWheelSpinAndSteering) {
+  // Rolling forward at v, a wheel of radius r spins at v / r; the observation reports the steering applied.
+  World w = arena();
+  w.start_m = {1500, 0, 1500};
+  w.goal_m = {100, 0, 100};
+  const auto vehicle = make_car_vehicle();
+  Simulation sim(w, *vehicle);
+  for (int k = 0; k < 300; ++k) sim.step(CarCommand{0.5, 0.5, 0, 0});
+  const Observation& o = sim.observation();
+  EXPECT_DOUBLE_EQ(o.steering, 0.5);
+  EXPECT_TRUE(o.grounded);
+  const CarParams p;
+  EXPECT_GT(o.forward_speed_mps, 3.0);
+  EXPECT_NEAR(o.wheel_speeds_radps[2], o.forward_speed_mps / p.rear_wheel_radius_m,
+              0.1 * o.forward_speed_mps / p.rear_wheel_radius_m);
+  EXPECT_NEAR(o.wheel_speeds_radps[0], o.forward_speed_mps / p.front_wheel_radius_m,
+              0.15 * o.forward_speed_mps / p.front_wheel_radius_m);
+}
+
+TEST(Car, RefusesADroneCommand) {
+  World w = arena();
+  w.goal_m = {100, 0, 100};
+  Simulation sim(w, *make_car_vehicle());
+  EXPECT_THROW(sim.step(DroneCommand{}), std::invalid_argument);
+}
+
 TEST(Car, FootbrakeAtRestReverses) {
   double v_min = 0;
   drive(
       0.0, 200,
       [](const BulletCar&) {
-        return CarInput{0, 0, 1, 0};
+        return CarCommand{0, 0, -1, 0};  // the course's full footbrake
       },
       [&](int, const BulletCar& car) { v_min = std::min(v_min, car.forward_speed_mps()); });
   EXPECT_LT(v_min, -1.0);
@@ -129,23 +156,23 @@ TEST_P(CarRaceOnTerrain, BeatsTheCourseWithoutCollisions) {
   const World w = load_world(test::world_path(GetParam()));
   const auto ref = course_reference(w.name);
   ASSERT_TRUE(ref);
-  const RaceResult r = run_car_race(w, RaceOptions{});
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
   EXPECT_TRUE(r.finished);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_LT(r.race_time_s, ref->best_car_s) << w.name;
   EXPECT_LT((r.steps.back().p_m - w.goal_m).norm(), w.goal_tolerance_m);
   EXPECT_GE(r.path_length_m, ref->car_shortest_path_m - 0.1);
   // Same input, same trajectory.
-  EXPECT_EQ(run_car_race(w, RaceOptions{}).trajectory_hash, r.trajectory_hash);
+  EXPECT_EQ(run_race(w, *make_car_racer(), RaceOptions{}).trajectory_hash, r.trajectory_hash);
 }
 
 INSTANTIATE_TEST_SUITE_P(Course, CarRaceOnTerrain, ::testing::Values("A", "B", "C", "D", "E"));
 
 TEST(CarRace, StartInAWallIsRefused) {
   const World w = load_world(test::world_path("A"), {GroundPoint(55, 155), std::nullopt, std::nullopt});
-  EXPECT_THROW(run_car_race(w, RaceOptions{}), InputError);
+  EXPECT_THROW(run_race(w, *make_car_racer(), RaceOptions{}), InputError);
 }
 
 TEST(CarRace, CorpusTerrainsFinishOrAreRefusedCleanly) {
-  test::expect_corpus_races_clean([](const World& w) { return run_car_race(w, RaceOptions{}); });
+  test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_car_racer(), RaceOptions{}); });
 }

@@ -6,6 +6,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -195,4 +196,65 @@ TEST(Cli, BaselineCheckFlagsSlowerRunsAndPassesFasterOnes) {
   const CliRun other = check(t, "0000000000000000");
   EXPECT_EQ(other.status, 0);
   EXPECT_NE(other.out.find("note: same time, different trajectory"), std::string::npos) << other.out;
+}
+
+namespace {
+std::string test_plugin(const char* name) { return std::string(VEHSIM_TEST_PLUGIN_DIR) + "/lib" + name + ".so"; }
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST(Cli, RacersListsTheBuiltInsAndAPluginsRacers) {
+  const CliRun plain = run_vehsim("racers");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.out.rfind("drone\tdrone\t", 0), 0u) << plain.out;
+  EXPECT_NE(plain.out.find("\ncar\tcar\t"), std::string::npos) << plain.out;
+  EXPECT_EQ(lines(plain.out), 2);
+  const CliRun with = run_vehsim("racers --plugin " + test_plugin("vehsim_test_good_plugin"));
+  ASSERT_EQ(with.status, 0) << with.err;
+  EXPECT_NE(with.out.find("\ntest-soft-drone\tdrone\t"), std::string::npos) << with.out;
+  EXPECT_EQ(lines(with.out), 3);
+}
+
+TEST(Cli, APluginRacerRunsWithOutPngAndCheck) {
+  const auto dir = vehsim::test::scratch_dir("cli_plugin");
+  const std::string plug = " --plugin " + test_plugin("vehsim_test_good_plugin");
+  const CliRun r = run_vehsim("run --world " + terrain("C") + " --racer test-soft-drone" + plug + " --json --out " +
+                              (dir / "out").string() + " --png " + (dir / "c.png").string() + " --size 320x240");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["racer"], "test-soft-drone");
+  EXPECT_EQ(j["vehicle"], "drone");
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "c.png"));
+  const std::string base = (dir / "base.json").string();
+  ASSERT_EQ(
+      run_vehsim("race --racer test-soft-drone" + plug + " --only terrainC --write-baseline " + base + " --seeds 1")
+          .status,
+      0);
+  const CliRun check = run_vehsim("race --racer test-soft-drone" + plug + " --only terrainC --check " + base);
+  EXPECT_EQ(check.status, 0) << check.out << check.err;
+  EXPECT_NE(check.out.find("test-soft-drone"), std::string::npos) << check.out;
+}
+
+TEST(Cli, PluginErrorsAreOneLineAndExitTwo) {
+  const std::string world = " --world " + terrain("C");
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"racers --plugin /nonexistent/libx.so", "no such file"},
+      {"racers --plugin " + test_plugin("vehsim_test_no_entry_plugin"), "not a vehsim plugin"},
+      {"racers --plugin " + test_plugin("vehsim_test_old_abi_plugin"), "built for plugin ABI 999"},
+      {"run" + world + " --racer boat", "unknown racer 'boat'"},
+      {"race --racer boat", "unknown racer 'boat'"},
+      {"run" + world + " --racer car --vehicle drone", "either --racer or --vehicle"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run_vehsim(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(lines(r.err), 1) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+  }
 }

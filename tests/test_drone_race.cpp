@@ -1,8 +1,8 @@
-#include "test_util.hpp"
-#include "vehsim/sim/course_reference.hpp"
+#include "race_util.hpp"
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/vehicles/drone.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
@@ -29,9 +29,9 @@ TEST(BulletDrone, FreeFlightIsTheCourseUpdate) {
   for (int k = 0; k < 500; ++k) {
     // Random commands, some beyond the limits, so both clips are exercised.
     const GroundPoint a(u(rng), u(rng));
-    drone.command(a, PhysicsWorld::kStepS);
+    drone.command(a, rules::kStepS);
     physics.step();
-    ref = step_course_drone(ref, a, params.max_accel_mps2, params.max_speed_mps, PhysicsWorld::kStepS);
+    ref = step_course_drone(ref, a, params.max_accel_mps2, params.max_speed_mps, rules::kStepS);
     const DroneState s = drone.state();
     ASSERT_NEAR(s.v_mps.x(), ref.v_mps.x(), 1e-12) << k;
     ASSERT_NEAR(s.v_mps.y(), ref.v_mps.y(), 1e-12) << k;
@@ -49,7 +49,7 @@ TEST(BulletDrone, WallContactIsCountedAndPenalised) {
   BulletDrone drone(physics.dynamics(), DroneParams{}, {70, 3.0, 150});
   bool touched = false;
   for (int k = 0; k < 100 && !touched; ++k) {
-    drone.command({-15, 0}, PhysicsWorld::kStepS);
+    drone.command({-15, 0}, rules::kStepS);
     physics.step();
     touched = !physics.walls_touching(drone.body()).empty();
     if (touched) {
@@ -71,7 +71,7 @@ TEST_P(DroneRaceOnTerrain, BeatsTheCourseWithoutCollisionsWithinLimits) {
   for (std::uint64_t seed : {1, 2}) {
     RaceOptions opt;
     opt.seed = seed;
-    const RaceResult r = run_drone_race(w, opt);
+    const RaceResult r = run_race(w, *make_drone_racer(), opt);
     EXPECT_TRUE(r.finished);
     EXPECT_EQ(r.collisions, 0);
     EXPECT_LT(r.race_time_s, ref->best_drone_s) << w.name << " seed " << seed;
@@ -98,16 +98,16 @@ TEST(DroneRace, SameSeedIsBitIdentical) {
   const World w = load_world(test::world_path("E"));
   RaceOptions opt;
   opt.seed = 7;
-  const RaceResult a = run_drone_race(w, opt), b = run_drone_race(w, opt);
+  const RaceResult a = run_race(w, *make_drone_racer(), opt), b = run_race(w, *make_drone_racer(), opt);
   EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
   ASSERT_EQ(a.steps.size(), b.steps.size());
   for (std::size_t k = 0; k < a.steps.size(); ++k) ASSERT_EQ(a.steps[k].p_m, b.steps[k].p_m);
   opt.seed = 8;
-  EXPECT_NE(run_drone_race(w, opt).trajectory_hash, a.trajectory_hash);
+  EXPECT_NE(run_race(w, *make_drone_racer(), opt).trajectory_hash, a.trajectory_hash);
 }
 
 TEST(DroneRace, CorpusTerrainsFinishOrAreRejectedCleanly) {
-  test::expect_corpus_races_clean([](const World& w) { return run_drone_race(w, RaceOptions{}); });
+  test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_drone_racer(), RaceOptions{}); });
 }
 
 TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
@@ -133,7 +133,7 @@ TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
     ov.goal_m = GroundPoint((gx + 0.5) * cell_m, (gy + 0.5) * cell_m);
     const World world = load_world(dir + "/den201d.map", ov);
     try {
-      const RaceResult r = run_drone_race(world, RaceOptions{});
+      const RaceResult r = run_race(world, *make_drone_racer(), RaceOptions{});
       EXPECT_EQ(r.collisions, 0) << line;
       // Either at the goal, or (long routes) still flying when the 150 s are up.
       if (r.finished)

@@ -35,7 +35,7 @@ class HybridAStarOnTerrain : public ::testing::TestWithParam<const char *> {};
 
 TEST_P(HybridAStarOnTerrain, FeasibleForTheCar) {
   const World w = load_world(test::world_path(GetParam()));
-  const CarShape car;
+  const CarShape car = CarParams{}.shape();
   HybridAStar planner(w, car);
   const Pose2 start{w.start_m.x(), w.start_m.z() - car.rear_axle_to_centre_m, M_PI / 2};
   const GoalDisc goal{w.goal_ground(), 9.9};
@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(Course, HybridAStarOnTerrain, ::testing::Values("A", "B
 
 TEST(HybridAStar, ReportsInvalidStartAndUnreachableGoal) {
   const World w = load_world(test::world_path("A"));
-  HybridAStar planner(w, CarShape{});
+  HybridAStar planner(w, CarParams{}.shape());
   EXPECT_EQ(planner.solve({55, 155, 0}, {w.goal_ground(), 9.9}).status, PlannerStatus::kInvalidStart);
   const Pose2 start{w.start_m.x(), w.start_m.z() - 1.6, M_PI / 2};
   EXPECT_EQ(planner.solve(start, {{55, 155}, 2.0}).status, PlannerStatus::kInvalidGoal);

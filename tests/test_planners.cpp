@@ -1,7 +1,7 @@
 #include "test_util.hpp"
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
-#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 
 #include <gtest/gtest.h>
 

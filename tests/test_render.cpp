@@ -43,7 +43,7 @@ class RenderTerrainA : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     world_ = new World(load_world(test::world_path("A")));
-    result_ = new RaceResult(run_drone_race(*world_, RaceOptions{}));
+    result_ = new RaceResult(run_race(*world_, *make_drone_racer(), RaceOptions{}));
   }
   static void TearDownTestSuite() {
     delete result_;

@@ -1,5 +1,5 @@
 #include "test_util.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/worlds/race_checks.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <gtest/gtest.h>

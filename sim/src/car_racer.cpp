@@ -11,7 +11,6 @@ namespace vehsim {
 
 namespace {
 
-
 constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
 // accelerations well beyond mu g (tests/test_car.cpp measures it), pulls about 6 m/s^2 from
@@ -137,7 +136,6 @@ std::vector<CarReference> build_reference(const std::vector<Stretch>& stretches,
   return ref;
 }
 
-
 constexpr LineChoice kLineChoices[] = {{Smoothing::kBodyCentre, 0.3},
                                        {Smoothing::kBodyCentre, 1.0},
                                        {Smoothing::kRearAxle, 0.3},
@@ -184,9 +182,7 @@ class CarRacer final : public Racer {
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
-  Pose2 start_pose(const World& w) const {
-    return {w.start_m.x(), w.start_m.z() + p_.rear_wheel_z_m, M_PI / 2};
-  }
+  Pose2 start_pose(const World& w) const { return {w.start_m.x(), w.start_m.z() + p_.rear_wheel_z_m, M_PI / 2}; }
   GoalDisc goal(const World& w) const {
     return {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + vehicle_->ride_height_m()) - kGoalInsetM};
   }

@@ -9,13 +9,13 @@ namespace vehsim {
 
 namespace {
 
-constexpr double kPlanMarginM = 0.3;       // RRT* clearance beyond the radius
-constexpr double kThinPlanMarginM = 0.06;  // for passages too narrow for the full margin
-constexpr double kSmoothShare = 2.0 / 3;   // racing line is smoothed at this share of it
-constexpr double kVerifyShare = 1.0 / 3;   // and must keep this share
-constexpr double kRolloutMarginM = 0.02;   // simulated flight must keep this
-constexpr double kGoalInsetM = 0.05;       // plan a hair inside the finish circle
-constexpr double kRunThroughGoalM = 6.0;   // the line goes on past the goal entry, so the finish is crossed at speed
+constexpr double kPlanMarginM = 0.3;         // RRT* clearance beyond the radius
+constexpr double kThinPlanMarginM = 0.06;    // for passages too narrow for the full margin
+constexpr double kSmoothShare = 2.0 / 3;     // racing line is smoothed at this share of it
+constexpr double kVerifyShare = 1.0 / 3;     // and must keep this share
+constexpr double kRolloutMarginM = 0.02;     // simulated flight must keep this
+constexpr double kGoalInsetM = 0.05;         // plan a hair inside the finish circle
+constexpr double kRunThroughGoalM = 6.0;     // the line goes on past the goal entry, so the finish is crossed at speed
 constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
 
 /// Racing-line settings: the smoothing stiffness (0: the path itself) and the share of the

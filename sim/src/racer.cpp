@@ -1,8 +1,6 @@
 #include "vehsim/sim/racer.hpp"
 
 #include "vehsim/sim/builtin_racers.hpp"
-#include "vehsim/worlds/clearance.hpp"
-#include "vehsim/worlds/free_space_grid.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,16 +11,6 @@
 namespace vehsim {
 
 namespace {
-
-constexpr double kGoalInsetM = 0.05;          // a goal region thinner than this cannot be planned into
-constexpr double kReachabilityCellM = 0.5;    // free-space raster for the reachability proof
-constexpr int kReachabilityMaxCells = 4096;   // per side; coarser cells on maps over 2 km across
-
-std::string fmt_point(const GroundPoint& p) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.2f, %.2f)", p.x(), p.y());
-  return buf;
-}
 
 bool valid_name(const std::string& n) {
   if (n.empty()) return false;
@@ -70,42 +58,6 @@ std::vector<const Racer*> RacerRegistry::racers() const {
   std::vector<const Racer*> out;
   for (const auto& r : racers_) out.push_back(r.get());
   return out;
-}
-
-double goal_radius_in_plane_m(const World& w, double altitude_m) {
-  const double dy = altitude_m - w.goal_m.y();
-  const double r_sq = w.goal_tolerance_m * w.goal_tolerance_m - dy * dy;
-  return r_sq > 0 ? std::sqrt(r_sq) : 0.0;
-}
-
-void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle) {
-  const GroundPoint s = w.start_ground();
-  const TerrainGrid& g = w.grid;
-  char what[200];
-  if (g.is_wall(g.index_x(s.x()), g.index_z(s.y()))) {
-    std::snprintf(what, sizeof what, "%s lies inside wall cell (%d, %d)", fmt_point(s).c_str(), g.index_x(s.x()),
-                  g.index_z(s.y()));
-    throw InputError(w.source_path, w.start_field, what);
-  }
-  const WallClearance exact(w, radius_m);
-  if (!exact.point_free(s)) {
-    std::snprintf(what, sizeof what, "a %s of radius %.2f m at %s overlaps a wall or the map edge", vehicle.c_str(),
-                  radius_m, fmt_point(s).c_str());
-    throw InputError(w.source_path, w.start_field, what);
-  }
-  const double goal_r = goal_radius_in_plane_m(w, altitude_m);
-  if (goal_r <= kGoalInsetM) {
-    std::snprintf(what, sizeof what, "%.2f m cannot be reached from the %s's height %.2f m above goal_pos",
-                  w.goal_tolerance_m, vehicle.c_str(), altitude_m - w.goal_m.y());
-    throw InputError(w.source_path, "goal_tolerance", what);
-  }
-  const double extent_m = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
-  const FreeSpaceGrid grid(w, exact, std::max(kReachabilityCellM, extent_m / kReachabilityMaxCells));
-  if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
-    std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from the start into %.2f m of %s",
-                  vehicle.c_str(), radius_m, goal_r, fmt_point(w.goal_ground()).c_str());
-    throw InputError(w.source_path, w.goal_field, what);
-  }
 }
 
 void Racer::check(const World& w) const {

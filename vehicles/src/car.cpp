@@ -11,8 +11,8 @@ namespace vehsim {
 
 namespace {
 constexpr double kMphToMps = 0.44704;
-constexpr double kHandbrakeImpulse = 1e5;  // the course's handbrake is effectively unbounded
-constexpr double kSlipSkid = 0.99;         // Bullet skid info below this: friction saturated
+constexpr double kHandbrakeImpulse = 1e5;    // the course's handbrake is effectively unbounded
+constexpr double kSlipSkid = 0.99;           // Bullet skid info below this: friction saturated
 constexpr double kMaxSuspensionForceG = 20;  // largest suspension force, in car weights
 // The course's CarController: the steer helper acts only on yaw changes below this per step,
 // the footbrake brakes only while rolling forward (velocity within this cone of the heading)

@@ -33,9 +33,7 @@ class DroneBody final : public VehicleBody {
     o.forward_speed_mps = o.velocity_mps.z();
     o.max_accel_mps2 = drone_.max_accel_mps2();
   }
-  const btCollisionObject* collision_object() const override {
-    return drone_.body();
-  }
+  const btCollisionObject* collision_object() const override { return drone_.body(); }
   void apply_collision_penalty() override { drone_.apply_collision_penalty(); }
 
  private:
@@ -74,9 +72,7 @@ class CarBody final : public VehicleBody {
     o.wheel_speeds_radps = car_.wheel_speeds_radps(rules::kStepS);
     o.grounded = car_.all_wheels_grounded();
   }
-  const btCollisionObject* collision_object() const override {
-    return car_.body();
-  }
+  const btCollisionObject* collision_object() const override { return car_.body(); }
 
  private:
   BulletCar car_;

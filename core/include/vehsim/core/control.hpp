@@ -39,9 +39,9 @@ struct RacePlan {
 
 /// The vehicle as a controller sees it after a physics step.
 struct Observation {
-  long step = 0;      ///< physics steps since the release
-  double time_s = 0;  ///< step / 50, seconds since the release
-  double dt_s = rules::kStepS;  ///< the step the next command is held for
+  long step = 0;                        ///< physics steps since the release
+  double time_s = 0;                    ///< step / 50, seconds since the release
+  double dt_s = rules::kStepS;          ///< the step the next command is held for
   Eigen::Vector3d position_m{0, 0, 0};  ///< world frame; the car's body origin, the drone's centre
   Eigen::Vector3d velocity_mps{0, 0, 0};
   /// Heading of the body's forward axis on the ground plane (0 = +x, toward +z). The drone does
@@ -56,8 +56,8 @@ struct Observation {
   /// Car: wheel spin rates in rad/s (front left, front right, rear left, rear right), > 0 rolling
   /// forward. Zero for a drone.
   std::array<double, 4> wheel_speeds_radps{0, 0, 0, 0};
-  bool grounded = false;            ///< car: every wheel touches the ground
-  const RacePlan* plan = nullptr;   ///< the racer's plan (null when racing without one)
+  bool grounded = false;           ///< car: every wheel touches the ground
+  const RacePlan* plan = nullptr;  ///< the racer's plan (null when racing without one)
 };
 
 /// A feedback law for one race. command() is called once per step, in order, from one thread;

@@ -8,7 +8,7 @@ constexpr double kStepS = 1.0 / kStepHz;  ///< 0.02 s
 /// Time after k steps, k / 50 rounded once (k * 0.02 would accumulate the error of 0.02).
 constexpr double time_after(long k) { return static_cast<double>(k) / kStepHz; }
 
-constexpr double kReleaseHeightM = 3.0;  ///< vehicles are released this far above start_pos
+constexpr double kReleaseHeightM = 3.0;   ///< vehicles are released this far above start_pos
 constexpr double kGoalToleranceM = 10.0;  ///< 3D distance to goal_pos that ends the race
 constexpr double kGiveUpS = 150.0;        ///< a race this long counts as did-not-finish
 constexpr double kWallHeightM = 15.0;     ///< wall boxes are centred on the ground

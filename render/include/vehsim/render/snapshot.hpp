@@ -36,11 +36,11 @@ struct SnapshotOptions {
 struct SnapshotScene {
   const World* world = nullptr;
   std::string title;
-  std::string vehicle = "drone";  ///< "drone" (disc poses) or "car" (rectangle poses)
-  double vehicle_radius_m = DroneParams{}.radius_m;            ///< drone disc
+  std::string vehicle = "drone";                              ///< "drone" (disc poses) or "car" (rectangle poses)
+  double vehicle_radius_m = DroneParams{}.radius_m;           ///< drone disc
   double car_half_length_m = CarParams{}.chassis_half_m.z();  ///< car rectangle, along the heading
   double car_half_width_m = CarParams{}.chassis_half_m.x();
-  double goal_radius_m = 10.0;    ///< drawn around the goal
+  double goal_radius_m = 10.0;  ///< drawn around the goal
   std::vector<GroundPoint> planned_path;
   struct Sample {
     double t_s;

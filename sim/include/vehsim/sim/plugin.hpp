@@ -22,12 +22,11 @@
 #define VEHSIM_PLUGIN_REGISTER_SYMBOL "vehsim_plugin_register"
 
 /// Defines the plugin's two entry points; the body registers racers with `registry`.
-#define VEHSIM_PLUGIN(registry)                                                                          \
-  extern "C" __attribute__((visibility("default"))) int vehsim_plugin_abi_version() {                  \
-    return VEHSIM_PLUGIN_ABI_VERSION;                                                                    \
-  }                                                                                                      \
-  extern "C" __attribute__((visibility("default"))) void vehsim_plugin_register(::vehsim::RacerRegistry& \
-                                                                                    registry)
+#define VEHSIM_PLUGIN(registry)                                                       \
+  extern "C" __attribute__((visibility("default"))) int vehsim_plugin_abi_version() { \
+    return VEHSIM_PLUGIN_ABI_VERSION;                                                 \
+  }                                                                                   \
+  extern "C" __attribute__((visibility("default"))) void vehsim_plugin_register(::vehsim::RacerRegistry& registry)
 
 namespace vehsim {
 

@@ -6,6 +6,7 @@
 #include "vehsim/core/control.hpp"
 #include "vehsim/sim/simulation.hpp"
 #include "vehsim/vehicles/vehicle.hpp"
+#include "vehsim/worlds/race_checks.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <cstdint>
@@ -25,9 +26,7 @@ struct RaceOptions {
   long planner_iterations_after_solution = 3000;  ///< stop this long after the first solution
   double planner_time_s = 0.0;                    ///< optional wall-clock cap (breaks bit-identical replays)
   SimulationOptions simulation() const { return {collision_penalty, give_up_s, false}; }
-  Termination planner_budget() const {
-    return {planner_iterations, planner_time_s, planner_iterations_after_solution};
-  }
+  Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
 };
 
 /// A vehicle with its planning and control. Implementations are immutable once registered:
@@ -68,14 +67,6 @@ class RacerRegistry {
  private:
   std::vector<std::shared_ptr<const Racer>> racers_;
 };
-
-/// Ground-plane radius of the goal region for a vehicle whose measured position is at
-/// `altitude_m`: sqrt(tolerance^2 - (altitude - goal_y)^2), 0 when out of reach.
-double goal_radius_in_plane_m(const World& world, double altitude_m);
-
-/// Rejects a race that cannot be run: start overlapping a wall, goal region unreachable for a
-/// disc of `radius_m` at `altitude_m`. @throws InputError naming the world's file and the field.
-void check_race_input(const World& world, double radius_m, double altitude_m, const std::string& vehicle);
 
 /// Checks, plans (timed) and races. @throws InputError when the race cannot be run.
 RaceResult run_race(const World& world, const Racer& racer, const RaceOptions& options);

@@ -24,8 +24,8 @@
 namespace vehsim {
 
 struct SimulationOptions {
-  bool collision_penalty = true;  ///< the course's: each collision halves the drone's acceleration limit
-  double give_up_s = rules::kGiveUpS;  ///< the race ends unfinished after this long
+  bool collision_penalty = true;         ///< the course's: each collision halves the drone's acceleration limit
+  double give_up_s = rules::kGiveUpS;    ///< the race ends unfinished after this long
   bool stop_at_first_collision = false;  ///< end at the first wall contact (for checking plans)
 };
 
@@ -42,9 +42,9 @@ struct RaceResult {
   double path_length_m = 0;  ///< planned path up to where it enters the goal region
   double max_speed_mps = 0;
   double max_accel_mps2 = 0;
-  Path2 planned_path;          ///< planner output
-  Path2 racing_line;           ///< the curve the vehicle was meant to follow
-  TimedTrajectory trajectory;  ///< timed reference
+  Path2 planned_path;             ///< planner output
+  Path2 racing_line;              ///< the curve the vehicle was meant to follow
+  TimedTrajectory trajectory;     ///< timed reference
   std::vector<StepRecord> steps;  ///< the release (t = 0) and every physics step after it
   std::vector<Eigen::Vector3d> collision_points_m;
   std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"

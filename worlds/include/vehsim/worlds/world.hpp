@@ -48,9 +48,9 @@ struct World {
   std::string source_path;  ///< file it came from (used in error messages)
   TerrainGrid grid;
   HeightField ground;
-  std::vector<Box2> walls;           ///< wall cells merged into larger rectangles
+  std::vector<Box2> walls;                     ///< wall cells merged into larger rectangles
   double wall_height_m = rules::kWallHeightM;  ///< wall boxes are centred on y = 0
-  Eigen::Vector3d start_m{0, 0, 0};  ///< (x, y, z)
+  Eigen::Vector3d start_m{0, 0, 0};            ///< (x, y, z)
   Eigen::Vector3d goal_m{0, 0, 0};
   double goal_tolerance_m = rules::kGoalToleranceM;  ///< 3D distance that ends the race
   /// Where start and goal came from, for error messages ("start_pos" or "--start").

@@ -1,4 +1,4 @@
-#include "vehsim/sim/course_reference.hpp"
+#include "vehsim/worlds/course_reference.hpp"
 
 namespace vehsim {
 

@@ -1,0 +1,82 @@
+// The step API and the one race loop: a hand-written loop is the race.
+#include "race_util.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace vehsim;
+
+TEST(Simulation, AHandWrittenStepLoopReproducesTheRace) {
+  const World w = load_world(test::world_path("C"));
+  const auto racer = make_drone_racer();
+  const RaceOptions opt;
+  const RaceResult raced = run_race(w, *racer, opt);
+  const auto plan = racer->plan(w, opt);
+  const auto ctrl = racer->controller(w, *plan);
+  Simulation sim(w, racer->vehicle(), opt.simulation(), plan.get());
+  long steps = 0;
+  while (!sim.done()) {
+    const Observation& o = sim.step(ctrl->command(sim.observation()));
+    EXPECT_EQ(o.step, ++steps);
+    EXPECT_DOUBLE_EQ(o.time_s, steps * 0.02);
+    EXPECT_EQ(o.plan, plan.get());
+  }
+  const RaceResult mine = sim.take_result();
+  EXPECT_TRUE(mine.finished);
+  EXPECT_EQ(mine.race_time_s, raced.race_time_s);
+  EXPECT_EQ(mine.trajectory_hash, raced.trajectory_hash);
+  EXPECT_EQ(static_cast<long>(mine.steps.size()), steps + 1);  // the release, then every step
+}
+
+TEST(Simulation, StepAfterTheEndIsALogicError) {
+  World w;
+  w.grid = {0, 100, 0, 100, 2, 2, std::vector<std::uint8_t>(4, 0)};
+  w.start_m = {50, 0, 50};
+  w.goal_m = {52, 0, 50};  // within the tolerance at the release
+  finish_world(w);
+  Simulation sim(w, *make_drone_vehicle());
+  sim.step(DroneCommand{});
+  EXPECT_TRUE(sim.done());
+  EXPECT_TRUE(sim.result().finished);
+  EXPECT_DOUBLE_EQ(sim.result().race_time_s, 0.02);
+  EXPECT_THROW(sim.step(DroneCommand{}), std::logic_error);
+}
+
+TEST(Simulation, GivesUpAtTheGiveUpTime) {
+  World w;
+  w.grid = {0, 1000, 0, 1000, 2, 2, std::vector<std::uint8_t>(4, 0)};
+  w.start_m = {100, 0, 100};
+  w.goal_m = {900, 0, 900};
+  finish_world(w);
+  SimulationOptions o;
+  o.give_up_s = 1.0;
+  Simulation sim(w, *make_drone_vehicle(), o);
+  int steps = 0;
+  while (!sim.done()) sim.step(DroneCommand{{1, 0}}), ++steps;
+  EXPECT_EQ(steps, 50);
+  const RaceResult r = sim.take_result();
+  EXPECT_FALSE(r.finished);
+  EXPECT_DOUBLE_EQ(r.race_time_s, 1.0);
+  // Constant 1 m/s^2 from rest along +x for 1 s: x = sum of k * 0.02^2 over 50 steps.
+  EXPECT_NEAR(r.steps.back().p_m.x() - 100, 0.02 * 0.02 * 50 * 51 / 2, 1e-9);
+  EXPECT_NEAR(r.steps.back().v_mps.x(), 1.0, 1e-9);
+}
+
+TEST(Simulation, TheDroneRefusesACarCommand) {
+  World w;
+  w.grid = {0, 100, 0, 100, 2, 2, std::vector<std::uint8_t>(4, 0)};
+  w.start_m = {10, 0, 10};
+  w.goal_m = {90, 0, 90};
+  finish_world(w);
+  Simulation sim(w, *make_drone_vehicle());
+  EXPECT_THROW(sim.step(CarCommand{}), std::invalid_argument);
+}
+
+TEST(Simulation, CarMetricsAreNamedInTheResult) {
+  const World w = load_world(test::world_path("C"));
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
+  ASSERT_TRUE(r.metric("reversing_s"));
+  ASSERT_TRUE(r.metric("min_turn_radius_m"));
+  EXPECT_GE(*r.metric("reversing_s"), 0.0);
+  EXPECT_GT(*r.metric("min_turn_radius_m"), CarParams{}.min_turn_radius_m() * 0.9);
+  EXPECT_FALSE(run_race(w, *make_drone_racer(), RaceOptions{}).metric("reversing_s"));
+}
