@@ -74,7 +74,7 @@ include(CMakePackageConfigHelpers)
 set(VEHSIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vehsim)
 install(EXPORT vehsimTargets NAMESPACE vehsim:: DESTINATION ${VEHSIM_CMAKE_DIR})
 configure_package_config_file(cmake/vehsimConfig.cmake.in ${CMAKE_BINARY_DIR}/vehsimConfig.cmake
-                              INSTALL_DESTINATION ${VEHSIM_CMAKE_DIR})
+                              INSTALL_DESTINATION ${VEHSIM_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_BINDIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/vehsimConfig.cmake ${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake
         DESTINATION ${VEHSIM_CMAKE_DIR})

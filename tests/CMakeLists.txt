@@ -65,3 +65,37 @@ foreach(world A B C D E)
     set_tests_properties(regression.terrain${world}.${vehicle} PROPERTIES LABELS regression TIMEOUT 300)
   endforeach()
 endforeach()
+
+# examples/ against the installed tree, as a user builds them: install this build, configure and
+# build examples/ with find_package(vehsim), list and race its racers with the installed vehsim,
+# under their own lap-time baseline, and run its step-loop program.
+option(VEHSIM_TEST_EXAMPLES "Build examples/ against an installed vehsim and race them" ON)
+if(VEHSIM_TEST_EXAMPLES)
+  set(prefix ${CMAKE_BINARY_DIR}/install-tree)
+  set(ex ${CMAKE_BINARY_DIR}/examples)
+  add_test(NAME examples.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix})
+  add_test(NAME examples.configure
+           COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}/examples -B ${ex} -DCMAKE_PREFIX_PATH=${prefix}
+                   -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+  add_test(NAME examples.build COMMAND ${CMAKE_COMMAND} --build ${ex} -j 2)
+  set_tests_properties(examples.install PROPERTIES FIXTURES_SETUP examples_installed)
+  set_tests_properties(examples.configure PROPERTIES FIXTURES_SETUP examples_configured
+                                                     FIXTURES_REQUIRED examples_installed)
+  set_tests_properties(examples.build PROPERTIES FIXTURES_SETUP examples_built FIXTURES_REQUIRED
+                                                 "examples_installed;examples_configured" TIMEOUT 600)
+  set(plugin ${ex}/libexample_racers.so)
+  add_test(NAME examples.racers COMMAND ${prefix}/bin/vehsim racers --plugin ${plugin})
+  set_tests_properties(examples.racers PROPERTIES PASS_REGULAR_EXPRESSION "pd-drone\tdrone\t.*stanley-car\tcar\t")
+  add_test(NAME examples.step_loop COMMAND ${ex}/step_loop ${VEHSIM_TEST_WORLDS}/terrainC.json)
+  set_tests_properties(examples.step_loop PROPERTIES PASS_REGULAR_EXPRESSION "\"finished\":true")
+  set(tests examples.racers examples.step_loop)
+  foreach(world A B C D E)
+    foreach(racer pd-drone stanley-car)
+      add_test(NAME examples.regression.terrain${world}.${racer}
+               COMMAND ${prefix}/bin/vehsim race --racer ${racer} --plugin ${plugin} --only terrain${world}
+                       --worlds ${VEHSIM_TEST_WORLDS} --check ${CMAKE_CURRENT_SOURCE_DIR}/regression/examples.json)
+      list(APPEND tests examples.regression.terrain${world}.${racer})
+    endforeach()
+  endforeach()
+  set_tests_properties(${tests} PROPERTIES FIXTURES_REQUIRED examples_built LABELS examples TIMEOUT 300)
+endif()
