@@ -11,17 +11,22 @@
 
 namespace vehsim {
 
-
 namespace {
 
 constexpr double kSubstepM = 0.25;  // footprint checks along arcs and shots
 constexpr double kSteerFractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
-constexpr int kRsTableHeadings = 36;  // goal headings tried for the Reeds–Shepp part of h
+constexpr int kRsTableHeadings = 36;         // goal headings tried for the Reeds–Shepp part of h
+constexpr double kStraightCurvature = 1e-9;  // below this an arc is driven as a straight line
+constexpr double kShotSpacingM = 10.0;       // one Reeds–Shepp shot every h / this expansions...
+constexpr long kMaxShotEvery = 20;           // ...but at least every this many
+constexpr double kCostTie = 1e-9;            // a bin's node is replaced only by a cheaper one
+constexpr std::size_t kInitialNodes = 1 << 16;
+constexpr int kStartSteer = 2;  // index of the zero steer in kSteerFractions
 
 /// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`.
 Pose2 drive(const Pose2& p, double kappa, double s_m) {
   Pose2 q = p;
-  if (std::abs(kappa) < 1e-9) {
+  if (std::abs(kappa) < kStraightCurvature) {
     q.x_m += s_m * std::cos(p.heading_rad);
     q.z_m += s_m * std::sin(p.heading_rad);
   } else {
@@ -123,42 +128,46 @@ bool HybridAStar::pose_free(const Pose2& p) const {
   return impl_->footprint.rectangle_free(centre_of(p), p.heading_rad, car_.length_m / 2, car_.width_m / 2);
 }
 
-HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
-  const auto t0 = std::chrono::steady_clock::now();
-  HybridAStarResult res;
-  auto finish = [&](PlannerStatus st) {
-    res.status = st;
-    res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return res;
-  };
-  if (!pose_free(start)) return finish(PlannerStatus::kInvalidStart);
-  impl_->prepare_goal(goal);
-  if (!std::isfinite(impl_->grid_distance(start))) return finish(PlannerStatus::kInvalidGoal);
-
-  const HybridAStarParams& P = params_;
-  const double kappa_max = std::tan(car_.max_steer_rad) / car_.wheelbase_m;
-  const double heading_bin = 2 * M_PI / P.headings;
-  const int nz = impl_->grid.nz(), nh = P.headings;
-  auto key_of = [&](const Pose2& p) -> std::int64_t {
-    int ix, iz;
-    impl_->grid.cell_of({p.x_m, p.z_m}, &ix, &iz);
-    int ih = static_cast<int>(std::floor((p.heading_rad + M_PI) / heading_bin)) % nh;
-    if (ih < 0) ih += nh;
-    return (static_cast<std::int64_t>(ix) * nz + iz) * nh + ih;
-  };
-
-  std::vector<Node> nodes;
-  nodes.reserve(1 << 16);
-  std::unordered_map<std::int64_t, int> best_in_bin;
+/// One search from a start to a goal disc: nodes, open list and the best node per bin.
+struct HybridAStar::Search {
   using Entry = std::tuple<double, long, int>;  // f, insertion order (deterministic ties), node
+
+  const HybridAStar& planner;
+  Impl& impl;
+  const HybridAStarParams& P;
+  const Pose2 start;
+  const GoalDisc& goal;
+  const double kappa_max;
+  const double heading_bin;
+  const int steps_per_primitive;
+  HybridAStarResult res;
+  std::vector<Node> nodes;
+  std::unordered_map<std::int64_t, int> best_in_bin;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   long pushes = 0;
-  nodes.push_back({start, 0.0, -1, 1, 2, false});
-  best_in_bin[key_of(start)] = 0;
-  open.push({P.heuristic_weight * impl_->heuristic(start, goal), pushes++, 0});
+  std::vector<CarPathPoint> tail;
 
-  // Finishes a path: the chain of nodes, then `tail` (already checked) to the goal region.
-  auto build = [&](int last, const std::vector<CarPathPoint>& tail) {
+  Search(const HybridAStar& h, const Pose2& s, const GoalDisc& g)
+      : planner(h),
+        impl(*h.impl_),
+        P(h.params_),
+        start(s),
+        goal(g),
+        kappa_max(std::tan(h.car_.max_steer_rad) / h.car_.wheelbase_m),
+        heading_bin(2 * M_PI / P.headings),
+        steps_per_primitive(static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM))) {}
+
+  std::int64_t key_of(const Pose2& p) const {
+    int ix, iz;
+    impl.grid.cell_of({p.x_m, p.z_m}, &ix, &iz);
+    const int nh = P.headings;
+    int ih = static_cast<int>(std::floor((p.heading_rad + M_PI) / heading_bin)) % nh;
+    if (ih < 0) ih += nh;
+    return (static_cast<std::int64_t>(ix) * impl.grid.nz() + iz) * nh + ih;
+  }
+
+  /// Finishes a path: the chain of nodes, then `tail` (already checked) to the goal region.
+  void build(int last, const std::vector<CarPathPoint>& rest) {
     std::vector<int> chain;
     for (int v = last; v >= 0; v = nodes[v].parent) chain.push_back(v);
     std::reverse(chain.begin(), chain.end());
@@ -167,95 +176,125 @@ HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
       const Node& n = nodes[chain[k]];
       const Node& from = nodes[chain[k - 1]];
       const double kappa = kSteerFractions[n.steer] * kappa_max;
-      const int steps = static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM));
-      for (int m = 1; m <= steps; ++m)
-        path.push_back({drive(from.pose, kappa, n.direction * P.primitive_length_m * m / steps), n.direction});
+      for (int m = 1; m <= steps_per_primitive; ++m)
+        path.push_back(
+            {drive(from.pose, kappa, n.direction * P.primitive_length_m * m / steps_per_primitive), n.direction});
       path.back().pose = n.pose;
     }
-    path.insert(path.end(), tail.begin(), tail.end());
+    path.insert(path.end(), rest.begin(), rest.end());
     res.path = std::move(path);
     res.length_m = 0;
     for (std::size_t k = 1; k < res.path.size(); ++k)
       res.length_m +=
           std::hypot(res.path[k].pose.x_m - res.path[k - 1].pose.x_m, res.path[k].pose.z_m - res.path[k - 1].pose.z_m);
-  };
+  }
 
-  // Reeds–Shepp shot from `p` to the goal centre, heading along the line to it; cut where it
-  // enters the goal region. Empty when it hits a wall.
-  auto shoot = [&](const Pose2& p, std::vector<CarPathPoint>& tail) {
+  /// Reeds–Shepp shot from `p` to the goal centre, heading along the line to it; cut where it
+  /// enters the goal region. False when it hits a wall (or reverses where that is not allowed).
+  bool shoot(const Pose2& p) {
     const double toward = std::atan2(goal.centre_m.y() - p.z_m, goal.centre_m.x() - p.x_m);
     const ReedsSheppPath rs =
-        reeds_shepp_shortest(p, {goal.centre_m.x(), goal.centre_m.y(), toward}, car_.min_turn_radius_m());
+        reeds_shepp_shortest(p, {goal.centre_m.x(), goal.centre_m.y(), toward}, planner.car_.min_turn_radius_m());
     std::vector<int> dirs;
     const std::vector<Pose2> poses = reeds_shepp_sample(p, rs, kSubstepM, &dirs);
     tail.clear();
     for (std::size_t k = 1; k < poses.size(); ++k) {
       if (!P.allow_reverse && dirs[k] < 0) return false;
-      if (!pose_free(poses[k])) return false;
+      if (!planner.pose_free(poses[k])) return false;
       tail.push_back({poses[k], dirs[k]});
-      if (goal.contains(centre_of(poses[k]))) return true;
+      if (goal.contains(planner.centre_of(poses[k]))) return true;
     }
     return false;
-  };
+  }
 
-  std::vector<CarPathPoint> tail;
-  while (!open.empty()) {
-    const auto [f, order, id] = open.top();
-    open.pop();
-    (void)order;
-    if (nodes[id].closed) continue;
-    nodes[id].closed = true;
-    const Node cur = nodes[id];
-    if (++res.expansions > P.max_expansions) return finish(PlannerStatus::kBudgetSpent);
-    if (goal.contains(centre_of(cur.pose))) {
-      build(id, {});
-      return finish(PlannerStatus::kExactSolution);
+  /// Cost of one primitive after `cur`: length, reverse and steering penalties, cusps.
+  double primitive_cost(const Node& cur, int dir, int si) const {
+    double cost = P.primitive_length_m * (dir < 0 ? P.reverse_penalty : 1.0) *
+                  (1 + P.steer_penalty * std::abs(kSteerFractions[si]) +
+                   P.steer_change_penalty * std::abs(kSteerFractions[si] - kSteerFractions[cur.steer]));
+    if (cur.parent >= 0 && dir != cur.direction) cost += P.direction_change_penalty_m;
+    return cost;
+  }
+
+  /// Pushes the successor of node `id` by one primitive, unless it hits a wall or its bin
+  /// already holds a node at least as cheap.
+  void expand(int id, const Node& cur, int dir, int si) {
+    const double kappa = kSteerFractions[si] * kappa_max;
+    Pose2 q = cur.pose;
+    bool ok = true;
+    for (int m = 1; m <= steps_per_primitive && ok; ++m) {
+      q = drive(cur.pose, kappa, dir * P.primitive_length_m * m / steps_per_primitive);
+      ok = planner.pose_free(q);
     }
-    // Analytic expansion, more often as the goal gets near.
-    const double h = (f - cur.g) / P.heuristic_weight;
-    const long every = std::clamp(static_cast<long>(h / 10.0), 1L, 20L);
-    if (res.expansions % every == 0 && shoot(cur.pose, tail)) {
-      build(id, tail);
-      return finish(PlannerStatus::kExactSolution);
+    if (!ok) return;
+    const double g = cur.g + primitive_cost(cur, dir, si);
+    const std::int64_t key = key_of(q);
+    auto it = best_in_bin.find(key);
+    if (it != best_in_bin.end()) {
+      const Node& other = nodes[it->second];
+      if (other.closed || other.g <= g + kCostTie) return;
     }
-    for (int dir : {1, -1}) {
-      if (dir < 0 && !P.allow_reverse) continue;
-      for (int si = 0; si < 5; ++si) {
-        const double kappa = kSteerFractions[si] * kappa_max;
-        const int steps = static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM));
-        Pose2 q = cur.pose;
-        bool ok = true;
-        for (int m = 1; m <= steps && ok; ++m) {
-          q = drive(cur.pose, kappa, dir * P.primitive_length_m * m / steps);
-          ok = pose_free(q);
-        }
-        if (!ok) continue;
-        double cost = P.primitive_length_m * (dir < 0 ? P.reverse_penalty : 1.0) *
-                      (1 + P.steer_penalty * std::abs(kSteerFractions[si]) +
-                       P.steer_change_penalty * std::abs(kSteerFractions[si] - kSteerFractions[cur.steer]));
-        if (cur.parent >= 0 && dir != cur.direction) cost += P.direction_change_penalty_m;
-        const double g = cur.g + cost;
-        const std::int64_t key = key_of(q);
-        auto it = best_in_bin.find(key);
-        if (it != best_in_bin.end()) {
-          Node& other = nodes[it->second];
-          if (other.closed || other.g <= g + 1e-9) continue;
-        }
-        const double hq = impl_->heuristic(q, goal);
-        if (!std::isfinite(hq)) continue;
-        const int nid = static_cast<int>(nodes.size());
-        nodes.push_back({q, g, id, dir, si, false});
-        if (it != best_in_bin.end()) {
-          nodes[it->second].closed = true;  // superseded
-          it->second = nid;
-        } else {
-          best_in_bin.emplace(key, nid);
-        }
-        open.push({g + P.heuristic_weight * hq, pushes++, nid});
+    const double hq = impl.heuristic(q, goal);
+    if (!std::isfinite(hq)) return;
+    const int nid = static_cast<int>(nodes.size());
+    nodes.push_back({q, g, id, dir, si, false});
+    if (it != best_in_bin.end()) {
+      nodes[it->second].closed = true;  // superseded
+      it->second = nid;
+    } else {
+      best_in_bin.emplace(key, nid);
+    }
+    open.push({g + P.heuristic_weight * hq, pushes++, nid});
+  }
+
+  /// Best-first expansion until the goal, a shot into it, or the budget.
+  PlannerStatus run() {
+    nodes.reserve(kInitialNodes);
+    nodes.push_back({start, 0.0, -1, 1, kStartSteer, false});
+    best_in_bin[key_of(start)] = 0;
+    open.push({P.heuristic_weight * impl.heuristic(start, goal), pushes++, 0});
+    constexpr int kSteers = static_cast<int>(std::size(kSteerFractions));
+    while (!open.empty()) {
+      const auto [f, order, id] = open.top();
+      open.pop();
+      (void)order;
+      if (nodes[id].closed) continue;
+      nodes[id].closed = true;
+      const Node cur = nodes[id];
+      if (++res.expansions > P.max_expansions) return PlannerStatus::kBudgetSpent;
+      if (goal.contains(planner.centre_of(cur.pose))) {
+        build(id, {});
+        return PlannerStatus::kExactSolution;
+      }
+      // Analytic expansion, more often as the goal gets near.
+      const double h = (f - cur.g) / P.heuristic_weight;
+      const long every = std::clamp(static_cast<long>(h / kShotSpacingM), 1L, kMaxShotEvery);
+      if (res.expansions % every == 0 && shoot(cur.pose)) {
+        build(id, tail);
+        return PlannerStatus::kExactSolution;
+      }
+      for (int dir : {1, -1}) {
+        if (dir < 0 && !P.allow_reverse) continue;
+        for (int si = 0; si < kSteers; ++si) expand(id, cur, dir, si);
       }
     }
+    return PlannerStatus::kBudgetSpent;
   }
-  return finish(PlannerStatus::kBudgetSpent);
+};
+
+HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto finish = [&](HybridAStarResult res, PlannerStatus st) {
+    res.status = st;
+    res.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+  if (!pose_free(start)) return finish({}, PlannerStatus::kInvalidStart);
+  impl_->prepare_goal(goal);
+  if (!std::isfinite(impl_->grid_distance(start))) return finish({}, PlannerStatus::kInvalidGoal);
+  Search search(*this, start, goal);
+  const PlannerStatus st = search.run();
+  return finish(std::move(search.res), st);
 }
 
 }  // namespace vehsim

@@ -123,172 +123,232 @@ void propagate_cost(std::vector<Node>& nodes, int root) {
 
 }  // namespace
 
-PlannerResult InformedRrtStar::solve(const DiscPlanningProblem& pb, const Termination& stop,
-                                     const std::function<void(double, double)>& on_improve) const {
-  const auto t0 = Clock::now();
-  PlannerResult res;
-  const WallClearance& cc = *pb.clearance;
-  if (!cc.point_free(pb.start_m)) {
-    res.status = PlannerStatus::kInvalidStart;
-    return res;
-  }
-  Sampler sampler(pb, params_.seed);
-  // A goal region with no free state: probe it before spending the budget.
-  {
-    bool any = cc.point_free(pb.goal.centre_m);
-    for (int k = 0; k < 2000 && !any; ++k) any = cc.point_free(sampler.in_goal());
-    if (!any) {
+namespace {
+
+constexpr int kGoalProbeSamples = 2000;  // goal-region samples tried before declaring it blocked
+constexpr std::size_t kKdLeafSize = 16;  // nanoflann leaf size
+constexpr std::size_t kKdMaxPoints = 1u << 22;
+constexpr long kClockCheckEvery = 64;  // iterations between wall-clock checks
+constexpr double kCostTieM = 1e-12;    // a rewire or a new best must gain more than this
+constexpr double kSameNodeM = 1e-9;    // a sample this close to the tree adds nothing
+
+/// One run of informed RRT*: the tree, the sampler and the best solution so far.
+class Search {
+ public:
+  Search(const DiscPlanningProblem& pb, const RrtStarParams& params, const Termination& stop,
+         const std::function<void(double, double)>& on_improve)
+      : pb_(pb),
+        cc_(*pb.clearance),
+        prm_(params),
+        stop_(stop),
+        on_improve_(on_improve),
+        sampler_(pb, params.seed),
+        cloud_{&nodes_},
+        tree_(2, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(kKdLeafSize), kKdMaxPoints) {}
+
+  PlannerResult run() {
+    PlannerResult res;
+    if (!cc_.point_free(pb_.start_m)) {
+      res.status = PlannerStatus::kInvalidStart;
+      return res;
+    }
+    if (!goal_has_free_state()) {
       res.status = PlannerStatus::kInvalidGoal;
       return res;
     }
-  }
-
-  std::vector<Node> nodes;
-  nodes.reserve(stop.max_iterations > 0 ? static_cast<std::size_t>(stop.max_iterations) + 1 : 4096);
-  nodes.push_back({pb.start_m, -1, 0.0, {}});
-  Cloud cloud{&nodes};
-  KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16), 1u << 22);
-  tree.addPoints(0, 0);
-
-  std::vector<int> goal_nodes;
-  if (pb.goal.contains(pb.start_m)) goal_nodes.push_back(0);
-  int best_goal = -1;
-  double best_cost = std::numeric_limits<double>::infinity();
-  auto entry_cost = [&](int n) {
-    const Node& node = nodes[n];
-    if (node.parent < 0 || pb.goal.contains(nodes[node.parent].p)) return node.cost_m;
-    const Node& par = nodes[node.parent];
-    return par.cost_m + entry_fraction(par.p, node.p, pb.goal) * (node.p - par.p).norm();
-  };
-
-  std::vector<std::size_t> knn_idx;
-  std::vector<double> knn_d2;
-  std::vector<int> order;
-  long it = 0;
-  long solved_at = -1;
-  for (;; ++it) {
-    if (stop.max_iterations > 0 && it >= stop.max_iterations) break;
-    if (stop.iterations_after_solution > 0 && solved_at >= 0 && it - solved_at >= stop.iterations_after_solution) break;
-    if (stop.max_time_s > 0 && (it & 63) == 0 && seconds_since(t0) >= stop.max_time_s) break;
-
-    GroundPoint x_rand;
-    if (sampler.coin() < params_.goal_bias)
-      x_rand = sampler.in_goal();
-    else if (params_.informed && best_goal >= 0)
-      x_rand = sampler.informed(best_cost);
-    else
-      x_rand = sampler.uniform();
-
-    // Nearest node and steering.
-    std::size_t near_idx = 0;
-    double near_d2 = 0;
-    {
-      nanoflann::KNNResultSet<double, std::size_t> rs(1);
-      rs.init(&near_idx, &near_d2);
-      tree.findNeighbors(rs, x_rand.data(), nanoflann::SearchParams());
+    grow(res);
+    res.tree_size = static_cast<long>(nodes_.size());
+    if (best_goal_ < 0) {
+      res.status = PlannerStatus::kBudgetSpent;
+      res.solve_time_s = seconds_since(t0_);
+      return res;
     }
-    GroundPoint x_new = x_rand;
-    const double d_near = std::sqrt(near_d2);
-    if (d_near > params_.max_edge_m)
-      x_new = nodes[near_idx].p + (x_rand - nodes[near_idx].p) * (params_.max_edge_m / d_near);
-    if (d_near < 1e-9 || !cc.point_free(x_new)) continue;
-
-    // Neighbourhood: k-nearest with the log n schedule.
-    const std::size_t n = nodes.size();
-    const std::size_t k = std::min<std::size_t>(
-        n, static_cast<std::size_t>(std::ceil(params_.k_rrt * std::log(static_cast<double>(n) + 1))));
-    knn_idx.assign(k, 0);
-    knn_d2.assign(k, 0);
-    nanoflann::KNNResultSet<double, std::size_t> rs(k);
-    rs.init(knn_idx.data(), knn_d2.data());
-    tree.findNeighbors(rs, x_new.data(), nanoflann::SearchParams());
-    const std::size_t found = rs.size();
-
-    // Choose the parent: cheapest cost-to-come first, check motions lazily.
-    order.resize(found);
-    std::iota(order.begin(), order.end(), 0);
-    std::vector<double> via(found);
-    for (std::size_t m = 0; m < found; ++m) via[m] = nodes[knn_idx[m]].cost_m + std::sqrt(knn_d2[m]);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return via[a] < via[b] || (via[a] == via[b] && knn_idx[a] < knn_idx[b]); });
-    int parent = -1;
-    double parent_cost = 0;
-    std::vector<std::int8_t> free_edge(found, -1);  // -1 unknown, 0 blocked, 1 free
-    for (int m : order) {
-      const bool ok = cc.segment_free(nodes[knn_idx[m]].p, x_new);
-      free_edge[m] = ok;
-      if (ok) {
-        parent = static_cast<int>(knn_idx[m]);
-        parent_cost = via[m];
-        break;
-      }
-    }
-    if (parent < 0) continue;
-
-    const int id = static_cast<int>(nodes.size());
-    nodes.push_back({x_new, parent, parent_cost, {}});
-    nodes[parent].children.push_back(id);
-    tree.addPoints(id, id);
-
-    // Rewire the neighbourhood through the new node.
-    bool rewired = false;
-    for (std::size_t m = 0; m < found; ++m) {
-      const int nb = static_cast<int>(knn_idx[m]);
-      if (nb == parent) continue;
-      const double c = parent_cost + std::sqrt(knn_d2[m]);
-      if (c >= nodes[nb].cost_m - 1e-12) continue;
-      if (free_edge[m] == 0) continue;
-      if (free_edge[m] < 0 && !cc.segment_free(x_new, nodes[nb].p)) continue;
-      auto& siblings = nodes[nodes[nb].parent].children;
-      siblings.erase(std::find(siblings.begin(), siblings.end(), nb));
-      nodes[nb].parent = id;
-      nodes[nb].cost_m = c;
-      nodes[id].children.push_back(nb);
-      propagate_cost(nodes, nb);
-      rewired = true;
-    }
-
-    const bool new_goal = pb.goal.contains(x_new);
-    if (new_goal) goal_nodes.push_back(id);
-    if (new_goal || (rewired && !goal_nodes.empty())) {
-      for (int gnode : goal_nodes) {
-        const double c = entry_cost(gnode);
-        if (c < best_cost - 1e-12) {
-          best_cost = c;
-          best_goal = gnode;
-          if (res.first_solution_s < 0) {
-            res.first_solution_s = seconds_since(t0);
-            solved_at = it;
-          }
-          if (on_improve) on_improve(seconds_since(t0), c);
-        }
-      }
-    }
-  }
-  res.iterations = it;
-  res.tree_size = static_cast<long>(nodes.size());
-  if (best_goal < 0) {
-    res.status = PlannerStatus::kBudgetSpent;
-    res.solve_time_s = seconds_since(t0);
+    res.status = PlannerStatus::kExactSolution;
+    res.path = best_path();
+    res.path_length_m = path_length_m(res.path);
+    res.solve_time_s = seconds_since(t0_);
     return res;
   }
-  // Rewiring may have lowered any goal node's cost since the last scan.
-  for (int gnode : goal_nodes)
-    if (entry_cost(gnode) < best_cost) best_cost = entry_cost(gnode), best_goal = gnode;
 
-  Path2 path;
-  for (int v = best_goal; v >= 0; v = nodes[v].parent) path.push_back(nodes[v].p);
-  std::reverse(path.begin(), path.end());
-  if (path.size() >= 2 && !pb.goal.contains(path[path.size() - 2])) {
-    const GroundPoint q = path[path.size() - 2];
-    path.back() = q + entry_fraction(q, path.back(), pb.goal) * (path.back() - q);
+ private:
+  /// A goal region with no free state: probe it before spending the budget.
+  bool goal_has_free_state() {
+    bool any = cc_.point_free(pb_.goal.centre_m);
+    for (int k = 0; k < kGoalProbeSamples && !any; ++k) any = cc_.point_free(sampler_.in_goal());
+    return any;
   }
-  if (params_.simplify) path = shorten_path(path, cc, pb.goal);
-  res.status = PlannerStatus::kExactSolution;
-  res.path = std::move(path);
-  res.path_length_m = path_length_m(res.path);
-  res.solve_time_s = seconds_since(t0);
-  return res;
+
+  bool budget_spent(long it) const {
+    if (stop_.max_iterations > 0 && it >= stop_.max_iterations) return true;
+    if (stop_.iterations_after_solution > 0 && solved_at_ >= 0 && it - solved_at_ >= stop_.iterations_after_solution)
+      return true;
+    return stop_.max_time_s > 0 && (it % kClockCheckEvery) == 0 && seconds_since(t0_) >= stop_.max_time_s;
+  }
+
+  /// The iterations: sample, steer, connect through the cheapest free neighbour, rewire.
+  void grow(PlannerResult& res) {
+    nodes_.reserve(stop_.max_iterations > 0 ? static_cast<std::size_t>(stop_.max_iterations) + 1 : 4096);
+    nodes_.push_back({pb_.start_m, -1, 0.0, {}});
+    tree_.addPoints(0, 0);
+    if (pb_.goal.contains(pb_.start_m)) goal_nodes_.push_back(0);
+    long it = 0;
+    for (; !budget_spent(it); ++it) {
+      GroundPoint x_new;
+      if (!steer(sample(), x_new)) continue;
+      const std::size_t found = neighbours(x_new);
+      const int parent = choose_parent(x_new, found);
+      if (parent < 0) continue;
+      const int id = static_cast<int>(nodes_.size());
+      nodes_.push_back({x_new, parent, parent_cost_, {}});
+      nodes_[parent].children.push_back(id);
+      tree_.addPoints(id, id);
+      const bool rewired = rewire(id, parent, found);
+      update_best(id, rewired, it, res);
+    }
+    res.iterations = it;
+  }
+
+  GroundPoint sample() {
+    if (sampler_.coin() < prm_.goal_bias) return sampler_.in_goal();
+    if (prm_.informed && best_goal_ >= 0) return sampler_.informed(best_cost_);
+    return sampler_.uniform();
+  }
+
+  /// The new state: toward `x_rand` from its nearest node, at most max_edge_m away, free.
+  bool steer(const GroundPoint& x_rand, GroundPoint& x_new) {
+    std::size_t near_idx = 0;
+    double near_d2 = 0;
+    nanoflann::KNNResultSet<double, std::size_t> rs(1);
+    rs.init(&near_idx, &near_d2);
+    tree_.findNeighbors(rs, x_rand.data(), nanoflann::SearchParams());
+    x_new = x_rand;
+    const double d_near = std::sqrt(near_d2);
+    if (d_near > prm_.max_edge_m)
+      x_new = nodes_[near_idx].p + (x_rand - nodes_[near_idx].p) * (prm_.max_edge_m / d_near);
+    return d_near >= kSameNodeM && cc_.point_free(x_new);
+  }
+
+  /// k-nearest neighbours of x_new with the k = k_rrt log n schedule; returns how many.
+  std::size_t neighbours(const GroundPoint& x_new) {
+    const std::size_t n = nodes_.size();
+    const std::size_t k = std::min<std::size_t>(
+        n, static_cast<std::size_t>(std::ceil(prm_.k_rrt * std::log(static_cast<double>(n) + 1))));
+    knn_idx_.assign(k, 0);
+    knn_d2_.assign(k, 0);
+    nanoflann::KNNResultSet<double, std::size_t> rs(k);
+    rs.init(knn_idx_.data(), knn_d2_.data());
+    tree_.findNeighbors(rs, x_new.data(), nanoflann::SearchParams());
+    return rs.size();
+  }
+
+  /// Cheapest cost-to-come first, motions checked lazily; remembers which edges were checked.
+  int choose_parent(const GroundPoint& x_new, std::size_t found) {
+    order_.resize(found);
+    std::iota(order_.begin(), order_.end(), 0);
+    via_.resize(found);
+    for (std::size_t m = 0; m < found; ++m) via_[m] = nodes_[knn_idx_[m]].cost_m + std::sqrt(knn_d2_[m]);
+    std::sort(order_.begin(), order_.end(),
+              [&](int a, int b) { return via_[a] < via_[b] || (via_[a] == via_[b] && knn_idx_[a] < knn_idx_[b]); });
+    free_edge_.assign(found, -1);  // -1 unknown, 0 blocked, 1 free
+    for (int m : order_) {
+      const bool ok = cc_.segment_free(nodes_[knn_idx_[m]].p, x_new);
+      free_edge_[m] = ok;
+      if (ok) {
+        parent_cost_ = via_[m];
+        return static_cast<int>(knn_idx_[m]);
+      }
+    }
+    return -1;
+  }
+
+  /// Reconnects the neighbours through the new node where that is cheaper; returns whether any was.
+  bool rewire(int id, int parent, std::size_t found) {
+    bool rewired = false;
+    for (std::size_t m = 0; m < found; ++m) {
+      const int nb = static_cast<int>(knn_idx_[m]);
+      if (nb == parent) continue;
+      const double c = parent_cost_ + std::sqrt(knn_d2_[m]);
+      if (c >= nodes_[nb].cost_m - kCostTieM) continue;
+      if (free_edge_[m] == 0) continue;
+      if (free_edge_[m] < 0 && !cc_.segment_free(nodes_[id].p, nodes_[nb].p)) continue;
+      auto& siblings = nodes_[nodes_[nb].parent].children;
+      siblings.erase(std::find(siblings.begin(), siblings.end(), nb));
+      nodes_[nb].parent = id;
+      nodes_[nb].cost_m = c;
+      nodes_[id].children.push_back(nb);
+      propagate_cost(nodes_, nb);
+      rewired = true;
+    }
+    return rewired;
+  }
+
+  /// Cost to where node n's edge first enters the goal disc.
+  double entry_cost(int n) const {
+    const Node& node = nodes_[n];
+    if (node.parent < 0 || pb_.goal.contains(nodes_[node.parent].p)) return node.cost_m;
+    const Node& par = nodes_[node.parent];
+    return par.cost_m + entry_fraction(par.p, node.p, pb_.goal) * (node.p - par.p).norm();
+  }
+
+  void update_best(int id, bool rewired, long it, PlannerResult& res) {
+    const bool new_goal = pb_.goal.contains(nodes_[id].p);
+    if (new_goal) goal_nodes_.push_back(id);
+    if (!new_goal && !(rewired && !goal_nodes_.empty())) return;
+    for (int gnode : goal_nodes_) {
+      const double c = entry_cost(gnode);
+      if (c >= best_cost_ - kCostTieM) continue;
+      best_cost_ = c;
+      best_goal_ = gnode;
+      if (res.first_solution_s < 0) {
+        res.first_solution_s = seconds_since(t0_);
+        solved_at_ = it;
+      }
+      if (on_improve_) on_improve_(seconds_since(t0_), c);
+    }
+  }
+
+  /// The best goal node's branch, cut where it enters the goal disc, then shortened.
+  Path2 best_path() {
+    // Rewiring may have lowered any goal node's cost since the last scan.
+    for (int gnode : goal_nodes_)
+      if (entry_cost(gnode) < best_cost_) best_cost_ = entry_cost(gnode), best_goal_ = gnode;
+    Path2 path;
+    for (int v = best_goal_; v >= 0; v = nodes_[v].parent) path.push_back(nodes_[v].p);
+    std::reverse(path.begin(), path.end());
+    if (path.size() >= 2 && !pb_.goal.contains(path[path.size() - 2])) {
+      const GroundPoint q = path[path.size() - 2];
+      path.back() = q + entry_fraction(q, path.back(), pb_.goal) * (path.back() - q);
+    }
+    if (prm_.simplify) path = shorten_path(path, cc_, pb_.goal);
+    return path;
+  }
+
+  const DiscPlanningProblem& pb_;
+  const WallClearance& cc_;
+  const RrtStarParams& prm_;
+  const Termination& stop_;
+  const std::function<void(double, double)>& on_improve_;
+  const Clock::time_point t0_ = Clock::now();
+  Sampler sampler_;
+  std::vector<Node> nodes_;
+  Cloud cloud_;
+  KdTree tree_;
+  std::vector<int> goal_nodes_;
+  int best_goal_ = -1;
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  long solved_at_ = -1;
+  double parent_cost_ = 0;
+  std::vector<std::size_t> knn_idx_;
+  std::vector<double> knn_d2_, via_;
+  std::vector<int> order_;
+  std::vector<std::int8_t> free_edge_;
+};
+
+}  // namespace
+
+PlannerResult InformedRrtStar::solve(const DiscPlanningProblem& pb, const Termination& stop,
+                                     const std::function<void(double, double)>& on_improve) const {
+  return Search(pb, params_, stop, on_improve).run();
 }
 
 namespace {

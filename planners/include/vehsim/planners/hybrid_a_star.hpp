@@ -42,7 +42,8 @@ struct HybridAStarResult {
 };
 
 /// Plans for one world. What does not depend on the start (footprint checker, goal-distance
-/// field) is built once and reused by every solve with the same goal.
+/// field) is built once and reused by every solve with the same goal. Not thread-safe: solve()
+/// updates those caches; use one planner per thread.
 class HybridAStar {
  public:
   HybridAStar(const World& world, const CarShape& car, const HybridAStarParams& params = {});
@@ -60,6 +61,7 @@ class HybridAStar {
 
  private:
   struct Impl;
+  struct Search;
   CarShape car_;
   HybridAStarParams params_;
   std::unique_ptr<Impl> impl_;

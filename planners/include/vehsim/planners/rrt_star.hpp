@@ -25,6 +25,7 @@ class InformedRrtStar {
 
   /// Plans from problem.start_m into problem.goal. Deterministic for a given seed and
   /// iteration budget. `on_improve(time_s, cost_m)` is called whenever the best cost drops.
+  /// Thread-safe for problems that do not share a WallClearance.
   PlannerResult solve(const DiscPlanningProblem& problem, const Termination& stop,
                       const std::function<void(double, double)>& on_improve = {}) const;
 

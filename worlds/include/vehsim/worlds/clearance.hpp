@@ -18,6 +18,8 @@ double distance_sq_point_segment(const GroundPoint& p, const GroundPoint& a, con
 /// Answers "is a disc of radius `radius_m` centred here (or swept along this segment) clear of every
 /// wall?" exactly: a state is free when its distance to every wall rectangle is >= radius_m.
 /// Walls are bucketed on a uniform grid so that a query only looks at nearby rectangles.
+/// Not thread-safe: queries mark visited walls in a member; give each thread its own checker
+/// (construction is cheap).
 class WallClearance {
  public:
   WallClearance(const World& world, double radius_m, double bucket_size_m = 8.0);

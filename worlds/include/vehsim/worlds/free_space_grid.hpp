@@ -9,6 +9,7 @@
 
 namespace vehsim {
 
+/// Immutable once built: every query may be called from several threads at once.
 class FreeSpaceGrid {
  public:
   /// Rasterises `clearance` at `resolution_m`; a cell is free when its centre is free.
