@@ -283,47 +283,71 @@ TopViewProjection top_view_projection(const World& w, int width, int height) {
   return {xc - cx / s, zc + cy / s, s, width, height};
 }
 
-Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
-  if (!scene.world) throw std::invalid_argument("render_snapshot: no world");
-  if (opt.width < 64 || opt.height < 64 || opt.width > 8192 || opt.height > 8192)
-    throw std::invalid_argument("render_snapshot: size must be 64..8192 pixels a side");
-  const World& w = *scene.world;
-  const int ss = std::clamp(opt.supersample, 1, 4);
-  const int W = opt.width * ss, H = opt.height * ss;
-  auto ctx = OffscreenContext::create(W, H);
-  glViewport(0, 0, W, H);
-  glClearColor(kBackground.r, kBackground.g, kBackground.b, 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  Canvas cv(W, H, ss);
-  cv.pixel_space();
+namespace {
 
-  // One mapping from the ground plane (and height) to frame pixels, per view.
-  const TopViewProjection top = top_view_projection(w, opt.width, opt.height);
-  const TerrainGrid& g = w.grid;
-  const bool oblique = opt.view == SnapshotView::kOblique;
-  const ObliqueCamera cam = oblique_camera(w, W, H, kTitleBandPx * ss);
-  if (oblique) {
-    cam.load();
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
+constexpr int kCircleSegments = 96;  // polyline circles on the ground
+constexpr int kDotSegments = 48;
+constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
+constexpr double kGridSpacingM = 10.0;
+constexpr int kLegendSteps = 100;
+
+/// Draws one scene into the current GL context: the ground, walls, paths, poses, markers and the
+/// overlay, in the view of `opt`. Ground-plane drawing is in pixels in the top view and
+/// depth-tested 3D in the oblique view (widths in pixels become metres at the scene's centre).
+class SceneDrawer {
+ public:
+  SceneDrawer(const SnapshotScene& scene, const SnapshotOptions& opt, int ss)
+      : scene_(scene),
+        w_(*scene.world),
+        g_(w_.grid),
+        opt_(opt),
+        ss_(ss),
+        W_(opt.width * ss),
+        H_(opt.height * ss),
+        cv_(W_, H_, ss),
+        top_(top_view_projection(w_, opt.width, opt.height)),
+        oblique_(opt.view == SnapshotView::kOblique),
+        cam_(oblique_camera(w_, W_, H_, kTitleBandPx * ss)),
+        vmax_(max_speed(scene)) {}
+
+  void draw() {
+    glViewport(0, 0, W_, H_);
+    glClearColor(kBackground.r, kBackground.g, kBackground.b, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    cv_.pixel_space();
+    if (oblique_) {
+      cam_.load();
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LEQUAL);
+    }
+    draw_ground();
+    draw_walls();
+    draw_paths();
+    draw_poses();
+    draw_markers();
+    cv_.pixel_space();
+    draw_collisions();
+    draw_title();
+    draw_legend();
+    if (!oblique_) draw_scale_bar();
   }
-  // Ground-plane drawing: pixels in the top view, depth-tested 3D in the oblique view (widths
-  // in pixels become metres at the scene's centre).
-  auto to_px = [&](const GroundPoint& p, double y_m, double* px, double* py) {
-    if (oblique) return cam.project(p, y_m, px, py);
-    top.to_pixel(p, px, py);
-    *px *= ss;
-    *py *= ss;
+
+ private:
+  bool to_px(const GroundPoint& p, double y_m, double* px, double* py) const {
+    if (oblique_) return cam_.project(p, y_m, px, py);
+    top_.to_pixel(p, px, py);
+    *px *= ss_;
+    *py *= ss_;
     return true;
-  };
-  auto vertex = [&](const GroundPoint& p, double y) {
+  }
+  static void vertex(const GroundPoint& p, double y) {
     const Eigen::Vector3d v = ObliqueCamera::gl(p, y);
     glVertex3d(v.x(), v.y(), v.z());
-  };
-  auto quad = [&](const GroundPoint& a, const GroundPoint& b, const GroundPoint& c, const GroundPoint& d, double y) {
+  }
+  void quad(const GroundPoint& a, const GroundPoint& b, const GroundPoint& c, const GroundPoint& d, double y) const {
     glBegin(GL_QUADS);
     for (const GroundPoint* q : {&a, &b, &c, &d}) {
-      if (oblique) {
+      if (oblique_) {
         vertex(*q, y);
       } else {
         double x = 0, yy = 0;
@@ -332,45 +356,45 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
       }
     }
     glEnd();
-  };
-  auto line = [&](const GroundPoint& a, const GroundPoint& b, double y, double width_px) {
-    if (oblique) {
+  }
+  void line(const GroundPoint& a, const GroundPoint& b, double y, double width_px) const {
+    if (oblique_) {
       const GroundPoint d = b - a;
       if (d.norm() <= 0) return;
-      const GroundPoint n = GroundPoint(-d.y(), d.x()).normalized() * (width_px * ss * cam.metres_per_px / 2);
+      const GroundPoint n = GroundPoint(-d.y(), d.x()).normalized() * (width_px * ss_ * cam_.metres_per_px / 2);
       quad(a + n, b + n, b - n, a - n, y);
       return;
     }
     double x0, y0, x1, y1;
-    if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv.segment(x0, y0, x1, y1, width_px * ss);
-  };
-  auto dot = [&](const GroundPoint& p, double y, double r_px) {
-    if (oblique) {
-      const double r = r_px * ss * cam.metres_per_px;
+    if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv_.segment(x0, y0, x1, y1, width_px * ss_);
+  }
+  void dot(const GroundPoint& p, double y, double r_px) const {
+    if (oblique_) {
+      const double r = r_px * ss_ * cam_.metres_per_px;
       glBegin(GL_TRIANGLE_FAN);
       vertex(p, y);
-      for (int k = 0; k <= 48; ++k)
-        vertex(p + r * GroundPoint(std::cos(2 * M_PI * k / 48), std::sin(2 * M_PI * k / 48)), y);
+      for (int k = 0; k <= kDotSegments; ++k)
+        vertex(p + r * GroundPoint(std::cos(2 * M_PI * k / kDotSegments), std::sin(2 * M_PI * k / kDotSegments)), y);
       glEnd();
       return;
     }
     double x, yy;
-    if (to_px(p, y, &x, &yy)) cv.disc(x, yy, r_px * ss);
-  };
-  // A ground-plane circle (metres), drawn as a polyline so it follows the view.
-  auto circle_m = [&](const GroundPoint& c, double r_m, double y, double width_px) {
-    for (int k = 0; k < 96; ++k) {
-      const double a0 = 2 * M_PI * k / 96, a1 = 2 * M_PI * (k + 1) / 96;
+    if (to_px(p, y, &x, &yy)) cv_.disc(x, yy, r_px * ss_);
+  }
+  /// A ground-plane circle (metres), drawn as a polyline so it follows the view.
+  void circle_m(const GroundPoint& c, double r_m, double y, double width_px) const {
+    for (int k = 0; k < kCircleSegments; ++k) {
+      const double a0 = 2 * M_PI * k / kCircleSegments, a1 = 2 * M_PI * (k + 1) / kCircleSegments;
       line(c + r_m * GroundPoint(std::cos(a0), std::sin(a0)), c + r_m * GroundPoint(std::cos(a1), std::sin(a1)), y,
            width_px);
     }
-  };
+  }
 
-  // Ground: the heightfield's cells, shaded by height and slope.
-  {
-    const HeightField& hf = w.ground;
-    const double dx = (g.x_high_m - g.x_low_m) / std::max(1, hf.x_nodes - 1);
-    const double dz = (g.z_high_m - g.z_low_m) / std::max(1, hf.z_nodes - 1);
+  /// The heightfield's cells, shaded by height and slope, and a light grid every 10 m.
+  void draw_ground() const {
+    const HeightField& hf = w_.ground;
+    const double dx = (g_.x_high_m - g_.x_low_m) / std::max(1, hf.x_nodes - 1);
+    const double dz = (g_.z_high_m - g_.z_low_m) / std::max(1, hf.z_nodes - 1);
     const double hmin = hf.min_height_m(), hmax = hf.max_height_m();
     for (int ix = 0; ix + 1 < hf.x_nodes; ++ix)
       for (int iz = 0; iz + 1 < hf.z_nodes; ++iz) {
@@ -382,137 +406,154 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
         const double hn = hmax > hmin ? (mean - hmin) / (hmax - hmin) : 0.0;
         colour({kGround.r * (0.9 + 0.2 * hn), kGround.g * (0.95 + 0.05 * hn), kGround.b * (0.9 + 0.1 * hn)},
                std::clamp(lit, 0.6, 1.1));
-        const GroundPoint a(g.x_low_m + ix * dx, g.z_low_m + iz * dz);
+        const GroundPoint a(g_.x_low_m + ix * dx, g_.z_low_m + iz * dz);
         quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
       }
-    // Light grid every 10 m.
     colour(kGridLine);
-    for (double x = std::ceil(g.x_low_m / 10) * 10; x <= g.x_high_m; x += 10)
-      line({x, g.z_low_m}, {x, g.z_high_m}, 0.01, 1.0);
-    for (double z = std::ceil(g.z_low_m / 10) * 10; z <= g.z_high_m; z += 10)
-      line({g.x_low_m, z}, {g.x_high_m, z}, 0.01, 1.0);
+    for (double x = std::ceil(g_.x_low_m / kGridSpacingM) * kGridSpacingM; x <= g_.x_high_m; x += kGridSpacingM)
+      line({x, g_.z_low_m}, {x, g_.z_high_m}, 0.01, 1.0);
+    for (double z = std::ceil(g_.z_low_m / kGridSpacingM) * kGridSpacingM; z <= g_.z_high_m; z += kGridSpacingM)
+      line({g_.x_low_m, z}, {g_.x_high_m, z}, 0.01, 1.0);
   }
 
-  // Walls: tops in the top view; boxes with lit sides in the oblique view.
-  for (const Box2& b : w.walls) {
-    const GroundPoint c0 = b.min_m, c2 = b.max_m, c1(c2.x(), c0.y()), c3(c0.x(), c2.y());
-    const double top_y = oblique ? 0.5 * w.wall_height_m : 0.0;
-    if (oblique) {
-      const GroundPoint corners[4] = {c0, c1, c2, c3};
-      const double shade[4] = {0.75, 1.0, 0.85, 0.6};  // faces -z, +x, +z, -x
-      for (int k = 0; k < 4; ++k) {
-        const GroundPoint &p = corners[k], &q = corners[(k + 1) % 4];
-        colour(kWall, shade[k] * 1.3);
-        glBegin(GL_QUADS);
-        vertex(p, 0);
-        vertex(q, 0);
-        vertex(q, top_y);
-        vertex(p, top_y);
-        glEnd();
+  /// Tops in the top view; boxes with lit sides in the oblique view.
+  void draw_walls() const {
+    for (const Box2& b : w_.walls) {
+      const GroundPoint c0 = b.min_m, c2 = b.max_m, c1(c2.x(), c0.y()), c3(c0.x(), c2.y());
+      const double top_y = oblique_ ? 0.5 * w_.wall_height_m : 0.0;
+      if (oblique_) {
+        const GroundPoint corners[4] = {c0, c1, c2, c3};
+        const double shade[4] = {0.75, 1.0, 0.85, 0.6};  // faces -z, +x, +z, -x
+        for (int k = 0; k < 4; ++k) {
+          const GroundPoint &p = corners[k], &q = corners[(k + 1) % 4];
+          colour(kWall, shade[k] * 1.3);
+          glBegin(GL_QUADS);
+          vertex(p, 0);
+          vertex(q, 0);
+          vertex(q, top_y);
+          vertex(p, top_y);
+          glEnd();
+        }
+      }
+      colour(kWall);
+      quad(c0, c1, c2, c3, top_y);
+    }
+  }
+
+  /// Goal tolerance circle, planned path, and the driven trajectory coloured by speed.
+  void draw_paths() const {
+    colour(kGoal);
+    circle_m(w_.goal_ground(), scene_.goal_radius_m, kLineLiftM, 3.0);
+    colour(kPlan);
+    for (std::size_t k = 1; k < scene_.planned_path.size(); ++k)
+      line(scene_.planned_path[k - 1], scene_.planned_path[k], kLineLiftM, 2.0);
+    for (std::size_t k = 1; k < scene_.driven.size(); ++k) {
+      double rgb[3];
+      speed_colour(scene_.driven[k].speed_mps, vmax_, rgb);
+      glColor3d(rgb[0], rgb[1], rgb[2]);
+      line(scene_.driven[k - 1].p_m, scene_.driven[k].p_m, kLineLiftM + 0.05, 5.0);
+    }
+  }
+
+  /// The vehicle every pose_every_s: the drone's disc, the car's rectangle with a heading tick.
+  void draw_poses() const {
+    colour(kPose);
+    double next_pose = 0;
+    for (const auto& d : scene_.driven) {
+      if (d.t_s + 1e-9 < next_pose) continue;
+      next_pose = d.t_s + scene_.pose_every_s;
+      if (scene_.vehicle == "car") {
+        const GroundPoint f = scene_.car_half_length_m * GroundPoint(std::cos(d.heading_rad), std::sin(d.heading_rad));
+        const GroundPoint l = scene_.car_half_width_m * GroundPoint(-std::sin(d.heading_rad), std::cos(d.heading_rad));
+        const GroundPoint c = d.p_m;  // body origin, the box's centre on the ground
+        const GroundPoint q[4] = {c + f + l, c + f - l, c - f - l, c - f + l};
+        for (int k = 0; k < 4; ++k) line(q[k], q[(k + 1) % 4], kLineLiftM + 0.1, 2.0);
+        line(c, c + f, kLineLiftM + 0.1, 2.0);  // heading tick
+      } else {
+        circle_m(d.p_m, scene_.vehicle_radius_m, kLineLiftM + 0.1, 2.0);
       }
     }
-    colour(kWall);
-    quad(c0, c1, c2, c3, top_y);
   }
 
-  const double y_lines = 0.2;  // lines float just above the ground in the oblique view
-  // Goal tolerance circle (its markers go on top of everything, below).
-  colour(kGoal);
-  circle_m(w.goal_ground(), scene.goal_radius_m, y_lines, 3.0);
-
-  // Planned path.
-  colour(kPlan);
-  for (std::size_t k = 1; k < scene.planned_path.size(); ++k)
-    line(scene.planned_path[k - 1], scene.planned_path[k], y_lines, 2.0);
-
-  // Driven trajectory coloured by speed.
-  const double vmax = max_speed(scene);
-  for (std::size_t k = 1; k < scene.driven.size(); ++k) {
-    double rgb[3];
-    speed_colour(scene.driven[k].speed_mps, vmax, rgb);
-    glColor3d(rgb[0], rgb[1], rgb[2]);
-    line(scene.driven[k - 1].p_m, scene.driven[k].p_m, y_lines + 0.05, 5.0);
+  void draw_markers() const {
+    colour(kGoal);
+    dot(w_.goal_ground(), kLineLiftM + 0.2, 7.0);
+    colour(kStart);
+    dot(w_.start_ground(), kLineLiftM + 0.2, 8.0);
   }
 
-  // Vehicle poses every few seconds.
-  colour(kPose);
-  double next_pose = 0;
-  for (const auto& d : scene.driven) {
-    if (d.t_s + 1e-9 < next_pose) continue;
-    next_pose = d.t_s + scene.pose_every_s;
-    if (scene.vehicle == "car") {
-      const GroundPoint f = scene.car_half_length_m * GroundPoint(std::cos(d.heading_rad), std::sin(d.heading_rad));
-      const GroundPoint l = scene.car_half_width_m * GroundPoint(-std::sin(d.heading_rad), std::cos(d.heading_rad));
-      const GroundPoint c = d.p_m;  // body origin, the box's centre on the ground
-      const GroundPoint q[4] = {c + f + l, c + f - l, c - f - l, c - f + l};
-      for (int k = 0; k < 4; ++k) line(q[k], q[(k + 1) % 4], y_lines + 0.1, 2.0);
-      line(c, c + f, y_lines + 0.1, 2.0);  // heading tick
-    } else {
-      circle_m(d.p_m, scene.vehicle_radius_m, y_lines + 0.1, 2.0);
+  /// Crosses, in pixels on top of everything.
+  void draw_collisions() const {
+    colour(kCollision);
+    for (const GroundPoint& c : scene_.collisions_m) {
+      double x, y;
+      if (!to_px(c, kLineLiftM + 0.2, &x, &y)) continue;
+      const double r = 9 * ss_;
+      cv_.segment(x - r, y - r, x + r, y + r, 3 * ss_);
+      cv_.segment(x - r, y + r, x + r, y - r, 3 * ss_);
     }
   }
 
-  // Start and goal markers.
-  colour(kGoal);
-  dot(w.goal_ground(), y_lines + 0.2, 7.0);
-  colour(kStart);
-  dot(w.start_ground(), y_lines + 0.2, 8.0);
+  /// Font pixels per image pixel: 4 at 1600 wide, at least 2; title and legend scale with it.
+  double unit() const { return std::clamp(opt_.width / 400.0, 2.0, 4.0); }
 
-  // Collisions: crosses, in pixels on top of everything.
-  cv.pixel_space();
-  colour(kCollision);
-  for (const GroundPoint& c : scene.collisions_m) {
-    double x, y;
-    if (!to_px(c, y_lines + 0.2, &x, &y)) continue;
-    const double r = 9 * ss;
-    cv.segment(x - r, y - r, x + r, y + r, 3 * ss);
-    cv.segment(x - r, y + r, x + r, y - r, 3 * ss);
+  void draw_title() const {
+    colour(kText);
+    const double title_px = unit() * ss_;
+    cv_.text(kPadPx * ss_, (kTitleBandPx * ss_ - 7 * title_px) / 2, scene_.title, title_px);
   }
 
-  // Overlay: title, speed legend, scale bar.
-  cv.pixel_space();
-  colour(kText);
-  // Title font and legend scale with the frame (4 px per font pixel at 1600 wide, at least 2).
-  const double unit = std::clamp(opt.width / 400.0, 2.0, 4.0);
-  const double title_px = unit * ss;
-  cv.text(kPadPx * ss, (kTitleBandPx * ss - 7 * title_px) / 2, scene.title, title_px);
-  {
-    // Speed legend at the bottom right, clear of the title.
-    const double px = unit / 2 * ss, lw = 50 * unit * ss, lh = 3 * unit * ss;
-    const double lx = W - kPadPx * ss - lw - Canvas::text_width("SPEED ", px), ly = H - kPadPx * ss * 0.6 - lh;
-    for (int k = 0; k < 100; ++k) {
+  /// Speed legend at the bottom right, clear of the title.
+  void draw_legend() const {
+    const double px = unit() / 2 * ss_, lw = 50 * unit() * ss_, lh = 3 * unit() * ss_;
+    const double lx = W_ - kPadPx * ss_ - lw - Canvas::text_width("SPEED ", px), ly = H_ - kPadPx * ss_ * 0.6 - lh;
+    for (int k = 0; k < kLegendSteps; ++k) {
       double rgb[3];
-      speed_colour(vmax * (k + 0.5) / 100, vmax, rgb);
+      speed_colour(vmax_ * (k + 0.5) / kLegendSteps, vmax_, rgb);
       glColor3d(rgb[0], rgb[1], rgb[2]);
-      cv.rect(lx + lw * k / 100, ly, lx + lw * (k + 1) / 100 + 0.5, ly + lh);
+      cv_.rect(lx + lw * k / kLegendSteps, ly, lx + lw * (k + 1) / kLegendSteps + 0.5, ly + lh);
     }
     colour(kText);
     const double label_y = ly - 9 * px;
-    cv.text(lx, label_y, "0", px);
+    cv_.text(lx, label_y, "0", px);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f M/S", vmax);
-    cv.text(lx + lw - Canvas::text_width(buf, px), label_y, buf, px);
-    cv.text(lx + lw + 6 * px, ly, "SPEED", px);
-  }
-  if (opt.view == SnapshotView::kTop) {
-    // Scale bar: a round length near a sixth of the map's width, bottom left of the map.
-    const double span = (g.x_high_m - g.x_low_m) / 6;
-    const double p10 = std::pow(10, std::floor(std::log10(span)));
-    const double len_m = span >= 5 * p10 ? 5 * p10 : span >= 2 * p10 ? 2 * p10 : p10;
-    const double len_px = len_m * top.scale_px_per_m * ss;
-    const double x0 = kPadPx * ss, y0 = H - kPadPx * ss * 0.6;
-    colour(kText);
-    cv.rect(x0, y0 - 4 * ss, x0 + len_px, y0);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f M", len_m);
-    cv.text(x0 + len_px + 8 * ss, y0 - 10 * ss, buf, 2.0 * ss);
+    std::snprintf(buf, sizeof buf, "%.0f M/S", vmax_);
+    cv_.text(lx + lw - Canvas::text_width(buf, px), label_y, buf, px);
+    cv_.text(lx + lw + 6 * px, ly, "SPEED", px);
   }
 
-  // Average ss x ss blocks into the output, flipping rows (GL's origin is the bottom left).
-  const std::vector<std::uint8_t>& px = ctx->pixels();
+  /// A round length near a sixth of the map's width, bottom left of the map (top view only).
+  void draw_scale_bar() const {
+    const double span = (g_.x_high_m - g_.x_low_m) / 6;
+    const double p10 = std::pow(10, std::floor(std::log10(span)));
+    const double len_m = span >= 5 * p10 ? 5 * p10 : span >= 2 * p10 ? 2 * p10 : p10;
+    const double len_px = len_m * top_.scale_px_per_m * ss_;
+    const double x0 = kPadPx * ss_, y0 = H_ - kPadPx * ss_ * 0.6;
+    colour(kText);
+    cv_.rect(x0, y0 - 4 * ss_, x0 + len_px, y0);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f M", len_m);
+    cv_.text(x0 + len_px + 8 * ss_, y0 - 10 * ss_, buf, 2.0 * ss_);
+  }
+
+  const SnapshotScene& scene_;
+  const World& w_;
+  const TerrainGrid& g_;
+  const SnapshotOptions& opt_;
+  const int ss_, W_, H_;
+  Canvas cv_;
+  const TopViewProjection top_;
+  const bool oblique_;
+  const ObliqueCamera cam_;
+  const double vmax_;
+};
+
+/// Averages ss x ss blocks of the RGBA frame into the image, flipping rows (GL's origin is the
+/// bottom left).
+Image downsample(const std::vector<std::uint8_t>& px, int W, int H, int ss, int width, int height) {
   Image img;
-  img.width = opt.width;
-  img.height = opt.height;
+  img.width = width;
+  img.height = height;
   img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
   std::vector<int> sum(static_cast<std::size_t>(img.width) * 3);
   for (int row = 0; row < img.height; ++row) {
@@ -531,6 +572,19 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
     for (int k = 0; k < img.width * 3; ++k) dst[k] = static_cast<std::uint8_t>((sum[k] + n / 2) / n);
   }
   return img;
+}
+
+}  // namespace
+
+Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
+  if (!scene.world) throw std::invalid_argument("render_snapshot: no world");
+  if (opt.width < 64 || opt.height < 64 || opt.width > 8192 || opt.height > 8192)
+    throw std::invalid_argument("render_snapshot: size must be 64..8192 pixels a side");
+  const int ss = std::clamp(opt.supersample, 1, 4);
+  const int W = opt.width * ss, H = opt.height * ss;
+  auto ctx = OffscreenContext::create(W, H);
+  SceneDrawer(scene, opt, ss).draw();
+  return downsample(ctx->pixels(), W, H, ss, opt.width, opt.height);
 }
 
 void write_png(const Image& img, const std::string& path) {
