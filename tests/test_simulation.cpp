@@ -5,6 +5,18 @@
 
 using namespace vehsim;
 
+namespace {
+/// A wall-free square world `size_m` across with the given start and goal on the ground.
+World open_world(double size_m, const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
+  World w;
+  w.grid = {0, size_m, 0, size_m, 2, 2, std::vector<std::uint8_t>(4, 0)};
+  w.start_m = start;
+  w.goal_m = goal;
+  finish_world(w);
+  return w;
+}
+}  // namespace
+
 TEST(Simulation, AHandWrittenStepLoopReproducesTheRace) {
   const World w = load_world(test::world_path("C"));
   const auto racer = make_drone_racer();
@@ -28,11 +40,7 @@ TEST(Simulation, AHandWrittenStepLoopReproducesTheRace) {
 }
 
 TEST(Simulation, StepAfterTheEndIsALogicError) {
-  World w;
-  w.grid = {0, 100, 0, 100, 2, 2, std::vector<std::uint8_t>(4, 0)};
-  w.start_m = {50, 0, 50};
-  w.goal_m = {52, 0, 50};  // within the tolerance at the release
-  finish_world(w);
+  const World w = open_world(100, {50, 0, 50}, {52, 0, 50});  // within the tolerance at the release
   Simulation sim(w, *make_drone_vehicle());
   sim.step(DroneCommand{});
   EXPECT_TRUE(sim.done());
@@ -42,11 +50,7 @@ TEST(Simulation, StepAfterTheEndIsALogicError) {
 }
 
 TEST(Simulation, GivesUpAtTheGiveUpTime) {
-  World w;
-  w.grid = {0, 1000, 0, 1000, 2, 2, std::vector<std::uint8_t>(4, 0)};
-  w.start_m = {100, 0, 100};
-  w.goal_m = {900, 0, 900};
-  finish_world(w);
+  const World w = open_world(1000, {100, 0, 100}, {900, 0, 900});
   SimulationOptions o;
   o.give_up_s = 1.0;
   Simulation sim(w, *make_drone_vehicle(), o);
@@ -62,11 +66,7 @@ TEST(Simulation, GivesUpAtTheGiveUpTime) {
 }
 
 TEST(Simulation, TheDroneRefusesACarCommand) {
-  World w;
-  w.grid = {0, 100, 0, 100, 2, 2, std::vector<std::uint8_t>(4, 0)};
-  w.start_m = {10, 0, 10};
-  w.goal_m = {90, 0, 90};
-  finish_world(w);
+  const World w = open_world(100, {10, 0, 10}, {90, 0, 90});
   Simulation sim(w, *make_drone_vehicle());
   EXPECT_THROW(sim.step(CarCommand{}), std::invalid_argument);
 }
