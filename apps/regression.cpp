@@ -61,8 +61,8 @@ void write_baseline(const Baseline& b, const std::string& path) {
 }
 
 BaselineRun baseline_run(const RaceResult& r) {
-  return {r.world,       r.racer,      r.vehicle,       r.seed,           r.finished,
-          r.race_time_s, r.collisions, r.path_length_m, r.trajectory_hash};
+  return {r.world,       r.racer,      to_string(r.vehicle), r.seed,           r.finished,
+          r.race_time_s, r.collisions, r.path_length_m,      r.trajectory_hash};
 }
 
 Comparison compare_run(const BaselineRun& old_run, const BaselineRun& now, double tolerance) {

@@ -178,9 +178,9 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
 }
 
 void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& results, std::uint64_t seed) {
-  const bool car = racer.vehicle().kind() == "car";
+  const bool car = racer.vehicle().kind() == VehicleKind::kCar;
   std::printf("%s race (%s), seed %llu (times in seconds; course times from the DD2438 results table)\n",
-              racer.name().c_str(), racer.vehicle().kind().c_str(), static_cast<unsigned long long>(seed));
+              racer.name().c_str(), to_string(racer.vehicle().kind()), static_cast<unsigned long long>(seed));
   if (car)
     std::printf("%-10s %8s %6s %10s %7s %8s %9s %10s %8s %8s\n", "world", "time_s", "hits", "course_s", "ratio",
                 "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m");
@@ -287,9 +287,9 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
     // The car's planner draws no random numbers: one seed says all there is to say about it.
     std::vector<std::uint64_t> seeds{c.seed};
     if (!sel.write_baseline.empty())
-      seeds = !sel.seeds.empty()                  ? sel.seeds
-              : racer.vehicle().kind() == "drone" ? std::vector<std::uint64_t>{1, 2, 3}
-                                                  : std::vector<std::uint64_t>{1};
+      seeds = !sel.seeds.empty()                              ? sel.seeds
+              : racer.vehicle().kind() == VehicleKind::kDrone ? std::vector<std::uint64_t>{1, 2, 3}
+                                                              : std::vector<std::uint64_t>{1};
     std::vector<RaceResult> results;
     for (const std::string& f : files) {
       const World w = load_world(f);
@@ -342,18 +342,25 @@ int cmd_render(const std::string& world_path, const WorldOverrides& ov, const st
     }
     if (vehicle.empty() && plan.contains("vehicle") && plan["vehicle"].is_string()) vehicle = plan["vehicle"];
   }
-  s.vehicle = vehicle.empty() ? "drone" : vehicle;
+  s.vehicle = vehicle_kind(vehicle).value_or(VehicleKind::kDrone);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s  %s  REPLAY %.2f S", w.name.c_str(), s.vehicle.c_str(), s.driven.back().t_s);
+  std::snprintf(buf, sizeof buf, "%s  %s  REPLAY %.2f S", w.name.c_str(), to_string(s.vehicle), s.driven.back().t_s);
   s.title = buf;
   write_png(render_snapshot(s, pic.parsed()), png);
   return kExitFinished;
 }
 
+/// Tabs and line breaks of a description as spaces, so that each racer stays one line.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
 int cmd_racers(const std::vector<std::string>& plugins) {
   load_plugins(plugins);
   for (const Racer* r : RacerRegistry::global().racers())
-    std::printf("%s\t%s\t%s\n", r->name().c_str(), r->vehicle().kind().c_str(), r->description().c_str());
+    std::printf("%s\t%s\t%s\n", r->name().c_str(), to_string(r->vehicle().kind()), one_line(r->description()).c_str());
   return kExitFinished;
 }
 

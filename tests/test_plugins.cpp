@@ -27,13 +27,13 @@ TEST(Plugins, ARegisteredRacerRacesLikeABuiltIn) {
   load_plugin(plugin("vehsim_test_good_plugin"), registry);
   const Racer* r = registry.find("test-soft-drone");
   ASSERT_NE(r, nullptr);
-  EXPECT_EQ(r->vehicle().kind(), "drone");
+  EXPECT_EQ(r->vehicle().kind(), VehicleKind::kDrone);
   const World w = load_world(test::world_path("C"));
   const RaceResult res = run_race(w, *r, RaceOptions{});
   EXPECT_TRUE(res.finished);
   EXPECT_EQ(res.collisions, 0);
   EXPECT_EQ(res.racer, "test-soft-drone");
-  EXPECT_EQ(res.vehicle, "drone");
+  EXPECT_EQ(res.vehicle, VehicleKind::kDrone);
   EXPECT_EQ(run_race(w, *r, RaceOptions{}).trajectory_hash, res.trajectory_hash);
 }
 

@@ -16,6 +16,8 @@ namespace {
 constexpr double kSubstepM = 0.25;  // footprint checks along arcs and shots
 constexpr double kSteerFractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
 constexpr int kRsTableHeadings = 36;         // goal headings tried for the Reeds–Shepp part of h
+constexpr double kRsTableCellM = 0.5;        // its cells
+constexpr double kRsTableRadii = 4.0;        // its half extent in turning radii; beyond, the straight distance
 constexpr double kStraightCurvature = 1e-9;  // below this an arc is driven as a straight line
 constexpr double kShotSpacingM = 10.0;       // one Reeds–Shepp shot every h / this expansions...
 constexpr long kMaxShotEvery = 20;           // ...but at least every this many
@@ -61,7 +63,7 @@ struct HybridAStar::Impl {
   std::vector<double> field;
   // Memoised Reeds–Shepp part of the heuristic over the goal's position in the car's frame.
   double rs_radius_m = 0;
-  double rs_table_res_m = 0.5;
+  double rs_table_res_m = kRsTableCellM;
   int rs_table_half = 0;
   std::vector<float> rs_table;
 
@@ -71,7 +73,7 @@ struct HybridAStar::Impl {
         disc(w, car.width_m / 2),
         grid(w, disc, p.xy_resolution_m),
         rs_radius_m(car.min_turn_radius_m()) {
-    rs_table_half = static_cast<int>(std::ceil(4 * rs_radius_m / rs_table_res_m));
+    rs_table_half = static_cast<int>(std::ceil(kRsTableRadii * rs_radius_m / rs_table_res_m));
     rs_table.assign(static_cast<std::size_t>(2 * rs_table_half + 1) * (rs_table_half + 1), -1.0f);
   }
 

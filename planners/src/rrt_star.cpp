@@ -55,6 +55,8 @@ double entry_fraction(const GroundPoint& q, const GroundPoint& n, const GoalDisc
   return std::clamp((-b - std::sqrt(disc)) / (2 * a), 0.0, 1.0);
 }
 
+constexpr int kInformedTries = 1000;  // rejection-sampling attempts before taking a uniform sample
+
 class Sampler {
  public:
   Sampler(const DiscPlanningProblem& pb, std::uint64_t seed) : pb_(pb), rng_(seed) {}
@@ -82,7 +84,7 @@ class Sampler {
     const bool use_ellipse = M_PI * a * b < bounds_area;
     const GroundPoint axis = c_min > 0 ? GroundPoint((g - s) / c_min) : GroundPoint(1, 0);
     GroundPoint x = uniform();
-    for (int tries = 0; tries < 1000; ++tries) {
+    for (int tries = 0; tries < kInformedTries; ++tries) {
       if (use_ellipse) {
         double u, v;
         do {
@@ -130,7 +132,9 @@ constexpr std::size_t kKdLeafSize = 16;  // nanoflann leaf size
 constexpr std::size_t kKdMaxPoints = 1u << 22;
 constexpr long kClockCheckEvery = 64;  // iterations between wall-clock checks
 constexpr double kCostTieM = 1e-12;    // a rewire or a new best must gain more than this
-constexpr double kSameNodeM = 1e-9;    // a sample this close to the tree adds nothing
+constexpr double kSameNodeM = 1e-9;
+constexpr std::size_t kInitialNodes =
+    4096;  // without an iteration cap    // a sample this close to the tree adds nothing
 
 /// One run of informed RRT*: the tree, the sampler and the best solution so far.
 class Search {
@@ -187,7 +191,7 @@ class Search {
 
   /// The iterations: sample, steer, connect through the cheapest free neighbour, rewire.
   void grow(PlannerResult& res) {
-    nodes_.reserve(stop_.max_iterations > 0 ? static_cast<std::size_t>(stop_.max_iterations) + 1 : 4096);
+    nodes_.reserve(stop_.max_iterations > 0 ? static_cast<std::size_t>(stop_.max_iterations) + 1 : kInitialNodes);
     nodes_.push_back({pb_.start_m, -1, 0.0, {}});
     tree_.addPoints(0, 0);
     if (pb_.goal.contains(pb_.start_m)) goal_nodes_.push_back(0);
@@ -407,38 +411,48 @@ Path2 truncate_at_goal(const Path2& input, const GoalDisc& goal) {
   return path;
 }
 
+namespace {
+
+constexpr double kPullSpacingsM[] = {4.0, 2.0, 1.0};  // vertex spacings of the elastic pull, coarse first
+constexpr double kMinPullShare = 0.1;                 // a vertex moves at least this share of the way, or not at all
+
+/// Moves `q` toward `target` by the largest of 1, 1/2, 1/4, ... (down to kMinPullShare) for which
+/// `ok` holds; false when none does.
+template <class Ok>
+bool pull(GroundPoint& q, const GroundPoint& target, Ok&& ok) {
+  for (double alpha = 1.0; alpha > kMinPullShare; alpha *= 0.5) {
+    const GroundPoint c = q + alpha * (target - q);
+    if (ok(c)) {
+      q = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// One pass of the elastic pull: each vertex toward the midpoint of its neighbours, as far as
+/// stays free, then the end onto the goal boundary nearest the previous vertex.
+void pull_pass(Path2& path, const WallClearance& cc, const GoalDisc& goal) {
+  for (std::size_t k = 1; k + 1 < path.size(); ++k)
+    pull(path[k], 0.5 * (path[k - 1] + path[k + 1]),
+         [&](const GroundPoint& q) { return cc.segment_free(path[k - 1], q) && cc.segment_free(q, path[k + 1]); });
+  const GroundPoint prev = path[path.size() - 2];
+  const GroundPoint off = prev - goal.centre_m;
+  if (off.norm() > goal.radius_m)
+    pull(path.back(), goal.centre_m + off * (goal.radius_m / off.norm()),
+         [&](const GroundPoint& q) { return goal.contains(q) && cc.segment_free(prev, q); });
+}
+
+}  // namespace
+
 Path2 shorten_path(const Path2& input, const WallClearance& cc, const GoalDisc& goal, int passes) {
   Path2 path = greedy_shortcut(truncate_at_goal(input, goal), cc);
-  // Elastic pull at shrinking vertex spacing: each vertex moves toward the midpoint of its
-  // neighbours as far as stays free, so corners wrap tightly around the inflated walls.
-  for (const double spacing_m : {4.0, 2.0, 1.0}) {
+  // Elastic pull at shrinking vertex spacing, so corners wrap tightly around the inflated walls.
+  constexpr int kSpacings = static_cast<int>(std::size(kPullSpacingsM));
+  for (const double spacing_m : kPullSpacingsM) {
     if (path.size() < 2) break;
     path = resample_polyline(path, spacing_m);
-    for (int pass = 0; pass < passes / 3; ++pass) {
-      for (std::size_t k = 1; k + 1 < path.size(); ++k) {
-        const GroundPoint target = 0.5 * (path[k - 1] + path[k + 1]);
-        for (double alpha = 1.0; alpha > 0.1; alpha *= 0.5) {
-          const GroundPoint q = path[k] + alpha * (target - path[k]);
-          if (cc.segment_free(path[k - 1], q) && cc.segment_free(q, path[k + 1])) {
-            path[k] = q;
-            break;
-          }
-        }
-      }
-      // Slide the end onto the goal boundary nearest the previous vertex.
-      const GroundPoint prev = path[path.size() - 2];
-      const GroundPoint off = prev - goal.centre_m;
-      if (off.norm() > goal.radius_m) {
-        const GroundPoint target = goal.centre_m + off * (goal.radius_m / off.norm());
-        for (double alpha = 1.0; alpha > 0.1; alpha *= 0.5) {
-          const GroundPoint q = path.back() + alpha * (target - path.back());
-          if (goal.contains(q) && cc.segment_free(prev, q)) {
-            path.back() = q;
-            break;
-          }
-        }
-      }
-    }
+    for (int pass = 0; pass < passes / kSpacings; ++pass) pull_pass(path, cc, goal);
     path = greedy_shortcut(truncate_at_goal(path, goal), cc);
   }
   return path;

@@ -462,7 +462,7 @@ class SceneDrawer {
     for (const auto& d : scene_.driven) {
       if (d.t_s + 1e-9 < next_pose) continue;
       next_pose = d.t_s + scene_.pose_every_s;
-      if (scene_.vehicle == "car") {
+      if (scene_.vehicle == VehicleKind::kCar) {
         const GroundPoint f = scene_.car_half_length_m * GroundPoint(std::cos(d.heading_rad), std::sin(d.heading_rad));
         const GroundPoint l = scene_.car_half_width_m * GroundPoint(-std::sin(d.heading_rad), std::cos(d.heading_rad));
         const GroundPoint c = d.p_m;  // body origin, the box's centre on the ground

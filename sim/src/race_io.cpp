@@ -16,7 +16,7 @@ namespace {
 json summary_object(const RaceResult& r) {
   json j{{"world", r.world},
          {"racer", r.racer},
-         {"vehicle", r.vehicle},
+         {"vehicle", to_string(r.vehicle)},
          {"seed", r.seed},
          {"finished", r.finished},
          {"race_time_s", r.race_time_s},
@@ -44,7 +44,7 @@ json plan_object(const RaceResult& r) {
   return json{{"frame", "ground plane (x, z), metres; trajectory rows: t_s, x, z, vx, vz, ax, az"},
               {"world", r.world},
               {"racer", r.racer},
-              {"vehicle", r.vehicle},
+              {"vehicle", to_string(r.vehicle)},
               {"path_length_m", r.path_length_m},
               {"path", points(r.planned_path)},
               {"racing_line", points(r.racing_line)},

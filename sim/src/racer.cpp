@@ -62,7 +62,7 @@ std::vector<const Racer*> RacerRegistry::racers() const {
 
 void Racer::check(const World& w) const {
   const Vehicle& v = vehicle();
-  check_race_input(w, v.footprint_radius_m(), w.start_m.y() + v.ride_height_m(), v.kind());
+  check_race_input(w, v.footprint_radius_m(), w.start_m.y() + v.ride_height_m(), to_string(v.kind()));
 }
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {

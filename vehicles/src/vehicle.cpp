@@ -43,7 +43,7 @@ class DroneBody final : public VehicleBody {
 class DroneVehicle final : public Vehicle {
  public:
   explicit DroneVehicle(const DroneParams& p) : p_(p) {}
-  std::string kind() const override { return "drone"; }
+  VehicleKind kind() const override { return VehicleKind::kDrone; }
   double footprint_radius_m() const override { return p_.radius_m; }
   double ride_height_m() const override { return rules::kReleaseHeightM; }
   std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {
@@ -118,7 +118,7 @@ class MinTurnRadius final : public StepMetric {
 class CarVehicle final : public Vehicle {
  public:
   explicit CarVehicle(const CarParams& p) : p_(p) {}
-  std::string kind() const override { return "car"; }
+  VehicleKind kind() const override { return VehicleKind::kCar; }
   double footprint_radius_m() const override { return p_.half_width_m(); }
   double ride_height_m() const override { return 0.0; }
   std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {

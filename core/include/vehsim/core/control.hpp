@@ -15,10 +15,19 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 
 namespace vehsim {
+
+/// The two kinds of vehicle: which Command a vehicle takes, and how snapshots draw it.
+enum class VehicleKind { kDrone, kCar };
+/// "drone" or "car".
+const char* to_string(VehicleKind kind);
+/// The kind named "drone" or "car"; nothing for any other name.
+std::optional<VehicleKind> vehicle_kind(std::string_view name);
 
 /// A vehicle's command for one step: DroneCommand for a drone, CarCommand for a car. A vehicle
 /// refuses (std::invalid_argument) the other kind.

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "vehsim/core/car.hpp"
+#include "vehsim/core/control.hpp"
 #include "vehsim/core/drone.hpp"
 #include "vehsim/worlds/world.hpp"
 
@@ -36,7 +37,7 @@ struct SnapshotOptions {
 struct SnapshotScene {
   const World* world = nullptr;
   std::string title;
-  std::string vehicle = "drone";                              ///< "drone" (disc poses) or "car" (rectangle poses)
+  VehicleKind vehicle = VehicleKind::kDrone;                  ///< drone: disc poses; car: rectangle poses
   double vehicle_radius_m = DroneParams{}.radius_m;           ///< drone disc
   double car_half_length_m = CarParams{}.chassis_half_m.z();  ///< car rectangle, along the heading
   double car_half_width_m = CarParams{}.chassis_half_m.x();

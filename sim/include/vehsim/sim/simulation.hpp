@@ -31,9 +31,9 @@ struct SimulationOptions {
 
 /// A race's outcome. Frames and units as in vehsim/core/geometry.hpp.
 struct RaceResult {
-  std::string world;    ///< the world's short name
-  std::string racer;    ///< the racer's registered name ("drone", "car", or a user's)
-  std::string vehicle;  ///< the vehicle kind, "drone" or "car"
+  std::string world;  ///< the world's short name
+  std::string racer;  ///< the racer's registered name ("drone", "car", or a user's)
+  VehicleKind vehicle = VehicleKind::kDrone;
   std::uint64_t seed = 0;
   bool finished = false;
   double race_time_s = 0;      ///< release to goal, or the give-up time

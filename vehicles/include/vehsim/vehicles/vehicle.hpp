@@ -47,8 +47,8 @@ class StepMetric {
 class Vehicle {
  public:
   virtual ~Vehicle() = default;
-  /// "drone" or "car": how snapshots draw it and which Command it takes.
-  virtual std::string kind() const = 0;
+  /// Which Command it takes and how snapshots draw it.
+  virtual VehicleKind kind() const = 0;
   /// Radius of a disc inside the vehicle's footprint, for the start and reachability checks.
   virtual double footprint_radius_m() const = 0;
   /// Height of the race's measured position above the ground under start_pos while racing (the
