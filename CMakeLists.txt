@@ -24,6 +24,9 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 
 # Determinism: no fused multiply-add contraction, so results do not depend on the optimiser.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# Shared libraries: let calls inside a library be inlined as in a static build (nothing of
+# vehsim is meant to be interposed).
+add_compile_options(-fno-semantic-interposition)
 if(VEHSIM_SANITIZE)
   add_compile_options(-fsanitize=${VEHSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${VEHSIM_SANITIZE})
