@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 using namespace vehsim;
 
 namespace {
@@ -79,4 +81,18 @@ TEST(Simulation, CarMetricsAreNamedInTheResult) {
   EXPECT_GE(*r.metric("reversing_s"), 0.0);
   EXPECT_GT(*r.metric("min_turn_radius_m"), CarParams{}.min_turn_radius_m() * 0.9);
   EXPECT_FALSE(run_race(w, *make_drone_racer(), RaceOptions{}).metric("reversing_s"));
+}
+
+TEST(Racers, RaceOnSeveralThreadsAtOnceAsOnOne) {
+  // The Racer contract: plan() and controller() may be called from several threads at once.
+  const World w = load_world(test::world_path("C"));
+  const std::shared_ptr<const Racer> racers[] = {make_drone_racer(), make_car_racer()};
+  std::string alone[2];
+  for (int k = 0; k < 2; ++k) alone[k] = run_race(w, *racers[k], RaceOptions{}).trajectory_hash;
+  std::string together[4];
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] { together[k] = run_race(w, *racers[k % 2], RaceOptions{}).trajectory_hash; });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(together[k], alone[k % 2]) << k;
 }
