@@ -15,6 +15,7 @@ function(vehsim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+vehsim_test(test_core LIBS vehsim_core SOURCES test_core.cpp)
 vehsim_test(test_worlds LIBS vehsim_worlds SOURCES test_worlds.cpp)
 vehsim_test(test_clearance LIBS vehsim_worlds SOURCES test_clearance.cpp)
 vehsim_test(test_planners LIBS vehsim_planners SOURCES test_planners.cpp)

@@ -13,8 +13,9 @@ struct TrajectorySample {
   GroundPoint p_m{0, 0}, v_mps{0, 0}, a_mps2{0, 0};
 };
 
-/// Time-parameterised curve; between knots the motion is linear in arc length with constant
-/// tangential acceleration. Immutable once built: safe to sample from several threads.
+/// Time-parameterised curve; between knots the position moves along the straight segment with
+/// constant tangential acceleration (exact for s(t)), while velocity and acceleration are
+/// interpolated linearly in the arc-length fraction. Immutable once built: safe to sample from several threads.
 class TimedTrajectory {
  public:
   TimedTrajectory() = default;

@@ -65,7 +65,8 @@ struct TopViewProjection {
 };
 TopViewProjection top_view_projection(const World& world, int width, int height);
 
-/// Renders the scene. Throws std::runtime_error when no off-screen backend is available.
+/// Renders the scene in an off-screen context of its own. Call it from one thread at a time (not
+/// tested concurrently). Throws std::runtime_error when no off-screen backend is available.
 Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& options);
 
 void write_png(const Image& image, const std::string& path);
