@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(PNG REQUIRED)
 # Double-precision Bullet, so the drone's physics matches the course's update to rounding.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 

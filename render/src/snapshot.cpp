@@ -409,6 +409,7 @@ class SceneDrawer {
         const GroundPoint a(g_.x_low_m + ix * dx, g_.z_low_m + iz * dz);
         quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
       }
+    if (oblique_ && w_.has_heightfield) return;  // a flat grid would cut through the hills
     colour(kGridLine);
     for (double x = std::ceil(g_.x_low_m / kGridSpacingM) * kGridSpacingM; x <= g_.x_high_m; x += kGridSpacingM)
       line({x, g_.z_low_m}, {x, g_.z_high_m}, 0.01, 1.0);
@@ -418,9 +419,11 @@ class SceneDrawer {
 
   /// Tops in the top view; boxes with lit sides in the oblique view.
   void draw_walls() const {
-    for (const Box2& b : w_.walls) {
+    for (std::size_t k = 0; k < w_.walls.size(); ++k) {
+      const Box2& b = w_.walls[k];
       const GroundPoint c0 = b.min_m, c2 = b.max_m, c1(c2.x(), c0.y()), c3(c0.x(), c2.y());
-      const double top_y = oblique_ ? 0.5 * w_.wall_height_m : 0.0;
+      const double top_y = oblique_ ? w_.wall_spans[k].top_m : 0.0;
+      const double bottom_y = w_.has_heightfield ? w_.wall_spans[k].bottom_m : 0.0;
       if (oblique_) {
         const GroundPoint corners[4] = {c0, c1, c2, c3};
         const double shade[4] = {0.75, 1.0, 0.85, 0.6};  // faces -z, +x, +z, -x
@@ -428,8 +431,8 @@ class SceneDrawer {
           const GroundPoint &p = corners[k], &q = corners[(k + 1) % 4];
           colour(kWall, shade[k] * 1.3);
           glBegin(GL_QUADS);
-          vertex(p, 0);
-          vertex(q, 0);
+          vertex(p, bottom_y);
+          vertex(q, bottom_y);
           vertex(q, top_y);
           vertex(p, top_y);
           glEnd();

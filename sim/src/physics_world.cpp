@@ -59,13 +59,15 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
                         0.5 * (w.grid.z_low_m + w.grid.z_high_m)));
   m.add_static(m.ground_shape.get(), t);
 
-  // Walls: one static box per merged rectangle, centred on y = 0.
-  for (const Box2& b : w.walls) {
+  // Walls: one static box per merged rectangle, over its vertical span.
+  for (std::size_t k = 0; k < w.walls.size(); ++k) {
+    const Box2& b = w.walls[k];
+    const WallSpan& span = w.wall_spans[k];
     const GroundPoint c = b.centre(), half = 0.5 * b.size();
-    auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * w.wall_height_m, half.y()));
+    auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * (span.top_m - span.bottom_m), half.y()));
     btTransform bt;
     bt.setIdentity();
-    bt.setOrigin(btVector3(c.x(), 0.0, c.y()));
+    bt.setOrigin(btVector3(c.x(), 0.5 * (span.bottom_m + span.top_m), c.y()));
     btRigidBody* wall = m.add_static(shape.get(), bt);
     wall->setUserIndex(kWallTag);
     walls_.push_back(wall);

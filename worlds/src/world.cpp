@@ -1,11 +1,14 @@
 #include "vehsim/worlds/world.hpp"
 
+#include "heightfield_io.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace vehsim {
@@ -72,11 +75,62 @@ std::vector<Box2> merge_wall_cells(const TerrainGrid& g) {
   return boxes;
 }
 
+double ground_height_m(const World& w, const GroundPoint& p) {
+  const HeightField& hf = w.ground;
+  const TerrainGrid& g = w.grid;
+  if (hf.x_nodes < 2 || hf.z_nodes < 2) return 0.0;
+  const double fx = std::clamp((p.x() - g.x_low_m) / (g.x_high_m - g.x_low_m), 0.0, 1.0) * (hf.x_nodes - 1);
+  const double fz = std::clamp((p.y() - g.z_low_m) / (g.z_high_m - g.z_low_m), 0.0, 1.0) * (hf.z_nodes - 1);
+  const int i = std::min(static_cast<int>(fx), hf.x_nodes - 2), j = std::min(static_cast<int>(fz), hf.z_nodes - 2);
+  const double u = fx - i, v = fz - j;
+  auto h = [&](int a, int b) { return hf.height_m[static_cast<std::size_t>(a) * hf.z_nodes + b]; };
+  // Bullet's split of cell (i, j): triangles (i, j) (i, j+1) (i+1, j) and (i+1, j) (i, j+1) (i+1, j+1).
+  if (u + v <= 1) return h(i, j) + u * (h(i + 1, j) - h(i, j)) + v * (h(i, j + 1) - h(i, j));
+  return h(i + 1, j + 1) + (1 - u) * (h(i, j + 1) - h(i + 1, j + 1)) + (1 - v) * (h(i + 1, j) - h(i + 1, j + 1));
+}
+
+namespace {
+
+constexpr double kWallFootingM = 1.0;  // walls on a heightfield reach this far below the lowest ground
+
+/// Lowest and highest ground over a box: at the samples inside it and along its edges at the
+/// sample spacing (the ground is piecewise linear, so that bounds it to within the spacing's
+/// variation; the footing covers the rest).
+std::pair<double, double> ground_range(const World& w, const Box2& b) {
+  const HeightField& hf = w.ground;
+  const TerrainGrid& g = w.grid;
+  const double sx = (g.x_high_m - g.x_low_m) / (hf.x_nodes - 1), sz = (g.z_high_m - g.z_low_m) / (hf.z_nodes - 1);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](double x, double z) {
+    const double y = ground_height_m(w, {x, z});
+    lo = std::min(lo, y);
+    hi = std::max(hi, y);
+  };
+  const int nx = std::max(1, static_cast<int>(std::ceil(b.size().x() / sx)));
+  const int nz = std::max(1, static_cast<int>(std::ceil(b.size().y() / sz)));
+  for (int a = 0; a <= nx; ++a)
+    for (int c = 0; c <= nz; ++c) take(b.min_m.x() + b.size().x() * a / nx, b.min_m.y() + b.size().y() * c / nz);
+  return {lo, hi};
+}
+
+}  // namespace
+
 void finish_world(World& w) {
   w.walls = merge_wall_cells(w.grid);
-  w.ground.x_nodes = w.grid.x_n + 1;
-  w.ground.z_nodes = w.grid.z_n + 1;
-  w.ground.height_m.assign(static_cast<std::size_t>(w.ground.x_nodes) * w.ground.z_nodes, 0.0);
+  if (!w.has_heightfield) {
+    w.ground.x_nodes = w.grid.x_n + 1;
+    w.ground.z_nodes = w.grid.z_n + 1;
+    w.ground.height_m.assign(static_cast<std::size_t>(w.ground.x_nodes) * w.ground.z_nodes, 0.0);
+    w.wall_spans.assign(w.walls.size(), WallSpan{});
+    return;
+  }
+  w.start_m.y() = ground_height_m(w, w.start_ground());
+  w.goal_m.y() = ground_height_m(w, w.goal_ground());
+  w.wall_spans.clear();
+  for (const Box2& b : w.walls) {
+    const auto [lo, hi] = ground_range(w, b);
+    w.wall_spans.push_back({lo - kWallFootingM, hi + rules::kWallHeightM});
+  }
 }
 
 namespace {
@@ -183,6 +237,10 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   }
   w.start_m = point_field(doc, "start_pos", path);
   w.goal_m = point_field(doc, "goal_pos", path);
+  if (auto hf = doc.find("heightfield"); hf != doc.end()) {
+    w.ground = read_heightfield(*hf, path);
+    w.has_heightfield = true;
+  }
   finish_world(w);
   return w;
 }
@@ -285,6 +343,10 @@ World load_world(const std::string& path, const WorldOverrides& o) {
   }
   check_inside(w, w.start_m, w.start_field.c_str());
   check_inside(w, w.goal_m, w.goal_field.c_str());
+  if (w.has_heightfield) {  // overridden points stand on the ground too
+    w.start_m.y() = ground_height_m(w, w.start_ground());
+    w.goal_m.y() = ground_height_m(w, w.goal_ground());
+  }
   return w;
 }
 

@@ -34,12 +34,28 @@ struct TerrainGrid {
   }
 };
 
-/// Ground heights on a regular node lattice covering the grid's extent (flat for course maps).
+/// Ground heights on a regular lattice spanning the map rectangle corner to corner: sample
+/// (i, j) lies at x = x_low + i (x_high - x_low) / (x_nodes - 1), z = z_low + j (z_high - z_low) /
+/// (z_nodes - 1). Flat at y = 0 unless the world file has a "heightfield". Between samples the
+/// ground is the two triangles of each cell split along the diagonal from (i, j + 1) to
+/// (i + 1, j), as Bullet's btHeightfieldTerrainShape builds it.
 struct HeightField {
   int x_nodes = 0, z_nodes = 0;
   std::vector<double> height_m;  ///< x_nodes * z_nodes, index ix * z_nodes + iz
   double min_height_m() const;
   double max_height_m() const;
+  bool flat() const { return min_height_m() == max_height_m(); }
+};
+
+/// Largest heightfield vehsim takes: samples per side and in all (the latter 128 MB of heights),
+/// and bytes of a heightfield text file.
+constexpr int kMaxHeightSamplesPerSide = 8193;
+constexpr long long kMaxHeightSamples = 1LL << 24;
+constexpr unsigned long long kMaxHeightFileBytes = 256ull << 20;
+
+/// Vertical extent of one wall box, metres.
+struct WallSpan {
+  double bottom_m = -rules::kWallHeightM / 2, top_m = rules::kWallHeightM / 2;
 };
 
 /// Everything a race needs to know about the place it runs in. Immutable once loaded.
@@ -48,9 +64,12 @@ struct World {
   std::string source_path;  ///< file it came from (used in error messages)
   TerrainGrid grid;
   HeightField ground;
-  std::vector<Box2> walls;                     ///< wall cells merged into larger rectangles
-  double wall_height_m = rules::kWallHeightM;  ///< wall boxes are centred on y = 0
-  Eigen::Vector3d start_m{0, 0, 0};            ///< (x, y, z)
+  bool has_heightfield = false;  ///< the file gave one (else the ground is flat at y = 0)
+  std::vector<Box2> walls;       ///< wall cells merged into larger rectangles
+  /// One per wall: centred on y = 0 and rules::kWallHeightM tall on flat worlds (the course's);
+  /// on a heightfield, from below the lowest ground under the box to that height above the highest.
+  std::vector<WallSpan> wall_spans;
+  Eigen::Vector3d start_m{0, 0, 0};  ///< (x, y, z)
   Eigen::Vector3d goal_m{0, 0, 0};
   double goal_tolerance_m = rules::kGoalToleranceM;  ///< 3D distance that ends the race
   /// Where start and goal came from, for error messages ("start_pos" or "--start").
@@ -74,7 +93,12 @@ World load_movingai_map(const std::string& path, double cell_size_m);
 /// Parses course-terrain JSON text; `path` only labels errors.
 World parse_course_terrain(const std::string& text, const std::string& path);
 
-/// Builds the derived parts (merged walls, flat ground) from `grid`. Called by the loaders.
+/// Ground height under p (clamped to the map), on the heightfield's triangles.
+double ground_height_m(const World& world, const GroundPoint& p);
+
+/// Builds the derived parts from `grid`: merged walls and their spans, and flat ground unless
+/// `world.ground` already holds a heightfield (then start and goal take the ground height under
+/// them). Called by the loaders.
 void finish_world(World& world);
 
 /// Merges wall cells into few rectangles: runs along z, then equal runs stacked along x.

@@ -1,0 +1,17 @@
+// Reading a course terrain's optional "heightfield" object (inline heights, a text grid or a
+// greyscale PNG). Private to vehsim_worlds.
+#pragma once
+
+#include "vehsim/worlds/world.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace vehsim {
+
+/// The heightfield that `spec` describes for the world file `world_path` (files are relative to
+/// it). @throws InputError naming the file and the field.
+HeightField read_heightfield(const nlohmann::json& spec, const std::string& world_path);
+
+}  // namespace vehsim
