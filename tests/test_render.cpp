@@ -135,3 +135,39 @@ TEST(Render, RejectsBadSizes) {
   EXPECT_THROW(render_snapshot(s, opt), std::invalid_argument);
   EXPECT_THROW(read_png("/nonexistent.png"), std::runtime_error);
 }
+
+TEST(Render, ContourLinesFollowTheHeightfield) {
+  // A ramp rising 20 m along x over 80 m: 1 m contours (20 levels fit under 25), so a row across
+  // the ramp crosses the 19 inner levels, one dark line every 4 m; a flat world has none.
+  const std::string ramp =
+      R"({"x_low": 0, "x_high": 80, "x_N": 2, "z_low": 0, "z_high": 40, "z_N": 2,
+          "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 5, "y": 0, "z": 5},
+          "goal_pos": {"x": 75, "y": 0, "z": 35}, "heightfield": {"heights": [[0, 0], [20, 20]]}})";
+  const auto dir = test::scratch_dir("render_contours");
+  const World hills = load_world(test::write_file(dir, "ramp.json", ramp));
+  World flat = hills;
+  std::fill(flat.ground.height_m.begin(), flat.ground.height_m.end(), 0.0);
+  SnapshotOptions opt;
+  opt.width = 800;
+  opt.height = 600;
+  auto dark_runs = [&](const World& w) {
+    SnapshotScene s;
+    s.world = &w;
+    const Image img = render_snapshot(s, opt);
+    const TopViewProjection proj = top_view_projection(w, opt.width, opt.height);
+    double c0, c1, row;
+    proj.to_pixel({1, 20}, &c0, &row);
+    proj.to_pixel({79, 20}, &c1, &row);
+    int runs = 0;
+    bool in_line = false;
+    for (int c = static_cast<int>(c0); c <= static_cast<int>(c1); ++c) {
+      const std::uint8_t* p = img.pixel(c, static_cast<int>(row) + 3);  // clear of the 10 m grid at z = 20
+      const bool dark = p[0] + p[1] + p[2] < 3 * 175;
+      runs += dark && !in_line;
+      in_line = dark;
+    }
+    return runs;
+  };
+  EXPECT_EQ(dark_runs(hills), 19);
+  EXPECT_EQ(dark_runs(flat), 0);
+}

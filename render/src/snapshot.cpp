@@ -132,6 +132,7 @@ constexpr Rgb kPlan{0.15, 0.35, 0.95};
 constexpr Rgb kPose{0.05, 0.05, 0.05};
 constexpr Rgb kCollision{1.0, 0.0, 0.9};
 constexpr Rgb kText{0.05, 0.05, 0.08};
+constexpr Rgb kContour{0.45, 0.40, 0.28};
 
 void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
 
@@ -290,6 +291,8 @@ constexpr int kDotSegments = 48;
 constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
 constexpr double kGridSpacingM = 10.0;
 constexpr int kLegendSteps = 100;
+constexpr double kMaxContours = 25;     // contour lines across the height range, at most
+constexpr double kContourLiftM = 0.05;  // contours float this far above the ground (oblique view)
 
 /// Draws one scene into the current GL context: the ground, walls, paths, poses, markers and the
 /// overlay, in the view of `opt`. Ground-plane drawing is in pixels in the top view and
@@ -321,6 +324,7 @@ class SceneDrawer {
       glDepthFunc(GL_LEQUAL);
     }
     draw_ground();
+    if (!w_.ground.flat()) draw_contours();
     draw_walls();
     draw_paths();
     draw_poses();
@@ -329,6 +333,7 @@ class SceneDrawer {
     draw_collisions();
     draw_title();
     draw_legend();
+    if (!w_.ground.flat()) draw_relief_note();
     if (!oblique_) draw_scale_bar();
   }
 
@@ -415,6 +420,57 @@ class SceneDrawer {
       line({x, g_.z_low_m}, {x, g_.z_high_m}, 0.01, 1.0);
     for (double z = std::ceil(g_.z_low_m / kGridSpacingM) * kGridSpacingM; z <= g_.z_high_m; z += kGridSpacingM)
       line({g_.x_low_m, z}, {g_.x_high_m, z}, 0.01, 1.0);
+  }
+
+  /// Contour spacing: 1, 2, 5, 10, ... m, the smallest giving at most kMaxContours lines.
+  double contour_step_m() const {
+    const double range = w_.ground.max_height_m() - w_.ground.min_height_m();
+    for (double p10 = 1;; p10 *= 10)
+      for (double m : {1.0, 2.0, 5.0})
+        if (range / (m * p10) <= kMaxContours) return m * p10;
+  }
+
+  /// Contour lines of the ground, exact on its triangles: each triangle crossing a level gets the
+  /// segment between the two edge points at that height.
+  void draw_contours() const {
+    const HeightField& hf = w_.ground;
+    const double step = contour_step_m();
+    const double dx = (g_.x_high_m - g_.x_low_m) / (hf.x_nodes - 1), dz = (g_.z_high_m - g_.z_low_m) / (hf.z_nodes - 1);
+    auto corner = [&](int i, int j) {
+      return Eigen::Vector3d(g_.x_low_m + i * dx, g_.z_low_m + j * dz,
+                             hf.height_m[static_cast<std::size_t>(i) * hf.z_nodes + j]);
+    };
+    colour(kContour);
+    auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+      const double lo = std::min({a.z(), b.z(), c.z()}), hi = std::max({a.z(), b.z(), c.z()});
+      for (double level = std::ceil(lo / step) * step; level < hi; level += step) {
+        GroundPoint ends[2];
+        int n = 0;
+        for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+          if ((p.z() < level) == (q.z() < level) || n == 2) continue;
+          const double t = (level - p.z()) / (q.z() - p.z());
+          ends[n++] = GroundPoint(p.x() + t * (q.x() - p.x()), p.y() + t * (q.y() - p.y()));
+        }
+        if (n == 2) line(ends[0], ends[1], level + kContourLiftM, 1.0);
+      }
+    };
+    for (int i = 0; i + 1 < hf.x_nodes; ++i)
+      for (int j = 0; j + 1 < hf.z_nodes; ++j) {
+        // Bullet's split of the cell, as ground_height_m.
+        triangle(corner(i, j), corner(i, j + 1), corner(i + 1, j));
+        triangle(corner(i + 1, j), corner(i, j + 1), corner(i + 1, j + 1));
+      }
+  }
+
+  /// The height range and the contour spacing, above the speed legend.
+  void draw_relief_note() const {
+    const double px = unit() / 2 * ss_;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "GROUND %.1f TO %.1f M, CONTOURS EVERY %g M", w_.ground.min_height_m(),
+                  w_.ground.max_height_m(), contour_step_m());
+    colour(kText);
+    cv_.text(W_ - kPadPx * ss_ - Canvas::text_width(buf, px), H_ - kPadPx * ss_ * 0.6 - 3 * unit() * ss_ - 22 * px, buf,
+             px);
   }
 
   /// Tops in the top view; boxes with lit sides in the oblique view.
