@@ -5,6 +5,7 @@
 #include <vehsim/sim/race.hpp>
 #include <vehsim/sim/race_io.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
     if (argc > 2) options.seed = std::strtoull(argv[2], nullptr, 10);
     const auto racer = vehsim::make_drone_racer();
     racer->check(world);
+    const auto t0 = std::chrono::steady_clock::now();
     const auto plan = racer->plan(world, options);
+    const double planning_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (plan->status != vehsim::PlannerStatus::kExactSolution) {
       std::fprintf(stderr, "step_loop: no plan: %s\n", vehsim::to_string(plan->status));
       return 3;
@@ -34,8 +37,12 @@ int main(int argc, char** argv) {
                      o.position_m.z(), o.velocity_mps.norm());
     }
     vehsim::RaceResult r = sim.take_result();
+    // What the loop does not know about: who raced, and the plan.
     r.racer = racer->name();
     r.seed = options.seed;
+    r.planning_time_s = planning_s;
+    r.path_length_m = plan->path_length_m;
+    r.planned_path = plan->path;
     std::cout << vehsim::summary_json(r) << "\n";
     return r.finished ? 0 : 3;
   } catch (const std::exception& e) {
