@@ -47,7 +47,7 @@ class RrtStarPlanner final : public PathPlanner {
     Path2 path = res.path;
     if (pb.start_m != start) path.insert(path.begin(), start);
     for (std::size_t k = 0; k < path.size(); ++k) {
-      const GroundPoint d = path[std::min(k + 1, path.size() - 1)] - path[k == 0 ? 0 : k - 1];
+      const GroundPoint d = path_tangent(path, k);
       out.poses.push_back({path[k].x(), path[k].y(), std::atan2(d.y(), d.x())});
       out.directions.push_back(1);
     }

@@ -42,7 +42,7 @@ void append_segment(const Path2& line, int dir, const MotionLimits& lim, bool st
 /// ends are the planner's own poses (smoothing pins them), checked there with their own heading.
 bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
   for (std::size_t i = 1; i + 1 < line.size(); ++i) {
-    const GroundPoint d = line[std::min(i + 1, line.size() - 1)] - line[i == 0 ? 0 : i - 1];
+    const GroundPoint d = path_tangent(line, i);
     double heading = std::atan2(d.y(), d.x());
     if (dir < 0) heading += M_PI;
     if (!planner.pose_free({line[i].x(), line[i].y(), heading})) return false;
@@ -68,7 +68,7 @@ Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World&
   const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
   Path2 centre;
   for (std::size_t i = 0; i < rear.size(); ++i) {
-    const GroundPoint d = (rear[std::min(i + 1, rear.size() - 1)] - rear[i == 0 ? 0 : i - 1]).normalized();
+    const GroundPoint d = path_tangent(rear, i).normalized();
     centre.push_back(rear[i] + car.rear_axle_to_centre_m * d);
   }
   RacingLineParams lp;
@@ -77,7 +77,7 @@ Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World&
   if (smooth.size() < 2) return {};
   Path2 out;
   for (std::size_t i = 0; i < smooth.size(); ++i) {
-    const GroundPoint d = (smooth[std::min(i + 1, smooth.size() - 1)] - smooth[i == 0 ? 0 : i - 1]).normalized();
+    const GroundPoint d = path_tangent(smooth, i).normalized();
     out.push_back(smooth[i] - car.rear_axle_to_centre_m * d);
   }
   return out;
@@ -203,8 +203,6 @@ class CarRacer final : public Racer {
       for (const auto& stretches : lines) {
         trial.reference = build_reference(stretches, scale);
         trial.speed_scale = scale;
-        trial.racing_line.clear();
-        for (const CarReference& r : trial.reference) trial.racing_line.push_back({r.pose.x_m, r.pose.z_m});
         clean_at_scale = keep_if_faster(w, opt, trial, c) || clean_at_scale;
       }
       if (clean_at_scale) break;
@@ -231,6 +229,8 @@ class CarRacer final : public Racer {
       if (clean) c.best_s = r.race_time_s;
       *c.best = trial;
       c.best->verified = clean;
+      c.best->racing_line.clear();
+      for (const CarReference& ref : trial.reference) c.best->racing_line.push_back({ref.pose.x_m, ref.pose.z_m});
       c.solved = true;
     }
     return clean;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <vector>
 
 namespace vehsim {
@@ -32,6 +33,12 @@ using Path2 = std::vector<GroundPoint>;
 
 /// Sum of the segment lengths, metres.
 double path_length_m(const Path2& path);
+
+/// Direction of `path` at vertex k (not normalised): from the previous vertex to the next, one-
+/// sided at the ends.
+inline GroundPoint path_tangent(const Path2& path, std::size_t k) {
+  return path[std::min(k + 1, path.size() - 1)] - path[k == 0 ? 0 : k - 1];
+}
 
 /// Angle wrapped to [-pi, pi).
 double wrap_angle(double a_rad);
