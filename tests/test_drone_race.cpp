@@ -39,7 +39,7 @@ TEST(BulletDrone, FreeFlightIsTheCourseUpdate) {
     ASSERT_NEAR(s.p_m.y(), ref.p_m.y(), 1e-9) << k;
     ASSERT_EQ(drone.position_m().y(), 3.0);  // altitude held exactly
   }
-  EXPECT_TRUE(physics.walls_touching(drone.body()).empty());
+  EXPECT_TRUE(physics.obstacles_touching(drone.body()).empty());
 }
 
 TEST(BulletDrone, WallContactIsCountedAndPenalised) {
@@ -51,7 +51,7 @@ TEST(BulletDrone, WallContactIsCountedAndPenalised) {
   for (int k = 0; k < 100 && !touched; ++k) {
     drone.command({-15, 0}, rules::kStepS);
     physics.step();
-    touched = !physics.walls_touching(drone.body()).empty();
+    touched = !physics.obstacles_touching(drone.body()).empty();
     if (touched) {
       EXPECT_LT(drone.position_m().x() - 60.0, 2.7 + 1e-6);
       drone.apply_collision_penalty();

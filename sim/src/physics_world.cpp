@@ -8,8 +8,12 @@
 namespace vehsim {
 
 namespace {
-constexpr int kWallTag = 1;  // btCollisionObject user index of wall boxes
-}
+constexpr int kWallTag = 1;    // btCollisionObject user index of wall boxes
+constexpr int kGroundTag = 2;  // and of the ground
+// Wall boxes reach this far above their drawn top (WallSpan), so no vehicle crosses a wall by
+// climbing: walls are infinitely tall for a flying drone.
+constexpr double kWallShaftM = 1000.0;
+}  // namespace
 
 struct PhysicsWorld::Impl {
   btDefaultCollisionConfiguration config;
@@ -57,17 +61,17 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
   t.setIdentity();
   t.setOrigin(btVector3(0.5 * (w.grid.x_low_m + w.grid.x_high_m), 0.5 * (h_min + h_max),
                         0.5 * (w.grid.z_low_m + w.grid.z_high_m)));
-  m.add_static(m.ground_shape.get(), t);
+  m.add_static(m.ground_shape.get(), t)->setUserIndex(kGroundTag);
 
   // Walls: one static box per merged rectangle, over its vertical span.
   for (std::size_t k = 0; k < w.walls.size(); ++k) {
     const Box2& b = w.walls[k];
-    const WallSpan& span = w.wall_spans[k];
+    const double bottom_m = w.wall_spans[k].bottom_m, top_m = w.wall_spans[k].top_m + kWallShaftM;
     const GroundPoint c = b.centre(), half = 0.5 * b.size();
-    auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * (span.top_m - span.bottom_m), half.y()));
+    auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * (top_m - bottom_m), half.y()));
     btTransform bt;
     bt.setIdentity();
-    bt.setOrigin(btVector3(c.x(), 0.5 * (span.bottom_m + span.top_m), c.y()));
+    bt.setOrigin(btVector3(c.x(), 0.5 * (bottom_m + top_m), c.y()));
     btRigidBody* wall = m.add_static(shape.get(), bt);
     wall->setUserIndex(kWallTag);
     walls_.push_back(wall);
@@ -83,7 +87,7 @@ btDiscreteDynamicsWorld& PhysicsWorld::dynamics() { return impl_->world; }
 
 void PhysicsWorld::step() { impl_->world.stepSimulation(rules::kStepS, 0, rules::kStepS); }
 
-std::set<const btCollisionObject*> PhysicsWorld::walls_touching(const btCollisionObject* body) const {
+std::set<const btCollisionObject*> PhysicsWorld::obstacles_touching(const btCollisionObject* body) const {
   std::set<const btCollisionObject*> out;
   btDispatcher* d = impl_->world.getDispatcher();
   for (int k = 0; k < d->getNumManifolds(); ++k) {
@@ -91,7 +95,7 @@ std::set<const btCollisionObject*> PhysicsWorld::walls_touching(const btCollisio
     const btCollisionObject* a = mf->getBody0();
     const btCollisionObject* b = mf->getBody1();
     const btCollisionObject* other = a == body ? b : (b == body ? a : nullptr);
-    if (!other || other->getUserIndex() != kWallTag) continue;
+    if (!other || (other->getUserIndex() != kWallTag && other->getUserIndex() != kGroundTag)) continue;
     for (int c = 0; c < mf->getNumContacts(); ++c)
       if (mf->getContactPoint(c).getDistance() <= 0.0) {
         out.insert(other);

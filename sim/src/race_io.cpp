@@ -22,9 +22,12 @@ json summary_object(const RaceResult& r) {
          {"race_time_s", r.race_time_s},
          {"planning_time_s", r.planning_time_s},
          {"collisions", r.collisions},
+         {"retired", r.retired},
          {"path_length_m", r.path_length_m},
          {"max_speed_mps", r.max_speed_mps},
          {"max_accel_mps2", r.max_accel_mps2},
+         {"climb_m", r.climb_m},
+         {"min_ground_clearance_m", r.min_ground_clearance_m},
          {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
          {"trajectory_hash", r.trajectory_hash}};
   for (const Metric& m : r.metrics) j[m.name] = m.value;
@@ -59,11 +62,11 @@ std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
 void write_trajectory_csv(const RaceResult& r, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  std::fprintf(f, "t,x,y,z,vx,vy,vz,ax,ay,az,collisions\n");
+  std::fprintf(f, "t,x,y,z,vx,vy,vz,ax,ay,az,collisions,ground_y\n");
   for (const StepRecord& s : r.steps)
-    std::fprintf(f, "%.2f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", s.t_s, s.p_m.x(), s.p_m.y(),
-                 s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(), s.a_mps2.y(), s.a_mps2.z(),
-                 s.collisions);
+    std::fprintf(f, "%.2f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n", s.t_s, s.p_m.x(),
+                 s.p_m.y(), s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(), s.a_mps2.y(), s.a_mps2.z(),
+                 s.collisions, s.ground_y_m);
   std::fclose(f);
 }
 

@@ -1,6 +1,7 @@
 #include "vehsim/sim/simulation.hpp"
 
 #include "vehsim/sim/physics_world.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -13,6 +14,8 @@
 namespace vehsim {
 
 namespace {
+
+constexpr double kClimbHysteresisM = 0.1;  // rises smaller than this are not counted as climbing
 
 /// FNV-1a 64-bit hash of every recorded number, as 16 hex digits.
 std::string hash_steps(const std::vector<StepRecord>& steps) {
@@ -51,6 +54,8 @@ struct Simulation::Impl {
   RaceResult result;
   Observation obs;
   long max_steps;
+  double climb_anchor_m;  // the lowest altitude since the last counted rise, or its highest while rising
+  bool rising = false;
   bool done = false;
 
   Impl(const World& w, const Vehicle& v, const SimulationOptions& o, const RacePlan* p)
@@ -67,13 +72,17 @@ struct Simulation::Impl {
     body->observe(obs);
     if (p && !p->trajectory.empty())
       result.steps.reserve(static_cast<std::size_t>(p->trajectory.duration_s() / rules::kStepS) + 2);
-    result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0});
+    result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0, ground_under(obs.position_m)});
+    result.min_ground_clearance_m = body->ground_clearance_m(world);
+    climb_anchor_m = obs.position_m.y();
     done = max_steps <= 0;
   }
 
-  /// New wall contacts of the last step: counted, and penalised when the race says so.
+  double ground_under(const Eigen::Vector3d& p) const { return ground_height_m(world, {p.x(), p.z()}); }
+
+  /// New wall and ground contacts of the last step: counted, and penalised when the race says so.
   int count_new_contacts() {
-    auto now = physics.walls_touching(body->collision_object());
+    auto now = physics.obstacles_touching(body->collision_object());
     int fresh = 0;
     for (const auto* wall : now) {
       if (touching.count(wall)) continue;
@@ -92,13 +101,29 @@ struct Simulation::Impl {
     rec.v_mps = obs.velocity_mps;
     rec.a_mps2 = (obs.velocity_mps - v_before) / rules::kStepS;
     rec.collisions = result.collisions;
+    rec.ground_y_m = ground_under(rec.p_m);
     result.steps.push_back(rec);
+    update_ground_figures(rec.p_m.y());
     result.max_speed_mps = std::max(result.max_speed_mps, rec.v_mps.norm());
     result.max_accel_mps2 = std::max(result.max_accel_mps2, rec.a_mps2.norm());
     if ((rec.p_m - world.goal_m).norm() < world.goal_tolerance_m) {
       result.finished = true;
       result.race_time_s = rec.t_s;
     }
+  }
+
+  /// Climb with hysteresis: a rise counts once it exceeds kClimbHysteresisM above the lowest
+  /// point since the last counted rise, and goes on counting until a dip of that much.
+  void update_ground_figures(double y_m) {
+    if (rising ? y_m > climb_anchor_m : y_m > climb_anchor_m + kClimbHysteresisM) {
+      result.climb_m += y_m - climb_anchor_m;
+      climb_anchor_m = y_m;
+      rising = true;
+    } else if (rising ? y_m < climb_anchor_m - kClimbHysteresisM : y_m < climb_anchor_m) {
+      climb_anchor_m = y_m;
+      rising = false;
+    }
+    result.min_ground_clearance_m = std::min(result.min_ground_clearance_m, body->ground_clearance_m(world));
   }
 
   void step(const Command& command) {
@@ -120,7 +145,8 @@ struct Simulation::Impl {
     }
     for (auto& m : metrics) m->update(result.steps, obs);
     record(v_before);
-    done = result.finished || k >= max_steps;
+    result.retired = body->retired();
+    done = result.finished || k >= max_steps || !result.retired.empty();
   }
 
   RaceResult finish(RaceResult r) const {

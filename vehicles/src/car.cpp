@@ -133,6 +133,27 @@ bool BulletCar::all_wheels_grounded() const {
   return true;
 }
 
+Eigen::Vector3d BulletCar::up_axis() const {
+  const btVector3 u = impl_->body->getCenterOfMassTransform().getBasis().getColumn(1);
+  return {u.x(), u.y(), u.z()};
+}
+
+std::vector<Eigen::Vector3d> BulletCar::underside_points_m() const {
+  constexpr int kAcross = 3, kAlong = 5;
+  const btTransform& t = impl_->body->getCenterOfMassTransform();
+  const Eigen::Vector3d& half = params_.chassis_half_m;
+  const double bottom_y = params_.chassis_centre_y_m - half.y() - params_.centre_of_mass_y_m;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(kAcross * kAlong);
+  for (int a = 0; a < kAcross; ++a)
+    for (int b = 0; b < kAlong; ++b) {
+      const double x = half.x() * (2.0 * a / (kAcross - 1) - 1), z = half.z() * (2.0 * b / (kAlong - 1) - 1);
+      const btVector3 q = t * btVector3(x, bottom_y, z);
+      out.emplace_back(q.x(), q.y(), q.z());
+    }
+  return out;
+}
+
 std::array<double, 4> BulletCar::wheel_speeds_radps(double dt) const {
   std::array<double, 4> w{};
   for (int i = 0; i < 4; ++i) w[i] = impl_->vehicle->getWheelInfo(i).m_deltaRotation / dt;

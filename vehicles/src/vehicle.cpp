@@ -3,6 +3,7 @@
 #include "vehsim/core/rules.hpp"
 #include "vehsim/vehicles/car.hpp"
 #include "vehsim/vehicles/drone.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -16,11 +17,14 @@ namespace {
 
 Eigen::Vector3d release_point(const World& w) { return w.start_m + Eigen::Vector3d(0, rules::kReleaseHeightM, 0); }
 constexpr double kReleaseHeadingRad = M_PI / 2;  // +z, the identity rotation of the course's prefabs
+// The drone's clearance is exact up to this distance from its sphere (larger ones are reported
+// as at least this).
+constexpr double kClearanceSearchM = 5.0;
 
 class DroneBody final : public VehicleBody {
  public:
   DroneBody(btDiscreteDynamicsWorld& physics, const DroneParams& p, const World& w)
-      : drone_(physics, p, release_point(w)) {}
+      : drone_(physics, p, release_point(w)), radius_m_(p.radius_m) {}
   void apply(const Command& c) override {
     const auto* cmd = std::get_if<DroneCommand>(&c);
     if (!cmd) throw std::invalid_argument("a drone takes a DroneCommand, got a CarCommand");
@@ -35,9 +39,13 @@ class DroneBody final : public VehicleBody {
   }
   const btCollisionObject* collision_object() const override { return drone_.body(); }
   void apply_collision_penalty() override { drone_.apply_collision_penalty(); }
+  double ground_clearance_m(const World& w) const override {
+    return ground_distance_m(w, drone_.position_m(), radius_m_ + kClearanceSearchM) - radius_m_;
+  }
 
  private:
   BulletDrone drone_;
+  double radius_m_;
 };
 
 class DroneVehicle final : public Vehicle {
@@ -73,6 +81,14 @@ class CarBody final : public VehicleBody {
     o.grounded = car_.all_wheels_grounded();
   }
   const btCollisionObject* collision_object() const override { return car_.body(); }
+  std::string retired() const override { return car_.up_axis().y() < 0 ? "rolled over" : ""; }
+  /// Lowest height of the chassis underside above the ground straight below it.
+  double ground_clearance_m(const World& w) const override {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& q : car_.underside_points_m())
+      lowest = std::min(lowest, q.y() - ground_height_m(w, {q.x(), q.z()}));
+    return lowest;
+  }
 
  private:
   BulletCar car_;

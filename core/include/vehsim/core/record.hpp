@@ -11,7 +11,8 @@ namespace vehsim {
 struct StepRecord {
   double t_s = 0;
   Eigen::Vector3d p_m{0, 0, 0}, v_mps{0, 0, 0}, a_mps2{0, 0, 0};
-  int collisions = 0;  ///< collisions so far
+  int collisions = 0;     ///< collisions so far
+  double ground_y_m = 0;  ///< ground height under p_m (not part of the trajectory hash)
 };
 
 /// A named figure of a race result that only some vehicles have, e.g. a car's "reversing_s".

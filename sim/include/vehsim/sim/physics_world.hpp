@@ -25,8 +25,9 @@ class PhysicsWorld {
   /// Advances exactly one fixed step of rules::kStepS (no sub-stepping, no interpolation).
   void step();
   int wall_count() const { return static_cast<int>(walls_.size()); }
-  /// Wall objects touching `body` (contact distance <= 0) after the last step.
-  std::set<const btCollisionObject*> walls_touching(const btCollisionObject* body) const;
+  /// Walls and ground touching `body` (contact distance <= 0) after the last step. Wall boxes
+  /// stand from their WallSpan's bottom to far above its top: no vehicle passes over a wall.
+  std::set<const btCollisionObject*> obstacles_touching(const btCollisionObject* body) const;
 
  private:
   struct Impl;

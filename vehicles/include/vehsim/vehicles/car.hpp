@@ -8,6 +8,7 @@
 
 #include <array>
 #include <memory>
+#include <vector>
 
 class btDiscreteDynamicsWorld;
 class btRigidBody;
@@ -34,6 +35,10 @@ class BulletCar {
   double forward_speed_mps() const;  ///< signed, along the heading
   Pose2 rear_axle_pose() const;
   bool all_wheels_grounded() const;
+  /// The body's up axis in the world frame (y > 0 while the car is upright).
+  Eigen::Vector3d up_axis() const;
+  /// Points on the chassis box's underside (a 3 x 5 grid over its width and length), world frame.
+  std::vector<Eigen::Vector3d> underside_points_m() const;
   /// Wheel spin rates over the last step, rad/s, > 0 rolling forward: FL, FR, RL, RR.
   std::array<double, 4> wheel_speeds_radps(double dt_s) const;
   /// The steering of the last move(), in the course's range and sign.

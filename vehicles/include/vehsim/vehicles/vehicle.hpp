@@ -28,8 +28,13 @@ class VehicleBody {
   virtual void observe(Observation& obs) const = 0;
   /// The body whose contacts with walls count as collisions.
   virtual const btCollisionObject* collision_object() const = 0;
-  /// Called once per new wall contact when the race's collision penalty is on.
+  /// Called once per new wall or ground contact when the race's collision penalty is on.
   virtual void apply_collision_penalty() {}
+  /// Why the vehicle is out of the race (a car on its roof: "rolled over"), or empty while it
+  /// races. The step loop ends the race unfinished at the first non-empty answer.
+  virtual std::string retired() const { return {}; }
+  /// Clearance between the vehicle's body and the ground, metres, negative below it.
+  virtual double ground_clearance_m(const World& world) const = 0;
 };
 
 /// A figure computed along the race from the recorded steps (a car's reversing time, say).

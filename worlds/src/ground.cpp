@@ -1,0 +1,104 @@
+#include "vehsim/worlds/ground.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vehsim {
+
+namespace {
+
+using Eigen::Vector3d;
+
+/// The heightfield's lattice in world coordinates.
+struct Lattice {
+  const World& w;
+  double sx, sz;
+  explicit Lattice(const World& world)
+      : w(world),
+        sx((world.grid.x_high_m - world.grid.x_low_m) / (world.ground.x_nodes - 1)),
+        sz((world.grid.z_high_m - world.grid.z_low_m) / (world.ground.z_nodes - 1)) {}
+  int nx() const { return w.ground.x_nodes; }
+  int nz() const { return w.ground.z_nodes; }
+  double h(int i, int j) const { return w.ground.height_m[static_cast<std::size_t>(i) * nz() + j]; }
+  Vector3d node(int i, int j) const { return {w.grid.x_low_m + i * sx, h(i, j), w.grid.z_low_m + j * sz}; }
+  /// Node index range [lo, hi] of the cells meeting [x - r, x + r] along x (or z).
+  std::pair<int, int> range_x(double x, double r) const { return range(x - w.grid.x_low_m, r, sx, nx()); }
+  std::pair<int, int> range_z(double z, double r) const { return range(z - w.grid.z_low_m, r, sz, nz()); }
+
+ private:
+  static std::pair<int, int> range(double offset, double r, double spacing, int nodes) {
+    const int lo = static_cast<int>(std::floor((offset - r) / spacing));
+    const int hi = static_cast<int>(std::ceil((offset + r) / spacing));
+    return {std::clamp(lo, 0, nodes - 1), std::clamp(hi, 0, nodes - 1)};
+  }
+};
+
+/// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+Vector3d closest_on_triangle(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
+
+double max_ground_in_disc_m(const World& w, const GroundPoint& p, double radius_m) {
+  if (!w.has_heightfield) return 0.0;
+  const Lattice l(w);
+  const auto [i0, i1] = l.range_x(p.x(), radius_m);
+  const auto [j0, j1] = l.range_z(p.y(), radius_m);
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = i0; i <= i1; ++i)
+    for (int j = j0; j <= j1; ++j) best = std::max(best, l.h(i, j));
+  return best;
+}
+
+double ground_distance_m(const World& w, const Vector3d& p, double search_m) {
+  const double vertical = p.y() - ground_height_m(w, {p.x(), p.z()});
+  if (!w.has_heightfield || vertical <= 0) return vertical;
+  const double r = std::min(vertical, search_m);
+  const Lattice l(w);
+  const auto [i0, i1] = l.range_x(p.x(), r);
+  const auto [j0, j1] = l.range_z(p.z(), r);
+  double best_sq = vertical * vertical;
+  for (int i = i0; i < i1; ++i)
+    for (int j = j0; j < j1; ++j) {
+      // Bullet's split of the cell, as ground_height_m.
+      const Vector3d a = l.node(i, j), b = l.node(i, j + 1), c = l.node(i + 1, j), d = l.node(i + 1, j + 1);
+      best_sq = std::min(best_sq, (p - closest_on_triangle(p, a, b, c)).squaredNorm());
+      best_sq = std::min(best_sq, (p - closest_on_triangle(p, c, b, d)).squaredNorm());
+    }
+  return std::sqrt(best_sq);
+}
+
+Vector3d ground_normal(const World& w, const GroundPoint& p) {
+  if (!w.has_heightfield) return Vector3d::UnitY();
+  const Lattice l(w);
+  const double fx = std::clamp((p.x() - w.grid.x_low_m) / l.sx, 0.0, l.nx() - 1.0);
+  const double fz = std::clamp((p.y() - w.grid.z_low_m) / l.sz, 0.0, l.nz() - 1.0);
+  const int i = std::min(static_cast<int>(fx), l.nx() - 2), j = std::min(static_cast<int>(fz), l.nz() - 2);
+  const Vector3d a = l.node(i, j), b = l.node(i, j + 1), c = l.node(i + 1, j), d = l.node(i + 1, j + 1);
+  // The triangle under p in Bullet's split; (b - a) x (c - a) points up for a (x, z) lattice.
+  const bool lower = (fx - i) + (fz - j) <= 1;
+  const Vector3d n = lower ? (b - a).cross(c - a) : (b - c).cross(d - c);
+  return n.normalized();
+}
+
+}  // namespace vehsim
