@@ -25,6 +25,7 @@ vehsim_test(test_drone_race LIBS vehsim_sim SOURCES test_drone_race.cpp)
 vehsim_test(test_car LIBS vehsim_sim SOURCES test_car.cpp)
 vehsim_test(test_simulation LIBS vehsim_sim SOURCES test_simulation.cpp)
 vehsim_test(test_heightfield LIBS vehsim_sim PNG::PNG SOURCES test_heightfield.cpp)
+vehsim_test(test_hill_races LIBS vehsim_sim SOURCES test_hill_races.cpp)
 vehsim_test(test_render LIBS vehsim_race_snapshot SOURCES test_render.cpp)
 vehsim_test(test_cli LIBS vehsim_worlds nlohmann_json::nlohmann_json SOURCES test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"

@@ -50,7 +50,7 @@ TEST(DroneTracking, FollowsAStraightTrajectory) {
   double worst_late = 0;
   for (int k = 0; k < 700; ++k) {
     const double t = k * 0.02;
-    const GroundPoint a = ctrl.accel(t, s, 0.02);
+    const GroundPoint a = ctrl.accel(t, s, 0.02).accel_mps2;
     EXPECT_LE(a.norm(), 15 + 1e-12);
     s = step_course_drone(s, a, 15, 15, 0.02);
     if (t > 3) worst_late = std::max(worst_late, std::abs(s.p_m.y()));

@@ -29,7 +29,7 @@ TEST(BulletDrone, FreeFlightIsTheCourseUpdate) {
   for (int k = 0; k < 500; ++k) {
     // Random commands, some beyond the limits, so both clips are exercised.
     const GroundPoint a(u(rng), u(rng));
-    drone.command(a, rules::kStepS);
+    drone.command(DroneCommand{a}, rules::kStepS);
     physics.step();
     ref = step_course_drone(ref, a, params.max_accel_mps2, params.max_speed_mps, rules::kStepS);
     const DroneState s = drone.state();
@@ -49,7 +49,7 @@ TEST(BulletDrone, WallContactIsCountedAndPenalised) {
   BulletDrone drone(physics.dynamics(), DroneParams{}, {70, 3.0, 150});
   bool touched = false;
   for (int k = 0; k < 100 && !touched; ++k) {
-    drone.command({-15, 0}, rules::kStepS);
+    drone.command(DroneCommand{{-15, 0}}, rules::kStepS);
     physics.step();
     touched = !physics.obstacles_touching(drone.body()).empty();
     if (touched) {

@@ -2,6 +2,7 @@
 // and goal on the ground, and Bullet's heightfield against the samples.
 #include "test_util.hpp"
 #include "vehsim/sim/physics_world.hpp"
+#include "vehsim/worlds/ground.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 
 #include <btBulletDynamicsCommon.h>
@@ -9,6 +10,7 @@
 #include <png.h>
 
 #include <cstdio>
+#include <limits>
 #include <random>
 
 using namespace vehsim;
@@ -166,14 +168,46 @@ TEST(Heightfield, WallsStandOnTheGround) {
   EXPECT_NEAR(w.wall_spans[0].top_m, 6.0 + 15.0, 1e-9);    // 15 m above the highest
 }
 
-TEST(Heightfield, RacingOverHillsIsRefusedForNow) {
-  const World w = load("hills.json", R"({"heights": [[0, 0], [12, 12]]})");
-  try {
-    check_race_input(w, 2.7, w.start_m.y() + 3, "drone");
-    FAIL() << "raced over non-flat ground";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "heightfield");
+TEST(Heightfield, GroundDistanceIsTheNearestPointOfTheTriangles) {
+  // A sawtooth ground; the distance from points above it against a dense sampling of the surface.
+  const World w = load("saw.json", R"({"heights": [[0, 6, 0, 6], [6, 0, 6, 0], [0, 6, 0, 6], [6, 0, 6, 0]]})");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(5, 35), z(5, 55), up(0.5, 8);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Vector3d p(x(rng), 0, z(rng));
+    const Eigen::Vector3d q(p.x(), ground_height_m(w, {p.x(), p.z()}) + up(rng), p.z());
+    double brute = std::numeric_limits<double>::infinity();
+    for (double gx = q.x() - 9; gx <= q.x() + 9; gx += 0.1)
+      for (double gz = q.z() - 9; gz <= q.z() + 9; gz += 0.1)
+        brute = std::min(brute, (q - Eigen::Vector3d(gx, ground_height_m(w, {gx, gz}), gz)).norm());
+    const double d = ground_distance_m(w, q, 20);
+    EXPECT_LE(d, brute + 1e-9) << q.transpose();
+    EXPECT_GT(d, brute - 0.1) << q.transpose();  // the sampling's resolution
+    EXPECT_LE(d, q.y() - ground_height_m(w, {q.x(), q.z()}) + 1e-12);
   }
+}
+
+TEST(Heightfield, HighestGroundInADiscBoundsEveryPointOfIt) {
+  const World w = load("saw.json", R"({"heights": [[0, 6, 0, 6], [6, 0, 6, 0], [0, 9, 0, 6], [6, 0, 6, 0]]})");
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> x(0, 40), z(0, 60), ang(0, 2 * M_PI), rad(0, 1);
+  for (int k = 0; k < 200; ++k) {
+    const GroundPoint c(x(rng), z(rng));
+    const double r = 3.2, bound = max_ground_in_disc_m(w, c, r);
+    for (int s = 0; s < 50; ++s) {
+      const double a = ang(rng), l = r * std::sqrt(rad(rng));
+      EXPECT_LE(ground_height_m(w, c + l * GroundPoint(std::cos(a), std::sin(a))), bound + 1e-12);
+    }
+  }
+}
+
+TEST(Heightfield, GroundNormalIsThatOfTheTriangleUnderThePoint) {
+  // A plane rising 12 m over the 40 m along x: normal (-12, 40, 0) normalised, everywhere.
+  const World w = load("ramp.json", R"({"heights": [[0, 0, 0], [6, 6, 6], [12, 12, 12]]})");
+  const Eigen::Vector3d expected = Eigen::Vector3d(-12, 40, 0).normalized();
+  for (const GroundPoint& p : {GroundPoint(3, 4), GroundPoint(33, 50), GroundPoint(19.9, 29.9)})
+    EXPECT_LT((ground_normal(w, p) - expected).norm(), 1e-12) << p.transpose();
+  EXPECT_EQ(ground_normal(load("flat.json", ""), {3, 4}), Eigen::Vector3d::UnitY());
 }
 
 TEST(Heightfield, BulletsGroundIsTheSampledGround) {

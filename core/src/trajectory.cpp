@@ -10,7 +10,9 @@ TrajectorySample TimedTrajectory::sample(double t) const {
   if (t >= knots_.back().t_s) {
     TrajectorySample s = knots_.back();
     s.p_m += s.v_mps * (t - s.t_s);
+    s.y_m += s.vy_mps * (t - s.t_s);
     s.a_mps2.setZero();
+    s.ay_mps2 = 0;
     s.t_s = t;
     return s;
   }
@@ -29,6 +31,9 @@ TrajectorySample TimedTrajectory::sample(double t) const {
   out.p_m = a.p_m + u * (b.p_m - a.p_m);
   out.v_mps = a.v_mps + u * (b.v_mps - a.v_mps);
   out.a_mps2 = a.a_mps2 + u * (b.a_mps2 - a.a_mps2);
+  out.y_m = a.y_m + u * (b.y_m - a.y_m);
+  out.vy_mps = a.vy_mps + u * (b.vy_mps - a.vy_mps);
+  out.ay_mps2 = a.ay_mps2 + u * (b.ay_mps2 - a.ay_mps2);
   return out;
 }
 

@@ -8,6 +8,11 @@ GroundPoint clip_norm(const GroundPoint& v, double limit) {
   return n > limit ? GroundPoint(v * (limit / n)) : v;
 }
 
+Eigen::Vector3d clip_norm_3d(const Eigen::Vector3d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
+}
+
 GroundPoint course_drone_velocity(const GroundPoint& v, const GroundPoint& a, double max_accel, double max_speed,
                                   double dt) {
   return clip_norm(v + clip_norm(a, max_accel) * dt, max_speed);
@@ -17,6 +22,20 @@ DroneState step_course_drone(const DroneState& s, const GroundPoint& a, double m
   DroneState out;
   out.v_mps = course_drone_velocity(s.v_mps, a, max_accel, max_speed, dt);
   out.p_m = s.p_m + out.v_mps * dt;
+  out.y_m = s.y_m;
+  return out;
+}
+
+DroneState step_course_drone_3d(const DroneState& s, const DroneCommand& c, double max_accel, double max_speed,
+                                double dt) {
+  const Eigen::Vector3d v(s.v_mps.x(), s.vy_mps, s.v_mps.y());
+  const Eigen::Vector3d a(c.accel_mps2.x(), c.accel_y_mps2, c.accel_mps2.y());
+  const Eigen::Vector3d v_next = clip_norm_3d(v + clip_norm_3d(a, max_accel) * dt, max_speed);
+  DroneState out;
+  out.v_mps = {v_next.x(), v_next.z()};
+  out.vy_mps = v_next.y();
+  out.p_m = s.p_m + out.v_mps * dt;
+  out.y_m = s.y_m + out.vy_mps * dt;
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "vehsim/planners/trajectory.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
@@ -64,7 +65,7 @@ namespace {
 class FairingSystem {
  public:
   static constexpr double kPin = 1e9;
-  FairingSystem(int n, double mu) : n_(n), mu_(mu) {
+  FairingSystem(int n, double mu, bool pin_last = true) : n_(n), mu_(mu), pin_last_(pin_last) {
     std::vector<Eigen::Triplet<double>> tr;
     for (int i = 1; i + 1 < n; ++i) {
       const int idx[3] = {i - 1, i, i + 1};
@@ -79,15 +80,19 @@ class FairingSystem {
   }
   bool ok() const { return solver_.info() == Eigen::Success; }
   int size() const { return n_; }
-  double weight(int i) const { return (i == 0 || i == n_ - 1) ? kPin : mu_; }
-  /// One implicit step: argmin |D p|^2 + mu |p - p_now|^2 with the ends held.
+  double weight(int i) const { return (i == 0 || (pin_last_ && i == n_ - 1)) ? kPin : mu_; }
+  /// One implicit step of one coordinate: argmin |D y|^2 + mu |y - y_now|^2 with the ends held.
+  Eigen::VectorXd smooth(const Eigen::VectorXd& y) const {
+    Eigen::VectorXd b(n_);
+    for (int i = 0; i < n_; ++i) b[i] = weight(i) * y[i];
+    return solver_.solve(b);
+  }
+  /// The same step for both ground coordinates of a path.
   Path2 step(const Path2& p) const {
-    Eigen::VectorXd bx(n_), bz(n_);
-    for (int i = 0; i < n_; ++i) {
-      bx[i] = weight(i) * p[i].x();
-      bz[i] = weight(i) * p[i].y();
-    }
-    const Eigen::VectorXd x = solver_.solve(bx), z = solver_.solve(bz);
+    Eigen::VectorXd x(n_), z(n_);
+    for (int i = 0; i < n_; ++i) x[i] = p[i].x(), z[i] = p[i].y();
+    x = smooth(x);
+    z = smooth(z);
     Path2 out(n_);
     for (int i = 0; i < n_; ++i) out[i] = {x[i], z[i]};
     return out;
@@ -96,6 +101,7 @@ class FairingSystem {
  private:
   int n_;
   double mu_;
+  bool pin_last_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
 };
 
@@ -150,13 +156,15 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
   return p;
 }
 
-TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start,
-                                  std::optional<double> v_end) {
-  const std::size_t n = c.size();
-  if (n < 2) return TimedTrajectory({TrajectorySample{0, n ? c[0] : GroundPoint(0, 0), {0, 0}, {0, 0}}});
-  const std::vector<double> kappa = curvature(c);
-  std::vector<double> ds(n - 1), v(n);
-  for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (c[i + 1] - c[i]).norm();
+namespace {
+
+/// Fastest speeds at the points of a curve with segment lengths `ds` and curvatures `kappa`
+/// under `lim`: the speed limit, the friction circle at each point, then a forward pass for
+/// traction and a backward pass for braking.
+std::vector<double> speed_profile(const std::vector<double>& ds, const std::vector<double>& kappa,
+                                  const MotionLimits& lim, double v_start, std::optional<double> v_end) {
+  const std::size_t n = kappa.size();
+  std::vector<double> v(n);
   const double a_max = lim.max_accel_mps2;
   for (std::size_t i = 0; i < n; ++i) {
     const double k = std::abs(kappa[i]);
@@ -175,24 +183,107 @@ TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, doubl
   for (std::size_t i = n - 1; i-- > 0;)
     v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] +
                                     2 * tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2) * ds[i]));
+  return v;
+}
 
+/// Tangential acceleration at point i: that of the segment after it (before it at the end).
+double tangential_accel(const std::vector<double>& ds, const std::vector<double>& v, std::size_t i) {
+  const std::size_t j = i + 1 < v.size() ? i : i - 1;
+  return ds[j] > 0 ? (v[j + 1] * v[j + 1] - v[j] * v[j]) / (2 * ds[j]) : 0.0;
+}
+
+/// Knot times from the speeds: constant tangential acceleration on each segment.
+std::vector<double> knot_times(const std::vector<double>& ds, const std::vector<double>& v) {
+  std::vector<double> t(v.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+    const double vs = v[i] + v[i + 1];
+    t[i + 1] = t[i] + (vs > 1e-12 ? 2 * ds[i] / vs : 0.0);
+  }
+  return t;
+}
+
+}  // namespace
+
+TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start,
+                                  std::optional<double> v_end) {
+  const std::size_t n = c.size();
+  if (n < 2) return TimedTrajectory({TrajectorySample{0, n ? c[0] : GroundPoint(0, 0), {0, 0}, {0, 0}}});
+  const std::vector<double> kappa = curvature(c);
+  std::vector<double> ds(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (c[i + 1] - c[i]).norm();
+  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end);
+  const std::vector<double> t = knot_times(ds, v);
   std::vector<TrajectorySample> knots(n);
-  double t = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const GroundPoint tangent = (c[std::min(i + 1, n - 1)] - c[i == 0 ? 0 : i - 1]).normalized();
+    const GroundPoint tangent = path_tangent(c, i).normalized();
     const GroundPoint normal(-tangent.y(), tangent.x());
-    const std::size_t j = i + 1 < n ? i : i - 1;  // segment used for the tangential acceleration
-    const double a_t = ds[j] > 0 ? (v[j + 1] * v[j + 1] - v[j] * v[j]) / (2 * ds[j]) : 0.0;
-    knots[i].t_s = t;
+    knots[i].t_s = t[i];
     knots[i].p_m = c[i];
     knots[i].v_mps = v[i] * tangent;
-    knots[i].a_mps2 = a_t * tangent + v[i] * v[i] * kappa[i] * normal;
-    if (i + 1 < n) {
-      const double vs = v[i] + v[i + 1];
-      t += vs > 1e-12 ? 2 * ds[i] / vs : 0.0;
-    }
+    knots[i].a_mps2 = tangential_accel(ds, v, i) * tangent + v[i] * v[i] * kappa[i] * normal;
   }
   return TimedTrajectory(std::move(knots));
+}
+
+TimedTrajectory time_parameterize_3d(const Path2& c, const std::vector<double>& y, const MotionLimits& lim,
+                                     double v_start, std::optional<double> v_end) {
+  const std::size_t n = c.size();
+  std::vector<Eigen::Vector3d> p(n);
+  for (std::size_t i = 0; i < n; ++i) p[i] = {c[i].x(), y[i], c[i].y()};
+  if (n < 2) {
+    TrajectorySample k;
+    if (n) k.p_m = c[0], k.y_m = y[0];
+    return TimedTrajectory({k}, true);
+  }
+  std::vector<double> ds(n - 1), kappa(n, 0.0);
+  std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (p[i + 1] - p[i]).norm();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Eigen::Vector3d a = p[i] - p[i - 1], b = p[i + 1] - p[i], cc = p[i + 1] - p[i - 1];
+    const double den = a.norm() * b.norm() * cc.norm();
+    if (den <= 1e-12) continue;
+    kappa[i] = 2.0 * a.cross(b).norm() / den;  // Menger curvature of the three points
+    const Eigen::Vector3d turn = b.normalized() - a.normalized();
+    const Eigen::Vector3d t = cc.normalized();
+    const Eigen::Vector3d perp = turn - turn.dot(t) * t;
+    if (perp.norm() > 1e-12) normal[i] = perp.normalized();
+  }
+  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end);
+  const std::vector<double> t = knot_times(ds, v);
+  std::vector<TrajectorySample> knots(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d tangent = (p[std::min(i + 1, n - 1)] - p[i == 0 ? 0 : i - 1]).normalized();
+    const Eigen::Vector3d vel = v[i] * tangent;
+    const Eigen::Vector3d acc = tangential_accel(ds, v, i) * tangent + v[i] * v[i] * kappa[i] * normal[i];
+    knots[i].t_s = t[i];
+    knots[i].p_m = c[i];
+    knots[i].y_m = y[i];
+    knots[i].v_mps = {vel.x(), vel.z()};
+    knots[i].vy_mps = vel.y();
+    knots[i].a_mps2 = {acc.x(), acc.z()};
+    knots[i].ay_mps2 = acc.y();
+  }
+  return TimedTrajectory(std::move(knots), true);
+}
+
+std::vector<double> fair_altitude(const Path2& curve, const std::vector<double>& low_m,
+                                  const std::vector<double>& high_m, double y_start_m, const AltitudeParams& prm) {
+  const int n = static_cast<int>(curve.size());
+  Eigen::VectorXd y(n);
+  auto project = [&](Eigen::VectorXd& q) {
+    for (int i = 0; i < n; ++i) q[i] = std::max(low_m[i], std::min(q[i], high_m[i]));  // the floor wins
+    q[0] = y_start_m;
+  };
+  for (int i = 0; i < n; ++i) y[i] = y_start_m;
+  project(y);
+  if (n < 3) return {y.data(), y.data() + n};
+  const FairingSystem sys(n, prm.stiffness, false);
+  if (!sys.ok()) return {y.data(), y.data() + n};
+  for (int it = 0; it < prm.iterations; ++it) {
+    y = sys.smooth(y);
+    project(y);
+  }
+  return {y.data(), y.data() + n};
 }
 
 }  // namespace vehsim

@@ -4,6 +4,9 @@
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/worlds/clearance.hpp"
+#include "vehsim/worlds/ground.hpp"
+
+#include <limits>
 
 namespace vehsim {
 
@@ -17,6 +20,10 @@ constexpr double kRolloutMarginM = 0.02;     // simulated flight must keep this
 constexpr double kGoalInsetM = 0.05;         // plan a hair inside the finish circle
 constexpr double kRunThroughGoalM = 6.0;     // the line goes on past the goal entry, so the finish is crossed at speed
 constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
+// Over a heightfield the sphere's bottom keeps this much above the highest ground within its
+// radius plus kGroundDiscMarginM (tracking error, the line between points).
+constexpr double kGroundMarginM = 1.0;
+constexpr double kGroundDiscMarginM = 0.5;
 
 /// Racing-line settings: the smoothing stiffness (0: the path itself) and the share of the
 /// acceleration limit the speed profile may use.
@@ -47,20 +54,36 @@ struct Rollout {
   double time_s = 0;
 };
 
-/// Flies `traj` with the course's exact drone model, as the race will in Bullet.
-Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const WallClearance& verify,
+/// Where the drone flies: walls in the plane, and on a heightfield the ground below.
+struct FlightSpace {
+  const World& world;
+  const WallClearance& walls;  ///< sphere radius plus the rollout margin
+  double radius_m;             ///< the sphere's
+  /// Clear of walls between two centres, and of the ground at the second one.
+  bool clear(const DroneState& from, const DroneState& to) const {
+    if (!walls.segment_free(from.p_m, to.p_m)) return false;
+    if (!world.has_heightfield) return true;
+    return to.y_m - radius_m - max_ground_in_disc_m(world, to.p_m, radius_m) > kRolloutMarginM;
+  }
+};
+
+/// Flies `traj` with the course's exact drone model, as the race will in Bullet: on the ground
+/// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield.
+Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const FlightSpace& space,
                 double altitude_m, double give_up_s) {
   Rollout r;
   DroneTrackingController ctrl(&traj, drone.max_accel_mps2);
-  DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}};
+  DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}, altitude_m, 0};
   const double dt = rules::kStepS;
-  const double dy = altitude_m - world.goal_m.y();
   const double tol_sq = world.goal_tolerance_m * world.goal_tolerance_m;
   for (long k = 1; k * dt <= give_up_s + 1e-9; ++k) {
-    const GroundPoint a = ctrl.accel(rules::time_after(k - 1), s, dt);
-    const DroneState n = step_course_drone(s, a, drone.max_accel_mps2, drone.max_speed_mps, dt);
-    if (!verify.segment_free(s.p_m, n.p_m)) r.clear = false;
+    const DroneCommand a = ctrl.accel(rules::time_after(k - 1), s, dt);
+    const DroneState n = world.has_heightfield
+                             ? step_course_drone_3d(s, a, drone.max_accel_mps2, drone.max_speed_mps, dt)
+                             : step_course_drone(s, a.accel_mps2, drone.max_accel_mps2, drone.max_speed_mps, dt);
+    if (!space.clear(s, n)) r.clear = false;
     s = n;
+    const double dy = s.y_m - world.goal_m.y();
     if ((s.p_m - world.goal_ground()).squaredNorm() + dy * dy < tol_sq) {
       r.finished = true;
       r.time_s = rules::time_after(k);
@@ -100,13 +123,39 @@ class DroneRacer final : public Racer {
   }
 
  private:
+  /// The release altitude.
   double altitude_m(const World& w) const { return w.start_m.y() + vehicle_->ride_height_m(); }
+  /// Lowest altitude the plan flies at over ground point p (heightfield worlds).
+  double floor_m(const World& w, const GroundPoint& p) const {
+    return max_ground_in_disc_m(w, p, p_.radius_m + kGroundDiscMarginM) + p_.radius_m + kGroundMarginM;
+  }
+  /// Altitude at which the goal region's size is judged: the release altitude on flat worlds,
+  /// the floor above the goal over a heightfield.
+  double goal_altitude_m(const World& w) const {
+    return w.has_heightfield ? floor_m(w, w.goal_ground()) : altitude_m(w);
+  }
+
+  /// The timed reference along `line`: on the ground plane, or over a heightfield with a smooth
+  /// altitude profile above the floor, down into the goal's reach near the goal.
+  TimedTrajectory time_line(const World& w, const Path2& line, double accel_fraction) const {
+    const MotionLimits lim{p_.max_speed_mps, accel_fraction * p_.max_accel_mps2};
+    if (!w.has_heightfield) return time_parameterize(line, lim);
+    std::vector<double> low(line.size()), high(line.size());
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      low[i] = floor_m(w, line[i]);
+      const double d = (line[i] - w.goal_ground()).norm();
+      const double reach_sq = w.goal_tolerance_m * w.goal_tolerance_m - d * d;
+      high[i] =
+          reach_sq > 0 ? w.goal_m.y() + std::sqrt(reach_sq) - kGoalInsetM : std::numeric_limits<double>::infinity();
+    }
+    return time_parameterize_3d(line, fair_altitude(line, low, high, altitude_m(w)), lim);
+  }
 
   PlannedPath search(const World& w, const RaceOptions& opt, double margin_m) const {
     PathRequest req;
     req.world = &w;
     req.start = {w.start_m.x(), w.start_m.z(), M_PI / 2};
-    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, altitude_m(w)) - kGoalInsetM};
+    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
     req.budget = opt.planner_budget();
     req.seed = opt.seed;
     return make_rrt_star_planner(p_.radius_m, margin_m)->solve(req);
@@ -115,6 +164,7 @@ class DroneRacer final : public Racer {
   /// Racing lines from a few smoothing stiffnesses; the fastest whose rollout stays clear wins.
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
+    const FlightSpace space{w, rollout_walls, p_.radius_m};
     const WallClearance smooth_walls(w, p_.radius_m + margin_m * kSmoothShare);
     const WallClearance verify_walls(w, p_.radius_m + margin_m * kVerifyShare);
     auto attempt = [&](const LineAttempt& at) {
@@ -125,8 +175,8 @@ class DroneRacer final : public Racer {
                                     : resample(plan.path, kUnsmoothedSpacingM);
       if (line.size() < 2) return;
       line = extend_through_goal(line, verify_walls, kRunThroughGoalM);
-      TimedTrajectory traj = time_parameterize(line, {p_.max_speed_mps, at.accel_fraction * p_.max_accel_mps2});
-      const Rollout r = rollout(w, p_, traj, rollout_walls, altitude_m(w), opt.give_up_s);
+      TimedTrajectory traj = time_line(w, line, at.accel_fraction);
+      const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);

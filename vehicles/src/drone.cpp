@@ -8,8 +8,9 @@ namespace {
 constexpr double kDroneMassKg = 1.0;  // the course's drone is a point mass; forces are m * a
 }
 
-BulletDrone::BulletDrone(btDiscreteDynamicsWorld& world, const DroneParams& params, const Eigen::Vector3d& p)
-    : world_(world), params_(params), max_accel_mps2_(params.max_accel_mps2) {
+BulletDrone::BulletDrone(btDiscreteDynamicsWorld& world, const DroneParams& params, const Eigen::Vector3d& p,
+                         bool hold_altitude)
+    : world_(world), params_(params), max_accel_mps2_(params.max_accel_mps2), hold_altitude_(hold_altitude) {
   shape_ = std::make_unique<btSphereShape>(params.radius_m);
   btTransform start;
   start.setIdentity();  // heading +z
@@ -23,8 +24,8 @@ BulletDrone::BulletDrone(btDiscreteDynamicsWorld& world, const DroneParams& para
   body_ = std::make_unique<btRigidBody>(info);
   body_->setFlags(body_->getFlags() | BT_DISABLE_WORLD_GRAVITY);  // hovers: gravity is compensated
   body_->setGravity(btVector3(0, 0, 0));
-  body_->setLinearFactor(btVector3(1, 0, 1));   // altitude held exactly
-  body_->setAngularFactor(btVector3(0, 0, 0));  // a point mass does not spin
+  body_->setLinearFactor(btVector3(1, hold_altitude ? 0 : 1, 1));  // altitude held exactly on flat worlds
+  body_->setAngularFactor(btVector3(0, 0, 0));                     // a point mass does not spin
   body_->setActivationState(DISABLE_DEACTIVATION);
   world_.addRigidBody(body_.get());
 }
@@ -43,16 +44,22 @@ Eigen::Vector3d BulletDrone::velocity_mps() const {
 
 DroneState BulletDrone::state() const {
   const Eigen::Vector3d p = position_m(), v = velocity_mps();
-  return {{p.x(), p.z()}, {v.x(), v.z()}};
+  return {{p.x(), p.z()}, {v.x(), v.z()}, p.y(), v.y()};
 }
 
-void BulletDrone::command(const GroundPoint& accel_cmd, double dt) {
+void BulletDrone::command(const DroneCommand& c, double dt) {
   const DroneState s = state();
-  const GroundPoint v_next = course_drone_velocity(s.v_mps, accel_cmd, max_accel_mps2_, params_.max_speed_mps, dt);
-  // The speed clip is folded into the force: Bullet integrates v += F / m dt, then x += v dt.
-  const GroundPoint f = kDroneMassKg * (v_next - s.v_mps) / dt;
   body_->clearForces();
-  body_->applyCentralForce(btVector3(f.x(), 0, f.y()));
+  // The speed clip is folded into the force: Bullet integrates v += F / m dt, then x += v dt.
+  if (hold_altitude_) {
+    const GroundPoint v_next = course_drone_velocity(s.v_mps, c.accel_mps2, max_accel_mps2_, params_.max_speed_mps, dt);
+    const GroundPoint f = kDroneMassKg * (v_next - s.v_mps) / dt;
+    body_->applyCentralForce(btVector3(f.x(), 0, f.y()));
+    return;
+  }
+  const DroneState n = step_course_drone_3d(s, c, max_accel_mps2_, params_.max_speed_mps, dt);
+  const GroundPoint f = kDroneMassKg * (n.v_mps - s.v_mps) / dt;
+  body_->applyCentralForce(btVector3(f.x(), kDroneMassKg * (n.vy_mps - s.vy_mps) / dt, f.y()));
 }
 
 void BulletDrone::apply_collision_penalty() {

@@ -24,11 +24,11 @@ constexpr double kClearanceSearchM = 5.0;
 class DroneBody final : public VehicleBody {
  public:
   DroneBody(btDiscreteDynamicsWorld& physics, const DroneParams& p, const World& w)
-      : drone_(physics, p, release_point(w)), radius_m_(p.radius_m) {}
+      : drone_(physics, p, release_point(w), !w.has_heightfield), radius_m_(p.radius_m) {}
   void apply(const Command& c) override {
     const auto* cmd = std::get_if<DroneCommand>(&c);
     if (!cmd) throw std::invalid_argument("a drone takes a DroneCommand, got a CarCommand");
-    drone_.command(cmd->accel_mps2, rules::kStepS);
+    drone_.command(*cmd, rules::kStepS);
   }
   void observe(Observation& o) const override {
     o.position_m = drone_.position_m();

@@ -32,10 +32,6 @@ double goal_radius_in_plane_m(const World& w, double altitude_m) {
 void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle) {
   const GroundPoint s = w.start_ground();
   const TerrainGrid& g = w.grid;
-  if (!w.ground.flat())
-    throw InputError(w.source_path, "heightfield",
-                     "racing over non-flat ground is not supported yet (the racers plan and fly on a ground "
-                     "plane); the world loads and renders");
   char what[200];
   if (g.is_wall(g.index_x(s.x()), g.index_z(s.y()))) {
     std::snprintf(what, sizeof what, "%s lies inside wall cell (%d, %d)", fmt_point(s).c_str(), g.index_x(s.x()),

@@ -9,8 +9,9 @@
 namespace vehsim {
 
 /// Follows a timed trajectory: a = clip(a_ref(t) + kp (p_ref(t) - p) + kd (v_ref(t) - v), a_max),
-/// one PD per ground axis, accelerations in m/s^2 on the ground plane. The trajectory is not
-/// owned and must outlive the controller. One controller per race; not thread-safe.
+/// one PD per axis, accelerations in m/s^2: on the ground plane, and along y as well when the
+/// trajectory is vertical() (then the clip acts on the 3D vector). The trajectory is not owned
+/// and must outlive the controller. One controller per race; not thread-safe.
 class DroneTrackingController final : public Controller {
  public:
   struct Gains {
@@ -21,14 +22,15 @@ class DroneTrackingController final : public Controller {
   DroneTrackingController(const TimedTrajectory* trajectory, double max_accel_mps2)
       : DroneTrackingController(trajectory, max_accel_mps2, Gains{}) {}
   /// Desired acceleration at time t_s for the measured state.
-  GroundPoint accel(double t_s, const DroneState& s, double dt_s);
-  /// accel() at the observation's time and ground-plane state, as a DroneCommand.
+  DroneCommand accel(double t_s, const DroneState& s, double dt_s);
+  /// accel() at the observation's time and state.
   Command command(const Observation& observation) override;
 
  private:
   const TimedTrajectory* traj_;
   double max_accel_mps2_;
   Pid axis_[2];
+  Pid vertical_;
 };
 
 }  // namespace vehsim

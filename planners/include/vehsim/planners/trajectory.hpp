@@ -49,4 +49,24 @@ std::vector<double> curvature(const Path2& path);
 TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits, double v_start_mps = 0.0,
                                   std::optional<double> v_end_mps = std::nullopt);
 
+/// The same for a 3D curve: `curve` on the ground plane with altitude `altitude_m[i]` at point i.
+/// Speeds, arc length and curvature are those of the 3D polyline, so the limits bound the 3D
+/// velocity and acceleration; the result is vertical().
+TimedTrajectory time_parameterize_3d(const Path2& curve, const std::vector<double>& altitude_m,
+                                     const MotionLimits& limits, double v_start_mps = 0.0,
+                                     std::optional<double> v_end_mps = std::nullopt);
+
+struct AltitudeParams {
+  double stiffness = 0.01;  ///< proximal weight of one implicit smoothing step (smaller: smoother)
+  int iterations = 300;
+};
+
+/// A smooth altitude profile along `curve` (points about evenly spaced) between `low_m[i]` and
+/// `high_m[i]` (the low bound wins where they cross), starting at `y_start_m`, the end free:
+/// implicit fairing of the second differences of the altitude, projected back onto the bounds
+/// after every step.
+std::vector<double> fair_altitude(const Path2& curve, const std::vector<double>& low_m,
+                                  const std::vector<double>& high_m, double y_start_m,
+                                  const AltitudeParams& params = {});
+
 }  // namespace vehsim

@@ -1,5 +1,6 @@
-// The course's drone as a Bullet rigid body: a 2.7 m sphere held at constant altitude, driven by a
-// commanded horizontal acceleration with the course's acceleration and speed clips.
+// The course's drone as a Bullet rigid body: a 2.7 m sphere driven by a commanded acceleration
+// with the course's acceleration and speed clips, no gravity. Held at constant altitude on flat
+// worlds (the course's), free in 3D over a heightfield.
 #pragma once
 
 #include "vehsim/core/drone.hpp"
@@ -17,8 +18,9 @@ namespace vehsim {
 
 class BulletDrone {
  public:
-  /// Adds the drone to `world` at rest at `position_m` (x, y, z).
-  BulletDrone(btDiscreteDynamicsWorld& world, const DroneParams& params, const Eigen::Vector3d& position_m);
+  /// Adds the drone to `world` at rest at `position_m` (x, y, z); `hold_altitude` locks y.
+  BulletDrone(btDiscreteDynamicsWorld& world, const DroneParams& params, const Eigen::Vector3d& position_m,
+              bool hold_altitude = true);
   ~BulletDrone();
   BulletDrone(const BulletDrone&) = delete;
   BulletDrone& operator=(const BulletDrone&) = delete;
@@ -30,8 +32,9 @@ class BulletDrone {
   double max_accel_mps2() const { return max_accel_mps2_; }
 
   /// Sets the force for the next physics step so that Bullet's semi-implicit Euler step
-  /// reproduces the course's update: v' = clip(v + clip(a) dt), x' = x + v' dt.
-  void command(const GroundPoint& accel_cmd_mps2, double dt_s);
+  /// reproduces the course's update: v' = clip(v + clip(a) dt), x' = x + v' dt (on the ground
+  /// plane while the altitude is held, else in 3D).
+  void command(const DroneCommand& command, double dt_s);
   /// The course's collision penalty: halve the acceleration limit and stop.
   void apply_collision_penalty();
 
@@ -39,6 +42,7 @@ class BulletDrone {
   btDiscreteDynamicsWorld& world_;
   DroneParams params_;
   double max_accel_mps2_;
+  bool hold_altitude_;
   std::unique_ptr<btSphereShape> shape_;
   std::unique_ptr<btDefaultMotionState> motion_;
   std::unique_ptr<btRigidBody> body_;
