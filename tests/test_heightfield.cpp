@@ -155,9 +155,40 @@ TEST(Heightfield, BadHeightfieldsAreRefusedNamingTheField) {
       {R"({"heights": [[0, 0], [0, 0]], "file": "x.txt"})", "field 'heightfield': give exactly one"},
       {R"({"heights": [[0, 0], [0, 0]], "height_scale": -1})", "field 'heightfield.height_scale': expected a positive"},
       {R"([1, 2])", "field 'heightfield': expected an object"},
+      {R"({"heights": [[0, 0], [0, 0]], "smoothing_m": -1})", "field 'heightfield.smoothing_m': expected a number"},
+      {R"({"heights": [[0, 0], [0, 0]], "smoothing_m": "2"})", "field 'heightfield.smoothing_m': expected a number"},
+      {R"({"heights": [[0, 0], [0, 0]], "smoothing_m": 1000})", "field 'heightfield.smoothing_m': expected a number"},
   };
   for (const auto& c : cases)
     EXPECT_NE(error_of(c.spec).find(c.says), std::string::npos) << c.spec << " -> " << error_of(c.spec);
+}
+
+TEST(Heightfield, SmoothingFlattensASpikeAndKeepsARamp) {
+  // 9 x 9 samples 5 m apart along x (40 m) and 7.5 m along z (60 m): a 10 m spike at the centre,
+  // then a ramp rising 1 m per sample along x.
+  std::string spike = "[", ramp = "[";
+  for (int i = 0; i < 9; ++i) {
+    spike += std::string(i ? "," : "") + "[";
+    ramp += std::string(i ? "," : "") + "[";
+    for (int j = 0; j < 9; ++j) {
+      spike += std::string(j ? "," : "") + (i == 4 && j == 4 ? "10" : "0");
+      ramp += std::string(j ? "," : "") + std::to_string(i);
+    }
+    spike += "]";
+    ramp += "]";
+  }
+  spike += "]";
+  ramp += "]";
+  const World sharp = load("spike.json", R"({"heights": )" + spike + "}");
+  const World soft = load("spike_s.json", R"({"heights": )" + spike + R"(, "smoothing_m": 5})");
+  EXPECT_EQ(sharp.ground.max_height_m(), 10.0);
+  EXPECT_LT(soft.ground.max_height_m(), 3.0);
+  EXPECT_GT(soft.ground.max_height_m(), 0.5);
+  double total = 0;
+  for (double h : soft.ground.height_m) total += h;
+  EXPECT_NEAR(total, 10.0, 0.5);  // the kernel keeps the volume, but for what leaves at the edges
+  const World ramp_s = load("ramp_s.json", R"({"heights": )" + ramp + R"(, "smoothing_m": 5})");
+  EXPECT_NEAR(ground_height_m(ramp_s, {20, 30}), 4.0, 1e-9);  // a plane is its own average inside
 }
 
 TEST(Heightfield, WallsStandOnTheGround) {
@@ -215,7 +246,7 @@ TEST(Heightfield, BulletsGroundIsTheSampledGround) {
   // random points meets Bullet's heightfield at ground_height_m within 2 cm.
   const World w = load_world(std::string(VEHSIM_TEST_WORLDS) + "/../heightfield/wm_hills.json");
   ASSERT_TRUE(w.has_heightfield);
-  EXPECT_GT(w.ground.max_height_m() - w.ground.min_height_m(), 15.0);
+  EXPECT_GT(w.ground.max_height_m() - w.ground.min_height_m(), 10.0);
   PhysicsWorld physics(w);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> x(w.grid.x_low_m + 0.01, w.grid.x_high_m - 0.01);

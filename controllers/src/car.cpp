@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vehsim/core/rules.hpp"
+
 namespace vehsim {
 
 namespace {
@@ -69,7 +71,9 @@ void CarTrackingController::speed_pedals(double v, std::size_t seg_end, double d
   const std::vector<CarReference>& ref = *path_;
   const int dir = ref[index_].direction;
   const std::size_t ahead = std::min(seg_end, index_ + prm_.speed_lead_points);
-  const double v_ref = ref[ahead].speed_mps, a_ref = ref[ahead].accel_mps2;
+  const double v_ref = ref[ahead].speed_mps, grade = ref[ahead].grade;
+  // What the pedals must add: the planned acceleration, and hold against gravity on a grade.
+  const double a_ref = ref[ahead].accel_mps2 + rules::kGravityMps2 * grade / std::sqrt(1 + grade * grade);
   const double v_travel = dir * v;
   const double ff = a_ref >= 0 ? a_ref / prm_.drive_accel_mps2 : a_ref / prm_.brake_decel_mps2;
   const double u = std::clamp(ff + speed_pid_.update(v_ref - v_travel, 0.0, dt), -1.0, 1.0);

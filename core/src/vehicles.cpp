@@ -1,5 +1,10 @@
 #include "vehsim/core/car.hpp"
 #include "vehsim/core/drone.hpp"
+#include "vehsim/core/rules.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace vehsim {
 
@@ -46,7 +51,16 @@ CarShape CarParams::shape() const {
   s.length_m = 2 * chassis_half_m.z();
   s.width_m = 2 * chassis_half_m.x();
   s.rear_axle_to_centre_m = -rear_wheel_z_m;
+  s.max_grade = max_grade();
   return s;
+}
+
+double CarParams::max_grade() const {
+  const double grip = tyre_friction;
+  const double pull = full_torque_nm / rear_wheel_radius_m / (mass_kg * rules::kGravityMps2);  // sin of the angle
+  const double climb = pull >= 1 ? std::numeric_limits<double>::infinity() : pull / std::sqrt(1 - pull * pull);
+  const double tip = wheel_x_m / centre_of_mass_height_m();
+  return kGradeSafety * std::min({grip, climb, tip});
 }
 
 Pose2 CarParams::rear_axle_pose(const Eigen::Vector3d& o, double th) const {

@@ -1,6 +1,7 @@
 #include "vehsim/planners/hybrid_a_star.hpp"
 
 #include "vehsim/worlds/free_space_grid.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -56,6 +57,7 @@ struct HybridAStar::Impl {
   const World& world;
   WallClearance footprint;  // radius = footprint margin, used for rectangles
   WallClearance disc;       // radius = half the car's width, for the 2D heuristic
+  GradeMap grades;          // ground steeper than the car's max_grade is as closed as a wall
   FreeSpaceGrid grid;
   // Cached goal-distance field.
   GroundPoint field_goal{NAN, NAN};
@@ -71,8 +73,10 @@ struct HybridAStar::Impl {
       : world(w),
         footprint(w, p.footprint_margin_m),
         disc(w, car.width_m / 2),
+        grades(w, p.xy_resolution_m, kGradeBaselineM),
         grid(w, disc, p.xy_resolution_m),
         rs_radius_m(car.min_turn_radius_m()) {
+    if (w.has_heightfield) grid.block([&](const GroundPoint& q) { return grades.grade(q) > car.max_grade; });
     rs_table_half = static_cast<int>(std::ceil(kRsTableRadii * rs_radius_m / rs_table_res_m));
     rs_table.assign(static_cast<std::size_t>(2 * rs_table_half + 1) * (rs_table_half + 1), -1.0f);
   }
@@ -127,7 +131,15 @@ GroundPoint HybridAStar::centre_of(const Pose2& p) const {
 }
 
 bool HybridAStar::pose_free(const Pose2& p) const {
-  return impl_->footprint.rectangle_free(centre_of(p), p.heading_rad, car_.length_m / 2, car_.width_m / 2);
+  const GroundPoint centre = centre_of(p);
+  if (impl_->world.has_heightfield) {
+    // The ground under both axles and the centre within the car's grade limit.
+    const GroundPoint front =
+        centre + (centre - GroundPoint(p.x_m, p.z_m)) * (car_.wheelbase_m / car_.rear_axle_to_centre_m - 1);
+    for (const GroundPoint& q : {GroundPoint(p.x_m, p.z_m), centre, front})
+      if (impl_->grades.grade(q) > car_.max_grade) return false;
+  }
+  return impl_->footprint.rectangle_free(centre, p.heading_rad, car_.length_m / 2, car_.width_m / 2);
 }
 
 /// One search from a start to a goal disc: nodes, open list and the best node per bin.
@@ -209,12 +221,18 @@ struct HybridAStar::Search {
     return false;
   }
 
-  /// Cost of one primitive after `cur`: length, reverse and steering penalties, cusps.
-  double primitive_cost(const Node& cur, int dir, int si) const {
+  /// Cost of one primitive from `cur` to `q`: length, reverse and steering penalties, cusps,
+  /// climbing.
+  double primitive_cost(const Node& cur, const Pose2& q, int dir, int si) const {
     double cost = P.primitive_length_m * (dir < 0 ? P.reverse_penalty : 1.0) *
                   (1 + P.steer_penalty * std::abs(kSteerFractions[si]) +
                    P.steer_change_penalty * std::abs(kSteerFractions[si] - kSteerFractions[cur.steer]));
     if (cur.parent >= 0 && dir != cur.direction) cost += P.direction_change_penalty_m;
+    if (impl.world.has_heightfield) {
+      const double rise =
+          ground_height_m(impl.world, planner.centre_of(q)) - ground_height_m(impl.world, planner.centre_of(cur.pose));
+      cost += P.climb_cost_per_m * std::max(0.0, rise);
+    }
     return cost;
   }
 
@@ -229,7 +247,7 @@ struct HybridAStar::Search {
       ok = planner.pose_free(q);
     }
     if (!ok) return;
-    const double g = cur.g + primitive_cost(cur, dir, si);
+    const double g = cur.g + primitive_cost(cur, q, dir, si);
     const std::int64_t key = key_of(q);
     auto it = best_in_bin.find(key);
     if (it != best_in_bin.end()) {

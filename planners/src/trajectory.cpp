@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vehsim {
 
@@ -158,17 +159,33 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
 
 namespace {
 
+/// What the ground adds at each point: a speed cap over crests and gravity along the path.
+struct GroundTerms {
+  std::vector<double> cap_mps, along_mps2;
+  explicit GroundTerms(const GroundProfile& g) {
+    for (std::size_t i = 0; i < g.grade.size(); ++i) {
+      const double cos_th = 1 / std::sqrt(1 + g.grade[i] * g.grade[i]);
+      const double k = g.vertical_curvature_per_m[i];
+      // Over a crest the wheels stay down while v^2 |k| <= g cos(theta).
+      cap_mps.push_back(k < 0 ? std::sqrt(rules::kGravityMps2 * cos_th / -k) : std::numeric_limits<double>::infinity());
+      along_mps2.push_back(-rules::kGravityMps2 * g.grade[i] * cos_th);
+    }
+  }
+};
+
 /// Fastest speeds at the points of a curve with segment lengths `ds` and curvatures `kappa`
 /// under `lim`: the speed limit, the friction circle at each point, then a forward pass for
-/// traction and a backward pass for braking.
+/// traction and a backward pass for braking; with `ground`, its crest caps and gravity too.
 std::vector<double> speed_profile(const std::vector<double>& ds, const std::vector<double>& kappa,
-                                  const MotionLimits& lim, double v_start, std::optional<double> v_end) {
+                                  const MotionLimits& lim, double v_start, std::optional<double> v_end,
+                                  const GroundTerms* ground = nullptr) {
   const std::size_t n = kappa.size();
   std::vector<double> v(n);
   const double a_max = lim.max_accel_mps2;
   for (std::size_t i = 0; i < n; ++i) {
     const double k = std::abs(kappa[i]);
     v[i] = k > 1e-9 ? std::min(lim.max_speed_mps, std::sqrt(a_max / k)) : lim.max_speed_mps;
+    if (ground) v[i] = std::min(v[i], ground->cap_mps[i]);
   }
   auto tangential = [&](double speed, double k, double cap) {
     const double lat = speed * speed * std::abs(k);
@@ -176,13 +193,17 @@ std::vector<double> speed_profile(const std::vector<double>& ds, const std::vect
     return cap > 0 ? std::min(t, cap) : t;
   };
   v[0] = std::min(v[0], v_start);
-  for (std::size_t i = 0; i + 1 < n; ++i)
-    v[i + 1] =
-        std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * tangential(v[i], kappa[i], lim.max_drive_accel_mps2) * ds[i]));
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    double a = tangential(v[i], kappa[i], lim.max_drive_accel_mps2);
+    if (ground) a += ground->along_mps2[i];
+    v[i + 1] = std::min(v[i + 1], std::sqrt(std::max(0.0, v[i] * v[i] + 2 * a * ds[i])));
+  }
   if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
-  for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] +
-                                    2 * tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2) * ds[i]));
+  for (std::size_t i = n - 1; i-- > 0;) {
+    double d = tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2);
+    if (ground) d -= ground->along_mps2[i + 1];
+    v[i] = std::min(v[i], std::sqrt(std::max(0.0, v[i + 1] * v[i + 1] + 2 * d * ds[i])));
+  }
   return v;
 }
 
@@ -204,14 +225,16 @@ std::vector<double> knot_times(const std::vector<double>& ds, const std::vector<
 
 }  // namespace
 
-TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start,
-                                  std::optional<double> v_end) {
+TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start, std::optional<double> v_end,
+                                  const GroundProfile* ground) {
   const std::size_t n = c.size();
   if (n < 2) return TimedTrajectory({TrajectorySample{0, n ? c[0] : GroundPoint(0, 0), {0, 0}, {0, 0}}});
   const std::vector<double> kappa = curvature(c);
   std::vector<double> ds(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (c[i + 1] - c[i]).norm();
-  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end);
+  std::optional<GroundTerms> terms;
+  if (ground) terms.emplace(*ground);
+  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end, terms ? &*terms : nullptr);
   const std::vector<double> t = knot_times(ds, v);
   std::vector<TrajectorySample> knots(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace vehsim {
 
@@ -19,12 +20,24 @@ constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 constexpr MotionLimits kForwardLimits{40.0, 18.0, 6.5, 11.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
+// The speed profile reads the ground along the line over +-5 m: grades and crests on the scale of
+// the car, not the ripple of single samples its suspension absorbs.
+constexpr double kProfileBaselineM = 5.0;
+// A verifying drive that has not finished this long after the reference's own duration (times
+// the factor, plus the slack) has failed: it is stopped there instead of at the give-up time.
+constexpr double kVerifyOverrunFactor = 1.5;
+constexpr double kVerifyOverrunS = 5.0;
+constexpr double kCreepMps = 0.5;  // speeds below this count as this for the reference's duration
 
-/// Reference for one drive direction: positions with headings along the motion, and speeds.
-void append_segment(const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
+/// Reference for one drive direction: positions with headings along the motion, and speeds
+/// (with the grade and crests of the ground under the line over a heightfield).
+void append_segment(const World& w, const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
                     std::vector<CarReference>& out) {
   if (line.size() < 2) return;
-  const TimedTrajectory t = time_parameterize(line, lim, 0.0, stop_at_end ? std::optional<double>(0.0) : std::nullopt);
+  std::optional<GroundProfile> ground;
+  if (w.has_heightfield) ground = ground_profile(w, line, kProfileBaselineM);
+  const TimedTrajectory t = time_parameterize(line, lim, 0.0, stop_at_end ? std::optional<double>(0.0) : std::nullopt,
+                                              ground ? &*ground : nullptr);
   const auto& k = t.knots();
   for (std::size_t i = 0; i < k.size(); ++i) {
     const GroundPoint d = k[std::min(i + 1, k.size() - 1)].p_m - k[i == 0 ? 0 : i - 1].p_m;
@@ -34,8 +47,19 @@ void append_segment(const Path2& line, int dir, const MotionLimits& lim, bool st
     const double v_next = k[std::min(i + 1, k.size() - 1)].v_mps.norm();
     const double ds = (k[std::min(i + 1, k.size() - 1)].p_m - k[i].p_m).norm();
     const double a = ds > 0 ? (v_next * v_next - v * v) / (2 * ds) : 0.0;
-    out.push_back({{k[i].p_m.x(), k[i].p_m.y(), heading}, dir, scale * v, scale * scale * a});
+    const double grade = ground ? ground->grade[i] : 0.0;
+    out.push_back({{k[i].p_m.x(), k[i].p_m.y(), heading}, dir, scale * v, scale * scale * a, grade});
   }
+}
+
+/// Time the reference takes at its planned speeds: each step at the mean of its ends' speeds.
+double reference_duration_s(const std::vector<CarReference>& ref) {
+  double t = 0;
+  for (std::size_t k = 1; k < ref.size(); ++k) {
+    const double ds = std::hypot(ref[k].pose.x_m - ref[k - 1].pose.x_m, ref[k].pose.z_m - ref[k - 1].pose.z_m);
+    t += ds / std::max(kCreepMps, 0.5 * (ref[k].speed_mps + ref[k - 1].speed_mps));
+  }
+  return t;
 }
 
 /// Every pose of the line, with its heading from the tangent, keeps the footprint clear. The
@@ -124,13 +148,14 @@ std::vector<Stretch> build_stretches(const HybridAStarResult& search, const Hybr
 }
 
 /// Speed-profiled reference along the stretches, speeds scaled by `scale`.
-std::vector<CarReference> build_reference(const std::vector<Stretch>& stretches, double scale) {
+std::vector<CarReference> build_reference(const World& w, const std::vector<Stretch>& stretches, double scale) {
   std::vector<CarReference> ref;
   for (const Stretch& st : stretches) {
     Path2 full = st.line;
     if (!ref.empty()) full.front() = {ref.back().pose.x_m, ref.back().pose.z_m};  // join at the cusp
     std::vector<CarReference> seg;
-    append_segment(full, st.direction, st.direction > 0 ? kForwardLimits : kReverseLimits, st.stop_at_end, scale, seg);
+    append_segment(w, full, st.direction, st.direction > 0 ? kForwardLimits : kReverseLimits, st.stop_at_end, scale,
+                   seg);
     ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
   }
   return ref;
@@ -184,7 +209,7 @@ class CarRacer final : public Racer {
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
   Pose2 start_pose(const World& w) const { return {w.start_m.x(), w.start_m.z() + p_.rear_wheel_z_m, M_PI / 2}; }
   GoalDisc goal(const World& w) const {
-    return {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + vehicle_->ride_height_m()) - kGoalInsetM};
+    return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - kGoalInsetM};
   }
 
   void try_route(const World& w, const RaceOptions& opt, const HybridAStarParams& hp, Candidate& c) const {
@@ -201,7 +226,7 @@ class CarRacer final : public Racer {
     for (double scale : kSpeedScales) {
       bool clean_at_scale = false;
       for (const auto& stretches : lines) {
-        trial.reference = build_reference(stretches, scale);
+        trial.reference = build_reference(w, stretches, scale);
         trial.speed_scale = scale;
         clean_at_scale = keep_if_faster(w, opt, trial, c) || clean_at_scale;
       }
@@ -222,6 +247,8 @@ class CarRacer final : public Racer {
   bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Candidate& c) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
+    so.give_up_s =
+        std::min(so.give_up_s, kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS);
     CarTrackingController ctrl(&trial.reference, p_);
     const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
     const bool clean = r.finished && r.collisions == 0;

@@ -62,9 +62,8 @@ std::vector<const Racer*> RacerRegistry::racers() const {
 
 void Racer::check(const World& w) const {
   const Vehicle& v = vehicle();
-  // Over a heightfield the vehicle follows the ground: its height at the goal is its ride height.
-  const double base_m = w.has_heightfield ? w.goal_m.y() : w.start_m.y();
-  check_race_input(w, v.footprint_radius_m(), base_m + v.ride_height_m(), to_string(v.kind()));
+  check_race_input(w, v.footprint_radius_m(), height_at_goal_m(w, v.ride_height_m()), to_string(v.kind()),
+                   v.max_grade());
 }
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {

@@ -137,6 +137,7 @@ class CarVehicle final : public Vehicle {
   VehicleKind kind() const override { return VehicleKind::kCar; }
   double footprint_radius_m() const override { return p_.half_width_m(); }
   double ride_height_m() const override { return 0.0; }
+  double max_grade() const override { return p_.max_grade(); }
   std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {
     return std::make_unique<CarBody>(physics, p_, w);
   }

@@ -34,6 +34,12 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance,
   }
 }
 
+void FreeSpaceGrid::block(const std::function<bool(const GroundPoint&)>& blocked) {
+  for (int ix = 0; ix < nx_; ++ix)
+    for (int iz = 0; iz < nz_; ++iz)
+      if (free_[index(ix, iz)] && blocked(centre(ix, iz))) free_[index(ix, iz)] = 0;
+}
+
 GroundPoint FreeSpaceGrid::centre(int ix, int iz) const {
   return {x0_m_ + (ix + 0.5) * res_m_, z0_m_ + (iz + 0.5) * res_m_};
 }

@@ -101,4 +101,66 @@ Vector3d ground_normal(const World& w, const GroundPoint& p) {
   return n.normalized();
 }
 
+double ground_grade(const World& w, const GroundPoint& p, double h) {
+  if (!w.has_heightfield) return 0.0;
+  const double gx = (ground_height_m(w, p + GroundPoint(h, 0)) - ground_height_m(w, p - GroundPoint(h, 0))) / (2 * h);
+  const double gz = (ground_height_m(w, p + GroundPoint(0, h)) - ground_height_m(w, p - GroundPoint(0, h))) / (2 * h);
+  return std::hypot(gx, gz);
+}
+
+namespace {
+
+/// The point at arc length s along `path` (clamped to its ends); `cum` holds the arc length at
+/// each vertex.
+GroundPoint point_at(const Path2& path, const std::vector<double>& cum, double s) {
+  if (s <= 0) return path.front();
+  if (s >= cum.back()) return path.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+  const double len = cum[k] - cum[k - 1];
+  const double u = len > 0 ? (s - cum[k - 1]) / len : 0.0;
+  return path[k - 1] + u * (path[k] - path[k - 1]);
+}
+
+}  // namespace
+
+GroundProfile ground_profile(const World& w, const Path2& path, double h) {
+  GroundProfile out;
+  out.grade.assign(path.size(), 0.0);
+  out.vertical_curvature_per_m.assign(path.size(), 0.0);
+  if (!w.has_heightfield || path.size() < 2) return out;
+  std::vector<double> cum(path.size(), 0.0);
+  for (std::size_t k = 1; k < path.size(); ++k) cum[k] = cum[k - 1] + (path[k] - path[k - 1]).norm();
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const double s0 = std::max(0.0, cum[k] - h), s1 = std::min(cum.back(), cum[k] + h);
+    const double y_back = ground_height_m(w, point_at(path, cum, s0));
+    const double y_here = ground_height_m(w, path[k]);
+    const double y_ahead = ground_height_m(w, point_at(path, cum, s1));
+    const double back = cum[k] - s0, ahead = s1 - cum[k];
+    if (back + ahead <= 0) continue;
+    out.grade[k] = (y_ahead - y_back) / (back + ahead);
+    if (back > 0 && ahead > 0)  // second divided difference
+      out.vertical_curvature_per_m[k] = 2 * ((y_ahead - y_here) / ahead - (y_here - y_back) / back) / (back + ahead);
+  }
+  return out;
+}
+
+GradeMap::GradeMap(const World& w, double resolution_m, double baseline_m)
+    : x0_m_(w.grid.x_low_m), z0_m_(w.grid.z_low_m), res_m_(resolution_m) {
+  if (!w.has_heightfield) return;
+  nx_ = std::max(1, static_cast<int>(std::ceil((w.grid.x_high_m - w.grid.x_low_m) / res_m_)));
+  nz_ = std::max(1, static_cast<int>(std::ceil((w.grid.z_high_m - w.grid.z_low_m) / res_m_)));
+  grade_.resize(static_cast<std::size_t>(nx_) * nz_);
+  for (int i = 0; i < nx_; ++i)
+    for (int j = 0; j < nz_; ++j)
+      grade_[static_cast<std::size_t>(i) * nz_ + j] =
+          static_cast<float>(ground_grade(w, {x0_m_ + (i + 0.5) * res_m_, z0_m_ + (j + 0.5) * res_m_}, baseline_m));
+}
+
+double GradeMap::grade(const GroundPoint& p) const {
+  if (grade_.empty()) return 0.0;
+  const int i = std::clamp(static_cast<int>(std::floor((p.x() - x0_m_) / res_m_)), 0, nx_ - 1);
+  const int j = std::clamp(static_cast<int>(std::floor((p.y() - z0_m_) / res_m_)), 0, nz_ - 1);
+  return grade_[static_cast<std::size_t>(i) * nz_ + j];
+}
+
 }  // namespace vehsim

@@ -16,6 +16,7 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kField = "heightfield";
+constexpr int kMaxSmoothingSamples = 16;  // smoothing_m is at most this many sample spacings
 
 std::string sub(const char* key) { return std::string(kField) + "." + key; }
 
@@ -216,17 +217,65 @@ std::pair<double, double> height_range(const json& spec, const std::string& worl
 
 void check_keys(const json& spec, const std::string& world) {
   for (const auto& [key, value] : spec.items())
-    if (key != "file" && key != "heights" && key != "height_scale" && key != "height_range_m")
-      throw InputError(world, sub(key.c_str()), "unknown key (expected file, heights, height_scale, height_range_m)");
+    if (key != "file" && key != "heights" && key != "height_scale" && key != "height_range_m" && key != "smoothing_m")
+      throw InputError(world, sub(key.c_str()),
+                       "unknown key (expected file, heights, height_scale, height_range_m, smoothing_m)");
   if (spec.contains("file") == spec.contains("heights"))
     throw InputError(world, kField, "give exactly one of \"file\" and \"heights\"");
 }
 
+/// One pass of a Gaussian of `sigma` samples along one lattice axis (stride `step` between
+/// neighbours, `n` samples per line), edges clamped.
+void blur_axis(std::vector<double>& h, int lines, int n, std::size_t line_stride, std::size_t step, double sigma) {
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<double> w(2 * r + 1);
+  double total = 0;
+  for (int k = -r; k <= r; ++k) total += w[k + r] = std::exp(-0.5 * k * k / (sigma * sigma));
+  std::vector<double> line(n);
+  for (int l = 0; l < lines; ++l) {
+    const std::size_t base = l * line_stride;
+    for (int i = 0; i < n; ++i) line[i] = h[base + i * step];
+    for (int i = 0; i < n; ++i) {
+      double acc = 0;
+      for (int k = -r; k <= r; ++k) acc += w[k + r] * line[std::clamp(i + k, 0, n - 1)];
+      h[base + i * step] = acc / total;
+    }
+  }
+}
+
+/// The optional Gaussian smoothing of the samples, sigma in metres (0: none).
+void smooth(HeightField& hf, const json& spec, const std::string& world, const TerrainGrid& grid) {
+  if (!spec.contains("smoothing_m")) return;
+  const json& v = spec.at("smoothing_m");
+  const double sigma_m = v.is_number() ? v.get<double>() : -1;
+  const double spacing_x = (grid.x_high_m - grid.x_low_m) / (hf.x_nodes - 1);
+  const double spacing_z = (grid.z_high_m - grid.z_low_m) / (hf.z_nodes - 1);
+  const double max_m = kMaxSmoothingSamples * std::min(spacing_x, spacing_z);
+  if (!std::isfinite(sigma_m) || sigma_m < 0 || sigma_m > max_m)
+    throw InputError(world, sub("smoothing_m"),
+                     "expected a number of metres from 0 to " + std::to_string(kMaxSmoothingSamples) +
+                         " sample spacings (" + std::to_string(max_m) + " m), got " + v.dump());
+  if (sigma_m == 0) return;
+  // Samples are stored ix * z_nodes + iz: along z the stride is 1, along x it is z_nodes.
+  blur_axis(hf.height_m, hf.x_nodes, hf.z_nodes, hf.z_nodes, 1, sigma_m / spacing_z);
+  blur_axis(hf.height_m, hf.z_nodes, hf.x_nodes, 1, hf.z_nodes, sigma_m / spacing_x);
+}
+
+HeightField read_samples(const json& spec, const std::string& world);
+
 }  // namespace
 
-HeightField read_heightfield(const json& spec, const std::string& world) {
+HeightField read_heightfield(const json& spec, const std::string& world, const TerrainGrid& grid) {
   if (!spec.is_object()) throw InputError(world, kField, "expected an object");
   check_keys(spec, world);
+  HeightField hf = read_samples(spec, world);
+  smooth(hf, spec, world, grid);
+  return hf;
+}
+
+namespace {
+
+HeightField read_samples(const json& spec, const std::string& world) {
   if (spec.contains("heights")) {
     if (spec.contains("height_range_m"))
       throw InputError(world, sub("height_range_m"), "applies to PNG files only; inline heights are in metres");
@@ -251,5 +300,7 @@ HeightField read_heightfield(const json& spec, const std::string& world) {
   const double scale = spec.contains("height_scale") ? positive_number(spec, "height_scale", world) : 1.0;
   return from_raster(read_text_grid(path, sub("file")), scale, 0.0);
 }
+
+}  // namespace
 
 }  // namespace vehsim

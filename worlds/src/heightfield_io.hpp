@@ -12,6 +12,7 @@ namespace vehsim {
 
 /// The heightfield that `spec` describes for the world file `world_path` (files are relative to
 /// it). @throws InputError naming the file and the field.
-HeightField read_heightfield(const nlohmann::json& spec, const std::string& world_path);
+/// The "heightfield" object of a course terrain over `grid`'s rectangle. Throws InputError.
+HeightField read_heightfield(const nlohmann::json& spec, const std::string& world_path, const TerrainGrid& grid);
 
 }  // namespace vehsim

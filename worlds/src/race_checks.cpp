@@ -2,6 +2,7 @@
 
 #include "vehsim/worlds/clearance.hpp"
 #include "vehsim/worlds/free_space_grid.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,10 +30,15 @@ double goal_radius_in_plane_m(const World& w, double altitude_m) {
   return r_sq > 0 ? std::sqrt(r_sq) : 0.0;
 }
 
-void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle) {
+double height_at_goal_m(const World& w, double ride_height_m) {
+  return (w.has_heightfield ? w.goal_m.y() : w.start_m.y()) + ride_height_m;
+}
+
+void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle,
+                      double max_grade) {
   const GroundPoint s = w.start_ground();
   const TerrainGrid& g = w.grid;
-  char what[200];
+  char what[320];
   if (g.is_wall(g.index_x(s.x()), g.index_z(s.y()))) {
     std::snprintf(what, sizeof what, "%s lies inside wall cell (%d, %d)", fmt_point(s).c_str(), g.index_x(s.x()),
                   g.index_z(s.y()));
@@ -51,8 +57,18 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
     throw InputError(w.source_path, "goal_tolerance", what);
   }
   const double extent_m = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
-  const FreeSpaceGrid grid(w, exact, std::max(kReachabilityCellM, extent_m / kReachabilityMaxCells));
+  FreeSpaceGrid grid(w, exact, std::max(kReachabilityCellM, extent_m / kReachabilityMaxCells));
+  const bool limited = w.has_heightfield && std::isfinite(max_grade);
+  if (limited) grid.block([&](const GroundPoint& p) { return ground_grade(w, p, kGradeBaselineM) > max_grade; });
   if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
+    if (limited) {
+      std::snprintf(what, sizeof what,
+                    "no way for a %s of radius %.2f m from the start into %.2f m of %s without crossing walls or "
+                    "ground steeper than %.0f%% (%.1f degrees)",
+                    vehicle.c_str(), radius_m, goal_r, fmt_point(w.goal_ground()).c_str(), 100 * max_grade,
+                    std::atan(max_grade) * 180 / M_PI);
+      throw InputError(w.source_path, "heightfield", what);
+    }
     std::snprintf(what, sizeof what, "no collision-free way for a %s of radius %.2f m from the start into %.2f m of %s",
                   vehicle.c_str(), radius_m, goal_r, fmt_point(w.goal_ground()).c_str());
     throw InputError(w.source_path, w.goal_field, what);

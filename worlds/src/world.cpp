@@ -238,7 +238,7 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   w.start_m = point_field(doc, "start_pos", path);
   w.goal_m = point_field(doc, "goal_pos", path);
   if (auto hf = doc.find("heightfield"); hf != doc.end()) {
-    w.ground = read_heightfield(*hf, path);
+    w.ground = read_heightfield(*hf, path, g);
     w.has_heightfield = true;
   }
   finish_world(w);

@@ -15,6 +15,7 @@ struct CarReference {
   int direction = 1;      ///< +1 forward, -1 reverse
   double speed_mps = 0;   ///< planned speed magnitude here
   double accel_mps2 = 0;  ///< planned rate of change of the speed magnitude
+  double grade = 0;       ///< ground's rise over run in the direction of travel (0 on flat worlds)
 };
 
 struct CarTrackingParams {
@@ -32,7 +33,8 @@ struct CarTrackingParams {
 
 /// Pure pursuit with a speed-dependent look-ahead ld = clamp(base + k |v|, base, max) for the
 /// steering, delta = atan(2 L sin(alpha) / max(l, 1 m)) toward the point ld ahead on the
-/// reference; a PID on the speed error with acceleration feed-forward for throttle and brakes.
+/// reference; a PID on the speed error with feed-forward of the planned acceleration plus the
+/// gravity along the ground (g sin(atan(grade))) for throttle and brakes.
 /// Stops at every cusp before driving on in the other direction. The reference is not owned and
 /// must outlive the controller. One controller per race; not thread-safe.
 class CarTrackingController final : public Controller {

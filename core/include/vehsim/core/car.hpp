@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 
 namespace vehsim {
 
@@ -21,6 +22,8 @@ struct CarShape {
   double length_m = 0;
   double width_m = 0;
   double rear_axle_to_centre_m = 0;  ///< body centre lies this far ahead of the rear axle
+  /// Steepest ground it may be planned over, rise over run (CarParams::max_grade).
+  double max_grade = std::numeric_limits<double>::infinity();
   double min_turn_radius_m() const { return wheelbase_m / std::tan(max_steer_rad); }
 };
 
@@ -48,6 +51,17 @@ struct CarParams {
 
   double wheelbase_m() const { return front_wheel_z_m - rear_wheel_z_m; }
   double min_turn_radius_m() const { return wheelbase_m() / std::tan(max_steer_rad); }
+  /// Height of the centre of mass above flat ground with the suspension at rest.
+  double centre_of_mass_height_m() const {
+    return centre_of_mass_y_m - (rear_wheel_y_m - suspension_rest_m - rear_wheel_radius_m);
+  }
+  /// Steepest ground the car is planned over (rise over run), in any direction: the least of the
+  /// grade its tyres hold (mu, up the slope and across it), the grade its engine climbs (full
+  /// torque at the rear wheels' radius against the weight: sin = F / (m g)), and the side slope
+  /// it tips over on (half track over the centre of mass height); times kGradeSafety for the
+  /// speed it carries, the ripple of the ground and the suspension's give.
+  double max_grade() const;
+  static constexpr double kGradeSafety = 0.6;
   /// Radius of the disc inside the body's width, for start and reachability checks.
   double half_width_m() const { return chassis_half_m.x(); }
   /// The rectangle and kinematics the planners use.

@@ -1,6 +1,8 @@
 // Hybrid A* (Dolgov, Thrun, Montemerlo & Diebel 2008) for a car-like vehicle on the ground plane:
 // continuous (x, z, heading) states binned on a grid, forward and reverse arcs at full and partial
-// steer, a rectangle footprint, and analytic Reeds–Shepp expansions toward the goal region.
+// steer, a rectangle footprint, and analytic Reeds–Shepp expansions toward the goal region. Over a
+// heightfield, ground steeper than the car's max_grade under either axle is closed like a wall
+// and climbing costs extra.
 #pragma once
 
 #include "vehsim/core/car.hpp"
@@ -21,6 +23,9 @@ struct HybridAStarParams {
   double direction_change_penalty_m = 10.0;
   double steer_penalty = 0.05;         ///< cost factor per unit of |steer fraction|
   double steer_change_penalty = 0.05;  ///< cost factor per unit of steer fraction change
+  /// Over a heightfield: path-length equivalent of a metre of ascent (about g over the car's
+  /// drive acceleration: the time a climb costs at full throttle).
+  double climb_cost_per_m = 1.5;
   /// f = g + w h. w > 1 trades optimality for far fewer expansions (weighted A*).
   double heuristic_weight = 1.2;
   bool allow_reverse = true;
@@ -53,7 +58,8 @@ class HybridAStar {
   /// rear axle, where the race measures the car's position) is inside `goal`.
   HybridAStarResult solve(const Pose2& start, const GoalDisc& goal);
 
-  /// Is the car's footprint (with margin) at this rear-axle pose clear of the walls?
+  /// Is the car's footprint (with margin) at this rear-axle pose clear of the walls, and the
+  /// ground under its axles within its grade limit?
   bool pose_free(const Pose2& p) const;
   /// Body centre of the car at rear-axle pose p.
   GroundPoint centre_of(const Pose2& p) const;

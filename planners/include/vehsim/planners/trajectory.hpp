@@ -4,6 +4,7 @@
 
 #include "vehsim/core/trajectory.hpp"
 #include "vehsim/planners/planning_problem.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <optional>
 #include <vector>
@@ -46,8 +47,12 @@ std::vector<double> curvature(const Path2& path);
 
 /// Fastest speed profile along `curve` from `v_start_mps` under `limits` (forward pass for
 /// traction, backward pass for braking). The end speed is free unless `v_end_mps` is given.
+/// With `ground` (the ground along `curve`, per point) gravity along the path is added to the
+/// tangential limits (less traction and more braking uphill, the reverse downhill) and speeds
+/// over a crest are capped at v^2 = g cos(grade) / |vertical curvature| so the wheels stay down.
 TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits, double v_start_mps = 0.0,
-                                  std::optional<double> v_end_mps = std::nullopt);
+                                  std::optional<double> v_end_mps = std::nullopt,
+                                  const GroundProfile* ground = nullptr);
 
 /// The same for a 3D curve: `curve` on the ground plane with altitude `altitude_m[i]` at point i.
 /// Speeds, arc length and curvature are those of the 3D polyline, so the limits bound the 3D

@@ -6,6 +6,7 @@
 #include "vehsim/core/record.hpp"
 #include "vehsim/worlds/world.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,6 +60,8 @@ class Vehicle {
   /// Height of the race's measured position above the ground under start_pos while racing (the
   /// drone flies at its release height, the car's body origin rides near the ground).
   virtual double ride_height_m() const = 0;
+  /// Steepest ground (rise over run) the vehicle can race over; unlimited for one that flies.
+  virtual double max_grade() const { return std::numeric_limits<double>::infinity(); }
   /// Adds the vehicle at rest at the world's release pose: rules::kReleaseHeightM above
   /// start_pos, heading +z.
   virtual std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& world) const = 0;

@@ -5,6 +5,7 @@
 #include "vehsim/worlds/clearance.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace vehsim {
@@ -14,6 +15,9 @@ class FreeSpaceGrid {
  public:
   /// Rasterises `clearance` at `resolution_m`; a cell is free when its centre is free.
   FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m);
+
+  /// Marks every cell whose centre satisfies `blocked` as occupied (steep ground, say).
+  void block(const std::function<bool(const GroundPoint&)>& blocked);
 
   int nx() const { return nx_; }
   int nz() const { return nz_; }
