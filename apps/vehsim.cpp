@@ -23,6 +23,9 @@
 #ifndef VEHSIM_WORLDS_DIR
 #define VEHSIM_WORLDS_DIR "worlds/dd2438"
 #endif
+#ifndef VEHSIM_HEIGHTFIELD_WORLDS_DIR
+#define VEHSIM_HEIGHTFIELD_WORLDS_DIR "worlds/heightfield"
+#endif
 
 namespace {
 
@@ -179,52 +182,72 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
 
 void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& results, std::uint64_t seed) {
   const bool car = racer.vehicle().kind() == VehicleKind::kCar;
+  int name_w = 10;
+  for (const RaceResult& r : results) name_w = std::max(name_w, static_cast<int>(r.world.size()));
   std::printf("%s race (%s), seed %llu (times in seconds; course times from the DD2438 results table)\n",
               racer.name().c_str(), to_string(racer.vehicle().kind()), static_cast<unsigned long long>(seed));
   if (car)
-    std::printf("%-10s %8s %6s %10s %7s %8s %9s %10s %8s %8s\n", "world", "time_s", "hits", "course_s", "ratio",
-                "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m");
+    std::printf("%-*s %8s %6s %10s %7s %8s %9s %10s %8s %8s %8s %8s\n", name_w, "world", "time_s", "hits", "course_s",
+                "ratio", "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m", "climb_m", "clear_m");
   else
-    std::printf("%-10s %8s %6s %10s %7s %11s %8s %8s %9s %10s\n", "world", "time_s", "hits", "course_s", "ratio",
-                "achievable", "bound_s", "plan_ms", "path_m", "shortest_m");
+    std::printf("%-*s %8s %6s %10s %7s %11s %8s %8s %9s %10s %8s %8s\n", name_w, "world", "time_s", "hits", "course_s",
+                "ratio", "achievable", "bound_s", "plan_ms", "path_m", "shortest_m", "climb_m", "clear_m");
+  // Totals over the worlds the course raced, beside the course's.
   double total = 0, total_course = 0;
   for (const RaceResult& r : results) {
     const auto ref = course_reference(r.world);
     const double course = ref ? (car ? ref->best_car_s : ref->best_drone_s) : NAN;
-    total += r.race_time_s;
-    total_course += course;
+    if (ref) total += r.race_time_s, total_course += course;
     const std::string time = r.finished ? fmt(r.race_time_s) : std::string("DNF");
     const std::string course_s = ref ? fmt(course) : "-", ratio = ref ? fmt(r.race_time_s / course, "%.3f") : "-";
     if (car)
-      std::printf("%-10s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f\n", r.world.c_str(), time.c_str(), r.collisions,
-                  course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000, r.path_length_m,
-                  ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-", r.metric("reversing_s").value_or(NAN),
-                  r.metric("min_turn_radius_m").value_or(NAN));
+      std::printf("%-*s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f %8.1f %8.2f\n", name_w, r.world.c_str(),
+                  time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000,
+                  r.path_length_m, ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-",
+                  r.metric("reversing_s").value_or(NAN), r.metric("min_turn_radius_m").value_or(NAN), r.climb_m,
+                  r.min_ground_clearance_m);
     else
-      std::printf("%-10s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s\n", r.world.c_str(), time.c_str(), r.collisions,
-                  course_s.c_str(), ratio.c_str(), ref ? fmt(ref->drone_achievable_s).c_str() : "-",
-                  ref ? fmt(ref->drone_lower_bound_s).c_str() : "-", r.planning_time_s * 1000, r.path_length_m,
-                  ref ? fmt(ref->drone_shortest_path_m, "%.1f").c_str() : "-");
+      std::printf("%-*s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s %8.1f %8.2f\n", name_w, r.world.c_str(),
+                  time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(),
+                  ref ? fmt(ref->drone_achievable_s).c_str() : "-", ref ? fmt(ref->drone_lower_bound_s).c_str() : "-",
+                  r.planning_time_s * 1000, r.path_length_m,
+                  ref ? fmt(ref->drone_shortest_path_m, "%.1f").c_str() : "-", r.climb_m, r.min_ground_clearance_m);
   }
-  std::printf("%-10s %8.2f %6s %10s\n", "total", total, "", std::isnan(total_course) ? "-" : fmt(total_course).c_str());
+  if (total_course > 0)
+    std::printf("%-*s %8.2f %6s %10s\n", name_w, "course total", total, "", fmt(total_course).c_str());
 }
 
 struct RaceSelection {
-  std::string worlds_dir, png_dir, check, write_baseline;
+  std::vector<std::string> worlds_dirs;  ///< --worlds, in order
+  std::string png_dir, check, write_baseline;
   std::vector<std::string> only;  ///< world names; empty: all
   std::vector<std::uint64_t> seeds;
   double tolerance = -1;  ///< < 0: the baseline's
 };
 
-std::vector<std::string> terrain_files(const std::string& dir) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.path().extension() == ".json") files.push_back(e.path().string());
-  if (ec) throw InputError(dir, "--worlds", "cannot read directory (" + ec.message() + ")");
-  if (files.empty()) throw InputError(dir, "--worlds", "no .json terrains in this directory");
-  std::sort(files.begin(), files.end());
-  return files;
+/// The .json terrains of each directory, sorted within it, directories in the order given.
+std::vector<std::string> terrain_files(const std::vector<std::string>& dirs) {
+  std::vector<std::string> all;
+  for (const std::string& dir : dirs) {
+    std::vector<std::string> files;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.path().extension() == ".json") files.push_back(e.path().string());
+    if (ec) throw InputError(dir, "--worlds", "cannot read directory (" + ec.message() + ")");
+    if (files.empty()) throw InputError(dir, "--worlds", "no .json terrains in this directory");
+    std::sort(files.begin(), files.end());
+    all.insert(all.end(), files.begin(), files.end());
+  }
+  return all;
+}
+
+/// The terrain a baseline names: NAME.json in the first --worlds directory that has one.
+std::string baseline_world_file(const RaceSelection& sel, const std::string& world) {
+  for (const std::string& dir : sel.worlds_dirs) {
+    const std::string file = dir + "/" + world + ".json";
+    if (std::filesystem::exists(file)) return file;
+  }
+  throw InputError(sel.check, "runs", "world '" + world + "' is in none of the --worlds directories");
 }
 
 /// `race --check`: runs what the baseline holds (within --racer, --vehicle and --only) and compares.
@@ -237,7 +260,7 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   for (const BaselineRun& old_run : base.runs) {
     if (!racers.empty() && std::find(racers.begin(), racers.end(), old_run.racer) == racers.end()) continue;
     if (!sel.only.empty() && std::find(sel.only.begin(), sel.only.end(), old_run.world) == sel.only.end()) continue;
-    const std::string file = sel.worlds_dir + "/" + old_run.world + ".json";
+    const std::string file = baseline_world_file(sel, old_run.world);
     std::cerr << "checking " << old_run.racer << " on " << file << " seed " << old_run.seed << "\n";
     CommonOptions one = c;
     one.seed = old_run.seed;
@@ -267,7 +290,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
     std::filesystem::create_directories(sel.png_dir, mk);
     if (mk) throw InputError(sel.png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
   }
-  std::vector<std::string> files = terrain_files(sel.worlds_dir);
+  std::vector<std::string> files = terrain_files(sel.worlds_dirs);
   if (!sel.only.empty())
     files.erase(std::remove_if(files.begin(), files.end(),
                                [&](const std::string& f) {
@@ -275,7 +298,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
                                  return std::find(sel.only.begin(), sel.only.end(), n) == sel.only.end();
                                }),
                 files.end());
-  if (files.empty()) throw InputError(sel.worlds_dir, "--only", "no terrain of that name in this directory");
+  if (files.empty()) throw InputError(sel.worlds_dirs.front(), "--only", "no terrain of that name in --worlds");
 
   const std::vector<std::string> racers = chosen_racers(c, {"drone", "car"});
   std::string all_json;
@@ -391,10 +414,10 @@ void add_run_command(CLI::App& app, Cli& o) {
 }
 
 void add_race_command(CLI::App& app, Cli& o) {
-  o.sel.worlds_dir = VEHSIM_WORLDS_DIR;
+  o.sel.worlds_dirs = {VEHSIM_WORLDS_DIR, VEHSIM_HEIGHTFIELD_WORLDS_DIR};
   CLI::App* r = o.race = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
   add_common(r, o.race_opt);
-  r->add_option("--worlds", o.sel.worlds_dir, "Directory of course terrains")->capture_default_str();
+  r->add_option("--worlds", o.sel.worlds_dirs, "Directories of course terrains (repeatable)")->capture_default_str();
   r->add_option("--only", o.sel.only, "Race only these terrains (file names without .json)");
   r->add_option("--png-dir", o.sel.png_dir, "Write one snapshot per terrain and racer here");
   r->add_option("--check", o.sel.check,

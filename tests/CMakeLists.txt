@@ -61,11 +61,11 @@ endif()
 # Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
 # baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.
 set(VEHSIM_BASELINE "${CMAKE_CURRENT_SOURCE_DIR}/regression/laptimes.json")
-foreach(world A B C D E)
+foreach(world terrainA terrainB terrainC terrainD terrainE limits terrainA_hills wm_hills)
   foreach(vehicle drone car)
-    add_test(NAME regression.terrain${world}.${vehicle}
-             COMMAND vehsim race --vehicle ${vehicle} --only terrain${world} --check ${VEHSIM_BASELINE})
-    set_tests_properties(regression.terrain${world}.${vehicle} PROPERTIES LABELS regression TIMEOUT 300)
+    add_test(NAME regression.${world}.${vehicle}
+             COMMAND vehsim race --vehicle ${vehicle} --only ${world} --check ${VEHSIM_BASELINE})
+    set_tests_properties(regression.${world}.${vehicle} PROPERTIES LABELS regression TIMEOUT 300)
   endforeach()
 endforeach()
 

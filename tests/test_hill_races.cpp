@@ -115,3 +115,119 @@ TEST(HillDrone, BulletReproducesTheCourseUpdateInThreeD) {
     ASSERT_NEAR(s.p_m.y(), ref.p_m.y(), 1e-9) << k;
   }
 }
+
+namespace {
+
+/// The shipped world made to test the limits (worlds/heightfield/generate.py).
+World limits_world() { return load_world(std::string(VEHSIM_TEST_WORLDS) + "/../heightfield/limits.json"); }
+
+/// A 60 m square walled world whose ground rises along x at `grade`, start and goal on its centre
+/// line along z.
+World side_slope_world(const std::string& name, double grade) {
+  std::ostringstream heights;
+  heights << "[";
+  for (int i = 0; i <= 30; ++i) {
+    heights << (i ? "," : "") << "[";
+    for (int j = 0; j <= 30; ++j) heights << (j ? "," : "") << grade * 2 * i;
+    heights << "]";
+  }
+  heights << "]";
+  const std::string doc = R"({"x_low": 0, "x_high": 60, "x_N": 6, "z_low": 0, "z_high": 60, "z_N": 6,
+    "traversability": [[1,1,1,1,1,1],[1,0,0,0,0,1],[1,0,0,0,0,1],[1,0,0,0,0,1],[1,0,0,0,0,1],[1,1,1,1,1,1]],
+    "start_pos": {"x": 30, "y": 0, "z": 20}, "goal_pos": {"x": 30, "y": 0, "z": 45},
+    "heightfield": {"heights": )" +
+                          heights.str() + "}}";
+  return load_world(test::write_file(test::scratch_dir("hill_races"), name + ".json", doc));
+}
+
+}  // namespace
+
+TEST(HillCar, GradeLimitComesFromTyresEngineAndTrack) {
+  const CarParams car;
+  // The tyres hold mu = 1; the engine pulls 2500 N m / 0.37 m against 9810 N (sin 0.689, tan
+  // 0.950); it tips at half track 1 m over a 0.47 m centre of mass (2.13). The engine binds.
+  const double pull = 2500 / 0.37 / 9810;
+  EXPECT_NEAR(car.max_grade(), CarParams::kGradeSafety * pull / std::sqrt(1 - pull * pull), 1e-9);
+  CarParams slippery;
+  slippery.tyre_friction = 0.5;
+  EXPECT_NEAR(slippery.max_grade(), CarParams::kGradeSafety * 0.5, 1e-12);
+  CarParams weak;
+  weak.full_torque_nm = 1000;  // sin = 1000 / 0.37 / 9810 = 0.2755
+  EXPECT_NEAR(weak.max_grade(), CarParams::kGradeSafety * 0.2755 / std::sqrt(1 - 0.2755 * 0.2755), 1e-3);
+  EXPECT_EQ(car.shape().max_grade, car.max_grade());
+}
+
+TEST(HillCar, ClimbsTheGentleFaceAndLeavesTheSteepOneAlone) {
+  const World w = limits_world();
+  const RaceResult r = run_race(w, *RacerRegistry::global().find("car"), RaceOptions{});
+  ASSERT_TRUE(r.finished) << r.retired;
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GT(r.climb_m, 9.0);  // up the 10 m ridge
+  EXPECT_GT(r.min_ground_clearance_m, 0.0);
+  int on_ramp = 0, within_travel = 0, after_landing = 0;
+  const CarParams car;
+  for (const StepRecord& s : r.steps) {
+    if (s.p_m.x() > 62 && s.p_m.x() < 88) {
+      EXPECT_GT(s.p_m.z(), 60.0) << "on the south face at t = " << s.t_s;  // the wall splits the lanes at z 50-60
+      ++on_ramp;
+    }
+    if (s.t_s < 3) continue;  // the release drop
+    ++after_landing;
+    // The body origin rides about 0.15 m above the ground; the suspension moves it by its travel.
+    within_travel += std::abs(s.p_m.y() - s.ground_y_m - 0.15) <= car.suspension_travel_m;
+  }
+  EXPECT_GT(on_ramp, 10);
+  EXPECT_GE(within_travel, 0.97 * after_landing);
+}
+
+TEST(HillCar, SlowsForTheCrest) {
+  // The crest of the limits world has a vertical radius of 15 m from x = 150: sqrt(g R) = 12.1 m/s.
+  const RaceResult r = run_race(limits_world(), *RacerRegistry::global().find("car"), RaceOptions{});
+  ASSERT_TRUE(r.finished);
+  double crest_speed = 0, top_speed = 0;
+  for (const StepRecord& s : r.steps) {
+    const double v = std::hypot(s.v_mps.x(), s.v_mps.z());
+    if (s.p_m.x() > 150 && s.p_m.x() < 154) crest_speed = std::max(crest_speed, v);
+    top_speed = std::max(top_speed, v);
+  }
+  EXPECT_LE(crest_speed, std::sqrt(rules::kGravityMps2 * 15) * 1.05);
+  EXPECT_GT(top_speed, 25.0);  // and is fast where the ground allows
+}
+
+TEST(HillCar, AGoalRingedByCliffsIsRefusedBeforePlanning) {
+  // A 12 m mesa with grade-3 sides around the goal; the drone flies up to it.
+  auto mesa = [](double x) { return std::clamp(3.0 * (x - 200), 0.0, 12.0); };
+  const World w = ridge_world("mesa", 300, mesa, 20, 280);
+  try {
+    RacerRegistry::global().find("car")->check(w);
+    FAIL() << "planned into a cliff-ringed goal";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "heightfield");
+    EXPECT_NE(std::string(e.what()).find("steeper than 57%"), std::string::npos) << e.what();
+  }
+  const RaceResult r = run_race(w, *RacerRegistry::global().find("drone"), RaceOptions{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+}
+
+TEST(HillCar, ACarOnItsRoofIsOutOfTheRace) {
+  // Released across a grade-2 side slope (63 degrees), it tips over.
+  Simulation sim(side_slope_world("side", 2.0), *make_car_vehicle());
+  while (!sim.done()) sim.step(CarCommand{});
+  const RaceResult r = sim.result();
+  EXPECT_EQ(r.retired, "rolled over");
+  EXPECT_FALSE(r.finished);
+  EXPECT_LT(r.steps.back().t_s, 20.0);  // ended when it rolled, not at the give-up time
+}
+
+TEST(HillCar, ChassisTouchingTheGroundIsACollision) {
+  // Driven at a 12 m, grade-3 face: the nose hits the ground before the wheels can climb.
+  const World w = ridge_world(
+      "face", 300, [](double x) { return std::clamp(3.0 * (x - 80), 0.0, 12.0); }, 20, 280);
+  Simulation sim(w, *make_car_vehicle());
+  while (!sim.done() && sim.observation().time_s < 12) {
+    const Observation& o = sim.observation();
+    sim.step(CarCommand{std::clamp(2.0 * o.heading_rad, -1.0, 1.0), 1.0, 0, 0});  // hold heading +x
+  }
+  EXPECT_GE(sim.result().collisions, 1);
+}

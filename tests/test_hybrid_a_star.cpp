@@ -73,3 +73,22 @@ TEST(HybridAStar, ReportsInvalidStartAndUnreachableGoal) {
   const Pose2 start{w.start_m.x(), w.start_m.z() - 1.6, M_PI / 2};
   EXPECT_EQ(planner.solve(start, {{55, 155}, 2.0}).status, PlannerStatus::kInvalidGoal);
 }
+
+TEST(HybridAStar, GroundSteeperThanTheCarsLimitIsClosed) {
+  // 100 x 60 m: the ground rises along x at grade 1.5 between x = 40 and 46, gently elsewhere.
+  World w;
+  w.grid = {0, 100, 0, 60, 10, 6, std::vector<std::uint8_t>(60, 0)};
+  w.has_heightfield = true;
+  w.ground.x_nodes = 101;
+  w.ground.z_nodes = 61;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 60; ++j) w.ground.height_m.push_back(i < 40 ? 0.1 * i : (i < 46 ? 4 + 1.5 * (i - 40) : 13.0));
+  finish_world(w);
+  const CarParams car;
+  HybridAStar planner(w, car.shape());
+  EXPECT_TRUE(planner.pose_free({20, 30, 0}));   // grade 0.1
+  EXPECT_FALSE(planner.pose_free({41, 30, 0}));  // grade 1.5 under the rear axle
+  EXPECT_TRUE(planner.pose_free({70, 30, 0}));   // the plateau
+  const HybridAStarResult r = planner.solve({10, 30, 0}, {{80, 30}, 5});
+  EXPECT_NE(r.status, PlannerStatus::kExactSolution);  // the face spans the map
+}

@@ -146,3 +146,80 @@ TEST(RacingLine, StaysClearAndIsNoSlowerThanThePath) {
   const MotionLimits lim{15, 14};
   EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(r.path, 1.0), lim).duration_s());
 }
+
+TEST(Trajectory, CrestsCapTheSpeedAtTheirVerticalRadius) {
+  // A straight 200 m line over a crest of vertical radius 20 m between s = 90 and 110.
+  const Path2 line = resample({{0, 0}, {200, 0}}, 1.0);
+  GroundProfile g;
+  for (const GroundPoint& p : line) {
+    g.grade.push_back(0.0);
+    g.vertical_curvature_per_m.push_back(p.x() > 90 && p.x() < 110 ? -1.0 / 20 : 0.0);
+  }
+  const MotionLimits lim{40, 15, 8, 10};
+  const TimedTrajectory traj = time_parameterize(line, lim, 0.0, std::nullopt, &g);
+  const double cap = std::sqrt(rules::kGravityMps2 * 20);
+  double over_crest = 0, elsewhere = 0;
+  for (const TrajectorySample& k : traj.knots()) {
+    double& fastest = k.p_m.x() > 90 && k.p_m.x() < 110 ? over_crest : elsewhere;
+    fastest = std::max(fastest, k.v_mps.norm());
+  }
+  EXPECT_LE(over_crest, cap + 1e-9);
+  EXPECT_GT(elsewhere, cap + 5);  // the cap is local
+}
+
+TEST(Trajectory, GravityAlongTheGradeSlowsTheClimbAndLengthensTheBraking) {
+  const Path2 line = resample({{0, 0}, {100, 0}}, 1.0);
+  const MotionLimits lim{40, 15, 6, 10};
+  auto with_grade = [&](double grade) {
+    GroundProfile g;
+    g.grade.assign(line.size(), grade);
+    g.vertical_curvature_per_m.assign(line.size(), 0.0);
+    return time_parameterize(line, lim, 0.0, 0.0, &g);
+  };
+  const TimedTrajectory flat = time_parameterize(line, lim, 0.0, 0.0);
+  const TimedTrajectory up = with_grade(0.3), down = with_grade(-0.3);
+  EXPECT_NEAR(with_grade(0.0).duration_s(), flat.duration_s(), 1e-12);
+  EXPECT_GT(up.duration_s(), flat.duration_s());
+  // Downhill the car gathers speed faster but must brake earlier, less hard: the speed peaks
+  // earlier along the line than on the flat.
+  auto peak_at = [](const TimedTrajectory& t) {
+    double best = 0, at = 0;
+    for (const TrajectorySample& k : t.knots())
+      if (k.v_mps.norm() > best) best = k.v_mps.norm(), at = k.p_m.x();
+    return at;
+  };
+  EXPECT_LT(peak_at(down), peak_at(flat));
+  EXPECT_GT(peak_at(up), peak_at(flat));
+}
+
+TEST(Trajectory, ThreeDProfileBoundsTheThreeDSpeedAndAcceleration) {
+  // Up a 30 m rise and down again over 200 m: the 3D knots respect the limits.
+  const Path2 line = resample({{0, 0}, {200, 0}}, 1.0);
+  std::vector<double> y;
+  for (const GroundPoint& p : line) y.push_back(30 * std::exp(-std::pow((p.x() - 100) / 30, 2)));
+  const TimedTrajectory t = time_parameterize_3d(line, y, {15, 15});
+  ASSERT_TRUE(t.vertical());
+  for (const TrajectorySample& k : t.knots()) {
+    EXPECT_LE(std::hypot(k.v_mps.norm(), k.vy_mps), 15 + 1e-9);
+    EXPECT_LE(std::hypot(k.a_mps2.norm(), k.ay_mps2), 15 * 1.02);  // the discrete curvature's
+  }
+  EXPECT_GT(t.duration_s(), time_parameterize(line, {15, 15}).duration_s());  // longer in 3D
+  const TrajectorySample mid = t.sample(t.duration_s() / 2);
+  EXPECT_NEAR(mid.y_m, 30, 1.0);  // halfway in time is over the top
+}
+
+TEST(Trajectory, AltitudeStaysWithinItsBoundsAndStartsAtTheRelease) {
+  const Path2 line = resample({{0, 0}, {100, 0}}, 1.0);
+  std::vector<double> low, high;
+  for (const GroundPoint& p : line) {
+    low.push_back(p.x() > 40 && p.x() < 60 ? 20.0 : 3.0);  // a block to clear
+    high.push_back(p.x() > 90 ? 5.0 : 1e9);                // come down near the end
+  }
+  const std::vector<double> y = fair_altitude(line, low, high, 3.0);
+  ASSERT_EQ(y.size(), line.size());
+  EXPECT_EQ(y.front(), 3.0);
+  for (std::size_t i = 1; i < y.size(); ++i) {
+    EXPECT_GE(y[i], low[i]);
+    EXPECT_LE(y[i], high[i]);
+  }
+}
