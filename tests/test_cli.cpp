@@ -137,14 +137,21 @@ TEST(Cli, CarRunReportsTurnRadiusAndReversing) {
   EXPECT_EQ(j["finished"], true);
 }
 
-TEST(Cli, RaceWithoutVehicleRacesBoth) {
+TEST(Cli, RaceWithoutVehicleRacesBothOnEveryShippedWorld) {
+  // The five course terrains and the three heightfield worlds.
   const CliRun r = run_vehsim("race --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j.size(), 10u);
-  int cars = 0;
-  for (const auto& e : j) cars += e["vehicle"] == "car";
-  EXPECT_EQ(cars, 5);
+  ASSERT_EQ(j.size(), 16u);
+  int cars = 0, hills = 0;
+  for (const auto& e : j) {
+    cars += e["vehicle"] == "car";
+    hills += e["climb_m"].get<double>() > 2.0;
+    EXPECT_TRUE(e["finished"].get<bool>()) << e.dump();
+    EXPECT_EQ(e["collisions"], 0) << e.dump();
+  }
+  EXPECT_EQ(cars, 8);
+  EXPECT_EQ(hills, 6);
 }
 
 TEST(Cli, SnapshotsFromRunAndFromSavedFiles) {
