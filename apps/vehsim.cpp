@@ -79,7 +79,7 @@ void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
       throw InputError(path, "row " + std::to_string(row), "expected numbers t,x,y,z,vx,vy,vz,...");
     for (int k = 0; k < 7; ++k)
       if (!std::isfinite(v[k])) throw InputError(path, "row " + std::to_string(row), "not a finite number");
-    s.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4])});
+    s.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4]), v[2]});
     if (collisions > last_collisions) s.collisions_m.push_back({v[1], v[3]});
     last_collisions = collisions;
   }

@@ -171,3 +171,44 @@ TEST(Render, ContourLinesFollowTheHeightfield) {
   EXPECT_EQ(dark_runs(hills), 19);
   EXPECT_EQ(dark_runs(flat), 0);
 }
+
+TEST(Render, ObliqueViewFliesTheDroneAtItsAltitudeOverAHeightfield) {
+  // A drone track at 30 m above a ramp sits higher in the picture than the same track at the
+  // ground, and casts a shadow with drop lines onto the ground.
+  const std::string ramp =
+      R"({"x_low": 0, "x_high": 80, "x_N": 2, "z_low": 0, "z_high": 40, "z_N": 2,
+          "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 5, "y": 0, "z": 5},
+          "goal_pos": {"x": 75, "y": 0, "z": 35}, "heightfield": {"heights": [[0, 0], [5, 5]]}})";
+  const World w = load_world(test::write_file(test::scratch_dir("render_flight"), "ramp.json", ramp));
+  SnapshotOptions opt;
+  opt.width = 800;
+  opt.height = 600;
+  opt.view = SnapshotView::kOblique;
+  struct Found {
+    double mean_row = 0;
+    int red = 0, shadow = 0;
+  };
+  auto render_at = [&](double y_above_ground_m) {
+    SnapshotScene s;
+    s.world = &w;
+    for (int k = 0; k <= 60; ++k) {
+      const GroundPoint p(10 + k, 20);
+      s.driven.push_back({0.1 * k, p, 15.0, 0.0, ground_height_m(w, p) + y_above_ground_m});
+    }
+    const Image img = render_snapshot(s, opt);
+    Found f;
+    for (int row = 0; row < img.height; ++row)
+      for (int col = 0; col < img.width; ++col) {
+        const std::uint8_t* px = img.pixel(col, row);
+        if (near(px, 0.90, 0.10, 0.05, 30)) f.mean_row += row, ++f.red;
+        if (near(px, 0.35, 0.38, 0.33, 12)) ++f.shadow;
+      }
+    f.mean_row /= std::max(1, f.red);
+    return f;
+  };
+  const Found high = render_at(30), low = render_at(3);
+  ASSERT_GT(high.red, 100);
+  ASSERT_GT(low.red, 100);
+  EXPECT_LT(high.mean_row, low.mean_row - 40);
+  EXPECT_GT(high.shadow, 200);
+}

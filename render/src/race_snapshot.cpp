@@ -19,7 +19,8 @@ SnapshotScene race_scene(const World& w, const RaceResult& r) {
     s.driven.push_back({st.t_s,
                         {st.p_m.x(), st.p_m.z()},
                         std::hypot(st.v_mps.x(), st.v_mps.z()),
-                        std::atan2(st.v_mps.z(), st.v_mps.x())});
+                        std::atan2(st.v_mps.z(), st.v_mps.x()),
+                        st.p_m.y()});
   for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
   return s;
 }

@@ -133,6 +133,7 @@ constexpr Rgb kPose{0.05, 0.05, 0.05};
 constexpr Rgb kCollision{1.0, 0.0, 0.9};
 constexpr Rgb kText{0.05, 0.05, 0.08};
 constexpr Rgb kContour{0.45, 0.40, 0.28};
+constexpr Rgb kShadow{0.35, 0.38, 0.33};  // a flying drone's track on the ground
 
 void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
 
@@ -223,6 +224,7 @@ double max_speed(const SnapshotScene& s) {
 struct ObliqueCamera {
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity(), proj = Eigen::Matrix4d::Identity();
   double width = 1, height = 1, metres_per_px = 1;
+  GroundPoint right_ground{1, 0};  ///< the camera's right on the ground plane (x, z), unit
   static Eigen::Vector3d gl(const GroundPoint& p, double y) { return {p.x(), y, -p.y()}; }
   void load() const {
     glMatrixMode(GL_PROJECTION);
@@ -258,6 +260,7 @@ ObliqueCamera oblique_camera(const World& w, int W, int H, double title_px) {
       -(fa + n) / (fa - n), -2 * fa * n / (fa - n), 0, 0, -1, 0;
   cam.width = W;
   cam.height = H;
+  cam.right_ground = GroundPoint(s.x(), -s.z()).normalized();
   cam.metres_per_px = (centre - eye).norm() / focal;
   return cam;
 }
@@ -291,8 +294,9 @@ constexpr int kDotSegments = 48;
 constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
 constexpr double kGridSpacingM = 10.0;
 constexpr int kLegendSteps = 100;
-constexpr double kMaxContours = 25;     // contour lines across the height range, at most
-constexpr double kContourLiftM = 0.05;  // contours float this far above the ground (oblique view)
+constexpr double kMaxContours = 25;      // contour lines across the height range, at most
+constexpr double kContourLiftM = 0.05;   // contours float this far above the ground (oblique view)
+constexpr double kDropLineEveryS = 1.0;  // a flying drone's drop lines to the ground, this often
 
 /// Draws one scene into the current GL context: the ground, walls, paths, poses, markers and the
 /// overlay, in the view of `opt`. Ground-plane drawing is in pixels in the top view and
@@ -373,6 +377,39 @@ class SceneDrawer {
     double x0, y0, x1, y1;
     if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv_.segment(x0, y0, x1, y1, width_px * ss_);
   }
+  /// A line whose ends lie at their own heights (the oblique view); as line() in the top view.
+  void line3(const GroundPoint& a, double ya, const GroundPoint& b, double yb, double width_px) const {
+    if (!oblique_) return line(a, b, ya, width_px);
+    const GroundPoint d = b - a;
+    if (d.norm() <= 0) return;
+    const GroundPoint n = GroundPoint(-d.y(), d.x()).normalized() * (width_px * ss_ * cam_.metres_per_px / 2);
+    glBegin(GL_QUADS);
+    vertex(a + n, ya);
+    vertex(b + n, yb);
+    vertex(b - n, yb);
+    vertex(a - n, ya);
+    glEnd();
+  }
+  /// A vertical line from height y0 to y1 at p, facing the camera (oblique view only).
+  void vertical_line(const GroundPoint& p, double y0, double y1, double width_px) const {
+    const GroundPoint n = cam_.right_ground * (width_px * ss_ * cam_.metres_per_px / 2);
+    glBegin(GL_QUADS);
+    vertex(p - n, y0);
+    vertex(p + n, y0);
+    vertex(p + n, y1);
+    vertex(p - n, y1);
+    glEnd();
+  }
+  /// Height at which ground-plane drawing sits: the ground under p in the oblique view of a
+  /// heightfield, plus `lift_m`; just `lift_m` otherwise (flat ground at 0).
+  double on_ground(const GroundPoint& p, double lift_m) const {
+    return oblique_ && w_.has_heightfield ? ground_height_m(w_, p) + lift_m : lift_m;
+  }
+  /// Height of a driven sample: its own in the oblique view of a heightfield, else on the ground.
+  double at_sample(const SnapshotScene::Sample& d, double lift_m) const {
+    return oblique_ && w_.has_heightfield ? d.y_m + lift_m : lift_m;
+  }
+
   void dot(const GroundPoint& p, double y, double r_px) const {
     if (oblique_) {
       const double r = r_px * ss_ * cam_.metres_per_px;
@@ -386,12 +423,17 @@ class SceneDrawer {
     double x, yy;
     if (to_px(p, y, &x, &yy)) cv_.disc(x, yy, r_px * ss_);
   }
-  /// A ground-plane circle (metres), drawn as a polyline so it follows the view.
-  void circle_m(const GroundPoint& c, double r_m, double y, double width_px) const {
+  /// A ground-plane circle (metres), drawn as a polyline so it follows the view; at height y, or
+  /// draped over the ground `y` above it when `on_terrain`.
+  void circle_m(const GroundPoint& c, double r_m, double y, double width_px, bool on_terrain = false) const {
     for (int k = 0; k < kCircleSegments; ++k) {
       const double a0 = 2 * M_PI * k / kCircleSegments, a1 = 2 * M_PI * (k + 1) / kCircleSegments;
-      line(c + r_m * GroundPoint(std::cos(a0), std::sin(a0)), c + r_m * GroundPoint(std::cos(a1), std::sin(a1)), y,
-           width_px);
+      const GroundPoint p = c + r_m * GroundPoint(std::cos(a0), std::sin(a0));
+      const GroundPoint q = c + r_m * GroundPoint(std::cos(a1), std::sin(a1));
+      if (on_terrain)
+        line3(p, on_ground(p, y), q, on_ground(q, y), width_px);
+      else
+        line(p, q, y, width_px);
     }
   }
 
@@ -412,7 +454,20 @@ class SceneDrawer {
         colour({kGround.r * (0.9 + 0.2 * hn), kGround.g * (0.95 + 0.05 * hn), kGround.b * (0.9 + 0.1 * hn)},
                std::clamp(lit, 0.6, 1.1));
         const GroundPoint a(g_.x_low_m + ix * dx, g_.z_low_m + iz * dz);
-        quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
+        if (oblique_ && w_.has_heightfield) {
+          // The cell's two triangles at their samples' heights, split as Bullet's.
+          const GroundPoint b = a + GroundPoint(0, dz), c = a + GroundPoint(dx, 0), d = a + GroundPoint(dx, dz);
+          glBegin(GL_TRIANGLES);
+          vertex(a, h(ix, iz));
+          vertex(b, h(ix, iz + 1));
+          vertex(c, h(ix + 1, iz));
+          vertex(c, h(ix + 1, iz));
+          vertex(b, h(ix, iz + 1));
+          vertex(d, h(ix + 1, iz + 1));
+          glEnd();
+        } else {
+          quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
+        }
       }
     if (oblique_ && w_.has_heightfield) return;  // a flat grid would cut through the hills
     colour(kGridLine);
@@ -502,15 +557,35 @@ class SceneDrawer {
   /// Goal tolerance circle, planned path, and the driven trajectory coloured by speed.
   void draw_paths() const {
     colour(kGoal);
-    circle_m(w_.goal_ground(), scene_.goal_radius_m, kLineLiftM, 3.0);
+    circle_m(w_.goal_ground(), scene_.goal_radius_m, kLineLiftM, 3.0, true);
     colour(kPlan);
-    for (std::size_t k = 1; k < scene_.planned_path.size(); ++k)
-      line(scene_.planned_path[k - 1], scene_.planned_path[k], kLineLiftM, 2.0);
-    for (std::size_t k = 1; k < scene_.driven.size(); ++k) {
+    const auto& plan = scene_.planned_path;
+    for (std::size_t k = 1; k < plan.size(); ++k)
+      line3(plan[k - 1], on_ground(plan[k - 1], kLineLiftM), plan[k], on_ground(plan[k], kLineLiftM), 2.0);
+    if (oblique_ && w_.has_heightfield && scene_.vehicle == VehicleKind::kDrone) draw_flight_shadow();
+    const auto& driven = scene_.driven;
+    for (std::size_t k = 1; k < driven.size(); ++k) {
       double rgb[3];
-      speed_colour(scene_.driven[k].speed_mps, vmax_, rgb);
+      speed_colour(driven[k].speed_mps, vmax_, rgb);
       glColor3d(rgb[0], rgb[1], rgb[2]);
-      line(scene_.driven[k - 1].p_m, scene_.driven[k].p_m, kLineLiftM + 0.05, 5.0);
+      line3(driven[k - 1].p_m, at_sample(driven[k - 1], kLineLiftM + 0.05), driven[k].p_m,
+            at_sample(driven[k], kLineLiftM + 0.05), 5.0);
+    }
+  }
+
+  /// A flying drone over a heightfield: its track on the ground as a shadow, and a drop line
+  /// from it to the ground every kDropLineEveryS.
+  void draw_flight_shadow() const {
+    const auto& driven = scene_.driven;
+    colour(kShadow);
+    for (std::size_t k = 1; k < driven.size(); ++k)
+      line3(driven[k - 1].p_m, on_ground(driven[k - 1].p_m, kLineLiftM), driven[k].p_m,
+            on_ground(driven[k].p_m, kLineLiftM), 3.0);
+    double next = 0;
+    for (const auto& d : driven) {
+      if (d.t_s + 1e-9 < next) continue;
+      next = d.t_s + kDropLineEveryS;
+      vertical_line(d.p_m, on_ground(d.p_m, 0.0), d.y_m, 1.5);
     }
   }
 
@@ -526,19 +601,21 @@ class SceneDrawer {
         const GroundPoint l = scene_.car_half_width_m * GroundPoint(-std::sin(d.heading_rad), std::cos(d.heading_rad));
         const GroundPoint c = d.p_m;  // body origin, the box's centre on the ground
         const GroundPoint q[4] = {c + f + l, c + f - l, c - f - l, c - f + l};
-        for (int k = 0; k < 4; ++k) line(q[k], q[(k + 1) % 4], kLineLiftM + 0.1, 2.0);
-        line(c, c + f, kLineLiftM + 0.1, 2.0);  // heading tick
+        for (int k = 0; k < 4; ++k)
+          line3(q[k], on_ground(q[k], kLineLiftM + 0.1), q[(k + 1) % 4], on_ground(q[(k + 1) % 4], kLineLiftM + 0.1),
+                2.0);
+        line3(c, on_ground(c, kLineLiftM + 0.1), c + f, on_ground(c + f, kLineLiftM + 0.1), 2.0);  // heading tick
       } else {
-        circle_m(d.p_m, scene_.vehicle_radius_m, kLineLiftM + 0.1, 2.0);
+        circle_m(d.p_m, scene_.vehicle_radius_m, at_sample(d, kLineLiftM + 0.1), 2.0);
       }
     }
   }
 
   void draw_markers() const {
     colour(kGoal);
-    dot(w_.goal_ground(), kLineLiftM + 0.2, 7.0);
+    dot(w_.goal_ground(), on_ground(w_.goal_ground(), kLineLiftM + 0.2), 7.0);
     colour(kStart);
-    dot(w_.start_ground(), kLineLiftM + 0.2, 8.0);
+    dot(w_.start_ground(), on_ground(w_.start_ground(), kLineLiftM + 0.2), 8.0);
   }
 
   /// Crosses, in pixels on top of everything.
@@ -546,7 +623,7 @@ class SceneDrawer {
     colour(kCollision);
     for (const GroundPoint& c : scene_.collisions_m) {
       double x, y;
-      if (!to_px(c, kLineLiftM + 0.2, &x, &y)) continue;
+      if (!to_px(c, on_ground(c, kLineLiftM + 0.2), &x, &y)) continue;
       const double r = 9 * ss_;
       cv_.segment(x - r, y - r, x + r, y + r, 3 * ss_);
       cv_.segment(x - r, y + r, x + r, y - r, 3 * ss_);
