@@ -212,7 +212,8 @@ TEST(HillCar, AGoalRingedByCliffsIsRefusedBeforePlanning) {
 
 TEST(HillCar, ACarOnItsRoofIsOutOfTheRace) {
   // Released across a grade-2 side slope (63 degrees), it tips over.
-  Simulation sim(side_slope_world("side", 2.0), *make_car_vehicle());
+  const World w = side_slope_world("side", 2.0);
+  Simulation sim(w, *make_car_vehicle());
   while (!sim.done()) sim.step(CarCommand{});
   const RaceResult r = sim.result();
   EXPECT_EQ(r.retired, "rolled over");

@@ -134,9 +134,8 @@ bool HybridAStar::pose_free(const Pose2& p) const {
   const GroundPoint centre = centre_of(p);
   if (impl_->world.has_heightfield) {
     // The ground under both axles and the centre within the car's grade limit.
-    const GroundPoint front =
-        centre + (centre - GroundPoint(p.x_m, p.z_m)) * (car_.wheelbase_m / car_.rear_axle_to_centre_m - 1);
-    for (const GroundPoint& q : {GroundPoint(p.x_m, p.z_m), centre, front})
+    const GroundPoint rear(p.x_m, p.z_m), ahead(std::cos(p.heading_rad), std::sin(p.heading_rad));
+    for (const GroundPoint& q : {rear, centre, GroundPoint(rear + car_.wheelbase_m * ahead)})
       if (impl_->grades.grade(q) > car_.max_grade) return false;
   }
   return impl_->footprint.rectangle_free(centre, p.heading_rad, car_.length_m / 2, car_.width_m / 2);
