@@ -11,6 +11,7 @@ endif()
 
 option(VEHSIM_BUILD_TESTS "Build the test suite" ON)
 option(VEHSIM_BUILD_BENCH "Build the benchmarks" ON)
+option(VEHSIM_BUILD_PYTHON "Build the Python package (pybind11)" ON)
 # Shared libraries, so that plugins and the vehsim binary share one copy of every library (and
 # one racer registry).
 option(BUILD_SHARED_LIBS "Build vehsim's libraries as shared libraries" ON)
@@ -90,4 +91,7 @@ endif()
 if(VEHSIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(VEHSIM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

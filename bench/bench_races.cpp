@@ -18,14 +18,14 @@ using namespace vehsim;
 
 namespace {
 
-const char* const kTerrains[] = {"A", "B", "C", "D", "E"};
+// The course's five terrains, then a heightfield world.
+const char* const kTerrains[] = {"terrainA", "terrainB", "terrainC", "terrainD", "terrainE", "../heightfield/wm_hills"};
 
 const World& terrain(int index) {
   static std::map<int, World> cache;
   auto it = cache.find(index);
   if (it == cache.end())
-    it = cache.emplace(index, load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + kTerrains[index] + ".json"))
-             .first;
+    it = cache.emplace(index, load_world(std::string(VEHSIM_WORLDS_DIR) + "/" + kTerrains[index] + ".json")).first;
   return it->second;
 }
 
@@ -167,7 +167,13 @@ BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarPlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Snapshot)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Snapshot)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({5, 0})
+    ->Args({5, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

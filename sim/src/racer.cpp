@@ -66,20 +66,29 @@ void Racer::check(const World& w) const {
                    v.max_grade());
 }
 
-RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
-  const std::unique_ptr<Controller> ctrl = racer.controller(w, plan);
-  RaceResult r = drive(w, racer.vehicle(), *ctrl, &plan, opt.simulation());
+void attach_plan(RaceResult& r, const Racer& racer, const RacePlan& plan, std::uint64_t seed) {
   r.racer = racer.name();
-  r.seed = opt.seed;
+  r.seed = seed;
   r.planning_time_s = plan.planning_time_s;
   r.planned_path = plan.path;
   r.path_length_m = plan.path_length_m;
   r.racing_line = plan.racing_line;
   r.trajectory = plan.trajectory;
+}
+
+RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, Controller& controller,
+                     const RaceOptions& opt) {
+  RaceResult r = drive(w, racer.vehicle(), controller, &plan, opt.simulation());
+  attach_plan(r, racer, plan, opt.seed);
   return r;
 }
 
-RaceResult run_race(const World& w, const Racer& racer, const RaceOptions& opt) {
+RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
+  const std::unique_ptr<Controller> ctrl = racer.controller(w, plan);
+  return race_plan(w, racer, plan, *ctrl, opt);
+}
+
+std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {
   racer.check(w);
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<RacePlan> plan = racer.plan(w, opt);
@@ -90,6 +99,11 @@ RaceResult run_race(const World& w, const Racer& racer, const RaceOptions& opt) 
     throw InputError(w.source_path, plan->status == PlannerStatus::kInvalidStart ? w.start_field : w.goal_field,
                      racer.name() + " planner failed: " + why);
   }
+  return plan;
+}
+
+RaceResult run_race(const World& w, const Racer& racer, const RaceOptions& opt) {
+  const std::unique_ptr<RacePlan> plan = make_race_plan(w, racer, opt);
   return race_plan(w, racer, *plan, opt);
 }
 

@@ -70,7 +70,15 @@ class RacerRegistry {
 
 /// Checks, plans (timed) and races. @throws InputError when the race cannot be run.
 RaceResult run_race(const World& world, const Racer& racer, const RaceOptions& options);
-/// Races a plan made by `racer`, from the release to the finish or the give-up time.
+/// Checks and plans, the planning timed into plan->planning_time_s.
+/// @throws InputError when the race cannot be run or the plan's status is not kExactSolution.
+std::unique_ptr<RacePlan> make_race_plan(const World& world, const Racer& racer, const RaceOptions& options);
+/// Races a plan made by `racer`, from the release to the finish or the give-up time, with the
+/// racer's controller or with `controller` (which must take the racer's vehicle's commands).
 RaceResult race_plan(const World& world, const Racer& racer, const RacePlan& plan, const RaceOptions& options);
+RaceResult race_plan(const World& world, const Racer& racer, const RacePlan& plan, Controller& controller,
+                     const RaceOptions& options);
+/// Fills a result's racer, seed and plan fields (planning time, path, racing line, trajectory).
+void attach_plan(RaceResult& result, const Racer& racer, const RacePlan& plan, std::uint64_t seed);
 
 }  // namespace vehsim

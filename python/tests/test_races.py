@@ -1,0 +1,104 @@
+"""vehsim.race and vehsim.World from Python: the command line's numbers, its errors, plots."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import vehsim
+import vehsim.plot
+
+
+def cli(*args):
+    out = subprocess.run([os.environ["VEHSIM_BIN"], *args], capture_output=True, text=True)
+    return out.returncode, out.stdout, out.stderr
+
+
+def test_import_lists_the_built_in_racers():
+    names = [r[0] for r in vehsim.racers()]
+    assert "drone" in names and "car" in names
+
+
+@pytest.mark.parametrize("vehicle,seed", [("drone", 1), ("drone", 3), ("car", 1)])
+def test_race_equals_the_command_line(terrain, source_dir, vehicle, seed):
+    world = terrain("C")
+    r = vehsim.race(world, vehicle=vehicle, seed=seed)
+    code, out, err = cli("run", "--world", str(source_dir / "worlds/dd2438/terrainC.json"), "--vehicle", vehicle,
+                         "--seed", str(seed), "--json")
+    assert code == 0, err
+    summary = json.loads(out)
+    assert r.trajectory_hash == summary["trajectory_hash"]
+    for key, value in summary.items():
+        if key != "planning_time_s":
+            assert r.summary[key] == value, key
+            assert getattr(r, key) == value
+    assert r.finished and r.collisions == 0
+
+
+def test_trajectory_columns_are_those_of_the_csv(terrain, tmp_path):
+    r = vehsim.race(terrain("C"))
+    r.write(tmp_path)
+    rows = np.loadtxt(tmp_path / "trajectory.csv", delimiter=",", skiprows=1)
+    header = (tmp_path / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert list(r.trajectory) == header
+    for c, name in enumerate(header):
+        assert np.allclose(r.trajectory[name], rows[:, c], rtol=0, atol=1e-12 if name != "t" else 5e-3), name
+    assert r.trajectory["t"].shape == (r.steps + 1,)
+    assert r.plan["path"].shape[1] == 2
+    assert r.plan["trajectory"].shape[1] == len(r.plan["trajectory_columns"])
+
+
+def test_bad_inputs_raise_value_error_with_the_cli_line(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"x_low": 0, "x_high": 10, "x_N": 1, "z_low": 0, "z_high": 10, "z_N": 1, '
+                   '"traversability": [[0, 0]], "start_pos": {"x": 1, "y": 0, "z": 1}, '
+                   '"goal_pos": {"x": 9, "y": 0, "z": 9}}')
+    with pytest.raises(ValueError) as e:
+        vehsim.World.load(str(bad))
+    code, _, err = cli("run", "--world", str(bad))
+    assert code == 2
+    assert str(e.value) in err
+    assert "traversability[0]" in str(e.value)
+    with pytest.raises(vehsim.InputError):
+        vehsim.World.load(str(tmp_path / "missing.json"))
+
+
+
+def test_unknown_racer_is_a_value_error(terrain):
+    with pytest.raises(ValueError, match="unknown racer 'nobody'"):
+        vehsim.race(terrain("C"), racer="nobody")
+
+
+def test_movingai_maps_take_cell_size_start_goal_and_tolerance(source_dir, tmp_path):
+    m = tmp_path / "open.map"
+    m.write_text("type octile\nheight 8\nwidth 8\nmap\n" + "\n".join(["." * 8] * 8) + "\n")
+    w = vehsim.World.load(str(m), cell_size=10, start=(15, 15), goal=(65, 65), goal_tolerance=4)
+    assert w.bounds_m == (0.0, 80.0, 0.0, 80.0)
+    assert w.goal_tolerance_m == 4
+    r = vehsim.race(w)
+    assert r.finished and r.collisions == 0
+
+
+def test_a_python_controller_races_the_plan(terrain):
+    world = terrain("C")
+
+    def hold_still(obs):
+        return [0.0, 0.0]
+
+    r = vehsim.race(world, controller=hold_still)
+    assert r.racer == "python:drone"
+    assert not r.finished and r.race_time_s == 150.0
+
+
+def test_plots_and_snapshot_write_pngs(terrain, tmp_path):
+    world = terrain("C")
+    r = vehsim.race(world)
+    vehsim.plot.speed(r, tmp_path / "speed.png")
+    vehsim.plot.trajectory(r, world, tmp_path / "map.png")
+    r.snapshot(tmp_path / "snap.png", view="oblique", size=(400, 300))
+    for name in ("speed.png", "map.png", "snap.png"):
+        data = (tmp_path / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000, name
+    with pytest.raises(ValueError):
+        r.snapshot(tmp_path / "x.png", view="sideways")
