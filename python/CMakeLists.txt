@@ -38,6 +38,19 @@ if(VEHSIM_BUILD_TESTS)
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
     list(APPEND _env "LD_PRELOAD=${_asan}:${_stdcxx}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
+  if(VEHSIM_TEST_EXAMPLES)
+    # The installed package, as Debian's Python finds it under a prefix (see tests/: examples.install).
+    set(_prefix ${CMAKE_BINARY_DIR}/install-tree)
+    set(_installed_env ${_env})
+    list(FILTER _installed_env EXCLUDE REGEX "^PYTHONPATH=")
+    list(APPEND _installed_env "PYTHONPATH=${_prefix}/${VEHSIM_PYTHON_INSTALL_DIR}")
+    add_test(NAME python.installed WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+             COMMAND ${Python3_EXECUTABLE} -c
+                     "import vehsim; r = vehsim.race('${PROJECT_SOURCE_DIR}/worlds/dd2438/terrainC.json'); print(vehsim.__file__, r.finished, r.collisions)")
+    set_tests_properties(python.installed PROPERTIES ENVIRONMENT "${_installed_env}" LABELS python
+                                                     FIXTURES_REQUIRED examples_installed
+                                                     PASS_REGULAR_EXPRESSION "install-tree/.*/vehsim/__init__.py True 0")
+  endif()
   file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t ${_tests})
     get_filename_component(_name ${t} NAME_WE)

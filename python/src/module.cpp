@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -228,8 +229,7 @@ class EnvCore {
     const double reward = (now - last_progress_) - kCollisionPenalty * (o.collisions - last_collisions_);
     last_progress_ = now;
     last_collisions_ = o.collisions;
-    const RaceResult partial_flags = flags();
-    const bool terminated = partial_flags.finished || !partial_flags.retired.empty();
+    const bool terminated = sim_->finished() || !sim_->retired().empty();
     const bool truncated = sim_->done() && !terminated;
     return py::make_tuple(observation_dict(o, kind()), reward, terminated, truncated, info_dict());
   }
@@ -244,19 +244,11 @@ class EnvCore {
 
  private:
   static GroundPoint ground(const Observation& o) { return {o.position_m.x(), o.position_m.z()}; }
-  RaceResult flags() const {
-    RaceResult r;
-    const RaceResult now = sim_->result();
-    r.finished = now.finished;
-    r.retired = now.retired;
-    return r;
-  }
   py::dict info_dict() const {
-    const RaceResult now = flags();
     py::dict d;
     d["collisions"] = sim_->observation().collisions;
-    d["finished"] = now.finished;
-    d["retired"] = now.retired;
+    d["finished"] = sim_->finished();
+    d["retired"] = sim_->retired();
     d["progress_m"] = last_progress_;
     return d;
   }
@@ -356,6 +348,22 @@ PYBIND11_MODULE(_vehsim, m) {
     return out;
   });
   m.def("load_plugin", [](const std::string& path) { load_plugin(path, RacerRegistry::global()); });
+
+  // For benchmarks: n physics steps of one action in C++ alone, the baseline of Env.step's cost.
+  m.def("_cpp_step_loop", [](const WorldPtr& w, const std::string& vehicle,
+                             const py::array_t<double, py::array::forcecast>& action, long n) {
+    const Racer& racer = racer_named(vehicle, std::nullopt);
+    const Command c = command_from(racer.vehicle().kind(),
+                                   racer.vehicle().kind() == VehicleKind::kDrone && w->has_heightfield, action);
+    py::gil_scoped_release nogil;
+    const auto t0 = std::chrono::steady_clock::now();
+    long done = 0;
+    while (done < n) {
+      Simulation sim(*w, racer.vehicle());
+      while (!sim.done() && done < n) sim.step(c), ++done;
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
 
   py::class_<EnvCore>(m, "EnvCore")
       .def(py::init<WorldPtr, const std::string&, std::uint64_t, const std::optional<std::string>&, bool>(),

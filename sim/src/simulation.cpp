@@ -168,6 +168,8 @@ const Observation& Simulation::step(const Command& command) {
   return impl_->obs;
 }
 bool Simulation::done() const { return impl_->done; }
+bool Simulation::finished() const { return impl_->result.finished; }
+const std::string& Simulation::retired() const { return impl_->result.retired; }
 RaceResult Simulation::result() const { return impl_->finish(impl_->result); }
 RaceResult Simulation::take_result() {
   impl_->done = true;

@@ -77,8 +77,12 @@ class Simulation {
   /// Holds `command` for one physics step, then records and tests for the goal and the give-up.
   /// @throws std::logic_error when done(); std::invalid_argument for another vehicle's command.
   const Observation& step(const Command& command);
-  /// Finished, given up, or stopped at a collision.
+  /// Finished, given up, retired, or stopped at a collision.
   bool done() const;
+  /// The goal rule has been met.
+  bool finished() const;
+  /// Why the vehicle left the race early (RaceResult::retired), else empty.
+  const std::string& retired() const;
   /// The result so far (hash included); the whole race once done().
   RaceResult result() const;
   /// As result(), moving the recorded steps out; the simulation is done afterwards.
