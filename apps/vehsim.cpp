@@ -1,8 +1,8 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
-#include "regression.hpp"
 #include "vehsim/render/race_snapshot.hpp"
+#include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"

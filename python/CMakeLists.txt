@@ -18,7 +18,7 @@ file(RELATIVE_PATH _to_libs ${CMAKE_INSTALL_PREFIX}/${VEHSIM_PYTHON_INSTALL_DIR}
 set_target_properties(vehsim_python PROPERTIES OUTPUT_NAME _vehsim CXX_VISIBILITY_PRESET hidden
                                                LIBRARY_OUTPUT_DIRECTORY ${VEHSIM_PYTHON_BUILD_DIR}/vehsim
                                                INSTALL_RPATH "$ORIGIN/${_to_libs}")
-set(VEHSIM_PYTHON_SOURCES vehsim/__init__.py vehsim/plot.py)
+set(VEHSIM_PYTHON_SOURCES vehsim/__init__.py vehsim/plot.py vehsim/regression.py)
 foreach(f ${VEHSIM_PYTHON_SOURCES})
   configure_file(${f} ${VEHSIM_PYTHON_BUILD_DIR}/${f} COPYONLY)
 endforeach()

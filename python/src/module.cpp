@@ -1,6 +1,7 @@
 // The vehsim Python extension: worlds, races, a step-by-step environment and snapshots, over the
 // C++ core. Physics steps and whole races run with the GIL released.
 #include "vehsim/render/race_snapshot.hpp"
+#include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -348,6 +349,36 @@ PYBIND11_MODULE(_vehsim, m) {
     return out;
   });
   m.def("load_plugin", [](const std::string& path) { load_plugin(path, RacerRegistry::global()); });
+
+  // Lap-time baselines (vehsim.regression).
+  m.def("read_baseline", [](const std::string& path) {
+    const Baseline b = read_baseline(path);
+    py::list runs;
+    for (const BaselineRun& r : b.runs) {
+      py::dict d;
+      d["world"] = r.world, d["racer"] = r.racer, d["vehicle"] = r.vehicle, d["seed"] = r.seed;
+      d["finished"] = r.finished, d["race_time_s"] = r.race_time_s, d["collisions"] = r.collisions;
+      d["path_length_m"] = r.path_length_m, d["trajectory_hash"] = r.trajectory_hash;
+      runs.append(d);
+    }
+    return py::make_tuple(b.tolerance, runs);
+  });
+  m.def("write_baseline", [](const std::string& path, const std::vector<RaceResult>& results,
+                             const std::optional<std::string>& racer, double tolerance) {
+    Baseline b;
+    b.tolerance = tolerance;
+    for (const RaceResult& r : results) {
+      b.runs.push_back(baseline_run(r));
+      if (racer) b.runs.back().racer = *racer;
+    }
+    write_baseline(b, path);
+  });
+  m.def("compare_run", [](const std::string& path, std::size_t index, const RaceResult& now, double tolerance) {
+    const Baseline b = read_baseline(path);
+    if (index >= b.runs.size()) throw py::index_error("no such baseline run");
+    const Comparison c = compare_run(b.runs[index], baseline_run(now), tolerance);
+    return py::make_tuple(c.regression, c.verdict);
+  });
 
   // For benchmarks: n physics steps of one action in C++ alone, the baseline of Env.step's cost.
   m.def("_cpp_step_loop", [](const WorldPtr& w, const std::string& vehicle,

@@ -102,3 +102,40 @@ def test_plots_and_snapshot_write_pngs(terrain, tmp_path):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000, name
     with pytest.raises(ValueError):
         r.snapshot(tmp_path / "x.png", view="sideways")
+
+
+def test_a_python_controller_has_lap_time_baselines(terrain, source_dir, tmp_path):
+    import vehsim.regression as reg
+
+    def tracker(gain):
+        """A PD controller on the planner's timed trajectory, flown at `gain` of its speed."""
+
+        def race(world, seed):
+            _, info = vehsim.Env(world, seed=seed).reset()  # the plan race() will make again
+            plan = info["plan"]
+            cols = {n: plan["trajectory"][:, k] for k, n in enumerate(plan["trajectory_columns"])}
+
+            def controller(obs):
+                t = obs["time_s"] * gain
+                p, v = obs["position_m"], obs["velocity_mps"]
+                ref = lambda name: np.interp(t, cols["t"], cols[name])
+                return [gain ** 2 * ref(acc) + 16 * (ref(pos) - p[i]) + 8 * (gain * ref(vel) - v[i])
+                        for pos, vel, acc, i in (("x", "vx", "ax", 0), ("z", "vz", "az", 2))]
+
+            return vehsim.race(world, seed=seed, controller=controller)
+
+        return race
+
+    base = tmp_path / "mine.json"
+    first = tracker(0.9)(terrain("C"), 1)
+    assert first.finished and first.collisions == 0
+    reg.write(base, [first], racer="mine")
+    saved = json.loads(base.read_text())
+    assert saved["runs"][0]["racer"] == "mine" and saved["runs"][0]["race_time_s"] == first.race_time_s
+    worlds = [source_dir / "worlds" / "dd2438"]
+    rows, regressions = reg.check(base, tracker(0.9), racer="mine", worlds=worlds)
+    assert regressions == 0 and rows[0]["verdict"] == "ok"
+    rows, regressions = reg.check(base, tracker(0.7), racer="mine", worlds=worlds)
+    assert regressions == 1 and rows[0]["verdict"] == "SLOWER"
+    with pytest.raises(ValueError, match="no baseline run of racer 'other'"):
+        reg.check(base, tracker(0.9), racer="other", worlds=worlds)

@@ -1,4 +1,4 @@
-#include "regression.hpp"
+#include "vehsim/sim/baseline.hpp"
 
 #include <nlohmann/json.hpp>
 

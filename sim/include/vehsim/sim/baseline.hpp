@@ -1,4 +1,6 @@
-// Lap-time baselines: what `vehsim race --write-baseline` records and `--check` compares.
+// Lap-time baselines: what `vehsim race --write-baseline` (and vehsim.regression in Python)
+// records and `--check` compares. The file is JSON: {"tolerance": 0.01, "runs": [{world, racer,
+// vehicle, seed, finished, race_time_s, collisions, path_length_m, trajectory_hash}, ...]}.
 #pragma once
 
 #include "vehsim/sim/simulation.hpp"
