@@ -137,6 +137,48 @@ constexpr Rgb kShadow{0.35, 0.38, 0.33};  // a flying drone's track on the groun
 
 void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
 
+/// The ground's colour at `height_share` of the height range (0 lowest, 1 highest) lit by
+/// `lit` (1 for level ground; clamped to 0.6-1.1).
+Rgb ground_colour(double height_share, double lit) {
+  const double shade = std::clamp(lit, 0.6, 1.1);
+  return {kGround.r * (0.9 + 0.2 * height_share) * shade, kGround.g * (0.95 + 0.05 * height_share) * shade,
+          kGround.b * (0.9 + 0.1 * height_share) * shade};
+}
+
+/// Coloured triangles gathered and drawn at once through client vertex arrays: immediate mode
+/// costs a call per vertex, too slow for the half million triangles of a large heightfield.
+class TriangleBatch {
+ public:
+  void colour(const Rgb& c, double shade = 1.0) {
+    rgb_now_[0] = static_cast<float>(c.r * shade);
+    rgb_now_[1] = static_cast<float>(c.g * shade);
+    rgb_now_[2] = static_cast<float>(c.b * shade);
+  }
+  /// A triangle in the current drawing space's coordinates.
+  void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    for (const Eigen::Vector3d* v : {&a, &b, &c}) {
+      for (int k = 0; k < 3; ++k) xyz_.push_back(static_cast<float>((*v)[k]));
+      rgb_.insert(rgb_.end(), rgb_now_, rgb_now_ + 3);
+    }
+  }
+  void draw() {
+    if (xyz_.empty()) return;
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, xyz_.data());
+    glColorPointer(3, GL_FLOAT, 0, rgb_.data());
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(xyz_.size() / 3));
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    xyz_.clear();
+    rgb_.clear();
+  }
+
+ private:
+  std::vector<float> xyz_, rgb_;
+  float rgb_now_[3] = {0, 0, 0};
+};
+
 /// Drawing in pixel coordinates of the (supersampled) frame: x right, y down.
 class Canvas {
  public:
@@ -294,9 +336,11 @@ constexpr int kDotSegments = 48;
 constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
 constexpr double kGridSpacingM = 10.0;
 constexpr int kLegendSteps = 100;
-constexpr double kMaxContours = 25;      // contour lines across the height range, at most
-constexpr double kContourLiftM = 0.05;   // contours float this far above the ground (oblique view)
-constexpr double kDropLineEveryS = 1.0;  // a flying drone's drop lines to the ground, this often
+constexpr double kMaxContours = 25;     // contour lines across the height range, at most
+constexpr double kContourLiftM = 0.05;  // contours float this far above the ground (oblique view)
+constexpr double kDropLineEveryS = 1.0;
+constexpr int kMaxReliefCells =
+    160;  // per side of the oblique view's ground mesh  // a flying drone's drop lines to the ground, this often
 
 /// Draws one scene into the current GL context: the ground, walls, paths, poses, markers and the
 /// overlay, in the view of `opt`. Ground-plane drawing is in pixels in the top view and
@@ -328,6 +372,7 @@ class SceneDrawer {
       glDepthFunc(GL_LEQUAL);
     }
     draw_ground();
+    draw_grid();
     if (!w_.ground.flat()) draw_contours();
     draw_walls();
     draw_paths();
@@ -377,6 +422,34 @@ class SceneDrawer {
     double x0, y0, x1, y1;
     if (to_px(a, y, &x0, &y0) && to_px(b, y, &x1, &y1)) cv_.segment(x0, y0, x1, y1, width_px * ss_);
   }
+  /// Drawing-space coordinates of a ground point at height y: the world in the oblique view,
+  /// frame pixels in the top view.
+  Eigen::Vector3d space(const GroundPoint& p, double y) const {
+    if (oblique_) return ObliqueCamera::gl(p, y);
+    double x = 0, yy = 0;
+    to_px(p, y, &x, &yy);
+    return {x, yy, 0};
+  }
+  /// A line of `width_px` between two ground points at their heights, into `batch`.
+  void batch_segment(TriangleBatch& batch, const GroundPoint& a, double ya, const GroundPoint& b, double yb,
+                     double width_px) const {
+    const GroundPoint d = b - a;
+    if (d.norm() <= 0) return;
+    if (oblique_) {
+      const GroundPoint n = GroundPoint(-d.y(), d.x()).normalized() * (width_px * ss_ * cam_.metres_per_px / 2);
+      const Eigen::Vector3d p0 = space(a + n, ya), p1 = space(b + n, yb), p2 = space(b - n, yb), p3 = space(a - n, ya);
+      batch.add(p0, p1, p2);
+      batch.add(p0, p2, p3);
+      return;
+    }
+    const Eigen::Vector3d pa = space(a, ya), pb = space(b, yb);
+    const Eigen::Vector2d t = (pb - pa).head<2>();
+    const Eigen::Vector2d n2 = Eigen::Vector2d(-t.y(), t.x()).normalized() * (width_px * ss_ / 2);
+    const Eigen::Vector3d n(n2.x(), n2.y(), 0);
+    batch.add(pa + n, pb + n, pb - n);
+    batch.add(pa + n, pb - n, pa - n);
+  }
+
   /// A line whose ends lie at their own heights (the oblique view); as line() in the top view.
   void line3(const GroundPoint& a, double ya, const GroundPoint& b, double yb, double width_px) const {
     if (!oblique_) return line(a, b, ya, width_px);
@@ -438,37 +511,104 @@ class SceneDrawer {
   }
 
   /// The heightfield's cells, shaded by height and slope, and a light grid every 10 m.
+  /// The ground: each heightfield cell's colour (by height, slope and light) as one texel of a
+  /// texture, laid over the map rectangle in the top view and over the relief in the oblique
+  /// view, whose mesh takes every stride-th sample so that it has at most kMaxReliefCells per
+  /// side (llvmpipe sets up each triangle, half a million would take half a second).
   void draw_ground() const {
     const HeightField& hf = w_.ground;
-    const double dx = (g_.x_high_m - g_.x_low_m) / std::max(1, hf.x_nodes - 1);
-    const double dz = (g_.z_high_m - g_.z_low_m) / std::max(1, hf.z_nodes - 1);
+    const int cx = std::max(1, hf.x_nodes - 1), cz = std::max(1, hf.z_nodes - 1);
+    if (hf.flat()) {  // one colour: no texture to sample
+      colour(ground_colour(0.0, 1.0));
+      draw_ground_mesh(std::max(cx, cz));
+      return;
+    }
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    const int tex_stride = std::max(1, (std::max(cx, cz) + max_size - 1) / std::max(1, max_size));
+    const std::vector<std::uint8_t> texels = ground_texels(tex_stride);
+    GLuint tex = 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, (cx + tex_stride - 1) / tex_stride, (cz + tex_stride - 1) / tex_stride, 0,
+                 GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+    glEnable(GL_TEXTURE_2D);
+    draw_ground_mesh(oblique_ && w_.has_heightfield
+                         ? std::max(1, (std::max(cx, cz) + kMaxReliefCells - 1) / kMaxReliefCells)
+                         : std::max(cx, cz));
+    glDisable(GL_TEXTURE_2D);
+    glDeleteTextures(1, &tex);
+  }
+
+  /// RGB per cell (every `stride`-th along each axis), rows along z.
+  std::vector<std::uint8_t> ground_texels(int stride) const {
+    const HeightField& hf = w_.ground;
+    const int cx = std::max(1, hf.x_nodes - 1), cz = std::max(1, hf.z_nodes - 1);
+    const double dx = (g_.x_high_m - g_.x_low_m) / cx, dz = (g_.z_high_m - g_.z_low_m) / cz;
     const double hmin = hf.min_height_m(), hmax = hf.max_height_m();
-    for (int ix = 0; ix + 1 < hf.x_nodes; ++ix)
-      for (int iz = 0; iz + 1 < hf.z_nodes; ++iz) {
-        auto h = [&](int a, int b) { return hf.height_m[static_cast<std::size_t>(a) * hf.z_nodes + b]; };
+    auto h = [&](int a, int b) {
+      return hf
+          .height_m[static_cast<std::size_t>(std::min(a, hf.x_nodes - 1)) * hf.z_nodes + std::min(b, hf.z_nodes - 1)];
+    };
+    std::vector<std::uint8_t> out;
+    for (int iz = 0; iz < cz; iz += stride)
+      for (int ix = 0; ix < cx; ix += stride) {
         const double mean = 0.25 * (h(ix, iz) + h(ix + 1, iz) + h(ix, iz + 1) + h(ix + 1, iz + 1));
         const double sx = (h(ix + 1, iz) - h(ix, iz)) / dx, sz = (h(ix, iz + 1) - h(ix, iz)) / dz;
         const double lit =
             1.0 / std::sqrt(1 + sx * sx + sz * sz) * (1 - 0.3 * (sx + sz) / std::sqrt(2.0 + sx * sx + sz * sz));
         const double hn = hmax > hmin ? (mean - hmin) / (hmax - hmin) : 0.0;
-        colour({kGround.r * (0.9 + 0.2 * hn), kGround.g * (0.95 + 0.05 * hn), kGround.b * (0.9 + 0.1 * hn)},
-               std::clamp(lit, 0.6, 1.1));
-        const GroundPoint a(g_.x_low_m + ix * dx, g_.z_low_m + iz * dz);
-        if (oblique_ && w_.has_heightfield) {
-          // The cell's two triangles at their samples' heights, split as Bullet's.
-          const GroundPoint b = a + GroundPoint(0, dz), c = a + GroundPoint(dx, 0), d = a + GroundPoint(dx, dz);
-          glBegin(GL_TRIANGLES);
-          vertex(a, h(ix, iz));
-          vertex(b, h(ix, iz + 1));
-          vertex(c, h(ix + 1, iz));
-          vertex(c, h(ix + 1, iz));
-          vertex(b, h(ix, iz + 1));
-          vertex(d, h(ix + 1, iz + 1));
-          glEnd();
-        } else {
-          quad(a, a + GroundPoint(dx, 0), a + GroundPoint(dx, dz), a + GroundPoint(0, dz), mean);
-        }
+        const Rgb c = ground_colour(hn, lit);
+        for (double v : {c.r, c.g, c.b})
+          out.push_back(static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)));
       }
+    return out;
+  }
+
+  /// The textured ground as a mesh over every `stride`-th sample (a single quad when the stride
+  /// spans the map: the top view and flat ground).
+  void draw_ground_mesh(int stride) const {
+    const HeightField& hf = w_.ground;
+    const int nx = std::max(2, hf.x_nodes), nz = std::max(2, hf.z_nodes);
+    std::vector<int> is, js;
+    for (int i = 0; i < nx - 1; i += stride) is.push_back(i);
+    for (int j = 0; j < nz - 1; j += stride) js.push_back(j);
+    is.push_back(nx - 1);
+    js.push_back(nz - 1);
+    const bool relief = oblique_ && w_.has_heightfield;
+    std::vector<float> xyz, uv;
+    auto vert = [&](int i, int j) {
+      const GroundPoint p(g_.x_low_m + (g_.x_high_m - g_.x_low_m) * i / (nx - 1),
+                          g_.z_low_m + (g_.z_high_m - g_.z_low_m) * j / (nz - 1));
+      const double y = relief ? hf.height_m[static_cast<std::size_t>(i) * hf.z_nodes + j] : 0.0;
+      const Eigen::Vector3d v = space(p, y);
+      for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(v[k]));
+      uv.push_back(static_cast<float>(static_cast<double>(i) / (nx - 1)));
+      uv.push_back(static_cast<float>(static_cast<double>(j) / (nz - 1)));
+    };
+    for (std::size_t a = 0; a + 1 < is.size(); ++a)
+      for (std::size_t b = 0; b + 1 < js.size(); ++b) {
+        // Two triangles split as Bullet's: (i, j) (i, j+1) (i+1, j) and (i+1, j) (i, j+1) (i+1, j+1).
+        vert(is[a], js[b]), vert(is[a], js[b + 1]), vert(is[a + 1], js[b]);
+        vert(is[a + 1], js[b]), vert(is[a], js[b + 1]), vert(is[a + 1], js[b + 1]);
+      }
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glVertexPointer(3, GL_FLOAT, 0, xyz.data());
+    glTexCoordPointer(2, GL_FLOAT, 0, uv.data());
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(xyz.size() / 3));
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+  }
+
+  /// The light 10 m grid, in the top view and over flat ground.
+  void draw_grid() const {
     if (oblique_ && w_.has_heightfield) return;  // a flat grid would cut through the hills
     colour(kGridLine);
     for (double x = std::ceil(g_.x_low_m / kGridSpacingM) * kGridSpacingM; x <= g_.x_high_m; x += kGridSpacingM)
@@ -495,7 +635,8 @@ class SceneDrawer {
       return Eigen::Vector3d(g_.x_low_m + i * dx, g_.z_low_m + j * dz,
                              hf.height_m[static_cast<std::size_t>(i) * hf.z_nodes + j]);
     };
-    colour(kContour);
+    TriangleBatch batch;
+    batch.colour(kContour);
     auto triangle = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
       const double lo = std::min({a.z(), b.z(), c.z()}), hi = std::max({a.z(), b.z(), c.z()});
       for (double level = std::ceil(lo / step) * step; level < hi; level += step) {
@@ -506,7 +647,7 @@ class SceneDrawer {
           const double t = (level - p.z()) / (q.z() - p.z());
           ends[n++] = GroundPoint(p.x() + t * (q.x() - p.x()), p.y() + t * (q.y() - p.y()));
         }
-        if (n == 2) line(ends[0], ends[1], level + kContourLiftM, 1.0);
+        if (n == 2) batch_segment(batch, ends[0], level + kContourLiftM, ends[1], level + kContourLiftM, 1.0);
       }
     };
     for (int i = 0; i + 1 < hf.x_nodes; ++i)
@@ -515,6 +656,7 @@ class SceneDrawer {
         triangle(corner(i, j), corner(i, j + 1), corner(i + 1, j));
         triangle(corner(i + 1, j), corner(i, j + 1), corner(i + 1, j + 1));
       }
+    batch.draw();
   }
 
   /// The height range and the contour spacing, above the speed legend.
