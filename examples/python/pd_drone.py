@@ -34,13 +34,7 @@ class PdDrone:
 
 
 def fly(world, seed=1):
-    env = vehsim.Env(world, vehicle="drone", seed=seed)
-    obs, info = env.reset()
-    controller = PdDrone(info["plan"])
-    terminated = truncated = False
-    while not (terminated or truncated):
-        obs, reward, terminated, truncated, info = env.step(controller(obs))
-    return env.result()
+    return vehsim.Env(world, vehicle="drone", seed=seed).run(lambda info: PdDrone(info["plan"]))
 
 
 if __name__ == "__main__":

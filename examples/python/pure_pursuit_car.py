@@ -60,13 +60,7 @@ class PurePursuitCar:
 
 
 def drive(world):
-    env = vehsim.Env(world, vehicle="car")
-    obs, info = env.reset()
-    controller = PurePursuitCar(info["plan"])
-    terminated = truncated = False
-    while not (terminated or truncated):
-        obs, reward, terminated, truncated, info = env.step(controller(obs))
-    return env.result()
+    return vehsim.Env(world, vehicle="car").run(lambda info: PurePursuitCar(info["plan"]))
 
 
 if __name__ == "__main__":

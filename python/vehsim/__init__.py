@@ -140,3 +140,14 @@ class Env:
     def result(self):
         """The episode so far as a Result (summary, trajectory, hash)."""
         return Result(self._core.result(), self.world)
+
+    def run(self, make_controller, seed=None):
+        """One whole episode: reset, controller = make_controller(info) (info["plan"] holds the
+        plan to track), then step(controller(obs)) until terminated or truncated. Returns the
+        episode's Result."""
+        obs, info = self.reset(seed)
+        controller = make_controller(info)
+        terminated = truncated = False
+        while not (terminated or truncated):
+            obs, _, terminated, truncated, _ = self.step(controller(obs))
+        return self.result()
