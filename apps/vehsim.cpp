@@ -1,6 +1,7 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
+#include "vehsim/core/output_file.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,8 +63,7 @@ void write_snapshot(const World& w, const RaceResult& r, const std::string& png,
 
 /// A trajectory.csv written by `run --out`, as a scene's driven samples and collision points.
 void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "file", "cannot open for reading");
+  std::istringstream in(read_input_file(path));
   std::string header;
   std::getline(in, header);
   if (header.rfind("t,x,y,z,vx,vy,vz", 0) != 0)
@@ -74,10 +75,11 @@ void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
     if (line.empty()) continue;
     double v[10];
     int collisions = 0;
+    // Every field of a row: t, x, y, z, vx, vy, vz, ax, ay, az, collisions (and ground_y).
     if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &v[0], &v[1], &v[2], &v[3], &v[4],
-                    &v[5], &v[6], &v[7], &v[8], &v[9], &collisions) < 7)
-      throw InputError(path, "row " + std::to_string(row), "expected numbers t,x,y,z,vx,vy,vz,...");
-    for (int k = 0; k < 7; ++k)
+                    &v[5], &v[6], &v[7], &v[8], &v[9], &collisions) != 11)
+      throw InputError(path, "row " + std::to_string(row), "expected the numbers t,x,y,z,vx,vy,vz,ax,ay,az,collisions");
+    for (int k = 0; k < 10; ++k)
       if (!std::isfinite(v[k])) throw InputError(path, "row " + std::to_string(row), "not a finite number");
     s.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4]), v[2]});
     if (collisions > last_collisions) s.collisions_m.push_back({v[1], v[3]});
@@ -137,12 +139,27 @@ void add_plugin_option(CLI::App* cmd, std::vector<std::string>& plugins) {
   cmd->add_option("--plugin", plugins, "Shared library that registers racers (repeatable)");
 }
 
+/// Seeds are whole numbers from 0 to 2^64 - 1, written as such: no sign, no wrapping.
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+          return "expected a whole number from 0 to 18446744073709551615, got '" + text + "'";
+        return std::string();
+      },
+      "SEED");
+}
+
 void add_common(CLI::App* cmd, CommonOptions& c) {
   cmd->add_option("--vehicle", c.vehicle, "Built-in racer: drone or car (run: drone; race: both)")
       ->check(CLI::IsMember({"drone", "car"}));
   cmd->add_option("--racer", c.racers, "Racer by name, built-in or from a --plugin (see vehsim racers)");
   add_plugin_option(cmd, c.plugins);
-  cmd->add_option("--seed", c.seed, "Planner seed; the same seed gives a bit-identical run")->capture_default_str();
+  cmd->add_option("--seed", c.seed, "Planner seed; the same seed gives a bit-identical run")
+      ->capture_default_str()
+      ->check(seed_check());
   cmd->add_option("--iterations", c.iterations, "RRT* iteration budget (hard cap)")
       ->check(CLI::Range(1L, 10000000L))
       ->capture_default_str();
@@ -166,7 +183,9 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
   const std::vector<std::string> racers = chosen_racers(c, {"drone"});
   if (racers.size() != 1) throw InputError("(command line)", "--racer", "run races one racer; use race for several");
   const World w = load_world(world_path, ov);
-  if (!png.empty()) pic.parsed();  // reject a bad --size before racing
+  // Every output target and picture option is checked before the race, not after it.
+  if (!png.empty()) pic.parsed(), check_output_file(png, "--png");
+  if (!out.empty()) check_output_dir(out, "--out");
   const RaceResult r = race(w, racers.front(), c);
   if (!out.empty()) write_race_outputs(r, out);
   if (!png.empty()) write_snapshot(w, r, png, pic);
@@ -254,7 +273,12 @@ std::string baseline_world_file(const RaceSelection& sel, const std::string& wor
 int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   const Baseline base = read_baseline(sel.check);
   const double tol = sel.tolerance >= 0 ? sel.tolerance : base.tolerance;
-  std::printf("%-10s %-6s %5s %9s %9s %8s  %s\n", "world", "racer", "seed", "old_s", "new_s", "delta", "verdict");
+  // The table goes to stdout only once every run has raced: on failure stdout stays empty.
+  std::string table;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s %-6s %5s %9s %9s %8s  %s\n", "world", "racer", "seed", "old_s", "new_s",
+                "delta", "verdict");
+  table += line;
   int regressions = 0, compared = 0;
   const std::vector<std::string> racers = chosen_racers(c, {});
   for (const BaselineRun& old_run : base.runs) {
@@ -267,14 +291,17 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
     const BaselineRun now = baseline_run(race(load_world(file), old_run.racer, one));
     const Comparison cmp = compare_run(old_run, now, tol);
     const double delta = old_run.race_time_s > 0 ? (now.race_time_s / old_run.race_time_s - 1) * 100 : 0.0;
-    std::printf("%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(), old_run.racer.c_str(),
-                static_cast<unsigned long long>(old_run.seed), old_run.race_time_s, now.race_time_s, delta,
-                cmp.verdict.c_str());
+    std::snprintf(line, sizeof line, "%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(),
+                  old_run.racer.c_str(), static_cast<unsigned long long>(old_run.seed), old_run.race_time_s,
+                  now.race_time_s, delta, cmp.verdict.c_str());
+    table += line;
     regressions += cmp.regression;
     ++compared;
   }
   if (compared == 0) throw InputError(sel.check, "runs", "no baseline run matches --racer/--vehicle/--only");
-  std::printf("%d of %d runs regressed (tolerance %.1f%%)\n", regressions, compared, tol * 100);
+  std::snprintf(line, sizeof line, "%d of %d runs regressed (tolerance %.1f%%)\n", regressions, compared, tol * 100);
+  table += line;
+  std::fputs(table.c_str(), stdout);
   if (regressions > 0)
     std::fprintf(stderr, "vehsim: %d lap-time regression(s) against %s; see the table above\n", regressions,
                  sel.check.c_str());
@@ -284,8 +311,10 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
 int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOptions& pic) {
   load_plugins(c.plugins);
   if (!sel.check.empty()) return check_baseline(sel, c);
+  if (!sel.write_baseline.empty()) check_output_file(sel.write_baseline, "--write-baseline");
   if (!sel.png_dir.empty()) {
     pic.parsed();
+    check_output_dir(sel.png_dir, "--png-dir");
     std::error_code mk;
     std::filesystem::create_directories(sel.png_dir, mk);
     if (mk) throw InputError(sel.png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
@@ -301,6 +330,12 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   if (files.empty()) throw InputError(sel.worlds_dirs.front(), "--only", "no terrain of that name in --worlds");
 
   const std::vector<std::string> racers = chosen_racers(c, {"drone", "car"});
+  struct Board {
+    const Racer* racer;
+    std::vector<RaceResult> results;
+    std::uint64_t seed;
+  };
+  std::vector<Board> boards;
   std::string all_json;
   bool all_finished = true;
   Baseline baseline;
@@ -328,32 +363,38 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
         if (seed == seeds.front()) results.push_back(std::move(r));
       }
     }
-    if (!c.json) {
-      if (name != racers.front()) std::printf("\n");
-      print_leaderboard(racer, results, seeds.front());
-    }
+    boards.push_back({&racer, std::move(results), seeds.front()});
   }
+  // Results go to stdout only once everything has raced and the baseline is written.
   if (!sel.write_baseline.empty()) {
     write_baseline(baseline, sel.write_baseline);
     std::cerr << "wrote " << baseline.runs.size() << " runs to " << sel.write_baseline << "\n";
   }
-  if (c.json) std::cout << "[" << all_json << "]\n";
+  if (c.json) {
+    std::cout << "[" << all_json << "]\n";
+  } else {
+    for (std::size_t k = 0; k < boards.size(); ++k) {
+      if (k) std::printf("\n");
+      print_leaderboard(*boards[k].racer, boards[k].results, boards[k].seed);
+    }
+  }
   return all_finished ? kExitFinished : kExitNotFinished;
 }
 
 int cmd_render(const std::string& world_path, const WorldOverrides& ov, const std::string& csv,
                const std::string& plan_path, const std::string& png, std::string vehicle, const PictureOptions& pic) {
   const World w = load_world(world_path, ov);
+  pic.parsed();
+  check_output_file(png, "--png");
   SnapshotScene s;
   s.world = &w;
   s.goal_radius_m = w.goal_tolerance_m;
   read_trajectory_csv(csv, s);
   if (!plan_path.empty()) {
-    std::ifstream in(plan_path);
-    if (!in) throw InputError(plan_path, "file", "cannot open for reading");
+    const std::string text = read_input_file(plan_path);
     nlohmann::json plan;
     try {
-      plan = nlohmann::json::parse(in);
+      plan = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception&) {
       throw InputError(plan_path, "(document)", "not valid JSON");
     }
@@ -423,7 +464,8 @@ void add_race_command(CLI::App& app, Cli& o) {
   r->add_option("--check", o.sel.check,
                 "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
   r->add_option("--write-baseline", o.sel.write_baseline, "Record a lap-time baseline to this file");
-  r->add_option("--seeds", o.sel.seeds, "Seeds to record with --write-baseline (default: drones 1 2 3, cars 1)");
+  r->add_option("--seeds", o.sel.seeds, "Seeds to record with --write-baseline (default: drones 1 2 3, cars 1)")
+      ->check(seed_check());
   r->add_option("--tolerance", o.sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")
       ->check(CLI::Range(0.0, 10.0));
   add_picture(r, o.race_pic);
@@ -477,9 +519,16 @@ int main(int argc, char** argv) {
   add_racers_command(app, o);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitUsage;
+    // One line, as every other error: what CLI11 says, without its "run with --help" advice.
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::cerr << "vehsim: error: " << what << "\n";
+    return e.get_exit_code() == 0 ? 0 : kExitUsage;
   }
   try {
     return dispatch(o);

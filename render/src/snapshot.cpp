@@ -1,6 +1,7 @@
 #include "vehsim/render/snapshot.hpp"
 
 #include "font5x7.hpp"
+#include "vehsim/core/output_file.hpp"
 
 #include <GL/gl.h>
 #if defined(VEHSIM_RENDER_OSMESA)
@@ -866,14 +867,13 @@ Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
 }
 
 void write_png(const Image& img, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
+  AtomicFile out(path);  // the PNG appears whole or not at all
+  std::FILE* f = out.stream();
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    std::fclose(f);
-    throw std::runtime_error(path + ": PNG encoding failed");
+    throw InputError(path, "file", "PNG encoding failed");
   }
   png_init_io(png, f);
   png_set_compression_level(png, 2);  // fast; snapshots are mostly flat colour
@@ -885,7 +885,7 @@ void write_png(const Image& img, const std::string& path) {
     png_write_row(png, const_cast<png_bytep>(&img.rgb[static_cast<std::size_t>(row) * img.width * 3]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  std::fclose(f);
+  out.commit();
 }
 
 Image read_png(const std::string& path) {

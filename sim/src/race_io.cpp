@@ -1,5 +1,7 @@
 #include "vehsim/sim/race_io.hpp"
 
+#include "vehsim/core/output_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -59,29 +61,36 @@ json plan_object(const RaceResult& r) {
 std::string summary_json(const RaceResult& r) { return summary_object(r).dump(); }
 std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
 
+std::string trajectory_csv(const RaceResult& r) {
+  std::string out = "t,x,y,z,vx,vy,vz,ax,ay,az,collisions,ground_y\n";
+  char row[512];
+  for (const StepRecord& s : r.steps) {
+    std::snprintf(row, sizeof row, "%.2f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n", s.t_s,
+                  s.p_m.x(), s.p_m.y(), s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(), s.a_mps2.y(),
+                  s.a_mps2.z(), s.collisions, s.ground_y_m);
+    out += row;
+  }
+  return out;
+}
+
 void write_trajectory_csv(const RaceResult& r, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  std::fprintf(f, "t,x,y,z,vx,vy,vz,ax,ay,az,collisions,ground_y\n");
-  for (const StepRecord& s : r.steps)
-    std::fprintf(f, "%.2f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n", s.t_s, s.p_m.x(),
-                 s.p_m.y(), s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(), s.a_mps2.y(), s.a_mps2.z(),
-                 s.collisions, s.ground_y_m);
-  std::fclose(f);
+  AtomicFile f(path);
+  f.write(trajectory_csv(r));
+  f.commit();
 }
 
 void write_race_outputs(const RaceResult& r, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory (" + ec.message() + ")");
-  write_trajectory_csv(r, dir + "/trajectory.csv");
-  auto dump = [&](const std::string& text, const std::string& name) {
-    std::ofstream out(dir + "/" + name);
-    if (!out) throw std::runtime_error(dir + "/" + name + ": cannot open for writing");
-    out << text << "\n";
-  };
-  dump(plan_object(r).dump(2), "plan.json");
-  dump(summary_object(r).dump(2), "summary.json");
+  if (ec) throw InputError(dir, "--out", "cannot create directory (" + ec.message() + ")");
+  // All three written and closed beside their places first, so that any write error leaves the
+  // previous run untouched; then renamed into place, summary.json last.
+  AtomicFile csv(dir + "/trajectory.csv"), plan(dir + "/plan.json"), summary(dir + "/summary.json");
+  csv.write(trajectory_csv(r));
+  plan.write(plan_object(r).dump(2) + "\n");
+  summary.write(summary_object(r).dump(2) + "\n");
+  for (AtomicFile* f : {&csv, &plan, &summary}) f->close();
+  for (AtomicFile* f : {&csv, &plan, &summary}) f->commit();
 }
 
 }  // namespace vehsim

@@ -127,14 +127,13 @@ Raster read_png_grey(const std::string& path, const std::string& field) {
 /// One grid row per line; numbers separated by commas and/or white space, trailing separators
 /// allowed; blank lines are skipped.
 Raster read_text_grid(const std::string& path, const std::string& field) {
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > kMaxHeightFileBytes)
-    throw InputError(path, field,
-                     "is " + std::to_string(bytes) + " bytes; a heightfield text file may have at most " +
-                         std::to_string(kMaxHeightFileBytes));
-  std::ifstream in(path);
-  if (!in) throw InputError(path, field, "cannot open for reading");
+  std::string text;
+  try {
+    text = read_input_file(path);
+  } catch (const InputError& e) {
+    throw InputError(path, field, e.problem());
+  }
+  std::istringstream in(text);
   Raster out;
   std::string line;
   int line_no = 0;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,26 @@
 #include <sstream>
 
 namespace vehsim {
+
+std::string read_input_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "file", "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "file", "cannot open for reading");
+  std::string out;
+  constexpr std::size_t kChunk = 1 << 20;
+  std::vector<char> buf(kChunk);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    out.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (out.size() > kMaxInputFileBytes)
+      throw InputError(path, "file",
+                       "is larger than " + std::to_string(kMaxInputFileBytes >> 20) +
+                           " MB, the most vehsim reads from one input file");
+  }
+  if (in.bad()) throw InputError(path, "file", "read error");
+  return out;
+}
 
 GroundPoint TerrainGrid::cell_centre(int i, int j) const {
   return {x_low_m + dx_m() / 2 + dx_m() * i, z_low_m + dz_m() / 2 + dz_m() * j};
@@ -139,13 +160,7 @@ using nlohmann::json;
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "file", "cannot open for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const std::string& path) { return read_input_file(path); }
 
 double number_field(const json& obj, const char* key, const std::string& file, const std::string& field_name) {
   auto it = obj.find(key);
@@ -186,10 +201,38 @@ void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
 
 }  // namespace
 
+static json parse_json_document(const std::string& text, const std::string& path) {
+  // A key given twice in one object is refused: nlohmann would keep the last silently.
+  std::vector<std::vector<std::string>> keys;  // per open object
+  const json::parser_callback_t unique = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      keys.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      keys.pop_back();
+    } else if (event == json::parse_event_t::key) {
+      const std::string k = parsed.get<std::string>();
+      if (std::find(keys.back().begin(), keys.back().end(), k) != keys.back().end())
+        throw InputError(path, k, "given twice in one object");
+      keys.back().push_back(k);
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, unique);
+  } catch (const json::parse_error& e) {
+    // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
+    throw InputError(path, "(document)", "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
+    throw InputError(path, "(document)", std::string("not usable JSON (") + e.what() + ")");
+  }
+}
+
+void check_json_document(const std::string& text, const std::string& path) { parse_json_document(text, path); }
+
 World parse_course_terrain(const std::string& text, const std::string& path) {
   json doc;
   try {
-    doc = json::parse(text);
+    doc = parse_json_document(text, path);
   } catch (const json::parse_error& e) {
     // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
     throw InputError(path, "(document)", "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
@@ -218,6 +261,14 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   if (static_cast<int>(trav->size()) != g.x_n)
     throw InputError(path, "traversability",
                      "has " + std::to_string(trav->size()) + " rows, x_N is " + std::to_string(g.x_n));
+  if (static_cast<long long>(g.x_n) * g.z_n > kMaxGridCells)
+    throw InputError(path, "z_N",
+                     "x_N * z_N is " + std::to_string(static_cast<long long>(g.x_n) * g.z_n) + " cells; at most " +
+                         std::to_string(kMaxGridCells) + " are taken");
+  for (int i = 0; i < g.x_n; ++i)  // every row's length before anything is allocated for them
+    if ((*trav)[i].is_array() && static_cast<int>((*trav)[i].size()) != g.z_n)
+      throw InputError(path, "traversability[" + std::to_string(i) + "]",
+                       "has " + std::to_string((*trav)[i].size()) + " values, z_N is " + std::to_string(g.z_n));
   g.wall.assign(static_cast<std::size_t>(g.x_n) * g.z_n, 0);
   for (int i = 0; i < g.x_n; ++i) {
     const json& row = (*trav)[i];
@@ -262,15 +313,23 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
     line = trim(line);
     if (line.empty()) continue;
     std::istringstream ls(line);
-    std::string key;
-    ls >> key;
+    std::string key, value, extra;
+    ls >> key >> value;
+    const bool one_value = !value.empty() && !(ls >> extra);
     if (key == "type") {
+      if (saw_type) throw InputError(path, "type", "given twice");
+      if (!one_value || value != "octile")
+        throw InputError(path, "type", "expected 'octile', got '" + line.substr(0, 40) + "'");
       saw_type = true;
     } else if (key == "height" || key == "width") {
+      int& dim = key == "height" ? height : width;
+      if (dim >= 0) throw InputError(path, key, "given twice");
       long long v = 0;
-      if (!(ls >> v) || v <= 0 || v > 100000) throw InputError(path, key, "expected a positive integer");
-      (key == "height" ? height : width) = static_cast<int>(v);
-    } else if (key == "map") {
+      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+      if (!one_value || ec != std::errc() || end != value.data() + value.size() || v <= 0 || v > 100000)
+        throw InputError(path, key, "expected a positive integer up to 100000, got '" + line.substr(0, 40) + "'");
+      dim = static_cast<int>(v);
+    } else if (key == "map" && value.empty()) {
       saw_map = true;
     } else {
       throw InputError(path, "header", "unexpected line '" + line.substr(0, 40) + "'");
@@ -280,6 +339,26 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
   if (height < 0) throw InputError(path, "height", "missing");
   if (width < 0) throw InputError(path, "width", "missing");
   if (!saw_map) throw InputError(path, "map", "missing");
+  if (static_cast<long long>(width) * height > kMaxGridCells)
+    throw InputError(path, "width",
+                     "width * height is " + std::to_string(static_cast<long long>(width) * height) +
+                         " cells; at most " + std::to_string(kMaxGridCells) + " are taken");
+
+  // The rows first, so that a header promising more than the file holds allocates nothing.
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (static_cast<int>(rows.size()) >= height)
+      throw InputError(path, "map", "has more than height = " + std::to_string(height) + " rows");
+    if (static_cast<int>(line.size()) != width)
+      throw InputError(path, "map row " + std::to_string(rows.size()),
+                       "has " + std::to_string(line.size()) + " cells, width is " + std::to_string(width));
+    rows.push_back(std::move(line));
+  }
+  const int r = static_cast<int>(rows.size());
+  if (r != height)
+    throw InputError(path, "map", "has " + std::to_string(r) + " rows, height is " + std::to_string(height));
 
   World w;
   w.source_path = path;
@@ -292,30 +371,19 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
   g.x_high_m = width * cell_size_m;
   g.z_high_m = height * cell_size_m;
   g.wall.assign(static_cast<std::size_t>(width) * height, 0);
-  int r = 0;
-  while (std::getline(in, line)) {
-    line = trim(line);
-    if (line.empty()) continue;
-    if (r >= height) throw InputError(path, "map", "has more than height = " + std::to_string(height) + " rows");
-    if (static_cast<int>(line.size()) != width)
-      throw InputError(path, "map row " + std::to_string(r),
-                       "has " + std::to_string(line.size()) + " cells, width is " + std::to_string(width));
+  for (int row = 0; row < height; ++row)
     for (int c = 0; c < width; ++c) {
-      const char ch = line[c];
+      const char ch = rows[row][c];
       bool blocked;
       if (ch == '.' || ch == 'G' || ch == 'S')
         blocked = false;
       else if (ch == '@' || ch == 'O' || ch == 'T' || ch == 'W')
         blocked = true;
       else
-        throw InputError(path, "map row " + std::to_string(r),
+        throw InputError(path, "map row " + std::to_string(row),
                          std::string("unknown cell character '") + ch + "' at column " + std::to_string(c));
-      g.wall[static_cast<std::size_t>(c) * height + r] = blocked ? 1 : 0;
+      g.wall[static_cast<std::size_t>(c) * height + row] = blocked ? 1 : 0;
     }
-    ++r;
-  }
-  if (r != height)
-    throw InputError(path, "map", "has " + std::to_string(r) + " rows, height is " + std::to_string(height));
   // No start or goal in the format: centre of the map until overridden.
   w.start_m = {g.x_high_m / 2, 0, g.z_high_m / 2};
   w.goal_m = w.start_m;

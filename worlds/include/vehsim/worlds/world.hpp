@@ -47,11 +47,22 @@ struct HeightField {
   bool flat() const { return min_height_m() == max_height_m(); }
 };
 
-/// Largest heightfield vehsim takes: samples per side and in all (the latter 128 MB of heights),
-/// and bytes of a heightfield text file.
+/// Largest heightfield vehsim takes: samples per side and in all (the latter 128 MB of heights).
 constexpr int kMaxHeightSamplesPerSide = 8193;
 constexpr long long kMaxHeightSamples = 1LL << 24;
-constexpr unsigned long long kMaxHeightFileBytes = 256ull << 20;
+/// Largest file vehsim reads as input (a world, a heightfield text grid, a saved run, a baseline).
+constexpr unsigned long long kMaxInputFileBytes = 256ull << 20;
+/// Most cells an occupancy grid may have (course terrains and MovingAI maps), 16 MB of flags.
+constexpr long long kMaxGridCells = 1LL << 24;
+
+/// The whole of an input file, at most kMaxInputFileBytes (read in chunks, so a device or a pipe
+/// that never ends is cut off there). @throws InputError(path, "file", ...) for a missing or
+/// unreadable file, a directory, or one over the limit.
+std::string read_input_file(const std::string& path);
+
+/// Refuses text that is not one JSON document, or that gives a key twice in one object (which a
+/// JSON parser would take silently, the last one winning). @throws InputError naming `path`.
+void check_json_document(const std::string& text, const std::string& path);
 
 /// Vertical extent of one wall box, metres.
 struct WallSpan {

@@ -1,0 +1,201 @@
+// Hostile and extreme inputs through the command line: bounded memory and reads, whole outputs,
+// checked writes, targets checked before racing, empty stdout on failure, strict values.
+#include "test_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+/// Runs `vehsim ARGS` through the shell, with `prefix` before it (limits, traps).
+CliRun run_vehsim(const std::string& args, const std::string& prefix = "") {
+  const auto dir = vehsim::test::scratch_dir("hardening");
+  const std::string err_path = (dir / "stderr.txt").string();
+  const std::string cmd = prefix + std::string(VEHSIM_BIN) + " " + args + " 2>" + err_path;
+  CliRun r;
+  FILE* p = popen(("bash -c '" + cmd + "'").c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = vehsim::test::read_file(err_path);
+  return r;
+}
+
+std::string terrain(const std::string& letter) { return vehsim::test::world_path(letter); }
+
+/// A refused input: exit 2, one line on stderr naming `file` and `says`, nothing on stdout.
+void expect_refused(const CliRun& r, const std::string& file, const std::string& says) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("vehsim: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  return vehsim::test::write_file(vehsim::test::scratch_dir("hardening"), name, text);
+}
+
+// 2 GB of address space: an input that made vehsim reserve gigabytes fails with bad_alloc, not
+// with the one-line refusal. (AddressSanitizer reserves terabytes of shadow address space, so a
+// sanitized build runs without the cap and shows the refusal only.)
+#ifdef VEHSIM_SANITIZED
+const std::string kMemoryCap;
+#else
+const std::string kMemoryCap = "ulimit -v 2000000; ";
+#endif
+
+}  // namespace
+
+TEST(Hardening, ATinyMovingAiHeaderPromisingHugeDimensionsAllocatesNothing) {
+  const std::string map = write("huge.map", "type octile\nheight 100000\nwidth 10000\nmap\n");
+  expect_refused(run_vehsim("run --world " + map + " --cell-size 1 --start 1,1 --goal 2,2", kMemoryCap), map,
+                 "field 'width': width * height is 1000000000 cells");
+}
+
+TEST(Hardening, ATinyCourseFileWithHugeCountsAllocatesNothing) {
+  std::string rows = "[";
+  for (int k = 0; k < 99999; ++k) rows += "[],";
+  rows += "[]]";
+  const std::string json = write("huge.json", R"({"x_low": 0, "x_high": 10, "x_N": 100000, "z_low": 0, "z_high": 10,
+      "z_N": 10000, "start_pos": {"x": 1, "y": 0, "z": 1}, "goal_pos": {"x": 9, "y": 0, "z": 9},
+      "traversability": )" + rows + "}");
+  expect_refused(run_vehsim("run --world " + json, kMemoryCap), json, "x_N * z_N is 1000000000 cells");
+}
+
+TEST(Hardening, AnEndlessWorldFileIsCutOffAtTheLimit) {
+  expect_refused(run_vehsim("run --world /dev/zero", kMemoryCap), "/dev/zero", "larger than 256 MB");
+}
+
+TEST(Hardening, ADirectoryAsWorldSaysSo) {
+  const std::string dir = vehsim::test::scratch_dir("hardening_dir").string();
+  expect_refused(run_vehsim("run --world " + dir), dir, "is a directory");
+}
+
+TEST(Hardening, OutputTargetsAreCheckedBeforeRacing) {
+  const std::string dir = vehsim::test::scratch_dir("hardening_targets").string();
+  const std::string file = write("plain.txt", "x");
+  expect_refused(run_vehsim("run --world " + terrain("C") + " --png " + dir), dir, "field '--png': is a directory");
+  expect_refused(run_vehsim("run --world " + terrain("C") + " --out " + file + "/sub"), file, "--out");
+  expect_refused(run_vehsim("race --only terrainC --write-baseline /dev/full"), "/dev/full",
+                 "exists and is not a regular file");
+  expect_refused(run_vehsim("race --only terrainC --write-baseline /no/such/dir/b.json"), "/no/such/dir/b.json",
+                 "does not exist");
+  // Refused before racing: no progress line on stderr.
+  const CliRun r = run_vehsim("race --only terrainC --write-baseline /dev/full");
+  EXPECT_EQ(r.err.find("racing"), std::string::npos) << r.err;
+}
+
+TEST(Hardening, AWriteThatFailsIsReportedAndLeavesThePreviousRunWhole) {
+  const fs::path out = vehsim::test::scratch_dir("hardening_full") / "run";
+  ASSERT_EQ(run_vehsim("run --world " + terrain("C") + " --out " + out.string()).status, 0);
+  const std::string before = vehsim::test::read_file(out / "trajectory.csv");
+  const std::string summary_before = vehsim::test::read_file(out / "summary.json");
+  // Files may grow to 30 kB: trajectory.csv (about 38 kB) cannot be written.
+  const CliRun r =
+      run_vehsim("run --world " + terrain("C") + " --seed 2 --out " + out.string(), "trap \"\" XFSZ; ulimit -f 30; ");
+  expect_refused(r, "trajectory.csv", "cannot write");
+  EXPECT_TRUE(vehsim::test::read_file(out / "trajectory.csv") == before);
+  EXPECT_TRUE(vehsim::test::read_file(out / "summary.json") == summary_before);
+  for (const auto& e : fs::directory_iterator(out))  // no temporaries left behind
+    EXPECT_EQ(e.path().filename().string().rfind(".", 0), std::string::npos) << e.path();
+}
+
+TEST(Hardening, FailingChecksPrintNothingOnStdout) {
+  const std::string empty = write("empty_baseline.json", R"({"runs": []})");
+  expect_refused(run_vehsim("race --check " + empty), empty, "field 'runs'");
+  const std::string unknown = write("unknown_world.json", R"({"runs": [{"world": "nowhere", "racer": "drone",
+      "vehicle": "drone", "seed": 1, "finished": true, "race_time_s": 5, "collisions": 0, "path_length_m": 70,
+      "trajectory_hash": "0"}]})");
+  expect_refused(run_vehsim("race --check " + unknown), unknown, "world 'nowhere'");
+}
+
+TEST(Hardening, SeedsAreWholeNumbersInRange) {
+  for (const char* bad : {"-1", "1180591620717411303424", "1.5", "x"})
+    expect_refused(run_vehsim("run --world " + terrain("C") + " --seed " + bad), "--seed", "expected a whole number");
+}
+
+TEST(Hardening, BaselineValuesAreCheckedByField) {
+  const std::string run =
+      R"("world": "terrainC", "racer": "drone", "vehicle": VEH, "seed": SEED, "finished": true,
+         "race_time_s": TIME, "collisions": COLL, "path_length_m": 70, "trajectory_hash": "0")";
+  auto baseline = [&](const std::string& veh, const std::string& seed, const std::string& time, const std::string& coll,
+                      const std::string& tol) {
+    std::string r = run;
+    for (auto [k, v] : {std::pair{"VEH", veh}, {"SEED", seed}, {"TIME", time}, {"COLL", coll}})
+      r.replace(r.find(k), std::string(k).size(), v);
+    return write("b.json", "{\"tolerance\": " + tol + ", \"runs\": [{" + r + "}]}");
+  };
+  const struct {
+    std::string veh, seed, time, coll, tol, says;
+  } cases[] = {
+      {"\"boat\"", "1", "5", "0", "0.01", "field 'runs[0].vehicle': expected \"drone\" or \"car\""},
+      {"\"drone\"", "1.7", "5", "0", "0.01", "field 'runs[0].seed': expected a whole number"},
+      {"\"drone\"", "-1", "5", "0", "0.01", "field 'runs[0].seed': expected a whole number"},
+      {"\"drone\"", "1", "0", "0", "0.01", "field 'runs[0].race_time_s': expected a positive"},
+      {"\"drone\"", "1", "-3", "0", "0.01", "field 'runs[0].race_time_s'"},
+      {"\"drone\"", "1", "5", "1e10", "0.01", "field 'runs[0].collisions'"},
+      {"\"drone\"", "1", "5", "0", "1e308", "field 'tolerance': expected a share from 0 to 1"},
+      {"\"drone\"", "1", "5", "0", "\"0.01\"", "field 'tolerance'"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = baseline(c.veh, c.seed, c.time, c.coll, c.tol);
+    expect_refused(run_vehsim("race --check " + path), path, c.says);
+  }
+}
+
+TEST(Hardening, MovingAiHeadersAreStrict) {
+  const std::string rows = "map\n....\n....\n";
+  const struct {
+    std::string header, says;
+  } cases[] = {
+      {"type octile\nheight 4.5\nwidth 4\n", "field 'height': expected a positive integer"},
+      {"type octile\nheight 2\nwidth 4 junk\n", "field 'width': expected a positive integer"},
+      {"type hexagonal\nheight 2\nwidth 4\n", "field 'type': expected 'octile'"},
+      {"type octile\nheight 2\nheight 2\nwidth 4\n", "field 'height': given twice"},
+  };
+  for (const auto& c : cases) {
+    const std::string map = write("bad.map", c.header + rows);
+    expect_refused(run_vehsim("run --world " + map + " --cell-size 4 --start 2,2 --goal 14,6"), map, c.says);
+  }
+}
+
+TEST(Hardening, DuplicatedJsonKeysAreRefused) {
+  std::string text = vehsim::test::read_file(terrain("C"));
+  text.insert(1, "\"x_N\": 3, ");
+  const std::string path = write("dup.json", text);
+  expect_refused(run_vehsim("run --world " + path), path, "field 'x_N': given twice");
+}
+
+TEST(Hardening, RenderRefusesTruncatedRowsAndDirectories) {
+  const fs::path out = vehsim::test::scratch_dir("hardening_render") / "run";
+  ASSERT_EQ(run_vehsim("run --world " + terrain("C") + " --out " + out.string()).status, 0);
+  std::string csv = vehsim::test::read_file(out / "trajectory.csv");
+  csv = csv.substr(0, csv.find('\n', csv.find('\n') + 1));                      // header and one row
+  csv = csv.substr(0, csv.rfind(',', csv.rfind(',', csv.rfind(',') - 1) - 1));  // the row cut short
+  const std::string cut = write("cut.csv", csv + "\n");
+  const std::string png = (vehsim::test::scratch_dir("hardening_render") / "x.png").string();
+  expect_refused(run_vehsim("render --world " + terrain("C") + " --trajectory " + cut + " --png " + png), cut,
+                 "field 'row 2'");
+  const std::string dir = out.string();
+  expect_refused(run_vehsim("render --world " + terrain("C") + " --trajectory " + (out / "trajectory.csv").string() +
+                            " --plan " + dir + " --png " + png),
+                 dir, "is a directory");
+  EXPECT_FALSE(fs::exists(png));
+}
