@@ -330,6 +330,12 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   if (files.empty()) throw InputError(sel.worlds_dirs.front(), "--only", "no terrain of that name in --worlds");
 
   const std::vector<std::string> racers = chosen_racers(c, {"drone", "car"});
+  // Every world is loaded and checked for every racer before the first race: one bad world
+  // among good ones stops the command up front, not after the others have raced.
+  std::vector<World> worlds;
+  for (const std::string& f : files) worlds.push_back(load_world(f));
+  for (const std::string& name : racers)
+    for (const World& w : worlds) RacerRegistry::global().get(name).check(w);
   struct Board {
     const Racer* racer;
     std::vector<RaceResult> results;
@@ -349,10 +355,9 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
               : racer.vehicle().kind() == VehicleKind::kDrone ? std::vector<std::uint64_t>{1, 2, 3}
                                                               : std::vector<std::uint64_t>{1};
     std::vector<RaceResult> results;
-    for (const std::string& f : files) {
-      const World w = load_world(f);
+    for (const World& w : worlds) {
       for (std::uint64_t seed : seeds) {
-        std::cerr << "racing " << name << " on " << f << " seed " << seed << "\n";
+        std::cerr << "racing " << name << " on " << w.source_path << " seed " << seed << "\n";
         CommonOptions one = c;
         one.seed = seed;
         RaceResult r = race(w, name, one);

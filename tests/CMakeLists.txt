@@ -29,8 +29,10 @@ vehsim_test(test_hill_races LIBS vehsim_sim SOURCES test_hill_races.cpp)
 vehsim_test(test_render LIBS vehsim_race_snapshot SOURCES test_render.cpp)
 vehsim_test(test_cli LIBS vehsim_worlds nlohmann_json::nlohmann_json SOURCES test_cli.cpp)
 vehsim_test(test_hardening LIBS vehsim_worlds SOURCES test_hardening.cpp)
-target_compile_definitions(test_hardening PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
-                                                  $<$<BOOL:${VEHSIM_SANITIZE}>:VEHSIM_SANITIZED>)
+target_compile_definitions(test_hardening PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>")
+if(VEHSIM_SANITIZE)
+  target_compile_definitions(test_hardening PRIVATE VEHSIM_SANITIZED)
+endif()
 target_compile_definitions(test_cli PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
                                             VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
 add_dependencies(test_cli vehsim vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin)

@@ -199,3 +199,12 @@ TEST(Hardening, RenderRefusesTruncatedRowsAndDirectories) {
                  dir, "is a directory");
   EXPECT_FALSE(fs::exists(png));
 }
+
+TEST(Hardening, OneBadWorldAmongGoodOnesStopsTheRaceBeforeAnyRacing) {
+  const fs::path dir = vehsim::test::scratch_dir("hardening_mixed");
+  fs::copy_file(terrain("C"), dir / "good.json", fs::copy_options::overwrite_existing);
+  vehsim::test::write_file(dir, "zbad.json", "{\"x_low\": 0}");
+  const CliRun r = run_vehsim("race --worlds " + dir.string());
+  expect_refused(r, "zbad.json", "field 'x_high': missing");
+  EXPECT_EQ(r.err.find("racing"), std::string::npos) << r.err;
+}
