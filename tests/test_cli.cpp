@@ -13,25 +13,9 @@
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out, err;
-};
+using CliRun = vehsim::test::CommandRun;
 
-CliRun run_vehsim(const std::string& args) {
-  const auto dir = vehsim::test::scratch_dir("cli");
-  const std::string err_path = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(VEHSIM_BIN) + " " + args + " 2>" + err_path;
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = vehsim::test::read_file(err_path);
-  return r;
-}
+CliRun run_vehsim(const std::string& args) { return vehsim::test::run_command(std::string(VEHSIM_BIN) + " " + args); }
 
 std::string terrain(const std::string& letter) { return vehsim::test::world_path(letter); }
 

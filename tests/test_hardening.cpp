@@ -15,25 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int status;
-  std::string out, err;
-};
+using CliRun = vehsim::test::CommandRun;
 
-/// Runs `vehsim ARGS` through the shell, with `prefix` before it (limits, traps).
+/// Runs `vehsim ARGS` in bash, with `prefix` before it (limits, traps).
 CliRun run_vehsim(const std::string& args, const std::string& prefix = "") {
-  const auto dir = vehsim::test::scratch_dir("hardening");
-  const std::string err_path = (dir / "stderr.txt").string();
-  const std::string cmd = prefix + std::string(VEHSIM_BIN) + " " + args + " 2>" + err_path;
-  CliRun r;
-  FILE* p = popen(("bash -c '" + cmd + "'").c_str(), "r");
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = vehsim::test::read_file(err_path);
-  return r;
+  return vehsim::test::run_command("bash -c '" + prefix + std::string(VEHSIM_BIN) + " " + args + "'");
 }
 
 std::string terrain(const std::string& letter) { return vehsim::test::world_path(letter); }

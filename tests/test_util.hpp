@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -33,6 +36,26 @@ inline std::string write_file(const std::filesystem::path& dir, const std::strin
   const auto p = dir / name;
   std::ofstream(p) << text;
   return p.string();
+}
+
+/// A finished shell command: exit status (-1 when killed), stdout and stderr.
+struct CommandRun {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs `command` with /bin/sh, capturing stdout, and stderr through a scratch file.
+inline CommandRun run_command(const std::string& command) {
+  const std::string err_path = (scratch_dir("command") / "stderr.txt").string();
+  CommandRun r;
+  FILE* p = popen((command + " 2>" + err_path).c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = read_file(err_path);
+  return r;
 }
 
 }  // namespace vehsim::test
