@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -193,4 +196,77 @@ TEST(Hardening, OneBadWorldAmongGoodOnesStopsTheRaceBeforeAnyRacing) {
   const CliRun r = run_vehsim("race --worlds " + dir.string());
   expect_refused(r, "zbad.json", "field 'x_high': missing");
   EXPECT_EQ(r.err.find("racing"), std::string::npos) << r.err;
+}
+
+namespace {
+
+/// A 2 x 2-cell course terrain `side_m` across, all free but for `walls` (cells as "i,j"), with a
+/// 100 m race near its centre.
+std::string square_world(const std::string& name, double side_m, const std::vector<std::string>& walls = {},
+                         double start_y_m = 0) {
+  auto cell = [&](int i, int j) {
+    return std::find(walls.begin(), walls.end(), std::to_string(i) + "," + std::to_string(j)) != walls.end() ? "1.0"
+                                                                                                             : "0.0";
+  };
+  char text[640];
+  const double c = side_m / 2;
+  std::snprintf(text, sizeof text,
+                R"({"x_low": 0, "x_high": %.1f, "x_N": 2, "z_low": 0, "z_high": %.1f, "z_N": 2,
+      "traversability": [[%s, %s], [%s, %s]],
+      "start_pos": {"x": %.1f, "y": %g, "z": %.1f}, "goal_pos": {"x": %.1f, "y": 0, "z": %.1f}})",
+                side_m, side_m, cell(0, 0), cell(0, 1), cell(1, 0), cell(1, 1), c - 300, start_y_m, c - 300, c - 200,
+                c - 300);
+  return write(name, text);
+}
+
+/// Largest resident set of any child process this test has waited for, in MB (each test runs in
+/// a process of its own under CTest).
+double peak_child_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// A 100 m race needs tens of MB whatever the map's size; 1 GB leaves room for the sanitizers.
+constexpr double kBoundedRaceMb = 1024;
+
+}  // namespace
+
+TEST(Hardening, AHugeMapRacesInMemoryBoundedByTheRaceRegion) {
+  const std::string empty = square_world("empty_100km.json", 100e3);
+  const std::string walled = square_world("walled_100km.json", 100e3, {"1,1"});  // a wall 50 km wide
+  for (const std::string& world : {empty, walled})
+    for (const char* vehicle : {"drone", "car"}) {
+      const CliRun r = run_vehsim("run --world " + world + " --vehicle " + vehicle, kMemoryCap);
+      EXPECT_EQ(r.status, 0) << world << " " << vehicle << ": " << r.err;
+      EXPECT_NE(r.out.find("finished in"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find(" 0 collisions"), std::string::npos) << r.out;
+    }
+  EXPECT_LT(peak_child_rss_mb(), kBoundedRaceMb);
+}
+
+TEST(Hardening, AMapBeyondTheLimitsIsRefusedWhenItLoads) {
+  const std::string wide = square_world("wide.json", 1000e3);
+  expect_refused(run_vehsim("run --world " + wide), wide,
+                 "field 'x_high': the map is 1000000 m across in x; vehsim takes at most 100000 m per side");
+  std::string rows;
+  for (int r = 0; r < 4; ++r) rows += "....\n";
+  const std::string map = write("wide.map", "type octile\nheight 4\nwidth 4\nmap\n" + rows);
+  expect_refused(run_vehsim("run --world " + map + " --cell-size 30000 --start 1,1 --goal 2,2"), map,
+                 "field '--cell-size': the map is 120000 m across");
+  const std::string far = write("far.json", R"({"x_low": 1e9, "x_high": 1.00001e9, "x_N": 1, "z_low": 0,
+      "z_high": 10, "z_N": 1, "traversability": [[0]], "start_pos": {"x": 1e9, "y": 0, "z": 1},
+      "goal_pos": {"x": 1e9, "y": 0, "z": 9}})");
+  expect_refused(run_vehsim("run --world " + far), far, "field 'x_low': 1e+09 m lies beyond 1000000 m from the origin");
+}
+
+TEST(Hardening, AStartAboveTheWallsOfAFlatWorldIsRefused) {
+  const std::string high = square_world("high.json", 1000, {}, 1e6);
+  expect_refused(run_vehsim("run --world " + high + " --vehicle car"), high,
+                 "field 'start_pos.y': 1e+06 m is not between the ground (0 m) and the walls' top (7.5 m)");
+}
+
+TEST(Hardening, ASpentPlanningBudgetIsBlamedOnTheBudget) {
+  expect_refused(run_vehsim("run --world " + terrain("A") + " --iterations 1"), terrain("A"),
+                 "field '--iterations': the drone's RRT* found no path within its budget of 1 iterations");
 }

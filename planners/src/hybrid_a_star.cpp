@@ -2,6 +2,7 @@
 
 #include "vehsim/worlds/free_space_grid.hpp"
 #include "vehsim/worlds/ground.hpp"
+#include "vehsim/worlds/region.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -24,7 +25,9 @@ constexpr double kShotSpacingM = 10.0;       // one Reeds–Shepp shot every h /
 constexpr long kMaxShotEvery = 20;           // ...but at least every this many
 constexpr double kCostTie = 1e-9;            // a bin's node is replaced only by a cheaper one
 constexpr std::size_t kInitialNodes = 1 << 16;
-constexpr int kStartSteer = 2;  // index of the zero steer in kSteerFractions
+constexpr int kMaxGridCellsPerSide = 2048;         // heuristic raster: coarser on race regions over 1 km (0.5 m)
+constexpr std::int64_t kKeyRowStride = 1LL << 31;  // more bins than any region has per side
+constexpr int kStartSteer = 2;                     // index of the zero steer in kSteerFractions
 
 /// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`.
 Pose2 drive(const Pose2& p, double kappa, double s_m) {
@@ -55,6 +58,8 @@ struct Node {
 
 struct HybridAStar::Impl {
   const World& world;
+  Box2 region;              // the part of the map searched (race_region)
+  double cell_m;            // its raster: p.xy_resolution_m, coarser on large regions
   WallClearance footprint;  // radius = footprint margin, used for rectangles
   WallClearance disc;       // radius = half the car's width, for the 2D heuristic
   GradeMap grades;          // ground steeper than the car's max_grade is as closed as a wall
@@ -71,10 +76,12 @@ struct HybridAStar::Impl {
 
   Impl(const World& w, const CarShape& car, const HybridAStarParams& p)
       : world(w),
+        region(race_region(w)),
+        cell_m(raster_cell_m(region, p.xy_resolution_m, kMaxGridCellsPerSide)),
         footprint(w, p.footprint_margin_m),
         disc(w, car.width_m / 2),
-        grades(w, p.xy_resolution_m, kGradeBaselineM),
-        grid(w, disc, p.xy_resolution_m),
+        grades(w, cell_m, kGradeBaselineM),
+        grid(w, disc, cell_m, region),
         rs_radius_m(car.min_turn_radius_m()) {
     if (w.has_heightfield) grid.block([&](const GroundPoint& q) { return grades.grade(q) > car.max_grade; });
     rs_table_half = static_cast<int>(std::ceil(kRsTableRadii * rs_radius_m / rs_table_res_m));
@@ -170,13 +177,15 @@ struct HybridAStar::Search {
         heading_bin(2 * M_PI / P.headings),
         steps_per_primitive(static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM))) {}
 
+  /// The pose's bin: P.xy_resolution_m cells over the race region (however coarse the heuristic's
+  /// raster is), P.headings headings.
   std::int64_t key_of(const Pose2& p) const {
-    int ix, iz;
-    impl.grid.cell_of({p.x_m, p.z_m}, &ix, &iz);
+    const auto ix = static_cast<std::int64_t>(std::floor((p.x_m - impl.region.min_m.x()) / P.xy_resolution_m));
+    const auto iz = static_cast<std::int64_t>(std::floor((p.z_m - impl.region.min_m.y()) / P.xy_resolution_m));
     const int nh = P.headings;
     int ih = static_cast<int>(std::floor((p.heading_rad + M_PI) / heading_bin)) % nh;
     if (ih < 0) ih += nh;
-    return (static_cast<std::int64_t>(ix) * impl.grid.nz() + iz) * nh + ih;
+    return (ix * kKeyRowStride + iz) * nh + ih;
   }
 
   /// Finishes a path: the chain of nodes, then `tail` (already checked) to the goal region.

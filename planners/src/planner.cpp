@@ -1,5 +1,7 @@
 #include "vehsim/planners/planner.hpp"
 
+#include "vehsim/worlds/region.hpp"
+
 #include <cmath>
 
 namespace vehsim {
@@ -29,7 +31,7 @@ class RrtStarPlanner final : public PathPlanner {
     pb.clearance = &walls;
     pb.start_m = start;
     pb.goal = req.goal;
-    pb.sample_bounds = walls.bounds();
+    pb.sample_bounds = race_region(w);
     if (!walls.point_free(pb.start_m)) {
       GroundPoint away;
       const double d = walls.distance(pb.start_m, r + 1.0, &away);

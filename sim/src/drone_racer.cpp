@@ -113,8 +113,9 @@ class DroneRacer final : public Racer {
       plan->path = path.points();
       plan->path_length_m = path.length_m;
       choose_racing_line(w, opt, margin_m, *plan);
-      break;
+      return plan;
     }
+    if (plan->status == PlannerStatus::kBudgetSpent) throw budget_spent(w, opt);
     return plan;
   }
 
@@ -149,6 +150,14 @@ class DroneRacer final : public Racer {
           reach_sq > 0 ? w.goal_m.y() + std::sqrt(reach_sq) - kGoalInsetM : std::numeric_limits<double>::infinity();
     }
     return time_parameterize_3d(line, fair_altitude(line, low, high, altitude_m(w)), lim);
+  }
+
+  /// The reachability proof passed (racer check), so a search that spent its budget was cut short.
+  static InputError budget_spent(const World& w, const RaceOptions& opt) {
+    std::string what =
+        "the drone's RRT* found no path within its budget of " + std::to_string(opt.planner_iterations) + " iterations";
+    if (opt.planner_time_s > 0) what += " or " + std::to_string(opt.planner_time_s) + " s";
+    return InputError(w.source_path, "--iterations", what + "; a larger budget may find one");
   }
 
   PlannedPath search(const World& w, const RaceOptions& opt, double margin_m) const {

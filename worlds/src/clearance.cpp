@@ -1,5 +1,7 @@
 #include "vehsim/worlds/clearance.hpp"
 
+#include "vehsim/worlds/region.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,6 +23,8 @@ double distance_sq_point_segment(const GroundPoint& p, const GroundPoint& a, con
 }
 
 namespace {
+
+constexpr int kMaxBucketsPerSide = 1024;  // wall buckets per map side: bounds their count on large maps
 
 // Liang–Barsky: does segment [a, c] meet the closed rectangle b?
 bool segment_meets_box(const GroundPoint& a, const GroundPoint& c, const Box2& b) {
@@ -53,23 +57,34 @@ double distance_sq(const GroundPoint& a, const GroundPoint& c, const Box2& b) {
 }
 
 WallClearance::WallClearance(const World& world, double radius_m, double bucket_size_m)
-    : boxes_(world.walls), radius_m_(radius_m), bucket_m_(bucket_size_m) {
+    : boxes_(world.walls), radius_m_(radius_m) {
   const TerrainGrid& g = world.grid;
   bounds_ = {{g.x_low_m, g.z_low_m}, {g.x_high_m, g.z_high_m}};
+  bucket_m_ = raster_cell_m(bounds_, bucket_size_m, kMaxBucketsPerSide);
   nbx_ = std::max(1, static_cast<int>(std::ceil((g.x_high_m - g.x_low_m) / bucket_m_)));
   nbz_ = std::max(1, static_cast<int>(std::ceil((g.z_high_m - g.z_low_m) / bucket_m_)));
-  buckets_.assign(static_cast<std::size_t>(nbx_) * nbz_, {});
   stamp_.assign(boxes_.size(), 0);
+  // Two passes over the same bucket ranges: count, then fill (one flat array, box order kept).
+  bucket_start_.assign(static_cast<std::size_t>(nbx_) * nbz_ + 1, 0);
+  for_bucket_ranges(g, [&](std::size_t bucket, int) { ++bucket_start_[bucket + 1]; });
+  for (std::size_t b = 1; b < bucket_start_.size(); ++b) bucket_start_[b] += bucket_start_[b - 1];
+  bucket_boxes_.resize(bucket_start_.back());
+  std::vector<std::size_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
+  for_bucket_ranges(g, [&](std::size_t bucket, int k) { bucket_boxes_[fill[bucket]++] = k; });
+}
+
+template <class Each>
+void WallClearance::for_bucket_ranges(const TerrainGrid& g, Each&& each) const {
+  auto lo = [&](double v, double o) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30);
+  };
   for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
     const Box2& b = boxes_[k];
-    auto lo = [&](double v, double o) {
-      return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30);
-    };
     const int i0 = lo(b.min_m.x() - radius_m_, g.x_low_m), j0 = lo(b.min_m.y() - radius_m_, g.z_low_m);
     const int i1 = std::min(nbx_ - 1, lo(b.max_m.x() + radius_m_, g.x_low_m));
     const int j1 = std::min(nbz_ - 1, lo(b.max_m.y() + radius_m_, g.z_low_m));
     for (int i = i0; i <= i1; ++i)
-      for (int j = j0; j <= j1; ++j) buckets_[static_cast<std::size_t>(i) * nbz_ + j].push_back(k);
+      for (int j = j0; j <= j1; ++j) each(static_cast<std::size_t>(i) * nbz_ + j, k);
   }
 }
 
@@ -95,7 +110,9 @@ void WallClearance::for_buckets_near_segment(const GroundPoint& a, const GroundP
                             {bounds_.min_m.x() + (i + 1) * bucket_m_, bounds_.min_m.y() + (j + 1) * bucket_m_}};
         if (!segment_meets_box(a, b, cell_box)) continue;
       }
-      for (int k : buckets_[static_cast<std::size_t>(i) * nbz_ + j]) {
+      const std::size_t bucket = static_cast<std::size_t>(i) * nbz_ + j;
+      for (std::size_t n = bucket_start_[bucket]; n < bucket_start_[bucket + 1]; ++n) {
+        const int k = bucket_boxes_[n];
         if (stamp_[k] == stamp_now_) continue;
         stamp_[k] = stamp_now_;
         if (!visit(boxes_[k])) return;

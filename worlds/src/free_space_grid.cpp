@@ -9,10 +9,13 @@
 namespace vehsim {
 
 FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m)
-    : x0_m_(world.grid.x_low_m), z0_m_(world.grid.z_low_m), res_m_(resolution_m) {
-  const TerrainGrid& g = world.grid;
-  nx_ = std::max(1, static_cast<int>(std::floor((g.x_high_m - g.x_low_m) / res_m_)));
-  nz_ = std::max(1, static_cast<int>(std::floor((g.z_high_m - g.z_low_m) / res_m_)));
+    : FreeSpaceGrid(world, clearance, resolution_m, clearance.bounds()) {}
+
+FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m,
+                             const Box2& region)
+    : x0_m_(region.min_m.x()), z0_m_(region.min_m.y()), res_m_(resolution_m) {
+  nx_ = std::max(1, static_cast<int>(std::floor((region.max_m.x() - region.min_m.x()) / res_m_)));
+  nz_ = std::max(1, static_cast<int>(std::floor((region.max_m.y() - region.min_m.y()) / res_m_)));
   free_.assign(static_cast<std::size_t>(nx_) * nz_, 0);
   const double r = clearance.radius_m();
   const Box2& bounds = clearance.bounds();
@@ -67,6 +70,10 @@ int FreeSpaceGrid::nearest_free(const GroundPoint& p) const {
   return best;
 }
 
+double FreeSpaceGrid::goal_cells_radius_m(double goal_radius_m) const {
+  return std::max(goal_radius_m, res_m_ * M_SQRT1_2);
+}
+
 namespace {
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -77,9 +84,10 @@ std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, d
   std::vector<double> dist(free_.size(), inf);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const double goal_r = goal_cells_radius_m(goal_radius_m);
   for (int ix = 0; ix < nx_; ++ix)
     for (int iz = 0; iz < nz_; ++iz)
-      if (free(ix, iz) && (centre(ix, iz) - goal_m).norm() <= goal_radius_m) {
+      if (free(ix, iz) && (centre(ix, iz) - goal_m).norm() <= goal_r) {
         dist[index(ix, iz)] = 0;
         open.push({0.0, static_cast<int>(index(ix, iz))});
       }
@@ -111,7 +119,7 @@ bool FreeSpaceGrid::reachable(const GroundPoint& start_m, const GroundPoint& goa
   std::vector<std::uint8_t> seen(free_.size(), 0);
   std::deque<int> queue{s};
   seen[s] = 1;
-  const double r_sq = goal_radius_m * goal_radius_m;
+  const double goal_r = goal_cells_radius_m(goal_radius_m), r_sq = goal_r * goal_r;
   while (!queue.empty()) {
     const int k = queue.front();
     queue.pop_front();

@@ -3,6 +3,7 @@
 #include "vehsim/worlds/clearance.hpp"
 #include "vehsim/worlds/free_space_grid.hpp"
 #include "vehsim/worlds/ground.hpp"
+#include "vehsim/worlds/region.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ namespace {
 
 constexpr double kGoalInsetM = 0.05;         // a goal region thinner than this cannot be planned into
 constexpr double kReachabilityCellM = 0.5;   // free-space raster for the reachability proof
-constexpr int kReachabilityMaxCells = 4096;  // per side; coarser cells on maps over 2 km across
+constexpr int kReachabilityMaxCells = 4096;  // per side; coarser cells on regions over 2 km across
 
 std::string fmt_point(const GroundPoint& p) {
   char buf[64];
@@ -56,8 +57,8 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
                   w.goal_tolerance_m, vehicle.c_str(), altitude_m - w.goal_m.y());
     throw InputError(w.source_path, "goal_tolerance", what);
   }
-  const double extent_m = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
-  FreeSpaceGrid grid(w, exact, std::max(kReachabilityCellM, extent_m / kReachabilityMaxCells));
+  const Box2 region = race_region(w);
+  FreeSpaceGrid grid(w, exact, raster_cell_m(region, kReachabilityCellM, kReachabilityMaxCells), region);
   const bool limited = w.has_heightfield && std::isfinite(max_grade);
   if (limited) grid.block([&](const GroundPoint& p) { return ground_grade(w, p, kGradeBaselineM) > max_grade; });
   if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -190,6 +191,33 @@ Eigen::Vector3d point_field(const json& obj, const char* key, const std::string&
           number_field(*it, "z", file, k + ".z")};
 }
 
+/// Refuses a map side [low, high] wider than kMaxMapSideM or with an edge beyond
+/// kMaxMapCoordinateM, naming `low_field` or `high_field`.
+void check_map_side(double low, double high, char axis, const std::string& path, const std::string& low_field,
+                    const std::string& high_field) {
+  char what[200];
+  if (high - low > kMaxMapSideM) {
+    std::snprintf(what, sizeof what, "the map is %.0f m across in %c; vehsim takes at most %.0f m per side", high - low,
+                  axis, kMaxMapSideM);
+    throw InputError(path, high_field, what);
+  }
+  for (const double v : {low, high})
+    if (std::abs(v) > kMaxMapCoordinateM) {
+      std::snprintf(what, sizeof what, "%g m lies beyond %.0f m from the origin", v, kMaxMapCoordinateM);
+      throw InputError(path, v == low ? low_field : high_field, what);
+    }
+}
+
+/// On a flat world the ground is y = 0 and walls rise rules::kWallHeightM / 2 above it: a race
+/// starts and ends between the two.
+void check_level(double y_m, const std::string& path, const std::string& field) {
+  if (y_m >= 0 && y_m <= rules::kWallHeightM / 2) return;
+  char what[200];
+  std::snprintf(what, sizeof what, "%g m is not between the ground (0 m) and the walls' top (%.1f m)", y_m,
+                rules::kWallHeightM / 2);
+  throw InputError(path, field, what);
+}
+
 void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
   if (!w.grid.contains({p.x(), p.z()})) {
     std::ostringstream s;
@@ -253,6 +281,8 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   g.z_n = count_field(doc, "z_N", path);
   if (!(g.x_high_m > g.x_low_m)) throw InputError(path, "x_high", "must be greater than x_low");
   if (!(g.z_high_m > g.z_low_m)) throw InputError(path, "z_high", "must be greater than z_low");
+  check_map_side(g.x_low_m, g.x_high_m, 'x', path, "x_low", "x_high");
+  check_map_side(g.z_low_m, g.z_high_m, 'z', path, "z_low", "z_high");
 
   auto trav = doc.find("traversability");
   if (trav == doc.end()) throw InputError(path, "traversability", "missing");
@@ -291,6 +321,9 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   if (auto hf = doc.find("heightfield"); hf != doc.end()) {
     w.ground = read_heightfield(*hf, path, g);
     w.has_heightfield = true;
+  } else {  // over a heightfield both stand on the ground, whatever y says
+    check_level(w.start_m.y(), path, "start_pos.y");
+    check_level(w.goal_m.y(), path, "goal_pos.y");
   }
   finish_world(w);
   return w;
@@ -370,6 +403,8 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
   g.z_low_m = 0;
   g.x_high_m = width * cell_size_m;
   g.z_high_m = height * cell_size_m;
+  check_map_side(g.x_low_m, g.x_high_m, 'x', path, "--cell-size", "--cell-size");
+  check_map_side(g.z_low_m, g.z_high_m, 'z', path, "--cell-size", "--cell-size");
   g.wall.assign(static_cast<std::size_t>(width) * height, 0);
   for (int row = 0; row < height; ++row)
     for (int c = 0; c < width; ++c) {

@@ -17,7 +17,8 @@ double distance_sq_point_segment(const GroundPoint& p, const GroundPoint& a, con
 
 /// Answers "is a disc of radius `radius_m` centred here (or swept along this segment) clear of every
 /// wall?" exactly: a state is free when its distance to every wall rectangle is >= radius_m.
-/// Walls are bucketed on a uniform grid so that a query only looks at nearby rectangles.
+/// Walls are bucketed on a uniform grid so that a query only looks at nearby rectangles (buckets
+/// of `bucket_size_m`, larger on maps over 8 km across: at most 1024 per side).
 /// Not thread-safe: queries mark visited walls in a member; give each thread its own checker
 /// (construction is cheap).
 class WallClearance {
@@ -38,6 +39,8 @@ class WallClearance {
   double distance(const GroundPoint& p, double cap_m, GroundPoint* away = nullptr) const;
 
  private:
+  template <class Each>
+  void for_bucket_ranges(const TerrainGrid& grid, Each&& each) const;
   template <class Visit>
   void for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m, Visit&& visit) const;
 
@@ -46,8 +49,10 @@ class WallClearance {
   double radius_m_;
   double bucket_m_;
   int nbx_ = 0, nbz_ = 0;
-  std::vector<std::vector<int>> buckets_;  // box indices whose inflated rectangle meets the bucket
-  mutable std::vector<unsigned> stamp_;    // per-box visit mark, avoids testing a box twice
+  // Box indices whose inflated rectangle meets bucket b: bucket_boxes_[bucket_start_[b] .. [b + 1]).
+  std::vector<std::size_t> bucket_start_;
+  std::vector<int> bucket_boxes_;
+  mutable std::vector<unsigned> stamp_;  // per-box visit mark, avoids testing a box twice
   mutable unsigned stamp_now_ = 0;
 };
 

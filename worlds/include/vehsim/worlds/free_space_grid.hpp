@@ -13,8 +13,11 @@ namespace vehsim {
 /// Immutable once built: every query may be called from several threads at once.
 class FreeSpaceGrid {
  public:
-  /// Rasterises `clearance` at `resolution_m`; a cell is free when its centre is free.
+  /// Rasterises `clearance` over the whole map at `resolution_m`; a cell is free when its centre
+  /// is free.
   FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m);
+  /// The same over `region` only (see race_region()); points outside it lie in no cell.
+  FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m, const Box2& region);
 
   /// Marks every cell whose centre satisfies `blocked` as occupied (steep ground, say).
   void block(const std::function<bool(const GroundPoint&)>& blocked);
@@ -27,6 +30,9 @@ class FreeSpaceGrid {
   /// Cell containing p, or -1 components when outside.
   bool cell_of(const GroundPoint& p, int* ix, int* iz) const;
 
+  /// Goal discs: a disc narrower than a cell may hold no cell centre, so the cells whose centre
+  /// is within max(radius, half a cell diagonal) of the goal count as inside.
+
   /// True when some free cell inside the disc (goal_m, goal_radius_m) is 8-connected through free
   /// cells to the free cell nearest `start_m`.
   bool reachable(const GroundPoint& start_m, const GroundPoint& goal_m, double goal_radius_m) const;
@@ -38,6 +44,7 @@ class FreeSpaceGrid {
  private:
   std::size_t index(int ix, int iz) const { return static_cast<std::size_t>(ix) * nz_ + iz; }
   int nearest_free(const GroundPoint& p) const;
+  double goal_cells_radius_m(double goal_radius_m) const;
 
   double x0_m_, z0_m_, res_m_;
   int nx_, nz_;

@@ -52,6 +52,11 @@ constexpr int kMaxHeightSamplesPerSide = 8193;
 constexpr long long kMaxHeightSamples = 1LL << 24;
 /// Largest file vehsim reads as input (a world, a heightfield text grid, a saved run, a baseline).
 constexpr unsigned long long kMaxInputFileBytes = 256ull << 20;
+/// Widest map vehsim takes, per side, and how far from the origin its edges may lie. Beyond these
+/// a world is refused when it loads (planning and proof rasters cover at most the race region in
+/// at most 4096 cells per side, so no map size makes a race allocate more than that).
+constexpr double kMaxMapSideM = 100e3;
+constexpr double kMaxMapCoordinateM = 1e6;
 /// Most cells an occupancy grid may have (course terrains and MovingAI maps), 16 MB of flags.
 constexpr long long kMaxGridCells = 1LL << 24;
 
