@@ -3,6 +3,7 @@
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/render/race_snapshot.hpp"
+#include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race.hpp"
@@ -59,33 +60,6 @@ void add_picture(CLI::App* cmd, PictureOptions& p) {
 
 void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p) {
   write_png(render_snapshot(race_scene(w, r), p.parsed()), png);
-}
-
-/// A trajectory.csv written by `run --out`, as a scene's driven samples and collision points.
-void read_trajectory_csv(const std::string& path, SnapshotScene& s) {
-  std::istringstream in(read_input_file(path));
-  std::string header;
-  std::getline(in, header);
-  if (header.rfind("t,x,y,z,vx,vy,vz", 0) != 0)
-    throw InputError(path, "header", "expected a vehsim trajectory.csv (t,x,y,z,vx,vy,vz,...)");
-  std::string line;
-  int row = 1, last_collisions = 0;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    double v[10];
-    int collisions = 0;
-    // Every field of a row: t, x, y, z, vx, vy, vz, ax, ay, az, collisions (and ground_y).
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d", &v[0], &v[1], &v[2], &v[3], &v[4],
-                    &v[5], &v[6], &v[7], &v[8], &v[9], &collisions) != 11)
-      throw InputError(path, "row " + std::to_string(row), "expected the numbers t,x,y,z,vx,vy,vz,ax,ay,az,collisions");
-    for (int k = 0; k < 10; ++k)
-      if (!std::isfinite(v[k])) throw InputError(path, "row " + std::to_string(row), "not a finite number");
-    s.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4]), v[2]});
-    if (collisions > last_collisions) s.collisions_m.push_back({v[1], v[3]});
-    last_collisions = collisions;
-  }
-  if (s.driven.empty()) throw InputError(path, "rows", "no trajectory rows");
 }
 
 struct CommonOptions {
@@ -394,24 +368,13 @@ int cmd_render(const std::string& world_path, const WorldOverrides& ov, const st
   SnapshotScene s;
   s.world = &w;
   s.goal_radius_m = w.goal_tolerance_m;
-  read_trajectory_csv(csv, s);
+  parse_trajectory_csv(read_input_file(csv), csv, s);
+  std::optional<VehicleKind> kind = vehicle_kind(vehicle);  // --vehicle, when given
   if (!plan_path.empty()) {
-    const std::string text = read_input_file(plan_path);
-    nlohmann::json plan;
-    try {
-      plan = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(plan_path, "(document)", "not valid JSON");
-    }
-    if (!plan.contains("path") || !plan["path"].is_array()) throw InputError(plan_path, "path", "missing");
-    for (const auto& q : plan["path"]) {
-      if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
-        throw InputError(plan_path, "path", "expected [x, z] pairs");
-      s.planned_path.push_back({q[0].get<double>(), q[1].get<double>()});
-    }
-    if (vehicle.empty() && plan.contains("vehicle") && plan["vehicle"].is_string()) vehicle = plan["vehicle"];
+    const std::optional<VehicleKind> planned = parse_plan_json(read_input_file(plan_path), plan_path, s);
+    if (!kind) kind = planned;
   }
-  s.vehicle = vehicle_kind(vehicle).value_or(VehicleKind::kDrone);
+  s.vehicle = kind.value_or(VehicleKind::kDrone);
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s  %s  REPLAY %.2f S", w.name.c_str(), to_string(s.vehicle), s.driven.back().t_s);
   s.title = buf;

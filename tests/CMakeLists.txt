@@ -107,3 +107,38 @@ if(VEHSIM_TEST_EXAMPLES)
   endforeach()
   set_tests_properties(${tests} PROPERTIES FIXTURES_REQUIRED examples_built LABELS examples TIMEOUT 300)
 endif()
+
+# Fuzzing: a clang build of the readers instrumented for libFuzzer (tests/fuzz), then each fuzz
+# target for VEHSIM_FUZZ_SECONDS from the shipped files, the shared corpus and the crash inputs
+# found before (tests/fuzz/regressions, kept as regression tests). Any crash, leak, sanitizer
+# report, hang or allocation over the limits of tests/fuzz/run_fuzzer.sh fails its test.
+option(VEHSIM_TEST_FUZZ "Build the libFuzzer targets with clang and run each for a bounded time" ON)
+set(VEHSIM_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz target runs in the test suite")
+find_program(VEHSIM_CLANGXX NAMES clang++ clang++-14)
+if(VEHSIM_TEST_FUZZ AND NOT VEHSIM_CLANGXX)
+  message(WARNING "vehsim: clang++ not found, the fuzz tests are left out (install it with .ci/install-deps)")
+elseif(VEHSIM_TEST_FUZZ)
+  set(fuzz ${CMAKE_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz.configure
+           COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${fuzz} -DCMAKE_CXX_COMPILER=${VEHSIM_CLANGXX}
+                   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVEHSIM_FUZZ=ON -DVEHSIM_SANITIZE=address,undefined
+                   -DVEHSIM_BUILD_TESTS=OFF -DVEHSIM_BUILD_BENCH=OFF -DVEHSIM_BUILD_PYTHON=OFF)
+  add_test(NAME fuzz.build COMMAND ${CMAKE_COMMAND} --build ${fuzz} --target vehsim_fuzzers -j 2)
+  set_tests_properties(fuzz.configure PROPERTIES FIXTURES_SETUP fuzz_configured LABELS fuzz)
+  set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP fuzz_built FIXTURES_REQUIRED fuzz_configured LABELS fuzz
+                                             TIMEOUT 1200)
+  set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds)
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
+  set(fuzz_seeds_course_terrain ${PROJECT_SOURCE_DIR}/worlds/dd2438 ${PROJECT_SOURCE_DIR}/worlds/heightfield
+                                ${VEHSIM_TEST_CORPUS}/dd2438)
+  set(fuzz_seeds_movingai_map ${seeds}/movingai_map ${VEHSIM_TEST_CORPUS}/movingai)
+  set(fuzz_seeds_trajectory_csv ${seeds}/trajectory_csv)
+  set(fuzz_seeds_plan_json ${seeds}/plan_json)
+  set(fuzz_seeds_baseline ${CMAKE_CURRENT_SOURCE_DIR}/regression)
+  foreach(name course_terrain movingai_map trajectory_csv plan_json baseline)
+    add_test(NAME fuzz.${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz}/bin/fuzz_${name}
+                     ${VEHSIM_FUZZ_SECONDS} ${fuzz}/work/${name} ${regressions}/${name} ${fuzz_seeds_${name}})
+    set_tests_properties(fuzz.${name} PROPERTIES FIXTURES_REQUIRED fuzz_built LABELS fuzz TIMEOUT 300)
+  endforeach()
+endif()

@@ -270,3 +270,9 @@ TEST(Hardening, ASpentPlanningBudgetIsBlamedOnTheBudget) {
   expect_refused(run_vehsim("run --world " + terrain("A") + " --iterations 1"), terrain("A"),
                  "field '--iterations': the drone's RRT* found no path within its budget of 1 iterations");
 }
+
+TEST(Hardening, JsonNestedBeyondTheLimitIsRefusedNotOverflowingTheStack) {
+  const std::string deep =
+      write("deep.json", "{\"x_low\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
+  expect_refused(run_vehsim("run --world " + deep), deep, "nested deeper than 64 levels");
+}

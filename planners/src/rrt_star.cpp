@@ -2,10 +2,14 @@
 
 // nanoflann 1.4's dynamic index leaves a bounding box unset until its first build; GCC's
 // optimiser flags that inside the header.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <nanoflann.hpp>
 #pragma GCC diagnostic pop
+#else
+#include <nanoflann.hpp>
+#endif
 
 #include <algorithm>
 #include <chrono>

@@ -86,8 +86,9 @@ BaselineRun read_run(const json& r, const std::string& path, std::size_t k) {
 
 }  // namespace
 
-Baseline read_baseline(const std::string& path) {
-  const std::string text = read_input_file(path);
+Baseline read_baseline(const std::string& path) { return parse_baseline(read_input_file(path), path); }
+
+Baseline parse_baseline(const std::string& text, const std::string& path) {
   check_json_document(text, path);
   json doc;
   try {

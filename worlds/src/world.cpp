@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <unordered_set>
 
 namespace vehsim {
 
@@ -230,18 +231,19 @@ void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
 }  // namespace
 
 static json parse_json_document(const std::string& text, const std::string& path) {
-  // A key given twice in one object is refused: nlohmann would keep the last silently.
-  std::vector<std::vector<std::string>> keys;  // per open object
-  const json::parser_callback_t unique = [&](int, json::parse_event_t event, json& parsed) {
+  // A key given twice in one object is refused: nlohmann would keep the last silently. Nesting
+  // is bounded, so that nothing that walks the document recursively can run out of stack.
+  std::vector<std::unordered_set<std::string>> keys;  // per open object
+  const json::parser_callback_t unique = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxJsonDepth)
+      throw InputError(path, "(document)", "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
     if (event == json::parse_event_t::object_start) {
       keys.emplace_back();
     } else if (event == json::parse_event_t::object_end) {
       keys.pop_back();
     } else if (event == json::parse_event_t::key) {
-      const std::string k = parsed.get<std::string>();
-      if (std::find(keys.back().begin(), keys.back().end(), k) != keys.back().end())
-        throw InputError(path, k, "given twice in one object");
-      keys.back().push_back(k);
+      std::string k = parsed.get<std::string>();
+      if (!keys.back().insert(k).second) throw InputError(path, k, "given twice in one object");
     }
     return true;
   };
@@ -332,9 +334,13 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
 World load_course_terrain(const std::string& path) { return parse_course_terrain(read_text(path), path); }
 
 World load_movingai_map(const std::string& path, double cell_size_m) {
+  return parse_movingai_map(read_text(path), path, cell_size_m);
+}
+
+World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m) {
   if (!(cell_size_m > 0) || !std::isfinite(cell_size_m))
     throw InputError(path, "--cell-size", "must be a positive number of metres");
-  std::istringstream in(read_text(path));
+  std::istringstream in(text);
   std::string line;
   int height = -1, width = -1;
   bool saw_type = false, saw_map = false;

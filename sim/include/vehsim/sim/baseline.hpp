@@ -28,7 +28,11 @@ struct Baseline {
   std::vector<BaselineRun> runs;
 };
 
+/// Reads a lap-time baseline file (at most kMaxInputFileBytes). @throws InputError naming the file
+/// and the field.
 Baseline read_baseline(const std::string& path);
+/// The same from baseline JSON text; `path` labels errors.
+Baseline parse_baseline(const std::string& text, const std::string& path);
 void write_baseline(const Baseline& b, const std::string& path);
 BaselineRun baseline_run(const RaceResult& r);
 

@@ -65,8 +65,11 @@ constexpr long long kMaxGridCells = 1LL << 24;
 /// unreadable file, a directory, or one over the limit.
 std::string read_input_file(const std::string& path);
 
-/// Refuses text that is not one JSON document, or that gives a key twice in one object (which a
-/// JSON parser would take silently, the last one winning). @throws InputError naming `path`.
+/// Deepest nesting of arrays and objects a JSON input may have (vehsim's own formats need 4).
+constexpr int kMaxJsonDepth = 64;
+/// Refuses text that is not one JSON document, that nests deeper than kMaxJsonDepth, or that
+/// gives a key twice in one object (which a JSON parser would take silently, the last one
+/// winning). @throws InputError naming `path`.
 void check_json_document(const std::string& text, const std::string& path);
 
 /// Vertical extent of one wall box, metres.
@@ -108,6 +111,8 @@ World load_course_terrain(const std::string& path);
 World load_movingai_map(const std::string& path, double cell_size_m);
 /// Parses course-terrain JSON text; `path` only labels errors.
 World parse_course_terrain(const std::string& text, const std::string& path);
+/// Parses MovingAI map text (octile format, `cell_size_m` metres per cell); `path` labels errors.
+World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m);
 
 /// Ground height under p (clamped to the map), on the heightfield's triangles.
 double ground_height_m(const World& world, const GroundPoint& p);
