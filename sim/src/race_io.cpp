@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -61,14 +62,29 @@ json plan_object(const RaceResult& r) {
 std::string summary_json(const RaceResult& r) { return summary_object(r).dump(); }
 std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
 
+namespace {
+
+/// Shortest decimal text that reads back as exactly `v`.
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  out.append(buf, end);
+}
+
+}  // namespace
+
 std::string trajectory_csv(const RaceResult& r) {
   std::string out = "t,x,y,z,vx,vy,vz,ax,ay,az,collisions,ground_y\n";
-  char row[512];
   for (const StepRecord& s : r.steps) {
-    std::snprintf(row, sizeof row, "%.2f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g\n", s.t_s,
-                  s.p_m.x(), s.p_m.y(), s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(), s.a_mps2.y(),
-                  s.a_mps2.z(), s.collisions, s.ground_y_m);
-    out += row;
+    for (const double v : {s.t_s, s.p_m.x(), s.p_m.y(), s.p_m.z(), s.v_mps.x(), s.v_mps.y(), s.v_mps.z(), s.a_mps2.x(),
+                           s.a_mps2.y(), s.a_mps2.z()}) {
+      append_number(out, v);
+      out += ',';
+    }
+    out += std::to_string(s.collisions);
+    out += ',';
+    append_number(out, s.ground_y_m);
+    out += '\n';
   }
   return out;
 }

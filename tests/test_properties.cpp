@@ -1,0 +1,199 @@
+// Properties over random inputs, against brute-force references: random valid worlds (walls,
+// sizes, offsets, non-square cells) through the loader's cell indexing, the exact clearance query
+// and the free-space raster; random trajectories through the files `run --out` writes and the
+// reader `render` uses.
+#include "test_util.hpp"
+#include "vehsim/render/replay.hpp"
+#include "vehsim/sim/race_io.hpp"
+#include "vehsim/worlds/clearance.hpp"
+#include "vehsim/worlds/free_space_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+namespace vehsim {
+namespace {
+
+constexpr int kWorlds = 40;
+constexpr int kQueriesPerWorld = 400;
+constexpr double kTieM = 1e-7;  // queries this close to a boundary are skipped (either answer is right)
+
+/// A random valid course terrain and the cells it was written from.
+struct RandomWorld {
+  double x_low, x_high, z_low, z_high;
+  int x_n, z_n;
+  std::vector<std::vector<int>> wall;  // [i][j]
+  World world;
+
+  double dx() const { return (x_high - x_low) / x_n; }
+  double dz() const { return (z_high - z_low) / z_n; }
+  Box2 cell(int i, int j) const {
+    return {{x_low + i * dx(), z_low + j * dz()}, {x_low + (i + 1) * dx(), z_low + (j + 1) * dz()}};
+  }
+};
+
+RandomWorld random_world(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> offset(-5000, 5000), size(0.5, 25), u(0, 1);
+  std::uniform_int_distribution<int> count(1, 14);
+  RandomWorld r;
+  r.x_n = count(rng);
+  r.z_n = count(rng);
+  r.x_low = offset(rng);
+  r.z_low = offset(rng);
+  r.x_high = r.x_low + r.x_n * size(rng);  // cells of different width and depth
+  r.z_high = r.z_low + r.z_n * size(rng);
+  const double density = u(rng) * 0.5;
+  std::string rows;
+  r.wall.assign(r.x_n, std::vector<int>(r.z_n, 0));
+  for (int i = 0; i < r.x_n; ++i) {
+    rows += i ? ",[" : "[";
+    for (int j = 0; j < r.z_n; ++j) {
+      r.wall[i][j] = u(rng) < density;
+      if (j) rows += ',';
+      rows += r.wall[i][j] ? "1.0" : "0.0";
+    }
+    rows += "]";
+  }
+  char head[400];
+  std::snprintf(head, sizeof head,
+                R"({"x_low": %.17g, "x_high": %.17g, "x_N": %d, "z_low": %.17g, "z_high": %.17g, "z_N": %d,
+      "start_pos": {"x": %.17g, "y": 0, "z": %.17g}, "goal_pos": {"x": %.17g, "y": 0, "z": %.17g},
+      "traversability": [)",
+                r.x_low, r.x_high, r.x_n, r.z_low, r.z_high, r.z_n, r.x_low, r.z_low, r.x_high, r.z_high);
+  std::string text = head;
+  text.append(rows).append("]}");
+  r.world = parse_course_terrain(text, "random.json");
+  r.x_high = r.world.grid.x_high_m;  // the values as parsed (the text holds them exactly anyway)
+  r.z_high = r.world.grid.z_high_m;
+  return r;
+}
+
+/// Distance from p to the nearest wall cell or the outside of the map, by visiting every cell.
+double brute_distance(const RandomWorld& r, const GroundPoint& p) {
+  double d = std::min({p.x() - r.x_low, r.x_high - p.x(), p.y() - r.z_low, r.z_high - p.y()});
+  if (d < 0) return 0;
+  for (int i = 0; i < r.x_n; ++i)
+    for (int j = 0; j < r.z_n; ++j)
+      if (r.wall[i][j]) d = std::min(d, std::sqrt(distance_sq(p, r.cell(i, j))));
+  return d;
+}
+
+GroundPoint random_point(const RandomWorld& r, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-0.05, 1.05);  // a few just outside the map
+  return {r.x_low + u(rng) * (r.x_high - r.x_low), r.z_low + u(rng) * (r.z_high - r.z_low)};
+}
+
+TEST(Properties, TheLoadersCellIndexingMatchesTheCellsItWasGiven) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const TerrainGrid& g = r.world.grid;
+    for (int i = 0; i < r.x_n; ++i)
+      for (int j = 0; j < r.z_n; ++j) {
+        ASSERT_EQ(g.is_wall(i, j), r.wall[i][j] != 0) << k << ": cell " << i << "," << j;
+        const GroundPoint c = g.cell_centre(i, j);
+        EXPECT_EQ(g.index_x(c.x()), i);
+        EXPECT_EQ(g.index_z(c.y()), j);
+      }
+    for (int q = 0; q < kQueriesPerWorld; ++q) {
+      const GroundPoint p = random_point(r, rng);
+      const int i = std::clamp(static_cast<int>(std::floor((p.x() - r.x_low) / r.dx())), 0, r.x_n - 1);
+      const int j = std::clamp(static_cast<int>(std::floor((p.y() - r.z_low) / r.dz())), 0, r.z_n - 1);
+      const Box2 c = r.cell(i, j);
+      const double edge = std::min({std::abs(p.x() - c.min_m.x()), std::abs(p.x() - c.max_m.x()),
+                                    std::abs(p.y() - c.min_m.y()), std::abs(p.y() - c.max_m.y())});
+      if (edge < kTieM) continue;
+      EXPECT_EQ(g.index_x(p.x()), i) << k;
+      EXPECT_EQ(g.index_z(p.y()), j) << k;
+      // The merged wall rectangles cover exactly the wall cells.
+      const bool in_merged = std::any_of(r.world.walls.begin(), r.world.walls.end(),
+                                         [&](const Box2& b) { return distance_sq(p, b) == 0; });
+      EXPECT_EQ(in_merged, g.contains(p) && r.wall[i][j] != 0) << k << ": (" << p.x() << ", " << p.y() << ")";
+    }
+  }
+}
+
+TEST(Properties, ClearanceQueriesMatchAScanOfEveryCell) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> radius(0.0, 8.0);
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const double rad = radius(rng), cap = 3 * rad + 1;
+    const WallClearance clearance(r.world, rad);
+    for (int q = 0; q < kQueriesPerWorld; ++q) {
+      const GroundPoint p = random_point(r, rng);
+      const double d = brute_distance(r, p);
+      if (std::abs(d - rad) < kTieM) continue;
+      EXPECT_EQ(clearance.point_free(p), d >= rad) << k << ": (" << p.x() << ", " << p.y() << ") r " << rad;
+      if (r.world.grid.contains(p)) {
+        EXPECT_NEAR(clearance.distance(p, cap), std::min(d, cap), 1e-9) << k;
+      }
+    }
+  }
+}
+
+TEST(Properties, TheFreeSpaceRasterMarksExactlyTheCentresThatAreFree) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> radius(0.0, 6.0), cell(0.3, 4.0);
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const double rad = radius(rng);
+    const WallClearance clearance(r.world, rad);
+    const FreeSpaceGrid grid(r.world, clearance, cell(rng));
+    for (int ix = 0; ix < grid.nx(); ++ix)
+      for (int iz = 0; iz < grid.nz(); ++iz) {
+        const double d = brute_distance(r, grid.centre(ix, iz));
+        if (std::abs(d - rad) < kTieM) continue;
+        EXPECT_EQ(grid.free(ix, iz), d >= rad) << k << ": cell " << ix << "," << iz;
+      }
+  }
+}
+
+TEST(Properties, RandomTrajectoriesRoundTripExactlyThroughOutAndRender) {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> mantissa(-1, 1);
+  std::uniform_int_distribution<int> exponent(-300, 300), rows(1, 300);
+  auto number = [&] { return std::ldexp(mantissa(rng), exponent(rng) / 10); };  // ~1e-9 .. 1e9
+  const auto dir = test::scratch_dir("properties_roundtrip");
+  for (int k = 0; k < 20; ++k) {
+    RaceResult r;
+    r.world = "random";
+    int collisions = 0;
+    for (int n = rows(rng); n > 0; --n) {
+      StepRecord s;
+      s.t_s = std::abs(number());
+      s.p_m = {number(), number(), number()};
+      s.v_mps = {number(), number(), number()};
+      s.a_mps2 = {number(), number(), number()};
+      collisions += mantissa(rng) > 0.8;
+      s.collisions = collisions;
+      s.ground_y_m = number();
+      r.steps.push_back(s);
+    }
+    write_race_outputs(r, dir.string());
+    const std::string csv = (dir / "trajectory.csv").string();
+    SnapshotScene scene;
+    parse_trajectory_csv(read_input_file(csv), csv, scene);
+    ASSERT_EQ(scene.driven.size(), r.steps.size());
+    std::size_t collision_points = 0;
+    for (std::size_t n = 0; n < r.steps.size(); ++n) {
+      const StepRecord& s = r.steps[n];
+      const SnapshotScene::Sample& d = scene.driven[n];
+      EXPECT_EQ(d.t_s, s.t_s) << n;
+      EXPECT_EQ(d.p_m, GroundPoint(s.p_m.x(), s.p_m.z())) << n;
+      EXPECT_EQ(d.y_m, s.p_m.y()) << n;
+      EXPECT_EQ(d.speed_mps, std::hypot(s.v_mps.x(), s.v_mps.z())) << n;
+      EXPECT_EQ(d.heading_rad, std::atan2(s.v_mps.z(), s.v_mps.x())) << n;
+      if (s.collisions > (n ? r.steps[n - 1].collisions : 0)) ++collision_points;
+    }
+    EXPECT_EQ(scene.collisions_m.size(), collision_points);
+  }
+}
+
+}  // namespace
+}  // namespace vehsim
