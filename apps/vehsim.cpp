@@ -47,8 +47,11 @@ struct PictureOptions {
     o.view = view == "oblique" ? SnapshotView::kOblique : SnapshotView::kTop;
     char x = 0, tail = 0;
     if (std::sscanf(size.c_str(), "%d%c%d%c", &o.width, &x, &o.height, &tail) != 3 || (x != 'x' && x != 'X') ||
-        o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
-      throw InputError("(command line)", "--size", "expected WxH with sides of 64 to 8192 pixels, got '" + size + "'");
+        o.width < kMinSnapshotSidePx || o.height < kMinSnapshotSidePx || o.width > kMaxSnapshotSidePx ||
+        o.height > kMaxSnapshotSidePx)
+      throw InputError("(command line)", "--size",
+                       "expected WxH with sides of " + std::to_string(kMinSnapshotSidePx) + " to " +
+                           std::to_string(kMaxSnapshotSidePx) + " pixels, got '" + size + "'");
     return o;
   }
 };

@@ -857,8 +857,10 @@ Image downsample(const std::vector<std::uint8_t>& px, int W, int H, int ss, int 
 
 Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
   if (!scene.world) throw std::invalid_argument("render_snapshot: no world");
-  if (opt.width < 64 || opt.height < 64 || opt.width > 8192 || opt.height > 8192)
-    throw std::invalid_argument("render_snapshot: size must be 64..8192 pixels a side");
+  if (opt.width < kMinSnapshotSidePx || opt.height < kMinSnapshotSidePx || opt.width > kMaxSnapshotSidePx ||
+      opt.height > kMaxSnapshotSidePx)
+    throw std::invalid_argument("render_snapshot: size must be " + std::to_string(kMinSnapshotSidePx) + ".." +
+                                std::to_string(kMaxSnapshotSidePx) + " pixels a side");
   const int ss = std::clamp(opt.supersample, 1, 4);
   const int W = opt.width * ss, H = opt.height * ss;
   auto ctx = OffscreenContext::create(W, H);

@@ -26,6 +26,11 @@ struct Image {
 
 enum class SnapshotView { kTop, kOblique };
 
+/// Sides a snapshot may have, pixels. A 4096 x 4096 snapshot (supersampled twice) peaks near
+/// 0.9 GB of memory.
+constexpr int kMinSnapshotSidePx = 64;
+constexpr int kMaxSnapshotSidePx = 4096;
+
 struct SnapshotOptions {
   int width = 1600, height = 1200;
   SnapshotView view = SnapshotView::kTop;
