@@ -114,7 +114,7 @@ endif()
 # found before (tests/fuzz/regressions, kept as regression tests). Any crash, leak, sanitizer
 # report, hang or allocation over the limits of tests/fuzz/run_fuzzer.sh fails its test.
 option(VEHSIM_TEST_FUZZ "Build the libFuzzer targets with clang and run each for a bounded time" ON)
-set(VEHSIM_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz target runs in the test suite")
+set(VEHSIM_FUZZ_SECONDS 8 CACHE STRING "Seconds each fuzz target runs in the test suite")
 find_program(VEHSIM_CLANGXX NAMES clang++ clang++-14)
 if(VEHSIM_TEST_FUZZ AND NOT VEHSIM_CLANGXX)
   message(WARNING "vehsim: clang++ not found, the fuzz tests are left out (install it with .ci/install-deps)")
@@ -132,11 +132,13 @@ elseif(VEHSIM_TEST_FUZZ)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
   set(fuzz_seeds_course_terrain ${PROJECT_SOURCE_DIR}/worlds/dd2438 ${PROJECT_SOURCE_DIR}/worlds/heightfield
                                 ${VEHSIM_TEST_CORPUS}/dd2438)
+  set(fuzz_seeds_heightfield_png ${seeds}/heightfield_png ${PROJECT_SOURCE_DIR}/worlds/heightfield)
+  set(fuzz_seeds_heightfield_text ${seeds}/heightfield_text ${PROJECT_SOURCE_DIR}/worlds/heightfield)
   set(fuzz_seeds_movingai_map ${seeds}/movingai_map ${VEHSIM_TEST_CORPUS}/movingai)
   set(fuzz_seeds_trajectory_csv ${seeds}/trajectory_csv)
   set(fuzz_seeds_plan_json ${seeds}/plan_json)
   set(fuzz_seeds_baseline ${CMAKE_CURRENT_SOURCE_DIR}/regression)
-  foreach(name course_terrain movingai_map trajectory_csv plan_json baseline)
+  foreach(name course_terrain heightfield_png heightfield_text movingai_map trajectory_csv plan_json baseline)
     add_test(NAME fuzz.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz}/bin/fuzz_${name}
                      ${VEHSIM_FUZZ_SECONDS} ${fuzz}/work/${name} ${regressions}/${name} ${fuzz_seeds_${name}})

@@ -136,6 +136,12 @@ TEST(Heightfield, BadHeightfieldsAreRefusedNamingTheField) {
   test::write_file(dir, "ragged.txt", "0 1 2\n3 4\n");
   test::write_file(dir, "nan.txt", "0 1\nnan 4\n");
   test::write_file(dir, "one.txt", "0 1 2\n");
+  // A 143-byte PNG whose header promises 8193 x 8193 samples (each side within the limit, their
+  // product over it): refused before any row is allocated (it once took 134 MB and 1.3 s).
+  std::filesystem::copy_file(std::string(VEHSIM_TEST_WORLDS) +
+                                 "/../../tests/fuzz/regressions/heightfield_png/"
+                                 "oversized_header.png",
+                             dir / "oversized.png", std::filesystem::copy_options::overwrite_existing);
   const struct {
     const char* spec;
     const char* says;
@@ -148,6 +154,8 @@ TEST(Heightfield, BadHeightfieldsAreRefusedNamingTheField) {
       {R"({"heights": [[1, 2], [3]]})", "field 'heightfield.heights[1]': has 1 values"},
       {R"({"heights": [[1, 2], [3, "x"]]})", "field 'heightfield.heights[1][1]': expected a number"},
       {R"({"file": "rgb.png", "height_range_m": [0, 1]})", "field 'heightfield.file': the PNG is not greyscale"},
+      {R"({"file": "oversized.png", "height_range_m": [0, 1]})",
+       "field 'heightfield.file': 8193 x 8193 samples is more than the 8193 per side and 16777216 in all"},
       {R"({"file": "rgb.png", "height_range_m": [5, 5]})",
        "field 'heightfield.height_range_m': expected finite low < high"},
       {R"({"file": "rgb.png"})", "field 'heightfield.height_range_m': missing"},

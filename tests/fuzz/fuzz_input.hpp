@@ -5,8 +5,14 @@
 
 #include "vehsim/core/error.hpp"
 
+#include "vehsim/worlds/world.hpp"
+
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace vehsim::fuzz {
@@ -19,6 +25,23 @@ int accept_or_refuse(const std::uint8_t* data, std::size_t size, Read&& read) {
   } catch (const InputError&) {
   }
   return 0;
+}
+
+/// Heightfield files: the input becomes `file_name` in a scratch directory, read through a 2 x 2
+/// course terrain that names it (as a user's world would).
+inline int heightfield_file(const std::uint8_t* data, std::size_t size, const std::string& file_name) {
+  static const std::filesystem::path dir = [] {
+    auto d = std::filesystem::temp_directory_path() / ("vehsim_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  std::ofstream(dir / file_name, std::ios::binary).write(reinterpret_cast<const char*>(data), size);
+  const std::string world = R"({"x_low": 0, "x_high": 20, "x_N": 2, "z_low": 0, "z_high": 20, "z_N": 2,
+      "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 5, "y": 0, "z": 5},
+      "goal_pos": {"x": 15, "y": 0, "z": 15}, "heightfield": {"file": ")" +
+                            file_name + R"(", "height_range_m": [0, 10]}})";
+  return accept_or_refuse(data, size,
+                          [&](const std::string&) { parse_course_terrain(world, (dir / "world.json").string()); });
 }
 
 }  // namespace vehsim::fuzz

@@ -82,7 +82,7 @@ bool read_png_rows(PngReader& r, std::FILE* f, png_uint_32* w, png_uint_32* h, i
   *colour = png_get_color_type(r.png, r.info);
   if (*colour != PNG_COLOR_TYPE_GRAY || (*depth != 8 && *depth != 16)) return true;  // refused by the caller
   if (*w < 2 || *h < 2 || *w > static_cast<png_uint_32>(kMaxHeightSamplesPerSide) ||
-      *h > static_cast<png_uint_32>(kMaxHeightSamplesPerSide))
+      *h > static_cast<png_uint_32>(kMaxHeightSamplesPerSide) || static_cast<long long>(*w) * *h > kMaxHeightSamples)
     return true;  // refused by the caller, before any row is read
   const std::size_t stride = static_cast<std::size_t>(*w) * (*depth / 8);
   bytes.resize(stride * *h);
