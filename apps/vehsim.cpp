@@ -2,6 +2,7 @@
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
 #include "vehsim/core/output_file.hpp"
+#include "vehsim/core/parallel.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
@@ -20,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,6 +40,7 @@ constexpr int kExitFinished = 0;
 constexpr int kExitUsage = 2;
 constexpr int kExitNotFinished = 3;
 constexpr int kExitRegression = 4;
+constexpr int kMaxJobs = 256;  // races a command may run at once
 
 struct PictureOptions {
   std::string view = "top";
@@ -218,8 +221,26 @@ struct RaceSelection {
   std::string png_dir, check, write_baseline;
   std::vector<std::string> only;  ///< world names; empty: all
   std::vector<std::uint64_t> seeds;
-  double tolerance = -1;  ///< < 0: the baseline's
+  double tolerance = -1;       ///< < 0: the baseline's
+  int jobs = hardware_jobs();  ///< races at once; results do not depend on it
 };
+
+/// One race of a race command: a racer on a loaded world with a seed.
+struct RaceTask {
+  std::string racer;
+  const World* world;
+  std::uint64_t seed;
+};
+
+/// Races every task on `jobs` threads; results in task order, identical for any `jobs`.
+std::vector<RaceResult> race_all(const std::vector<RaceTask>& tasks, const CommonOptions& c, int jobs) {
+  return parallel_map<RaceResult>(tasks.size(), jobs, [&](std::size_t k) {
+    const RaceTask& t = tasks[k];
+    CommonOptions one = c;
+    one.seed = t.seed;
+    return race(*t.world, t.racer, one);
+  });
+}
 
 /// The .json terrains of each directory, sorted within it, directories in the order given.
 std::vector<std::string> terrain_files(const std::vector<std::string>& dirs) {
@@ -258,14 +279,26 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   table += line;
   int regressions = 0, compared = 0;
   const std::vector<std::string> racers = chosen_racers(c, {});
+  // Every world is loaded before the first race, once however many runs it has.
+  std::vector<const BaselineRun*> chosen;
+  std::map<std::string, World> worlds;
   for (const BaselineRun& old_run : base.runs) {
     if (!racers.empty() && std::find(racers.begin(), racers.end(), old_run.racer) == racers.end()) continue;
     if (!sel.only.empty() && std::find(sel.only.begin(), sel.only.end(), old_run.world) == sel.only.end()) continue;
     const std::string file = baseline_world_file(sel, old_run.world);
-    std::cerr << "checking " << old_run.racer << " on " << file << " seed " << old_run.seed << "\n";
-    CommonOptions one = c;
-    one.seed = old_run.seed;
-    const BaselineRun now = baseline_run(race(load_world(file), old_run.racer, one));
+    if (!worlds.count(file)) worlds.emplace(file, load_world(file));
+    chosen.push_back(&old_run);
+  }
+  std::vector<RaceTask> tasks;
+  for (const BaselineRun* old_run : chosen) {
+    const std::string file = baseline_world_file(sel, old_run->world);
+    std::cerr << "checking " << old_run->racer << " on " << file << " seed " << old_run->seed << "\n";
+    tasks.push_back({old_run->racer, &worlds.at(file), old_run->seed});
+  }
+  const std::vector<RaceResult> results = race_all(tasks, c, sel.jobs);
+  for (std::size_t k = 0; k < chosen.size(); ++k) {
+    const BaselineRun& old_run = *chosen[k];
+    const BaselineRun now = baseline_run(results[k]);
     const Comparison cmp = compare_run(old_run, now, tol);
     const double delta = old_run.race_time_s > 0 ? (now.race_time_s / old_run.race_time_s - 1) * 100 : 0.0;
     std::snprintf(line, sizeof line, "%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(),
@@ -323,6 +356,9 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   bool all_finished = true;
   Baseline baseline;
   if (sel.tolerance >= 0) baseline.tolerance = sel.tolerance;
+  // Every race of every racer, in board order: racer, world, seed.
+  std::vector<RaceTask> tasks;
+  std::vector<std::vector<std::uint64_t>> racer_seeds;
   for (const std::string& name : racers) {
     const Racer& racer = RacerRegistry::global().get(name);
     // The car's planner draws no random numbers: one seed says all there is to say about it.
@@ -331,21 +367,27 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
       seeds = !sel.seeds.empty()                              ? sel.seeds
               : racer.vehicle().kind() == VehicleKind::kDrone ? std::vector<std::uint64_t>{1, 2, 3}
                                                               : std::vector<std::uint64_t>{1};
-    std::vector<RaceResult> results;
-    for (const World& w : worlds) {
+    for (const World& w : worlds)
       for (std::uint64_t seed : seeds) {
         std::cerr << "racing " << name << " on " << w.source_path << " seed " << seed << "\n";
-        CommonOptions one = c;
-        one.seed = seed;
-        RaceResult r = race(w, name, one);
+        tasks.push_back({name, &w, seed});
+      }
+    racer_seeds.push_back(seeds);
+  }
+  std::vector<RaceResult> raced = race_all(tasks, c, sel.jobs);
+  for (std::size_t k = 0, n = 0; k < racers.size(); ++k) {
+    const std::vector<std::uint64_t>& seeds = racer_seeds[k];
+    std::vector<RaceResult> results;
+    for (const World& w : worlds)
+      for (std::uint64_t seed : seeds) {
+        RaceResult& r = raced[n++];
         all_finished = all_finished && r.finished;
         all_json += (all_json.empty() ? "" : ",") + summary_json(r);
         baseline.runs.push_back(baseline_run(r));
-        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + name + ".png", pic);
+        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + racers[k] + ".png", pic);
         if (seed == seeds.front()) results.push_back(std::move(r));
       }
-    }
-    boards.push_back({&racer, std::move(results), seeds.front()});
+    boards.push_back({&RacerRegistry::global().get(racers[k]), std::move(results), seeds.front()});
   }
   // Results go to stdout only once everything has raced and the baseline is written.
   if (!sel.write_baseline.empty()) {
@@ -439,6 +481,9 @@ void add_race_command(CLI::App& app, Cli& o) {
       ->check(seed_check());
   r->add_option("--tolerance", o.sel.tolerance, "Allowed slow-down as a share, e.g. 0.01 (default: baseline's)")
       ->check(CLI::Range(0.0, 10.0));
+  r->add_option("--jobs", o.sel.jobs, "Races run at once (default: the machine's threads); results do not depend on it")
+      ->check(CLI::Range(1, kMaxJobs))
+      ->capture_default_str();
   add_picture(r, o.race_pic);
 }
 

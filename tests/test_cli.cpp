@@ -249,3 +249,23 @@ TEST(Cli, PluginErrorsAreOneLineAndExitTwo) {
     EXPECT_TRUE(r.out.empty()) << c.args;
   }
 }
+
+TEST(Cli, RacesOnSeveralThreadsGiveWhatOneThreadGives) {
+  // Drones and cars, several seeds, a heightfield world among flat ones: every result but the
+  // wall-clock planning time is identical, in the same order.
+  const std::string args = " --only terrainC --only terrainD --only limits --seeds 1 --seeds 2 --json";
+  const CliRun one = run_vehsim("race --jobs 1" + args + " --write-baseline " +
+                                (vehsim::test::scratch_dir("cli_jobs") / "one.json").string());
+  const CliRun four = run_vehsim("race --jobs 4" + args + " --write-baseline " +
+                                 (vehsim::test::scratch_dir("cli_jobs") / "four.json").string());
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(four.status, 0) << four.err;
+  auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(four.out);
+  ASSERT_EQ(a.size(), 12u);  // 2 racers x 3 worlds x 2 seeds
+  for (auto* runs : {&a, &b})
+    for (auto& r : *runs) r.erase("planning_time_s");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(vehsim::test::read_file((vehsim::test::scratch_dir("cli_jobs") / "one.json").string()),
+            vehsim::test::read_file((vehsim::test::scratch_dir("cli_jobs") / "four.json").string()));
+  EXPECT_EQ(run_vehsim("race --jobs 0 --only terrainC").status, 2);
+}
