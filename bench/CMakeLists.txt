@@ -11,3 +11,8 @@ if(ompl_FOUND OR OMPL_FOUND)
   target_link_libraries(vehsim_bench_ompl PRIVATE vehsim_sim ${OMPL_LIBRARIES})
   target_compile_definitions(vehsim_bench_ompl PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 endif()
+
+# Drone path quality over the MovingAI corpus against a reference shortest path.
+add_executable(vehsim_corpus_paths corpus_paths.cpp reference_path.cpp)
+target_link_libraries(vehsim_corpus_paths PRIVATE vehsim_sim)
+target_compile_definitions(vehsim_corpus_paths PRIVATE VEHSIM_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Drone path quality over the MovingAI corpus (../shared/corpus/movingai): writes bench/CORPUS.md.
+#   bash bench/corpus.sh [--per-map N] [--seed S]      (default 40 queries per map, seed 1)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake --preset release >/dev/null
+cmake --build --preset release --target vehsim_corpus_paths >/dev/null
+out=bench/CORPUS.md
+table=$(build/bin/vehsim_corpus_paths --per-map 40 "$@")
+{
+  echo "# Drone paths over the MovingAI corpus"
+  echo
+  echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(. /etc/os-release && echo "$PRETTY_NAME"), $(g++ --version | head -1)."
+  echo "Date: $(date -u +%Y-%m-%d). Command: \`bash bench/corpus.sh${*:+ $*}\`."
+  echo
+  echo "Scenario lines with an optimal octile length of 10-110 cells, sampled per map with a fixed"
+  echo "seed; 8 m cells, 4 m goal tolerance, the drone's sphere (2.7 m). *path* is the drone's planned"
+  echo "path (RRT*, seed 1) to the goal region; *reference* a Theta* path on a 1 m raster of the"
+  echo "sphere's free space, every piece checked exactly (collision-free, so it can only overestimate"
+  echo "the shortest). *plan ms* is the whole drone plan on one core (search, racing line, timing)."
+  echo
+  echo "$table"
+} > "$out"
+echo "wrote $out"

@@ -1,0 +1,163 @@
+// Path quality at scale: the drone's planned path against a reference shortest path
+// (reference_path.hpp), and its planning time, over the MovingAI maps and scenarios of a corpus.
+//   vehsim_corpus_paths [--corpus DIR] [--per-map N] [--seed S] [--out FILE.md]
+// Scenario lines with an optimal octile length of 10-110 cells are sampled, N per map with a
+// fixed seed; maps are scaled to 8 m cells and raced with a 4 m goal tolerance. Writes a Markdown
+// table (and prints it): per map, path / reference (median, 95th percentile, worst) and the whole
+// drone plan's time (median, 95th percentile, worst).
+#include "reference_path.hpp"
+
+#include "vehsim/sim/racer.hpp"
+#include "vehsim/worlds/race_checks.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace vehsim;
+
+namespace {
+
+constexpr double kCellM = 8.0;
+constexpr double kGoalToleranceM = 4.0;
+constexpr double kMinOptimalCells = 10, kMaxOptimalCells = 110;
+constexpr double kReferenceCellM = 1.0;  // the reference's raster
+
+struct Query {
+  GroundPoint start_m, goal_m;
+  double optimal_cells;
+};
+
+/// Scenario lines of `scen` within the length range, N of them drawn with `seed`.
+std::vector<Query> sample_queries(const fs::path& scen, std::size_t n, std::uint64_t seed) {
+  std::ifstream in(scen);
+  std::string line;
+  std::getline(in, line);  // "version 1"
+  std::vector<Query> all;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    int bucket, w, h, sx, sy, gx, gy;
+    std::string map;
+    double optimal;
+    if (!(s >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> optimal)) continue;
+    if (optimal < kMinOptimalCells || optimal > kMaxOptimalCells) continue;
+    all.push_back({{(sx + 0.5) * kCellM, (sy + 0.5) * kCellM}, {(gx + 0.5) * kCellM, (gy + 0.5) * kCellM}, optimal});
+  }
+  std::mt19937_64 rng(seed);
+  std::shuffle(all.begin(), all.end(), rng);
+  if (all.size() > n) all.resize(n);
+  return all;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::ceil(q * v.size())) - 1];
+}
+
+struct MapRow {
+  std::string map;
+  int queries = 0, refused = 0, no_reference = 0;
+  std::vector<double> ratio, plan_ms, reference_ms;
+};
+
+MapRow race_map(const fs::path& map, const fs::path& scen, std::size_t per_map, std::uint64_t seed) {
+  MapRow row;
+  row.map = map.filename().string();
+  const Racer& drone = RacerRegistry::global().get("drone");
+  for (const Query& q : sample_queries(scen, per_map, seed)) {
+    ++row.queries;
+    WorldOverrides o;
+    o.movingai_cell_size_m = kCellM;
+    o.start_m = q.start_m;
+    o.goal_m = q.goal_m;
+    o.goal_tolerance_m = kGoalToleranceM;
+    const World w = load_world(map.string(), o);
+    const double goal_r = goal_radius_in_plane_m(w, w.start_m.y() + drone.vehicle().ride_height_m());
+    const auto t0 = std::chrono::steady_clock::now();
+    const bench::ReferencePath ref =
+        bench::reference_shortest_path(w, DroneParams{}.radius_m, q.start_m, q.goal_m, goal_r, kReferenceCellM);
+    row.reference_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    RaceOptions opt;
+    opt.seed = 1;
+    try {
+      const auto plan = make_race_plan(w, drone, opt);
+      row.plan_ms.push_back(plan->planning_time_s * 1e3);
+      if (!ref.found || ref.length_m <= 0) {
+        ++row.no_reference;
+        continue;
+      }
+      row.ratio.push_back(plan->path_length_m / ref.length_m);
+    } catch (const InputError& e) {
+      ++row.refused;
+      std::cerr << row.map << ": refused: " << e.what() << "\n";
+    }
+  }
+  return row;
+}
+
+std::string table(const std::vector<MapRow>& rows) {
+  std::string out =
+      "| map | queries | refused | path / reference: median | p95 | worst | plan ms: median | p95 | worst | "
+      "reference ms (median) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[400];
+  for (const MapRow& r : rows) {
+    const double worst = r.ratio.empty() ? NAN : *std::max_element(r.ratio.begin(), r.ratio.end());
+    const double slowest = r.plan_ms.empty() ? NAN : *std::max_element(r.plan_ms.begin(), r.plan_ms.end());
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %.3f | %.3f | %.3f | %.0f | %.0f | %.0f | %.0f |\n",
+                  r.map.c_str(), r.queries, r.refused, quantile(r.ratio, 0.5), quantile(r.ratio, 0.95), worst,
+                  quantile(r.plan_ms, 0.5), quantile(r.plan_ms, 0.95), slowest, quantile(r.reference_ms, 0.5));
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path corpus = VEHSIM_CORPUS_DIR "/movingai";
+  std::size_t per_map = 30;
+  std::uint64_t seed = 1;
+  std::string out;
+  for (int k = 1; k + 1 < argc; k += 2) {
+    const std::string a = argv[k], v = argv[k + 1];
+    if (a == "--corpus")
+      corpus = v;
+    else if (a == "--per-map")
+      per_map = std::stoul(v);
+    else if (a == "--seed")
+      seed = std::stoull(v);
+    else if (a == "--out")
+      out = v;
+    else {
+      std::cerr << "usage: vehsim_corpus_paths [--corpus DIR] [--per-map N] [--seed S] [--out FILE.md]\n";
+      return 2;
+    }
+  }
+  std::vector<fs::path> maps;
+  for (const auto& e : fs::directory_iterator(corpus))
+    if (e.path().extension() == ".map") maps.push_back(e.path());
+  std::sort(maps.begin(), maps.end());
+  std::vector<MapRow> rows;
+  for (const fs::path& map : maps) {
+    fs::path scen = map;
+    scen += ".scen";
+    if (!fs::exists(scen)) scen = map.parent_path() / (map.stem().string() + "-random-1.scen");
+    if (!fs::exists(scen)) continue;
+    std::cerr << "planning on " << map.filename().string() << "\n";
+    rows.push_back(race_map(map, scen, per_map, seed));
+  }
+  const std::string md = table(rows);
+  std::cout << md;
+  if (!out.empty()) std::ofstream(out) << md;
+  return 0;
+}
