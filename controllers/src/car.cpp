@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vehsim/core/rules.hpp"
 
@@ -10,6 +11,7 @@ namespace vehsim {
 namespace {
 constexpr double kMinPursuitDistanceM = 1.0;  // pure pursuit's chord is never taken shorter
 constexpr double kSegmentEndM = 0.5;          // this close to a segment's end, hold its heading
+constexpr double kTieShare = 1e-12;           // squared distances this close to the least are ranked by hypot
 }  // namespace
 
 CarTrackingController::CarTrackingController(const std::vector<CarReference>* path, const CarParams& car,
@@ -29,12 +31,28 @@ std::size_t CarTrackingController::segment_end() const {
 
 /// Progress: nearest point ahead within a short window, never past a cusp.
 void CarTrackingController::update_progress(const Pose2& p, std::size_t seg_end) {
+  // The first reference point of least distance within the window. Squared distances rank the
+  // points; the few within rounding of the least are ranked again by their correctly rounded
+  // distance, so ties resolve exactly as they would on distances alone.
   const std::vector<CarReference>& ref = *path_;
-  auto dist = [&](std::size_t k) { return std::hypot(ref[k].pose.x_m - p.x_m, ref[k].pose.z_m - p.z_m); };
+  auto dist_sq = [&](std::size_t k) {
+    const double dx = ref[k].pose.x_m - p.x_m, dz = ref[k].pose.z_m - p.z_m;
+    return dx * dx + dz * dz;
+  };
   const std::size_t window = std::min(seg_end, index_ + prm_.progress_window);
+  double least_sq = dist_sq(index_);
+  for (std::size_t k = index_ + 1; k <= window; ++k) least_sq = std::min(least_sq, dist_sq(k));
+  const double near_sq = least_sq * (1 + kTieShare) + std::numeric_limits<double>::min();
   std::size_t best = index_;
-  for (std::size_t k = index_; k <= window; ++k)
-    if (dist(k) < dist(best)) best = k;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = index_; k <= window; ++k) {
+    if (dist_sq(k) > near_sq) continue;
+    const double d = std::hypot(ref[k].pose.x_m - p.x_m, ref[k].pose.z_m - p.z_m);
+    if (d < best_d) {
+      best = k;
+      best_d = d;
+    }
+  }
   index_ = best;
 }
 

@@ -13,10 +13,20 @@ constexpr int kGroundTag = 2;  // and of the ground
 // Wall boxes reach this far above their drawn top (WallSpan), so no vehicle crosses a wall by
 // climbing: walls are infinitely tall for a flying drone.
 constexpr double kWallShaftM = 1000.0;
+// Bullet's default pools hold 4096 contact manifolds and collision algorithms, zeroed at every
+// world's construction (a race touches a few); beyond a pool Bullet allocates from the heap.
+constexpr int kCollisionPoolSize = 64;
+
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = kCollisionPoolSize;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = kCollisionPoolSize;
+  return info;
+}
 }  // namespace
 
 struct PhysicsWorld::Impl {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
@@ -41,6 +51,8 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.world.setGravity(btVector3(0, -rules::kGravityMps2, 0));
   m.world.getSolverInfo().m_splitImpulse = 1;
+  // Walls and ground never move: their bounding boxes are set once, not refreshed every step.
+  m.world.setForceUpdateAllAabbs(false);
 
   // Ground. Bullet's heightfield is indexed (width along x, length along z) with unit spacing,
   // scaled here to the grid's node spacing, and is centred on its own AABB: the midpoint of the

@@ -21,6 +21,38 @@ constexpr double kSteerHelperMaxYawRad = 10.0 * M_PI / 180.0;
 constexpr double kBrakeAboveSpeedMps = 5 * kMphToMps;
 constexpr double kForwardConeRad = 50.0 * M_PI / 180.0;
 constexpr double kTractionStepNm = 10;
+
+/// Bullet's btDefaultVehicleRaycaster, less one test: every wheel ray starts inside the car's own
+/// chassis box, and a ray from inside a convex shape reports no hit, so the chassis is skipped
+/// instead of cast against (about a tenth of a race's time). Same hits, same results.
+class WheelRaycaster final : public btVehicleRaycaster {
+ public:
+  WheelRaycaster(btDynamicsWorld* world, const btCollisionObject* chassis) : world_(world), chassis_(chassis) {}
+
+  void* castRay(const btVector3& from, const btVector3& to, btVehicleRaycasterResult& result) override {
+    struct NotChassis : btCollisionWorld::ClosestRayResultCallback {
+      NotChassis(const btVector3& a, const btVector3& b, const btCollisionObject* c)
+          : ClosestRayResultCallback(a, b), chassis(c) {}
+      bool needsCollision(btBroadphaseProxy* proxy) const override {
+        return proxy->m_clientObject != chassis && ClosestRayResultCallback::needsCollision(proxy);
+      }
+      const btCollisionObject* chassis;
+    } ray(from, to, chassis_);
+    world_->rayTest(from, to, ray);
+    if (!ray.hasHit()) return nullptr;
+    const btRigidBody* body = btRigidBody::upcast(ray.m_collisionObject);
+    if (!body || !body->hasContactResponse()) return nullptr;
+    result.m_hitPointInWorld = ray.m_hitPointWorld;
+    result.m_hitNormalInWorld = ray.m_hitNormalWorld;
+    result.m_hitNormalInWorld.normalize();
+    result.m_distFraction = ray.m_closestHitFraction;
+    return const_cast<btRigidBody*>(body);
+  }
+
+ private:
+  btDynamicsWorld* world_;
+  const btCollisionObject* chassis_;
+};
 }  // namespace
 
 struct BulletCar::Impl {
@@ -29,9 +61,9 @@ struct BulletCar::Impl {
   btCompoundShape shape;
   btDefaultMotionState motion;
   std::unique_ptr<btRigidBody> body;
-  btDefaultVehicleRaycaster raycaster;
+  std::unique_ptr<WheelRaycaster> raycaster;
   std::unique_ptr<btRaycastVehicle> vehicle;
-  Impl(btDiscreteDynamicsWorld& w, const btVector3& half) : world(w), box(half), raycaster(&w) {}
+  Impl(btDiscreteDynamicsWorld& w, const btVector3& half) : world(w), box(half) {}
 };
 
 BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const Eigen::Vector3d& origin, double heading)
@@ -72,7 +104,8 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarParams& p, const E
   tuning.m_maxSuspensionTravelCm = p.suspension_travel_m * 100;
   tuning.m_frictionSlip = p.tyre_friction;  // friction impulse <= mu * normal impulse
   tuning.m_maxSuspensionForce = kMaxSuspensionForceG * p.mass_kg * rules::kGravityMps2;
-  m.vehicle = std::make_unique<btRaycastVehicle>(tuning, m.body.get(), &m.raycaster);
+  m.raycaster = std::make_unique<WheelRaycaster>(&world, m.body.get());
+  m.vehicle = std::make_unique<btRaycastVehicle>(tuning, m.body.get(), m.raycaster.get());
   m.vehicle->setCoordinateSystem(0, 1, 2);
   const btVector3 down(0, -1, 0), axle(-1, 0, 0);
   const double cy = p.centre_of_mass_y_m;
