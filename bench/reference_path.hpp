@@ -1,6 +1,8 @@
 // Reference shortest paths for a disc, to measure planners against: any-angle search (Theta*)
 // on a fine raster of the disc's free space, every straight piece checked exactly against the
 // walls. The result is a collision-free path, so its length can only overestimate the shortest.
+// Deliberately its own code, sharing nothing with the planners it measures (whose guide is an
+// 8-connected raster path pulled taut, planners/any_angle.hpp).
 #pragma once
 
 #include "vehsim/worlds/world.hpp"

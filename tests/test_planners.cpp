@@ -1,4 +1,6 @@
 #include "test_util.hpp"
+#include "vehsim/planners/any_angle.hpp"
+#include "vehsim/planners/planner.hpp"
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/worlds/course_reference.hpp"
@@ -6,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 using namespace vehsim;
 
@@ -221,5 +224,77 @@ TEST(Trajectory, AltitudeStaysWithinItsBoundsAndStartsAtTheRelease) {
   for (std::size_t i = 1; i < y.size(); ++i) {
     EXPECT_GE(y[i], low[i]);
     EXPECT_LE(y[i], high[i]);
+  }
+}
+
+TEST(AnyAnglePath, GoesRoundTheWallFreeAndTaut) {
+  Fixture f("C");
+  const FreeSpaceGrid grid(f.world, f.clearance, 1.0);
+  const AnyAnglePath p = any_angle_path(f.clearance, grid, f.problem.start_m, f.problem.goal);
+  ASSERT_TRUE(p.found);
+  expect_free(p.path, f.clearance);
+  EXPECT_EQ(p.path.front(), f.problem.start_m);
+  EXPECT_NEAR((p.path.back() - f.problem.goal.centre_m).norm(), f.problem.goal.radius_m, 1e-9);
+  EXPECT_NEAR(p.length_m, path_length_m(p.path), 1e-9);
+  // Never shorter than the exact shortest path for the bare radius and, pulled taut, within a few
+  // percent of it.
+  const double shortest = course_reference("terrainC")->drone_shortest_path_m;
+  EXPECT_GE(p.length_m, shortest);
+  EXPECT_LT(p.length_m, 1.05 * shortest);
+}
+
+TEST(AnyAnglePath, NotFoundWhereTheRasterHasNoWay) {
+  Fixture f("C", 30.0);  // a disc wider than any passage
+  const FreeSpaceGrid grid(f.world, f.clearance, 1.0);
+  EXPECT_FALSE(any_angle_path(f.clearance, grid, f.problem.start_m, f.problem.goal).found);
+}
+
+TEST(RrtStar, AGuideIsItsFirstSolutionAndIsOnlyShortened) {
+  Fixture f("B");
+  const FreeSpaceGrid grid(f.world, f.clearance, 1.0);
+  const AnyAnglePath guide = any_angle_path(f.clearance, grid, f.problem.start_m, f.problem.goal);
+  ASSERT_TRUE(guide.found);
+  f.problem.guide = guide.path;
+  const PlannerResult r = InformedRrtStar(RrtStarParams{}).solve(f.problem, {60000, 0, 3000});
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(r.iterations, 3000);  // solved before the first sample: the budget after it is all
+  EXPECT_LE(r.path_length_m, guide.length_m + 1e-9);
+  expect_free(r.path, f.clearance);
+  // A guide that crosses a wall is ignored.
+  f.problem.guide = {f.problem.start_m, f.problem.goal.centre_m};
+  const PlannerResult blind = InformedRrtStar(RrtStarParams{}).solve(f.problem, {60000, 0, 3000});
+  ASSERT_EQ(blind.status, PlannerStatus::kExactSolution);
+  EXPECT_GT(blind.iterations, 3000);
+}
+
+TEST(RrtStarPlanner, FindsTheShortWayRoundOnCityAndRoomMaps) {
+  // Queries where sampling alone settled for a way round 45-48% longer: the drone's planner is
+  // within 2% of a reference for the bare sphere (an any-angle path on a 0.5 m raster).
+  const std::string dir = std::string(VEHSIM_TEST_CORPUS) + "/movingai";
+  if (!std::filesystem::exists(dir + "/Paris_1_256.map")) GTEST_SKIP();
+  const struct {
+    const char* map;
+    GroundPoint start, goal;
+  } queries[] = {{"Paris_1_256.map", {1084, 100}, {1700, 340}}, {"room-64-64-8.map", {308, 508}, {260, 340}}};
+  for (const auto& q : queries) {
+    WorldOverrides o;
+    o.movingai_cell_size_m = 8;
+    o.start_m = q.start;
+    o.goal_m = q.goal;
+    o.goal_tolerance_m = 4;
+    const World w = load_world(dir + "/" + q.map, o);
+    const GoalDisc goal{q.goal, std::sqrt(4.0 * 4.0 - 3.0 * 3.0)};  // 4 m reach from 3 m up
+    PathRequest req;
+    req.world = &w;
+    req.start = {q.start.x(), q.start.y(), 0};
+    req.goal = goal;
+    req.budget = {60000, 0, 3000};
+    const PlannedPath planned = make_rrt_star_planner(kDroneRadiusM, kMarginM)->solve(req);
+    ASSERT_EQ(planned.status, PlannerStatus::kExactSolution) << q.map;
+    const WallClearance bare(w, kDroneRadiusM);
+    const FreeSpaceGrid fine(w, bare, 0.5);
+    const AnyAnglePath reference = any_angle_path(bare, fine, q.start, goal);
+    ASSERT_TRUE(reference.found) << q.map;
+    EXPECT_LT(planned.length_m, 1.02 * reference.length_m) << q.map;
   }
 }

@@ -50,15 +50,6 @@ struct Cloud {
 using KdTree =
     nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, std::size_t>;
 
-/// Smallest t in [0, 1] where segment q + t (n - q) meets the goal circle, from outside.
-double entry_fraction(const GroundPoint& q, const GroundPoint& n, const GoalDisc& goal) {
-  const GroundPoint d = n - q, f = q - goal.centre_m;
-  const double a = d.squaredNorm(), b = 2 * f.dot(d), c = f.squaredNorm() - goal.radius_m * goal.radius_m;
-  if (c <= 0 || a == 0) return 0.0;
-  const double disc = std::max(0.0, b * b - 4 * a * c);
-  return std::clamp((-b - std::sqrt(disc)) / (2 * a), 0.0, 1.0);
-}
-
 constexpr int kInformedTries = 1000;  // rejection-sampling attempts before taking a uniform sample
 
 class Sampler {
@@ -200,6 +191,7 @@ class Search {
     tree_.addPoints(0, 0);
     if (pb_.goal.contains(pb_.start_m)) goal_nodes_.push_back(0);
     long it = 0;
+    if (!pb_.guide.empty()) add_guide(res);
     for (; !budget_spent(it); ++it) {
       GroundPoint x_new;
       if (!steer(sample(), x_new)) continue;
@@ -214,6 +206,30 @@ class Search {
       update_best(id, rewired, it, res);
     }
     res.iterations = it;
+  }
+
+  /// The guide's points as a chain from the start, at most max_edge_m apart; ignored unless every
+  /// piece is free.
+  void add_guide(PlannerResult& res) {
+    const Path2& g = pb_.guide;
+    for (std::size_t k = 1; k < g.size(); ++k)
+      if (!cc_.segment_free(g[k - 1], g[k])) return;
+    int last = 0;
+    for (std::size_t k = 1; k < g.size(); ++k) {
+      const GroundPoint from = nodes_[last].p;
+      const double len = (g[k] - from).norm();
+      const int pieces = std::max(1, static_cast<int>(std::ceil(len / prm_.max_edge_m)));
+      for (int m = 1; m <= pieces; ++m) {
+        const GroundPoint q = from + (g[k] - from) * (static_cast<double>(m) / pieces);
+        if ((q - nodes_[last].p).norm() < kSameNodeM) continue;
+        const int id = static_cast<int>(nodes_.size());
+        nodes_.push_back({q, last, nodes_[last].cost_m + (q - nodes_[last].p).norm(), {}});
+        nodes_[last].children.push_back(id);
+        tree_.addPoints(id, id);
+        last = id;
+        update_best(id, false, 0, res);
+      }
+    }
   }
 
   GroundPoint sample() {

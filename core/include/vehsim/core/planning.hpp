@@ -12,6 +12,10 @@ struct GoalDisc {
   bool contains(const GroundPoint& p) const { return (p - centre_m).squaredNorm() <= radius_m * radius_m; }
 };
 
+/// Smallest t in [0, 1] where segment q + t (n - q) meets the goal circle, from outside (0 when q
+/// is inside).
+double entry_fraction(const GroundPoint& q, const GroundPoint& n, const GoalDisc& goal);
+
 /// When a planner stops. Iterations keep runs deterministic; a time limit caps wall-clock time.
 struct Termination {
   long max_iterations = 0;  ///< 0 = no iteration limit

@@ -15,6 +15,10 @@ struct DiscPlanningProblem {
   GroundPoint start_m;
   GoalDisc goal;
   Box2 sample_bounds;  ///< where states are drawn from
+  /// Optional: a collision-free path from the start into the goal region (an any-angle raster
+  /// search's, say). Its points, spaced at most one edge apart, join the tree as a chain before
+  /// the first sample, so the search starts with a solution of its length and refines it.
+  Path2 guide;
 };
 
 struct PlannerResult {
