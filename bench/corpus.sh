@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Drone path quality over the MovingAI corpus (../shared/corpus/movingai): writes bench/CORPUS.md.
-#   bash bench/corpus.sh [--per-map N] [--seed S]      (default 40 queries per map, seed 1)
+# Drone path quality and car races over the MovingAI corpus (../shared/corpus/movingai):
+# writes bench/CORPUS.md.
+#   bash bench/corpus.sh [--per-map N] [--car-per-map N] [--seed S]   (default 40 and 10 queries per map, seed 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --preset release >/dev/null
 cmake --build --preset release --target vehsim_corpus_paths >/dev/null
 out=bench/CORPUS.md
-table=$(build/bin/vehsim_corpus_paths --per-map 40 "$@")
+table=$(build/bin/vehsim_corpus_paths --per-map 40 --car-per-map 10 "$@")
 {
-  echo "# Drone paths over the MovingAI corpus"
+  echo "# Planning over the MovingAI corpus: drone paths, car races"
   echo
   echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(. /etc/os-release && echo "$PRETTY_NAME"), $(g++ --version | head -1)."
   echo "Date: $(date -u +%Y-%m-%d). Command: \`bash bench/corpus.sh${*:+ $*}\`."
@@ -18,6 +19,8 @@ table=$(build/bin/vehsim_corpus_paths --per-map 40 "$@")
   echo "path (RRT*, seed 1) to the goal region; *reference* a Theta* path on a 1 m raster of the"
   echo "sphere's free space, every piece checked exactly (collision-free, so it can only overestimate"
   echo "the shortest). *plan ms* is the whole drone plan on one core (search, racing line, timing)."
+  echo "The car then races the first 10 of each map's queries whole (plan, verifying drives, Bullet):"
+  echo "finished (collisions counted), or refused with a one-line reason (printed on stderr)."
   echo
   echo "$table"
 } > "$out"

@@ -1,10 +1,11 @@
 // Path quality at scale: the drone's planned path against a reference shortest path
 // (reference_path.hpp), and its planning time, over the MovingAI maps and scenarios of a corpus.
-//   vehsim_corpus_paths [--corpus DIR] [--per-map N] [--seed S] [--out FILE.md]
+//   vehsim_corpus_paths [--corpus DIR] [--per-map N] [--car-per-map N] [--seed S] [--out FILE.md]
 // Scenario lines with an optimal octile length of 10-110 cells are sampled, N per map with a
 // fixed seed; maps are scaled to 8 m cells and raced with a 4 m goal tolerance. Writes a Markdown
 // table (and prints it): per map, path / reference (median, 95th percentile, worst) and the whole
-// drone plan's time (median, 95th percentile, worst).
+// drone plan's time (median, 95th percentile, worst); then the car's whole races on the first
+// --car-per-map of the same queries (finished, refused, collisions, race and plan times).
 #include "reference_path.hpp"
 
 #include "vehsim/sim/racer.hpp"
@@ -69,18 +70,22 @@ struct MapRow {
   std::vector<double> ratio, plan_ms, reference_ms;
 };
 
-MapRow race_map(const fs::path& map, const fs::path& scen, std::size_t per_map, std::uint64_t seed) {
+World query_world(const fs::path& map, const Query& q) {
+  WorldOverrides o;
+  o.movingai_cell_size_m = kCellM;
+  o.start_m = q.start_m;
+  o.goal_m = q.goal_m;
+  o.goal_tolerance_m = kGoalToleranceM;
+  return load_world(map.string(), o);
+}
+
+MapRow race_map(const fs::path& map, const std::vector<Query>& queries) {
   MapRow row;
   row.map = map.filename().string();
   const Racer& drone = RacerRegistry::global().get("drone");
-  for (const Query& q : sample_queries(scen, per_map, seed)) {
+  for (const Query& q : queries) {
     ++row.queries;
-    WorldOverrides o;
-    o.movingai_cell_size_m = kCellM;
-    o.start_m = q.start_m;
-    o.goal_m = q.goal_m;
-    o.goal_tolerance_m = kGoalToleranceM;
-    const World w = load_world(map.string(), o);
+    const World w = query_world(map, q);
     const double goal_r = goal_radius_in_plane_m(w, w.start_m.y() + drone.vehicle().ride_height_m());
     const auto t0 = std::chrono::steady_clock::now();
     const bench::ReferencePath ref =
@@ -105,6 +110,51 @@ MapRow race_map(const fs::path& map, const fs::path& scen, std::size_t per_map, 
   return row;
 }
 
+struct CarRow {
+  std::string map;
+  int queries = 0, finished = 0, refused = 0, collisions = 0;
+  std::vector<double> race_s, plan_ms;
+};
+
+/// The car's whole race (plan, verifying drives, Bullet) on each query: finished with its
+/// collisions counted, or refused with its reason.
+CarRow race_car(const fs::path& map, const std::vector<Query>& queries) {
+  CarRow row;
+  row.map = map.filename().string();
+  const Racer& car = RacerRegistry::global().get("car");
+  for (const Query& q : queries) {
+    ++row.queries;
+    RaceOptions opt;
+    opt.seed = 1;
+    try {
+      const RaceResult r = run_race(query_world(map, q), car, opt);
+      row.finished += r.finished;
+      row.collisions += r.collisions;
+      row.plan_ms.push_back(r.planning_time_s * 1e3);
+      if (r.finished) row.race_s.push_back(r.race_time_s);
+    } catch (const InputError& e) {
+      ++row.refused;
+      std::cerr << row.map << ": car refused: " << e.what() << "\n";
+    }
+  }
+  return row;
+}
+
+std::string car_table(const std::vector<CarRow>& rows) {
+  std::string out =
+      "| map | queries | finished | refused | collisions | race s: median | plan ms: median | p95 | worst |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[300];
+  for (const CarRow& r : rows) {
+    const double slowest = r.plan_ms.empty() ? NAN : *std::max_element(r.plan_ms.begin(), r.plan_ms.end());
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %.2f | %.0f | %.0f | %.0f |\n", r.map.c_str(),
+                  r.queries, r.finished, r.refused, r.collisions, quantile(r.race_s, 0.5), quantile(r.plan_ms, 0.5),
+                  quantile(r.plan_ms, 0.95), slowest);
+    out += line;
+  }
+  return out;
+}
+
 std::string table(const std::vector<MapRow>& rows) {
   std::string out =
       "| map | queries | refused | path / reference: median | p95 | worst | plan ms: median | p95 | worst | "
@@ -125,7 +175,7 @@ std::string table(const std::vector<MapRow>& rows) {
 
 int main(int argc, char** argv) {
   fs::path corpus = VEHSIM_CORPUS_DIR "/movingai";
-  std::size_t per_map = 30;
+  std::size_t per_map = 30, car_per_map = 0;
   std::uint64_t seed = 1;
   std::string out;
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -134,12 +184,15 @@ int main(int argc, char** argv) {
       corpus = v;
     else if (a == "--per-map")
       per_map = std::stoul(v);
+    else if (a == "--car-per-map")
+      car_per_map = std::stoul(v);
     else if (a == "--seed")
       seed = std::stoull(v);
     else if (a == "--out")
       out = v;
     else {
-      std::cerr << "usage: vehsim_corpus_paths [--corpus DIR] [--per-map N] [--seed S] [--out FILE.md]\n";
+      std::cerr << "usage: vehsim_corpus_paths [--corpus DIR] [--per-map N] [--car-per-map N] [--seed S] "
+                   "[--out FILE.md]\n";
       return 2;
     }
   }
@@ -148,15 +201,20 @@ int main(int argc, char** argv) {
     if (e.path().extension() == ".map") maps.push_back(e.path());
   std::sort(maps.begin(), maps.end());
   std::vector<MapRow> rows;
+  std::vector<CarRow> car_rows;
   for (const fs::path& map : maps) {
     fs::path scen = map;
     scen += ".scen";
     if (!fs::exists(scen)) scen = map.parent_path() / (map.stem().string() + "-random-1.scen");
     if (!fs::exists(scen)) continue;
     std::cerr << "planning on " << map.filename().string() << "\n";
-    rows.push_back(race_map(map, scen, per_map, seed));
+    std::vector<Query> queries = sample_queries(scen, per_map, seed);
+    rows.push_back(race_map(map, queries));
+    queries.resize(std::min(queries.size(), car_per_map));
+    if (!queries.empty()) car_rows.push_back(race_car(map, queries));
   }
-  const std::string md = table(rows);
+  std::string md = table(rows);
+  if (!car_rows.empty()) md += "\nCar, whole races:\n\n" + car_table(car_rows);
   std::cout << md;
   if (!out.empty()) std::ofstream(out) << md;
   return 0;
