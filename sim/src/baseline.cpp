@@ -89,13 +89,8 @@ BaselineRun read_run(const json& r, const std::string& path, std::size_t k) {
 Baseline read_baseline(const std::string& path) { return parse_baseline(read_input_file(path), path); }
 
 Baseline parse_baseline(const std::string& text, const std::string& path) {
-  check_json_document(text, path);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception&) {
-    throw InputError(path, "(document)", "not valid JSON");
-  }
+  check_json_document(text, path);  // after which the text parses
+  const json doc = json::parse(text);
   if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");
   Baseline b;
   if (doc.contains("tolerance")) {

@@ -162,8 +162,6 @@ using nlohmann::json;
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-std::string read_text(const std::string& path) { return read_input_file(path); }
-
 double number_field(const json& obj, const char* key, const std::string& file, const std::string& field_name) {
   auto it = obj.find(key);
   if (it == obj.end()) throw InputError(file, field_name, "missing");
@@ -207,6 +205,16 @@ void check_map_side(double low, double high, char axis, const std::string& path,
       std::snprintf(what, sizeof what, "%g m lies beyond %.0f m from the origin", v, kMaxMapCoordinateM);
       throw InputError(path, v == low ? low_field : high_field, what);
     }
+}
+
+/// Refuses a grid of more than kMaxGridCells, before anything is allocated for it; `product`
+/// names the two counts as the file gives them ("x_N * z_N").
+void check_grid_cells(int a, int b, const std::string& path, const std::string& field, const std::string& product) {
+  const long long cells = static_cast<long long>(a) * b;
+  if (cells > kMaxGridCells)
+    throw InputError(
+        path, field,
+        product + " is " + std::to_string(cells) + " cells; at most " + std::to_string(kMaxGridCells) + " are taken");
 }
 
 /// On a flat world the ground is y = 0 and walls rise rules::kWallHeightM / 2 above it: a race
@@ -260,15 +268,7 @@ static json parse_json_document(const std::string& text, const std::string& path
 void check_json_document(const std::string& text, const std::string& path) { parse_json_document(text, path); }
 
 World parse_course_terrain(const std::string& text, const std::string& path) {
-  json doc;
-  try {
-    doc = parse_json_document(text, path);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message is multi-clause; keep the byte position, which is what a user needs.
-    throw InputError(path, "(document)", "not valid JSON (syntax error at byte " + std::to_string(e.byte) + ")");
-  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
-    throw InputError(path, "(document)", std::string("not usable JSON (") + e.what() + ")");
-  }
+  const json doc = parse_json_document(text, path);
   if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");
 
   World w;
@@ -293,10 +293,7 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   if (static_cast<int>(trav->size()) != g.x_n)
     throw InputError(path, "traversability",
                      "has " + std::to_string(trav->size()) + " rows, x_N is " + std::to_string(g.x_n));
-  if (static_cast<long long>(g.x_n) * g.z_n > kMaxGridCells)
-    throw InputError(path, "z_N",
-                     "x_N * z_N is " + std::to_string(static_cast<long long>(g.x_n) * g.z_n) + " cells; at most " +
-                         std::to_string(kMaxGridCells) + " are taken");
+  check_grid_cells(g.x_n, g.z_n, path, "z_N", "x_N * z_N");
   for (int i = 0; i < g.x_n; ++i)  // every row's length before anything is allocated for them
     if ((*trav)[i].is_array() && static_cast<int>((*trav)[i].size()) != g.z_n)
       throw InputError(path, "traversability[" + std::to_string(i) + "]",
@@ -331,10 +328,10 @@ World parse_course_terrain(const std::string& text, const std::string& path) {
   return w;
 }
 
-World load_course_terrain(const std::string& path) { return parse_course_terrain(read_text(path), path); }
+World load_course_terrain(const std::string& path) { return parse_course_terrain(read_input_file(path), path); }
 
 World load_movingai_map(const std::string& path, double cell_size_m) {
-  return parse_movingai_map(read_text(path), path, cell_size_m);
+  return parse_movingai_map(read_input_file(path), path, cell_size_m);
 }
 
 World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m) {
@@ -378,10 +375,7 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
   if (height < 0) throw InputError(path, "height", "missing");
   if (width < 0) throw InputError(path, "width", "missing");
   if (!saw_map) throw InputError(path, "map", "missing");
-  if (static_cast<long long>(width) * height > kMaxGridCells)
-    throw InputError(path, "width",
-                     "width * height is " + std::to_string(static_cast<long long>(width) * height) +
-                         " cells; at most " + std::to_string(kMaxGridCells) + " are taken");
+  check_grid_cells(width, height, path, "width", "width * height");
 
   // The rows first, so that a header promising more than the file holds allocates nothing.
   std::vector<std::string> rows;
