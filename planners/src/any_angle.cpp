@@ -10,9 +10,6 @@ namespace vehsim {
 
 namespace {
 
-// The 8 neighbours, then the cell itself (a neighbour of the exact start only).
-constexpr int kDx[9] = {1, -1, 0, 0, 1, 1, -1, -1, 0};
-constexpr int kDz[9] = {0, 0, 1, -1, 1, -1, 1, -1, 0};
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// A* over the raster's free cells, 8-connected without cutting corners; node n_ (one past the
@@ -24,7 +21,7 @@ class RasterAStar {
         grid_(grid),
         start_(start),
         goal_(goal),
-        goal_cells_r_(std::max(goal.radius_m, grid.resolution_m() * M_SQRT1_2)),
+        goal_cells_r_(grid.goal_cells_radius_m(goal.radius_m)),
         n_(static_cast<int>(static_cast<std::size_t>(grid.nx()) * grid.nz())),
         g_(n_ + 1, kInf),
         parent_(n_ + 1, -1) {}
@@ -60,27 +57,25 @@ class RasterAStar {
   }
 
   void expand(int k) {
-    int ix, iz;
-    const bool from_start = k == n_;
-    if (from_start) {
-      if (!grid_.cell_of(start_, &ix, &iz)) return;
-    } else {
-      ix = k / grid_.nz(), iz = k % grid_.nz();
-    }
     const GroundPoint pk = pos(k);
-    for (int m = 0; m < (from_start ? 9 : 8); ++m) {
-      const int jx = ix + kDx[m], jz = iz + kDz[m];
-      if (jx < 0 || jz < 0 || jx >= grid_.nx() || jz >= grid_.nz() || !grid_.free(jx, jz)) continue;
-      const bool diagonal = kDx[m] != 0 && kDz[m] != 0;
-      if (!from_start && diagonal && (!grid_.free(ix + kDx[m], iz) || !grid_.free(ix, iz + kDz[m]))) continue;
+    auto relax = [&](int jx, int jz) {
       const GroundPoint pj = grid_.centre(jx, jz);
-      if (from_start && !walls_.segment_free(start_, pj)) continue;
       const int j = jx * grid_.nz() + jz;
       const double g = g_[k] + (pj - pk).norm();
-      if (g >= g_[j]) continue;
+      if (g >= g_[j]) return;
       g_[j] = g;
       parent_[j] = k;
       open_.push({g + h(pj), j});
+    };
+    if (k != n_) return grid_.for_each_step(k / grid_.nz(), k % grid_.nz(), relax);
+    // The exact start: its cell's 8 neighbours, then the cell itself, where free and in sight.
+    static constexpr int kDx[9] = {1, -1, 0, 0, 1, 1, -1, -1, 0}, kDz[9] = {0, 0, 1, -1, 1, -1, 1, -1, 0};
+    int ix, iz;
+    if (!grid_.cell_of(start_, &ix, &iz)) return;
+    for (int m = 0; m < 9; ++m) {
+      const int jx = ix + kDx[m], jz = iz + kDz[m];
+      if (jx < 0 || jz < 0 || jx >= grid_.nx() || jz >= grid_.nz() || !grid_.free(jx, jz)) continue;
+      if (walls_.segment_free(start_, grid_.centre(jx, jz))) relax(jx, jz);
     }
   }
 

@@ -74,11 +74,6 @@ double FreeSpaceGrid::goal_cells_radius_m(double goal_radius_m) const {
   return std::max(goal_radius_m, res_m_ * M_SQRT1_2);
 }
 
-namespace {
-constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-constexpr int kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-}  // namespace
-
 std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, double goal_radius_m) const {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dist(free_.size(), inf);
@@ -97,18 +92,14 @@ std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, d
     open.pop();
     if (d > dist[k]) continue;
     const int ix = k / nz_, iz = k % nz_;
-    for (int m = 0; m < 8; ++m) {
-      const int jx = ix + kDx[m], jz = iz + kDz[m];
-      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
-      // No corner cutting: a diagonal step needs both orthogonal neighbours free.
-      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
-      const double nd = d + (m < 4 ? res_m_ : diag);
+    for_each_step(ix, iz, [&](int jx, int jz) {
+      const double nd = d + (jx != ix && jz != iz ? diag : res_m_);
       const std::size_t j = index(jx, jz);
       if (nd < dist[j]) {
         dist[j] = nd;
         open.push({nd, static_cast<int>(j)});
       }
-    }
+    });
   }
   return dist;
 }
@@ -125,16 +116,13 @@ bool FreeSpaceGrid::reachable(const GroundPoint& start_m, const GroundPoint& goa
     queue.pop_front();
     const int ix = k / nz_, iz = k % nz_;
     if ((centre(ix, iz) - goal_m).squaredNorm() <= r_sq) return true;
-    for (int m = 0; m < 8; ++m) {
-      const int jx = ix + kDx[m], jz = iz + kDz[m];
-      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
-      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+    for_each_step(ix, iz, [&](int jx, int jz) {
       const std::size_t j = index(jx, jz);
       if (!seen[j]) {
         seen[j] = 1;
         queue.push_back(static_cast<int>(j));
       }
-    }
+    });
   }
   return false;
 }

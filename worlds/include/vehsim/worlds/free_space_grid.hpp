@@ -30,8 +30,23 @@ class FreeSpaceGrid {
   /// Cell containing p, or -1 components when outside.
   bool cell_of(const GroundPoint& p, int* ix, int* iz) const;
 
+  /// Calls step(jx, jz) for every free 8-neighbour of cell (ix, iz) that a disc moves to without
+  /// cutting a corner (a diagonal step needs both orthogonal neighbours free): the moves of every
+  /// search over the grid, the orthogonal ones first.
+  template <class Step>
+  void for_each_step(int ix, int iz, Step&& step) const {
+    static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+    for (int m = 0; m < 8; ++m) {
+      const int jx = ix + kDx[m], jz = iz + kDz[m];
+      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
+      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+      step(jx, jz);
+    }
+  }
+
   /// Goal discs: a disc narrower than a cell may hold no cell centre, so the cells whose centre
-  /// is within max(radius, half a cell diagonal) of the goal count as inside.
+  /// is within this of the goal count as inside: max(radius, half a cell diagonal).
+  double goal_cells_radius_m(double goal_radius_m) const;
 
   /// True when some free cell inside the disc (goal_m, goal_radius_m) is 8-connected through free
   /// cells to the free cell nearest `start_m`.
@@ -44,7 +59,6 @@ class FreeSpaceGrid {
  private:
   std::size_t index(int ix, int iz) const { return static_cast<std::size_t>(ix) * nz_ + iz; }
   int nearest_free(const GroundPoint& p) const;
-  double goal_cells_radius_m(double goal_radius_m) const;
 
   double x0_m_, z0_m_, res_m_;
   int nx_, nz_;
