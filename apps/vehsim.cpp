@@ -50,8 +50,7 @@ struct PictureOptions {
     o.view = view == "oblique" ? SnapshotView::kOblique : SnapshotView::kTop;
     char x = 0, tail = 0;
     if (std::sscanf(size.c_str(), "%d%c%d%c", &o.width, &x, &o.height, &tail) != 3 || (x != 'x' && x != 'X') ||
-        o.width < kMinSnapshotSidePx || o.height < kMinSnapshotSidePx || o.width > kMaxSnapshotSidePx ||
-        o.height > kMaxSnapshotSidePx)
+        !snapshot_size_ok(o.width, o.height))
       throw InputError("(command line)", "--size",
                        "expected WxH with sides of " + std::to_string(kMinSnapshotSidePx) + " to " +
                            std::to_string(kMaxSnapshotSidePx) + " pixels, got '" + size + "'");
@@ -279,21 +278,20 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   table += line;
   int regressions = 0, compared = 0;
   const std::vector<std::string> racers = chosen_racers(c, {});
-  // Every world is loaded before the first race, once however many runs it has.
+  // Every world is loaded before the first race, once however many runs it has (map nodes stay
+  // where they are, so the tasks may point at them).
   std::vector<const BaselineRun*> chosen;
+  std::vector<RaceTask> tasks;
   std::map<std::string, World> worlds;
   for (const BaselineRun& old_run : base.runs) {
     if (!racers.empty() && std::find(racers.begin(), racers.end(), old_run.racer) == racers.end()) continue;
     if (!sel.only.empty() && std::find(sel.only.begin(), sel.only.end(), old_run.world) == sel.only.end()) continue;
     const std::string file = baseline_world_file(sel, old_run.world);
-    if (!worlds.count(file)) worlds.emplace(file, load_world(file));
+    auto loaded = worlds.find(file);
+    if (loaded == worlds.end()) loaded = worlds.emplace(file, load_world(file)).first;
+    std::cerr << "checking " << old_run.racer << " on " << file << " seed " << old_run.seed << "\n";
     chosen.push_back(&old_run);
-  }
-  std::vector<RaceTask> tasks;
-  for (const BaselineRun* old_run : chosen) {
-    const std::string file = baseline_world_file(sel, old_run->world);
-    std::cerr << "checking " << old_run->racer << " on " << file << " seed " << old_run->seed << "\n";
-    tasks.push_back({old_run->racer, &worlds.at(file), old_run->seed});
+    tasks.push_back({old_run.racer, &loaded->second, old_run.seed});
   }
   const std::vector<RaceResult> results = race_all(tasks, c, sel.jobs);
   for (std::size_t k = 0; k < chosen.size(); ++k) {
@@ -358,7 +356,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   if (sel.tolerance >= 0) baseline.tolerance = sel.tolerance;
   // Every race of every racer, in board order: racer, world, seed.
   std::vector<RaceTask> tasks;
-  std::vector<std::vector<std::uint64_t>> racer_seeds;
+  std::vector<std::size_t> board_of;  // per task
   for (const std::string& name : racers) {
     const Racer& racer = RacerRegistry::global().get(name);
     // The car's planner draws no random numbers: one seed says all there is to say about it.
@@ -371,23 +369,20 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
       for (std::uint64_t seed : seeds) {
         std::cerr << "racing " << name << " on " << w.source_path << " seed " << seed << "\n";
         tasks.push_back({name, &w, seed});
+        board_of.push_back(boards.size());
       }
-    racer_seeds.push_back(seeds);
+    boards.push_back({&racer, {}, seeds.front()});
   }
   std::vector<RaceResult> raced = race_all(tasks, c, sel.jobs);
-  for (std::size_t k = 0, n = 0; k < racers.size(); ++k) {
-    const std::vector<std::uint64_t>& seeds = racer_seeds[k];
-    std::vector<RaceResult> results;
-    for (const World& w : worlds)
-      for (std::uint64_t seed : seeds) {
-        RaceResult& r = raced[n++];
-        all_finished = all_finished && r.finished;
-        all_json += (all_json.empty() ? "" : ",") + summary_json(r);
-        baseline.runs.push_back(baseline_run(r));
-        if (!sel.png_dir.empty()) write_snapshot(w, r, sel.png_dir + "/" + w.name + "_" + racers[k] + ".png", pic);
-        if (seed == seeds.front()) results.push_back(std::move(r));
-      }
-    boards.push_back({&RacerRegistry::global().get(racers[k]), std::move(results), seeds.front()});
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    RaceResult& r = raced[k];
+    Board& board = boards[board_of[k]];
+    all_finished = all_finished && r.finished;
+    all_json += (all_json.empty() ? "" : ",") + summary_json(r);
+    baseline.runs.push_back(baseline_run(r));
+    if (!sel.png_dir.empty())
+      write_snapshot(*tasks[k].world, r, sel.png_dir + "/" + tasks[k].world->name + "_" + tasks[k].racer + ".png", pic);
+    if (tasks[k].seed == board.seed) board.results.push_back(std::move(r));
   }
   // Results go to stdout only once everything has raced and the baseline is written.
   if (!sel.write_baseline.empty()) {

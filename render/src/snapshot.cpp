@@ -337,11 +337,10 @@ constexpr int kDotSegments = 48;
 constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
 constexpr double kGridSpacingM = 10.0;
 constexpr int kLegendSteps = 100;
-constexpr double kMaxContours = 25;     // contour lines across the height range, at most
-constexpr double kContourLiftM = 0.05;  // contours float this far above the ground (oblique view)
-constexpr double kDropLineEveryS = 1.0;
-constexpr int kMaxReliefCells =
-    160;  // per side of the oblique view's ground mesh  // a flying drone's drop lines to the ground, this often
+constexpr double kMaxContours = 25;      // contour lines across the height range, at most
+constexpr double kContourLiftM = 0.05;   // contours float this far above the ground (oblique view)
+constexpr double kDropLineEveryS = 1.0;  // a flying drone's drop lines to the ground, this often
+constexpr int kMaxReliefCells = 160;     // per side of the oblique view's ground mesh
 
 /// Draws one scene into the current GL context: the ground, walls, paths, poses, markers and the
 /// overlay, in the view of `opt`. Ground-plane drawing is in pixels in the top view and
@@ -511,7 +510,6 @@ class SceneDrawer {
     }
   }
 
-  /// The heightfield's cells, shaded by height and slope, and a light grid every 10 m.
   /// The ground: each heightfield cell's colour (by height, slope and light) as one texel of a
   /// texture, laid over the map rectangle in the top view and over the relief in the oblique
   /// view, whose mesh takes every stride-th sample so that it has at most kMaxReliefCells per
@@ -857,8 +855,7 @@ Image downsample(const std::vector<std::uint8_t>& px, int W, int H, int ss, int 
 
 Image render_snapshot(const SnapshotScene& scene, const SnapshotOptions& opt) {
   if (!scene.world) throw std::invalid_argument("render_snapshot: no world");
-  if (opt.width < kMinSnapshotSidePx || opt.height < kMinSnapshotSidePx || opt.width > kMaxSnapshotSidePx ||
-      opt.height > kMaxSnapshotSidePx)
+  if (!snapshot_size_ok(opt.width, opt.height))
     throw std::invalid_argument("render_snapshot: size must be " + std::to_string(kMinSnapshotSidePx) + ".." +
                                 std::to_string(kMaxSnapshotSidePx) + " pixels a side");
   const int ss = std::clamp(opt.supersample, 1, 4);

@@ -30,6 +30,10 @@ enum class SnapshotView { kTop, kOblique };
 /// 0.9 GB of memory.
 constexpr int kMinSnapshotSidePx = 64;
 constexpr int kMaxSnapshotSidePx = 4096;
+constexpr bool snapshot_size_ok(int width_px, int height_px) {
+  return width_px >= kMinSnapshotSidePx && height_px >= kMinSnapshotSidePx && width_px <= kMaxSnapshotSidePx &&
+         height_px <= kMaxSnapshotSidePx;
+}
 
 struct SnapshotOptions {
   int width = 1600, height = 1200;
