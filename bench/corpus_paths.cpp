@@ -58,6 +58,7 @@ std::vector<Query> sample_queries(const fs::path& scen, std::size_t n, std::uint
   return all;
 }
 
+/// The q-quantile of v (1 is the largest), NAN when empty.
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -66,7 +67,7 @@ double quantile(std::vector<double> v, double q) {
 
 struct MapRow {
   std::string map;
-  int queries = 0, refused = 0, no_reference = 0;
+  int queries = 0, refused = 0;
   std::vector<double> ratio, plan_ms, reference_ms;
 };
 
@@ -97,8 +98,8 @@ MapRow race_map(const fs::path& map, const std::vector<Query>& queries) {
     try {
       const auto plan = make_race_plan(w, drone, opt);
       row.plan_ms.push_back(plan->planning_time_s * 1e3);
-      if (!ref.found || ref.length_m <= 0) {
-        ++row.no_reference;
+      if (!ref.found || ref.length_m <= 0) {  // left out of the ratios, and said
+        std::cerr << row.map << ": no reference path for a query the drone planned\n";
         continue;
       }
       row.ratio.push_back(plan->path_length_m / ref.length_m);
@@ -146,26 +147,24 @@ std::string car_table(const std::vector<CarRow>& rows) {
       "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char line[300];
   for (const CarRow& r : rows) {
-    const double slowest = r.plan_ms.empty() ? NAN : *std::max_element(r.plan_ms.begin(), r.plan_ms.end());
     std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %d | %.2f | %.0f | %.0f | %.0f |\n", r.map.c_str(),
                   r.queries, r.finished, r.refused, r.collisions, quantile(r.race_s, 0.5), quantile(r.plan_ms, 0.5),
-                  quantile(r.plan_ms, 0.95), slowest);
+                  quantile(r.plan_ms, 0.95), quantile(r.plan_ms, 1.0));
     out += line;
   }
   return out;
 }
 
-std::string table(const std::vector<MapRow>& rows) {
+std::string drone_table(const std::vector<MapRow>& rows) {
   std::string out =
       "| map | queries | refused | path / reference: median | p95 | worst | plan ms: median | p95 | worst | "
       "reference ms (median) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char line[400];
   for (const MapRow& r : rows) {
-    const double worst = r.ratio.empty() ? NAN : *std::max_element(r.ratio.begin(), r.ratio.end());
-    const double slowest = r.plan_ms.empty() ? NAN : *std::max_element(r.plan_ms.begin(), r.plan_ms.end());
     std::snprintf(line, sizeof line, "| %s | %d | %d | %.3f | %.3f | %.3f | %.0f | %.0f | %.0f | %.0f |\n",
-                  r.map.c_str(), r.queries, r.refused, quantile(r.ratio, 0.5), quantile(r.ratio, 0.95), worst,
-                  quantile(r.plan_ms, 0.5), quantile(r.plan_ms, 0.95), slowest, quantile(r.reference_ms, 0.5));
+                  r.map.c_str(), r.queries, r.refused, quantile(r.ratio, 0.5), quantile(r.ratio, 0.95),
+                  quantile(r.ratio, 1.0), quantile(r.plan_ms, 0.5), quantile(r.plan_ms, 0.95), quantile(r.plan_ms, 1.0),
+                  quantile(r.reference_ms, 0.5));
     out += line;
   }
   return out;
@@ -213,7 +212,7 @@ int main(int argc, char** argv) {
     queries.resize(std::min(queries.size(), car_per_map));
     if (!queries.empty()) car_rows.push_back(race_car(map, queries));
   }
-  std::string md = table(rows);
+  std::string md = drone_table(rows);
   if (!car_rows.empty()) md += "\nCar, whole races:\n\n" + car_table(car_rows);
   std::cout << md;
   if (!out.empty()) std::ofstream(out) << md;

@@ -28,13 +28,17 @@ void refuse_non_regular(const std::string& path, const std::string& field) {
   if (!fs::is_regular_file(st)) throw InputError(path, field, "exists and is not a regular file");
 }
 
+/// The directory a file path lies in ("." for a bare name).
+fs::path directory_of(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : fs::path("."); }
+
 }  // namespace
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   refuse_non_regular(path, "file");
   const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + p.filename().string() + ".XXXXXX")).string();
+  std::string name = ".";
+  name.append(p.filename().string()).append(".XXXXXX");
+  std::string tmpl = (directory_of(p) / name).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw InputError(path, "file", "cannot create a file beside it (" + why(errno) + ")");
   tmp_ = tmpl;
@@ -79,8 +83,7 @@ void AtomicFile::commit() {
 void check_output_file(const std::string& path, const std::string& flag) {
   if (path.empty()) throw InputError(path, flag, "empty path");
   refuse_non_regular(path, flag);
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const fs::path dir = directory_of(path);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(path, flag, "its directory " + dir.string() + " does not exist");
   if (::access(dir.c_str(), W_OK) != 0) throw InputError(path, flag, "its directory is not writable");
