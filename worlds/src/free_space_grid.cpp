@@ -88,7 +88,8 @@ std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, d
       }
   const double diag = std::sqrt(2.0) * res_m_;
   while (!open.empty()) {
-    auto [d, k] = open.top();
+    const double d = open.top().first;  // named, not bound: lambdas below capture it (clang 14)
+    const int k = open.top().second;
     open.pop();
     if (d > dist[k]) continue;
     const int ix = k / nz_, iz = k % nz_;
