@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <queue>
 #include <random>
 
 namespace vehsim {
@@ -151,6 +152,52 @@ TEST(Properties, TheFreeSpaceRasterMarksExactlyTheCentresThatAreFree) {
         if (std::abs(d - rad) < kTieM) continue;
         EXPECT_EQ(grid.free(ix, iz), d >= rad) << k << ": cell " << ix << "," << iz;
       }
+  }
+}
+
+/// Textbook Dijkstra over the raster's steps with a binary heap: the reference for the bucket
+/// queue of FreeSpaceGrid::distance_to_goal.
+std::vector<double> heap_dijkstra(const FreeSpaceGrid& grid, const GroundPoint& goal, double radius_m) {
+  std::vector<double> dist(static_cast<std::size_t>(grid.nx()) * grid.nz(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const double r = grid.goal_cells_radius_m(radius_m);
+  for (int ix = 0; ix < grid.nx(); ++ix)
+    for (int iz = 0; iz < grid.nz(); ++iz)
+      if (grid.free(ix, iz) && (grid.centre(ix, iz) - goal).norm() <= r) {
+        dist[static_cast<std::size_t>(ix) * grid.nz() + iz] = 0;
+        open.push({0.0, ix * grid.nz() + iz});
+      }
+  while (!open.empty()) {
+    const double d = open.top().first;
+    const int k = open.top().second;
+    open.pop();
+    if (d > dist[k]) continue;
+    const int ix = k / grid.nz(), iz = k % grid.nz();
+    grid.for_each_step(ix, iz, [&](int jx, int jz) {
+      const double step = jx != ix && jz != iz ? std::sqrt(2.0) * grid.resolution_m() : grid.resolution_m();
+      const int j = jx * grid.nz() + jz;
+      if (d + step < dist[j]) {
+        dist[j] = d + step;
+        open.push({dist[j], j});
+      }
+    });
+  }
+  return dist;
+}
+
+TEST(Properties, GoalDistancesEqualAHeapDijkstraBitForBit) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> radius(0.0, 3.0), cell(0.2, 3.0), unit(0.0, 1.0);
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const WallClearance clearance(r.world, radius(rng));
+    const FreeSpaceGrid grid(r.world, clearance, cell(rng));
+    const GroundPoint goal{r.x_low + unit(rng) * (r.x_high - r.x_low), r.z_low + unit(rng) * (r.z_high - r.z_low)};
+    const double goal_r = 5 * unit(rng);
+    const std::vector<double> got = grid.distance_to_goal(goal, goal_r), want = heap_dijkstra(grid, goal, goal_r);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t c = 0; c < got.size(); ++c) ASSERT_EQ(got[c], want[c]) << k << ": cell " << c;
   }
 }
 

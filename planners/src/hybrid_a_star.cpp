@@ -5,9 +5,11 @@
 #include "vehsim/worlds/region.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <queue>
 #include <unordered_map>
 
@@ -28,17 +30,22 @@ constexpr std::size_t kInitialNodes = 1 << 16;
 constexpr int kMaxGridCellsPerSide = 2048;         // heuristic raster: coarser on race regions over 1 km (0.5 m)
 constexpr std::int64_t kKeyRowStride = 1LL << 31;  // more bins than any region has per side
 constexpr int kStartSteer = 2;                     // index of the zero steer in kSteerFractions
+constexpr std::size_t kRsTablesKept = 16;          // turning radii whose tables the process keeps
 
-/// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`.
-Pose2 drive(const Pose2& p, double kappa, double s_m) {
+/// Unit vector of a heading: (cos, sin).
+GroundPoint ahead_of(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
+
+/// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`, whose heading's
+/// unit vector is `ahead` (computed once for all the steps of a primitive).
+Pose2 drive(const Pose2& p, const GroundPoint& ahead, double kappa, double s_m) {
   Pose2 q = p;
   if (std::abs(kappa) < kStraightCurvature) {
-    q.x_m += s_m * std::cos(p.heading_rad);
-    q.z_m += s_m * std::sin(p.heading_rad);
+    q.x_m += s_m * ahead.x();
+    q.z_m += s_m * ahead.y();
   } else {
     const double dth = kappa * s_m;
-    q.x_m += (std::sin(p.heading_rad + dth) - std::sin(p.heading_rad)) / kappa;
-    q.z_m += (std::cos(p.heading_rad) - std::cos(p.heading_rad + dth)) / kappa;
+    q.x_m += (std::sin(p.heading_rad + dth) - ahead.y()) / kappa;
+    q.z_m += (ahead.x() - std::cos(p.heading_rad + dth)) / kappa;
     q.heading_rad = p.heading_rad + dth;
   }
   q.heading_rad = wrap_angle(q.heading_rad);
@@ -54,6 +61,64 @@ struct Node {
   bool closed = false;
 };
 
+/// Shortest Reeds–Shepp length from the origin, heading +x, to a point with any heading: the
+/// minimum over kRsTableHeadings goal headings, memoised on a kRsTableCellM raster out to
+/// kRsTableRadii turning radii (mirror symmetric in z), the straight distance beyond. Entries are
+/// a pure function of the cell and the radius and are filled on first use, so one table serves
+/// every planner of that radius in the process, from any thread: threads that fill the same
+/// entry at once write the same value.
+class RsPointTable {
+ public:
+  explicit RsPointTable(double radius_m)
+      : radius_m_(radius_m),
+        half_(static_cast<int>(std::ceil(kRsTableRadii * radius_m / kRsTableCellM))),
+        entries_(static_cast<std::size_t>(2 * half_ + 1) * (half_ + 1)) {
+    for (auto& e : entries_) e.store(-1.0f, std::memory_order_relaxed);
+  }
+  double radius_m() const { return radius_m_; }
+
+  double at(double x, double z) const {
+    const int i = static_cast<int>(std::lround(x / kRsTableCellM));
+    const int j = static_cast<int>(std::lround(std::abs(z) / kRsTableCellM));
+    if (std::abs(i) > half_ || j > half_) return std::hypot(x, z);
+    std::atomic<float>& e = entries_[static_cast<std::size_t>(i + half_) * (half_ + 1) + j];
+    float v = e.load(std::memory_order_relaxed);
+    if (v < 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < kRsTableHeadings; ++k)
+        best = std::min(
+            best, reeds_shepp_distance(
+                      {0, 0, 0}, {i * kRsTableCellM, j * kRsTableCellM, 2 * M_PI * k / kRsTableHeadings}, radius_m_));
+      v = static_cast<float>(best);
+      e.store(v, std::memory_order_relaxed);
+    }
+    return v;
+  }
+
+ private:
+  double radius_m_;
+  int half_;
+  mutable std::vector<std::atomic<float>> entries_;
+};
+
+/// The process's table for this turning radius (the kRsTablesKept most recently asked for).
+std::shared_ptr<const RsPointTable> rs_point_table(double radius_m) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const RsPointTable>> tables;  // most recent last
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto it = std::find_if(tables.begin(), tables.end(), [&](const auto& t) { return t->radius_m() == radius_m; });
+  std::shared_ptr<const RsPointTable> table;
+  if (it != tables.end()) {
+    table = *it;
+    tables.erase(it);
+  } else {
+    table = std::make_shared<const RsPointTable>(radius_m);
+    if (tables.size() >= kRsTablesKept) tables.erase(tables.begin());
+  }
+  tables.push_back(table);
+  return table;
+}
+
 }  // namespace
 
 struct HybridAStar::Impl {
@@ -68,11 +133,7 @@ struct HybridAStar::Impl {
   GroundPoint field_goal{NAN, NAN};
   double field_radius = -1;
   std::vector<double> field;
-  // Memoised Reeds–Shepp part of the heuristic over the goal's position in the car's frame.
-  double rs_radius_m = 0;
-  double rs_table_res_m = kRsTableCellM;
-  int rs_table_half = 0;
-  std::vector<float> rs_table;
+  std::shared_ptr<const RsPointTable> rs_table;  // the Reeds–Shepp part of the heuristic
 
   Impl(const World& w, const CarShape& car, const HybridAStarParams& p)
       : world(w),
@@ -82,10 +143,8 @@ struct HybridAStar::Impl {
         disc(w, car.width_m / 2),
         grades(w, cell_m, kGradeBaselineM),
         grid(w, disc, cell_m, region),
-        rs_radius_m(car.min_turn_radius_m()) {
+        rs_table(rs_point_table(car.min_turn_radius_m())) {
     if (w.has_heightfield) grid.block([&](const GroundPoint& q) { return grades.grade(q) > car.max_grade; });
-    rs_table_half = static_cast<int>(std::ceil(kRsTableRadii * rs_radius_m / rs_table_res_m));
-    rs_table.assign(static_cast<std::size_t>(2 * rs_table_half + 1) * (rs_table_half + 1), -1.0f);
   }
 
   void prepare_goal(const GoalDisc& goal) {
@@ -101,28 +160,11 @@ struct HybridAStar::Impl {
     return field[static_cast<std::size_t>(ix) * grid.nz() + iz];
   }
 
-  /// Shortest Reeds–Shepp length from the origin, heading +x, to (x, z) with any heading.
-  double rs_to_point(double x, double z) {
-    const int i = static_cast<int>(std::lround(x / rs_table_res_m));
-    const int j = static_cast<int>(std::lround(std::abs(z) / rs_table_res_m));  // mirror symmetric
-    if (std::abs(i) > rs_table_half || j > rs_table_half) return std::hypot(x, z);
-    float& v = rs_table[static_cast<std::size_t>(i + rs_table_half) * (rs_table_half + 1) + j];
-    if (v < 0) {
-      double best = std::numeric_limits<double>::infinity();
-      for (int k = 0; k < kRsTableHeadings; ++k)
-        best = std::min(best, reeds_shepp_distance(
-                                  {0, 0, 0}, {i * rs_table_res_m, j * rs_table_res_m, 2 * M_PI * k / kRsTableHeadings},
-                                  rs_radius_m));
-      v = static_cast<float>(best);
-    }
-    return v;
-  }
-
-  double heuristic(const Pose2& p, const GoalDisc& goal) {
+  double heuristic(const Pose2& p, const GoalDisc& goal) const {
     const double d2 = grid_distance(p);
     const double dx = goal.centre_m.x() - p.x_m, dz = goal.centre_m.y() - p.z_m;
     const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad);
-    const double rs = rs_to_point(c * dx + s * dz, -s * dx + c * dz) - goal.radius_m;
+    const double rs = rs_table->at(c * dx + s * dz, -s * dx + c * dz) - goal.radius_m;
     return std::max({d2, rs, 0.0});
   }
 };
@@ -132,20 +174,23 @@ HybridAStar::HybridAStar(const World& world, const CarShape& car, const HybridAS
 
 HybridAStar::~HybridAStar() = default;
 
-GroundPoint HybridAStar::centre_of(const Pose2& p) const {
-  return {p.x_m + car_.rear_axle_to_centre_m * std::cos(p.heading_rad),
-          p.z_m + car_.rear_axle_to_centre_m * std::sin(p.heading_rad)};
+GroundPoint HybridAStar::centre_of(const Pose2& p) const { return centre_of(p, ahead_of(p.heading_rad)); }
+
+GroundPoint HybridAStar::centre_of(const Pose2& p, const GroundPoint& ahead) const {
+  return {p.x_m + car_.rear_axle_to_centre_m * ahead.x(), p.z_m + car_.rear_axle_to_centre_m * ahead.y()};
 }
 
-bool HybridAStar::pose_free(const Pose2& p) const {
-  const GroundPoint centre = centre_of(p);
+bool HybridAStar::pose_free(const Pose2& p) const { return pose_free(p, ahead_of(p.heading_rad)); }
+
+bool HybridAStar::pose_free(const Pose2& p, const GroundPoint& ahead) const {
+  const GroundPoint centre = centre_of(p, ahead);
   if (impl_->world.has_heightfield) {
     // The ground under both axles and the centre within the car's grade limit.
-    const GroundPoint rear(p.x_m, p.z_m), ahead(std::cos(p.heading_rad), std::sin(p.heading_rad));
+    const GroundPoint rear(p.x_m, p.z_m);
     for (const GroundPoint& q : {rear, centre, GroundPoint(rear + car_.wheelbase_m * ahead)})
       if (impl_->grades.grade(q) > car_.max_grade) return false;
   }
-  return impl_->footprint.rectangle_free(centre, p.heading_rad, car_.length_m / 2, car_.width_m / 2);
+  return impl_->footprint.rectangle_free(centre, ahead, car_.length_m / 2, car_.width_m / 2);
 }
 
 /// One search from a start to a goal disc: nodes, open list and the best node per bin.
@@ -198,9 +243,10 @@ struct HybridAStar::Search {
       const Node& n = nodes[chain[k]];
       const Node& from = nodes[chain[k - 1]];
       const double kappa = kSteerFractions[n.steer] * kappa_max;
+      const GroundPoint ahead = ahead_of(from.pose.heading_rad);
       for (int m = 1; m <= steps_per_primitive; ++m)
-        path.push_back(
-            {drive(from.pose, kappa, n.direction * P.primitive_length_m * m / steps_per_primitive), n.direction});
+        path.push_back({drive(from.pose, ahead, kappa, n.direction * P.primitive_length_m * m / steps_per_primitive),
+                        n.direction});
       path.back().pose = n.pose;
     }
     path.insert(path.end(), rest.begin(), rest.end());
@@ -246,13 +292,13 @@ struct HybridAStar::Search {
 
   /// Pushes the successor of node `id` by one primitive, unless it hits a wall or its bin
   /// already holds a node at least as cheap.
-  void expand(int id, const Node& cur, int dir, int si) {
+  void expand(int id, const Node& cur, const GroundPoint& cur_ahead, int dir, int si) {
     const double kappa = kSteerFractions[si] * kappa_max;
     Pose2 q = cur.pose;
     bool ok = true;
     for (int m = 1; m <= steps_per_primitive && ok; ++m) {
-      q = drive(cur.pose, kappa, dir * P.primitive_length_m * m / steps_per_primitive);
-      ok = planner.pose_free(q);
+      q = drive(cur.pose, cur_ahead, kappa, dir * P.primitive_length_m * m / steps_per_primitive);
+      ok = planner.pose_free(q, ahead_of(q.heading_rad));
     }
     if (!ok) return;
     const double g = cur.g + primitive_cost(cur, q, dir, si);
@@ -301,9 +347,10 @@ struct HybridAStar::Search {
         build(id, tail);
         return PlannerStatus::kExactSolution;
       }
+      const GroundPoint ahead = ahead_of(cur.pose.heading_rad);
       for (int dir : {1, -1}) {
         if (dir < 0 && !P.allow_reverse) continue;
-        for (int si = 0; si < kSteers; ++si) expand(id, cur, dir, si);
+        for (int si = 0; si < kSteers; ++si) expand(id, cur, ahead, dir, si);
       }
     }
     return PlannerStatus::kBudgetSpent;

@@ -48,17 +48,17 @@ void tau_omega(double u, double v, double xi, double eta, double phi, double& ta
 }
 
 // 8.1
-bool LpSpLp(double x, double y, double phi, double& t, double& u, double& v) {
-  polar(x - std::sin(phi), y - 1 + std::cos(phi), u, t);
+bool LpSpLp(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  polar(x - sp, y - 1 + cp, u, t);
   if (t < -kZero) return false;
   v = mod2pi(phi - t);
   return v >= -kZero;
 }
 
 // 8.2
-bool LpSpRp(double x, double y, double phi, double& t, double& u, double& v) {
+bool LpSpRp(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
   double u1, t1;
-  polar(x + std::sin(phi), y - 1 - std::cos(phi), u1, t1);
+  polar(x + sp, y - 1 - cp, u1, t1);
   u1 *= u1;
   if (u1 < 4) return false;
   u = std::sqrt(u1 - 4);
@@ -69,8 +69,8 @@ bool LpSpRp(double x, double y, double phi, double& t, double& u, double& v) {
 }
 
 // 8.3
-bool LpRmL(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x - std::sin(phi), eta = y - 1 + std::cos(phi);
+bool LpRmL(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x - sp, eta = y - 1 + cp;
   double u1, theta;
   polar(xi, eta, u1, theta);
   if (u1 > 4) return false;
@@ -81,8 +81,8 @@ bool LpRmL(double x, double y, double phi, double& t, double& u, double& v) {
 }
 
 // 8.7
-bool LpRupLumRm(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1 - std::cos(phi);
+bool LpRupLumRm(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x + sp, eta = y - 1 - cp;
   const double rho = 0.25 * (2 + std::sqrt(xi * xi + eta * eta));
   if (rho > 1) return false;
   u = std::acos(rho);
@@ -91,8 +91,8 @@ bool LpRupLumRm(double x, double y, double phi, double& t, double& u, double& v)
 }
 
 // 8.8
-bool LpRumLumRp(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1 - std::cos(phi);
+bool LpRumLumRp(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x + sp, eta = y - 1 - cp;
   const double rho = (20 - xi * xi - eta * eta) / 16;
   if (rho < 0 || rho > 1) return false;
   u = -std::acos(rho);
@@ -102,8 +102,8 @@ bool LpRumLumRp(double x, double y, double phi, double& t, double& u, double& v)
 }
 
 // 8.9
-bool LpRmSmLm(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x - std::sin(phi), eta = y - 1 + std::cos(phi);
+bool LpRmSmLm(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x - sp, eta = y - 1 + cp;
   double rho, theta;
   polar(xi, eta, rho, theta);
   if (rho < 2) return false;
@@ -115,8 +115,8 @@ bool LpRmSmLm(double x, double y, double phi, double& t, double& u, double& v) {
 }
 
 // 8.10
-bool LpRmSmRm(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1 - std::cos(phi);
+bool LpRmSmRm(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x + sp, eta = y - 1 - cp;
   double rho, theta;
   polar(-eta, xi, rho, theta);
   if (rho < 2) return false;
@@ -127,8 +127,8 @@ bool LpRmSmRm(double x, double y, double phi, double& t, double& u, double& v) {
 }
 
 // 8.11
-bool LpRmSLmRp(double x, double y, double phi, double& t, double& u, double& v) {
-  const double xi = x + std::sin(phi), eta = y - 1 - std::cos(phi);
+bool LpRmSLmRp(double x, double y, double phi, double sp, double cp, double& t, double& u, double& v) {
+  const double xi = x + sp, eta = y - 1 - cp;
   double rho, theta;
   polar(xi, eta, rho, theta);
   if (rho < 2) return false;
@@ -152,52 +152,61 @@ struct Best {
   }
 };
 
-using Formula = bool (*)(double, double, double, double&, double&, double&);
+using Formula = bool (*)(double, double, double, double, double, double&, double&, double&);
+
+/// The goal in the start's frame, in turning radii, with the sine and cosine of its heading
+/// (computed once: every formula under every symmetry needs them; sin is odd and cos even, so
+/// the symmetries' values are exact).
+struct Target {
+  double x, y, phi, sp, cp;
+};
 
 /// A formula under the four symmetries: as is, time-flipped, reflected, both.
 /// `emit(word_index, sign, t, u, v)` records a found path; word+1 is the reflected word.
 template <class Emit>
-void four_ways(Formula f, double x, double y, double phi, int word, Emit&& emit) {
+void four_ways(Formula f, const Target& g, int word, Emit&& emit) {
   double t, u, v;
-  if (f(x, y, phi, t, u, v)) emit(word, 1.0, t, u, v);
-  if (f(-x, y, -phi, t, u, v)) emit(word, -1.0, t, u, v);
-  if (f(x, -y, -phi, t, u, v)) emit(word + 1, 1.0, t, u, v);
-  if (f(-x, -y, phi, t, u, v)) emit(word + 1, -1.0, t, u, v);
+  const double x = g.x, y = g.y, phi = g.phi, sp = g.sp, cp = g.cp;
+  if (f(x, y, phi, sp, cp, t, u, v)) emit(word, 1.0, t, u, v);
+  if (f(-x, y, -phi, -sp, cp, t, u, v)) emit(word, -1.0, t, u, v);
+  if (f(x, -y, -phi, -sp, cp, t, u, v)) emit(word + 1, 1.0, t, u, v);
+  if (f(-x, -y, phi, sp, cp, t, u, v)) emit(word + 1, -1.0, t, u, v);
 }
 
-void csc(double x, double y, double phi, Best& b) {
+/// The goal as seen driving the path backwards (start and goal swapped).
+Target reversed(const Target& g) { return {g.x * g.cp + g.y * g.sp, g.x * g.sp - g.y * g.cp, g.phi, g.sp, g.cp}; }
+
+void csc(const Target& g, Best& b) {
   auto plain = [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, s * u, s * v); };
-  four_ways(LpSpLp, x, y, phi, 14, plain);
-  four_ways(LpSpRp, x, y, phi, 12, plain);
+  four_ways(LpSpLp, g, 14, plain);
+  four_ways(LpSpRp, g, 12, plain);
 }
 
-void ccc(double x, double y, double phi, Best& b) {
-  four_ways(LpRmL, x, y, phi, 0,
-            [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, s * u, s * v); });
-  const double xb = x * std::cos(phi) + y * std::sin(phi), yb = x * std::sin(phi) - y * std::cos(phi);
-  four_ways(LpRmL, xb, yb, phi, 0,
-            [&](int w, double s, double t, double u, double v) { b.offer(w, s * v, s * u, s * t); });
+void ccc(const Target& g, Best& b) {
+  four_ways(LpRmL, g, 0, [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, s * u, s * v); });
+  const Target back_g = reversed(g);
+  four_ways(LpRmL, back_g, 0, [&](int w, double s, double t, double u, double v) { b.offer(w, s * v, s * u, s * t); });
 }
 
-void cccc(double x, double y, double phi, Best& b) {
-  four_ways(LpRupLumRm, x, y, phi, 2,
+void cccc(const Target& g, Best& b) {
+  four_ways(LpRupLumRm, g, 2,
             [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, s * u, -s * u, s * v); });
-  four_ways(LpRumLumRp, x, y, phi, 2,
+  four_ways(LpRumLumRp, g, 2,
             [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, s * u, s * u, s * v); });
 }
 
-void ccsc(double x, double y, double phi, Best& b) {
+void ccsc(const Target& g, Best& b) {
   auto fwd = [&](int w, double s, double t, double u, double v) { b.offer(w, s * t, -s * kHalfPi, s * u, s * v); };
-  four_ways(LpRmSmLm, x, y, phi, 4, fwd);
-  four_ways(LpRmSmRm, x, y, phi, 8, fwd);
-  const double xb = x * std::cos(phi) + y * std::sin(phi), yb = x * std::sin(phi) - y * std::cos(phi);
+  four_ways(LpRmSmLm, g, 4, fwd);
+  four_ways(LpRmSmRm, g, 8, fwd);
+  const Target back_g = reversed(g);
   auto back = [&](int w, double s, double t, double u, double v) { b.offer(w, s * v, s * u, -s * kHalfPi, s * t); };
-  four_ways(LpRmSmLm, xb, yb, phi, 6, back);
-  four_ways(LpRmSmRm, xb, yb, phi, 10, back);
+  four_ways(LpRmSmLm, back_g, 6, back);
+  four_ways(LpRmSmRm, back_g, 10, back);
 }
 
-void ccscc(double x, double y, double phi, Best& b) {
-  four_ways(LpRmSLmRp, x, y, phi, 16, [&](int w, double s, double t, double u, double v) {
+void ccscc(const Target& g, Best& b) {
+  four_ways(LpRmSLmRp, g, 16, [&](int w, double s, double t, double u, double v) {
     b.offer(w, s * t, -s * kHalfPi, s * u, -s * kHalfPi, s * v);
   });
 }
@@ -215,12 +224,13 @@ ReedsSheppPath reeds_shepp_shortest(const Pose2& from, const Pose2& to, double r
   const double c = std::cos(from.heading_rad), s = std::sin(from.heading_rad);
   const double x = (c * dx + s * dz) / radius_m, y = (-s * dx + c * dz) / radius_m;
   const double phi = to.heading_rad - from.heading_rad;
+  const Target g{x, y, phi, std::sin(phi), std::cos(phi)};
   Best b;
-  csc(x, y, phi, b);
-  ccc(x, y, phi, b);
-  cccc(x, y, phi, b);
-  ccsc(x, y, phi, b);
-  ccscc(x, y, phi, b);
+  csc(g, b);
+  ccc(g, b);
+  cccc(g, b);
+  ccsc(g, b);
+  ccscc(g, b);
   b.path.radius_m = radius_m;
   return b.path;
 }

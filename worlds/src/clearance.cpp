@@ -141,8 +141,12 @@ bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) con
 }
 
 bool WallClearance::rectangle_free(const GroundPoint& c, double heading, double half_len, double half_wid) const {
+  return rectangle_free(c, GroundPoint(std::cos(heading), std::sin(heading)), half_len, half_wid);
+}
+
+bool WallClearance::rectangle_free(const GroundPoint& c, const GroundPoint& u, double half_len, double half_wid) const {
   const double hl = half_len + radius_m_, hw = half_wid + radius_m_;
-  const GroundPoint u(std::cos(heading), std::sin(heading)), v(-u.y(), u.x());
+  const GroundPoint v(-u.y(), u.x());
   // Extent of the rectangle along x and z.
   const double ex = std::abs(u.x()) * hl + std::abs(v.x()) * hw;
   const double ez = std::abs(u.y()) * hl + std::abs(v.y()) * hw;

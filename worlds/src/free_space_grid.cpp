@@ -4,7 +4,6 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <queue>
 
 namespace vehsim {
 
@@ -75,32 +74,44 @@ double FreeSpaceGrid::goal_cells_radius_m(double goal_radius_m) const {
 }
 
 std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, double goal_radius_m) const {
+  // Dijkstra with a bucket queue of one cell's width: every step is at least that long, so a
+  // bucket's cells cannot lower one another and are taken in any (here: first-in) order. A cell
+  // lowered again is queued again and stale entries are skipped, so the distances are those of
+  // the binary-heap Dijkstra, bit for bit, in a fraction of its time.
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dist(free_.size(), inf);
   using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  std::vector<std::vector<Item>> buckets(1);
+  std::size_t current = 0;
+  auto push = [&](double d, std::size_t k) {
+    const std::size_t b = std::max(current, static_cast<std::size_t>(d / res_m_));
+    if (b >= buckets.size()) buckets.resize(b + 1);
+    buckets[b].push_back({d, static_cast<int>(k)});
+  };
   const double goal_r = goal_cells_radius_m(goal_radius_m);
   for (int ix = 0; ix < nx_; ++ix)
     for (int iz = 0; iz < nz_; ++iz)
       if (free(ix, iz) && (centre(ix, iz) - goal_m).norm() <= goal_r) {
         dist[index(ix, iz)] = 0;
-        open.push({0.0, static_cast<int>(index(ix, iz))});
+        push(0.0, index(ix, iz));
       }
   const double diag = std::sqrt(2.0) * res_m_;
-  while (!open.empty()) {
-    const double d = open.top().first;  // named, not bound: lambdas below capture it (clang 14)
-    const int k = open.top().second;
-    open.pop();
-    if (d > dist[k]) continue;
-    const int ix = k / nz_, iz = k % nz_;
-    for_each_step(ix, iz, [&](int jx, int jz) {
-      const double nd = d + (jx != ix && jz != iz ? diag : res_m_);
-      const std::size_t j = index(jx, jz);
-      if (nd < dist[j]) {
-        dist[j] = nd;
-        open.push({nd, static_cast<int>(j)});
-      }
-    });
+  for (; current < buckets.size(); ++current) {
+    for (std::size_t q = 0; q < buckets[current].size(); ++q) {
+      const double d = buckets[current][q].first;  // named, not bound: the lambda captures it (clang 14)
+      const int k = buckets[current][q].second;
+      if (d > dist[k]) continue;
+      const int ix = k / nz_, iz = k % nz_;
+      for_each_step(ix, iz, [&](int jx, int jz) {
+        const double nd = d + (jx != ix && jz != iz ? diag : res_m_);
+        const std::size_t j = index(jx, jz);
+        if (nd < dist[j]) {
+          dist[j] = nd;
+          push(nd, j);
+        }
+      });
+    }
+    std::vector<Item>().swap(buckets[current]);
   }
   return dist;
 }

@@ -68,6 +68,9 @@ class HybridAStar {
  private:
   struct Impl;
   struct Search;
+  // The same for a pose whose heading's unit vector (cos, sin) the caller already has.
+  bool pose_free(const Pose2& p, const GroundPoint& ahead) const;
+  GroundPoint centre_of(const Pose2& p, const GroundPoint& ahead) const;
   CarShape car_;
   HybridAStarParams params_;
   std::unique_ptr<Impl> impl_;

@@ -34,6 +34,9 @@ class WallClearance {
   /// +z positive), inflated by radius_m() on every side, clear of all walls and inside the map?
   /// Exact separating-axis test against every nearby wall box.
   bool rectangle_free(const GroundPoint& centre, double heading_rad, double half_length_m, double half_width_m) const;
+  /// The same with the length axis given as its unit vector (cos, sin of the heading).
+  bool rectangle_free(const GroundPoint& centre, const GroundPoint& axis, double half_length_m,
+                      double half_width_m) const;
   /// Distance from p to the nearest wall, capped at `cap_m`; also the unit direction pointing
   /// away from that wall (zero when nothing is within the cap or p is inside a wall).
   double distance(const GroundPoint& p, double cap_m, GroundPoint* away = nullptr) const;
