@@ -135,7 +135,8 @@ CarRow race_car(const fs::path& map, const std::vector<Query>& queries) {
       if (r.finished) row.race_s.push_back(r.race_time_s);
     } catch (const InputError& e) {
       ++row.refused;
-      std::cerr << row.map << ": car refused: " << e.what() << "\n";
+      std::cerr << row.map << ": car refused from (" << q.start_m.x() << ", " << q.start_m.y() << ") to ("
+                << q.goal_m.x() << ", " << q.goal_m.y() << "): " << e.what() << "\n";
     }
   }
   return row;

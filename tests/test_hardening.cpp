@@ -271,6 +271,22 @@ TEST(Hardening, ASpentPlanningBudgetIsBlamedOnTheBudget) {
                  "field '--iterations': the drone's RRT* found no path within its budget of 1 iterations");
 }
 
+TEST(Hardening, ACarThatCannotTurnThroughABendIsRefusedSayingSo) {
+  // A corridor one 3 m cell wide: the car's 2 m body passes the reachability check, but its
+  // 4.5 m length cannot turn the corner (nor reverse round it).
+  std::string rows;
+  for (int r = 0; r < 12; ++r) {
+    for (int c = 0; c < 12; ++c) rows += (c == 1 && r >= 1 && r <= 10) || (r == 10 && c >= 1 && c <= 10) ? '.' : '@';
+    rows += '\n';
+  }
+  const std::string map = write("bend.map", "type octile\nheight 12\nwidth 12\nmap\n" + rows);
+  expect_refused(run_vehsim("run --vehicle car --world " + map +
+                            " --cell-size 3 --start 4.5,12 --goal 31.5,31.5 --goal-tolerance 1"),
+                 map,
+                 "field '--goal': car planner failed: a way as wide as the car exists, but no way to steer the car "
+                 "(4.5 m x 2.0 m, turning radius 6.2 m) through it: every pose its search can reach was explored");
+}
+
 TEST(Hardening, JsonNestedBeyondTheLimitIsRefusedNotOverflowingTheStack) {
   const std::string deep =
       write("deep.json", "{\"x_low\": " + std::string(100000, '[') + std::string(100000, ']') + "}");

@@ -19,6 +19,7 @@ const char* to_string(PlannerStatus s) {
     case PlannerStatus::kInvalidStart: return "start state is in collision";
     case PlannerStatus::kInvalidGoal: return "goal region has no free state";
     case PlannerStatus::kBudgetSpent: return "planning budget spent without a solution";
+    case PlannerStatus::kNoSolution: return "every reachable state explored without a solution";
   }
   return "unknown";
 }

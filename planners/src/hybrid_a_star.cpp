@@ -321,7 +321,7 @@ struct HybridAStar::Search {
     open.push({g + P.heuristic_weight * hq, pushes++, nid});
   }
 
-  /// Best-first expansion until the goal, a shot into it, or the budget.
+  /// Best-first expansion until the goal, a shot into it, the budget, or an empty open list.
   PlannerStatus run() {
     nodes.reserve(kInitialNodes);
     nodes.push_back({start, 0.0, -1, 1, kStartSteer, false});
@@ -353,7 +353,7 @@ struct HybridAStar::Search {
         for (int si = 0; si < kSteers; ++si) expand(id, cur, ahead, dir, si);
       }
     }
-    return PlannerStatus::kBudgetSpent;
+    return PlannerStatus::kNoSolution;  // every bin the car can reach was closed
   }
 };
 

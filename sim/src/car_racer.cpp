@@ -5,6 +5,7 @@
 #include "vehsim/worlds/clearance.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -192,6 +193,7 @@ class CarRacer final : public Racer {
     auto best = std::make_unique<CarRacePlan>();
     Candidate state{best.get(), std::numeric_limits<double>::infinity(), false};
     for (const HybridAStarParams& hp : {HybridAStarParams{}, coarse_search()}) try_route(w, opt, hp, state);
+    if (!state.solved) best->failure = failure_reason(best->status);
     return best;
   }
 
@@ -232,6 +234,26 @@ class CarRacer final : public Racer {
       }
       if (clean_at_scale) break;
     }
+  }
+
+  /// Why no route was found, when Racer::check has proved a way as wide as the car's body: the
+  /// way needs turns the car cannot make (every pose the search reaches explored), or more
+  /// manoeuvring than the search's budget. Other failures keep their status's wording.
+  std::string failure_reason(PlannerStatus status) const {
+    const CarShape car = p_.shape();
+    const char* what = nullptr;
+    if (status == PlannerStatus::kNoSolution)
+      what = "every pose its search can reach was explored";
+    else if (status == PlannerStatus::kBudgetSpent)
+      what = "its search budget was spent";
+    else
+      return {};
+    char why[320];
+    std::snprintf(why, sizeof why,
+                  "a way as wide as the car exists, but no way to steer the car (%.1f m x %.1f m, turning radius "
+                  "%.1f m) through it: %s",
+                  car.length_m, car.width_m, car.min_turn_radius_m(), what);
+    return why;
   }
 
   static void describe_search(const HybridAStarResult& search, CarRacePlan& plan) {

@@ -31,6 +31,7 @@ enum class PlannerStatus {
   kInvalidStart,   ///< start state is not free
   kInvalidGoal,    ///< no free state in the goal region
   kBudgetSpent,    ///< termination reached without any solution
+  kNoSolution,     ///< every state the search can reach was explored: none is in the goal region
 };
 
 const char* to_string(PlannerStatus s);
