@@ -3,6 +3,8 @@
 // and the free-space raster; random trajectories through the files `run --out` writes and the
 // reader `render` uses.
 #include "test_util.hpp"
+#include "vehsim/core/car.hpp"
+#include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/clearance.hpp"
@@ -199,6 +201,29 @@ TEST(Properties, GoalDistancesEqualAHeapDijkstraBitForBit) {
     ASSERT_EQ(got.size(), want.size());
     for (std::size_t c = 0; c < got.size(); ++c) ASSERT_EQ(got[c], want[c]) << k << ": cell " << c;
   }
+}
+
+TEST(Properties, TheCarPlannersFootprintTestIsTheExactRectangleTest) {
+  // Hybrid A* answers from a raster where the footprint is surely free and falls back to the
+  // exact rectangle test elsewhere: the answers must be the exact test's, everywhere.
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), heading(-M_PI, M_PI);
+  const CarShape car = CarParams{}.shape();
+  const HybridAStarParams params;
+  long surely = 0;
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const HybridAStar planner(r.world, car, params);
+    const WallClearance exact(r.world, params.footprint_margin_m);
+    for (int q = 0; q < kQueriesPerWorld; ++q) {
+      const Pose2 p{r.x_low + unit(rng) * (r.x_high - r.x_low), r.z_low + unit(rng) * (r.z_high - r.z_low),
+                    heading(rng)};
+      const bool want = exact.rectangle_free(planner.centre_of(p), p.heading_rad, car.length_m / 2, car.width_m / 2);
+      ASSERT_EQ(planner.pose_free(p), want) << k << ": pose " << p.x_m << ", " << p.z_m << ", " << p.heading_rad;
+      surely += want;
+    }
+  }
+  EXPECT_GT(surely, kWorlds * kQueriesPerWorld / 10);  // the free answers are a fair share of all
 }
 
 TEST(Properties, RandomTrajectoriesRoundTripExactlyThroughOutAndRender) {

@@ -31,6 +31,7 @@ constexpr int kMaxGridCellsPerSide = 2048;         // heuristic raster: coarser 
 constexpr std::int64_t kKeyRowStride = 1LL << 31;  // more bins than any region has per side
 constexpr int kStartSteer = 2;                     // index of the zero steer in kSteerFractions
 constexpr std::size_t kRsTablesKept = 16;          // turning radii whose tables the process keeps
+constexpr double kRoomySlackM = 1e-6;              // rounding room in the roomy raster's radius
 
 /// Unit vector of a heading: (cos, sin).
 GroundPoint ahead_of(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
@@ -129,6 +130,10 @@ struct HybridAStar::Impl {
   WallClearance disc;       // radius = half the car's width, for the 2D heuristic
   GradeMap grades;          // ground steeper than the car's max_grade is as closed as a wall
   FreeSpaceGrid grid;
+  // Cells where the footprint is free at every heading and every point: a sufficient test
+  // that spares the exact rectangle test in open space (see roomy_radius_m).
+  WallClearance roomy_walls;
+  FreeSpaceGrid roomy;
   // Cached goal-distance field.
   GroundPoint field_goal{NAN, NAN};
   double field_radius = -1;
@@ -143,8 +148,24 @@ struct HybridAStar::Impl {
         disc(w, car.width_m / 2),
         grades(w, cell_m, kGradeBaselineM),
         grid(w, disc, cell_m, region),
+        roomy_walls(w, roomy_radius_m(car, p, cell_m)),
+        roomy(w, roomy_walls, cell_m, region),
         rs_table(rs_point_table(car.min_turn_radius_m())) {
     if (w.has_heightfield) grid.block([&](const GroundPoint& q) { return grades.grade(q) > car.max_grade; });
+  }
+
+  /// A body centre with at least this clearance anywhere in its cell holds the footprint
+  /// rectangle, inflated by the margin on every side, at any heading: the rectangle's half
+  /// diagonal plus half the cell's diagonal.
+  static double roomy_radius_m(const CarShape& car, const HybridAStarParams& p, double cell_m) {
+    return std::hypot(car.length_m / 2 + p.footprint_margin_m, car.width_m / 2 + p.footprint_margin_m) +
+           cell_m * M_SQRT1_2 + kRoomySlackM;
+  }
+
+  /// True only where the footprint is certainly free (false says nothing).
+  bool surely_free(const GroundPoint& centre) const {
+    int ix, iz;
+    return roomy.cell_of(centre, &ix, &iz) && roomy.free(ix, iz);
   }
 
   void prepare_goal(const GoalDisc& goal) {
@@ -190,7 +211,8 @@ bool HybridAStar::pose_free(const Pose2& p, const GroundPoint& ahead) const {
     for (const GroundPoint& q : {rear, centre, GroundPoint(rear + car_.wheelbase_m * ahead)})
       if (impl_->grades.grade(q) > car_.max_grade) return false;
   }
-  return impl_->footprint.rectangle_free(centre, ahead, car_.length_m / 2, car_.width_m / 2);
+  return impl_->surely_free(centre) ||
+         impl_->footprint.rectangle_free(centre, ahead, car_.length_m / 2, car_.width_m / 2);
 }
 
 /// One search from a start to a goal disc: nodes, open list and the best node per bin.
