@@ -42,16 +42,6 @@ void FreeSpaceGrid::block(const std::function<bool(const GroundPoint&)>& blocked
       if (free_[index(ix, iz)] && blocked(centre(ix, iz))) free_[index(ix, iz)] = 0;
 }
 
-GroundPoint FreeSpaceGrid::centre(int ix, int iz) const {
-  return {x0_m_ + (ix + 0.5) * res_m_, z0_m_ + (iz + 0.5) * res_m_};
-}
-
-bool FreeSpaceGrid::cell_of(const GroundPoint& p, int* ix, int* iz) const {
-  *ix = static_cast<int>(std::floor((p.x() - x0_m_) / res_m_));
-  *iz = static_cast<int>(std::floor((p.y() - z0_m_) / res_m_));
-  return *ix >= 0 && *iz >= 0 && *ix < nx_ && *iz < nz_;
-}
-
 int FreeSpaceGrid::nearest_free(const GroundPoint& p) const {
   int cx, cz;
   cell_of(p, &cx, &cz);

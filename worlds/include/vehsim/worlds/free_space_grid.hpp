@@ -4,6 +4,7 @@
 
 #include "vehsim/worlds/clearance.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -25,10 +26,14 @@ class FreeSpaceGrid {
   int nx() const { return nx_; }
   int nz() const { return nz_; }
   double resolution_m() const { return res_m_; }
-  GroundPoint centre(int ix, int iz) const;
+  GroundPoint centre(int ix, int iz) const { return {x0_m_ + (ix + 0.5) * res_m_, z0_m_ + (iz + 0.5) * res_m_}; }
   bool free(int ix, int iz) const { return free_[index(ix, iz)] != 0; }
-  /// Cell containing p, or -1 components when outside.
-  bool cell_of(const GroundPoint& p, int* ix, int* iz) const;
+  /// Cell containing p; false when p lies outside the raster (the indices are then out of range).
+  bool cell_of(const GroundPoint& p, int* ix, int* iz) const {
+    *ix = static_cast<int>(std::floor((p.x() - x0_m_) / res_m_));
+    *iz = static_cast<int>(std::floor((p.y() - z0_m_) / res_m_));
+    return *ix >= 0 && *iz >= 0 && *ix < nx_ && *iz < nz_;
+  }
 
   /// Calls step(jx, jz) for every free 8-neighbour of cell (ix, iz) that a disc moves to without
   /// cutting a corner (a diagonal step needs both orthogonal neighbours free): the moves of every
