@@ -191,7 +191,8 @@ Outcome run_ours(const Problem& pb, unsigned seed) {
   const InformedRrtStar planner(prm);
   Outcome out;
   // Our planner returns its path shortened, so the 5% mark is found by growing the budget.
-  for (double budget_s : {0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0, 2.0}) {
+  for (double budget_s : {0.00005, 0.0001, 0.0002, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.075, 0.1,
+                          0.15, 0.2, 0.3, 0.5, 1.0, 2.0}) {
     const PlannerResult r = planner.solve(p, {0, budget_s, 0});
     if (r.status == PlannerStatus::kExactSolution && r.path_length_m <= 1.05 * pb.shortest_m) {
       out.time_to_5pct_s = r.solve_time_s;

@@ -140,6 +140,71 @@ TEST(Properties, ClearanceQueriesMatchAScanOfEveryCell) {
   }
 }
 
+/// Distance from segment [a, b] to the nearest wall cell, by visiting every cell (infinity
+/// when there is none).
+double brute_segment_distance(const RandomWorld& r, const GroundPoint& a, const GroundPoint& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < r.x_n; ++i)
+    for (int j = 0; j < r.z_n; ++j)
+      if (r.wall[i][j]) d = std::min(d, std::sqrt(distance_sq(a, b, r.cell(i, j))));
+  return d;
+}
+
+TEST(Properties, SegmentAndRectangleQueriesMatchAScanOfEveryCell) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> radius(0.0, 4.0), reach(0.0, 30.0), unit(0.0, 1.0), turn(-M_PI, M_PI);
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const double rad = radius(rng);
+    const WallClearance clearance(r.world, rad);
+    auto inside = [&](const GroundPoint& p, double m) {
+      return p.x() - r.x_low >= m + kTieM && r.x_high - p.x() >= m + kTieM && p.y() - r.z_low >= m + kTieM &&
+             r.z_high - p.y() >= m + kTieM;
+    };
+    auto outside = [&](const GroundPoint& p, double m) {
+      return p.x() - r.x_low < m - kTieM || r.x_high - p.x() < m - kTieM || p.y() - r.z_low < m - kTieM ||
+             r.z_high - p.y() < m - kTieM;
+    };
+    for (int q = 0; q < kQueriesPerWorld; ++q) {
+      // Segments: free when both ends are r inside the map and every wall cell is r away.
+      const GroundPoint a = random_point(r, rng);
+      const double ang = turn(rng), len = reach(rng) * unit(rng);
+      const GroundPoint b = a + len * GroundPoint(std::cos(ang), std::sin(ang));
+      const double d = brute_segment_distance(r, a, b);
+      if (std::abs(d - rad) >= kTieM && (inside(a, rad) || outside(a, rad)) && (inside(b, rad) || outside(b, rad))) {
+        const bool want = d >= rad && inside(a, rad) && inside(b, rad);
+        EXPECT_EQ(clearance.segment_free(a, b), want) << k << ": segment " << q;
+      }
+      // Rectangles, inflated by r on every side as a rectangle: free when no wall cell overlaps
+      // the inflated rectangle and its bounding box stays inside the map. Compared where the
+      // answer is the same for an inflation kTieM smaller and kTieM larger.
+      const GroundPoint c = random_point(r, rng);
+      const double hl = 0.2 + 3 * unit(rng), hw = 0.2 + 2 * unit(rng), h = turn(rng);
+      const GroundPoint u(std::cos(h), std::sin(h)), v(-u.y(), u.x());
+      auto overlaps_wall = [&](double grow) {
+        const double l = hl + rad + grow, w = hw + rad + grow;
+        const GroundPoint corners[4] = {c + l * u + w * v, c - l * u + w * v, c - l * u - w * v, c + l * u - w * v};
+        for (int e = 0; e < 4; ++e)
+          if (brute_segment_distance(r, corners[e], corners[(e + 1) % 4]) == 0) return true;
+        for (int i = 0; i < r.x_n; ++i)
+          for (int j = 0; j < r.z_n; ++j) {
+            const GroundPoint d = r.cell(i, j).centre() - c;
+            if (r.wall[i][j] && std::abs(d.dot(u)) < l && std::abs(d.dot(v)) < w) return true;  // wholly inside
+          }
+        return false;
+      };
+      const double ex = std::abs(u.x()) * (hl + rad) + std::abs(v.x()) * (hw + rad);
+      const double ez = std::abs(u.y()) * (hl + rad) + std::abs(v.y()) * (hw + rad);
+      const double margin =
+          std::min({c.x() - ex - r.x_low, r.x_high - c.x() - ex, c.y() - ez - r.z_low, r.z_high - c.y() - ez});
+      const bool blocked = overlaps_wall(-kTieM);
+      if (std::abs(margin) < kTieM || blocked != overlaps_wall(kTieM)) continue;
+      const bool want = !blocked && margin > 0;
+      EXPECT_EQ(clearance.rectangle_free(c, h, hl, hw), want) << k << ": rectangle " << q;
+    }
+  }
+}
+
 TEST(Properties, TheFreeSpaceRasterMarksExactlyTheCentresThatAreFree) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> radius(0.0, 6.0), cell(0.3, 4.0);
