@@ -95,8 +95,11 @@ RaceOptions race_options(const CommonOptions& c) {
   return o;
 }
 
-RaceResult race(const World& w, const std::string& racer, const CommonOptions& c) {
-  return run_race(w, RacerRegistry::global().get(racer), race_options(c));
+/// One race; its racer plans on `planner_threads` (0: the machine's).
+RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0) {
+  RaceOptions o = race_options(c);
+  o.planner_threads = planner_threads;
+  return run_race(w, RacerRegistry::global().get(racer), o);
 }
 
 void load_plugins(const std::vector<std::string>& plugins) {
@@ -231,13 +234,15 @@ struct RaceTask {
   std::uint64_t seed;
 };
 
-/// Races every task on `jobs` threads; results in task order, identical for any `jobs`.
+/// Races every task on `jobs` threads; results in task order, identical for any `jobs`. The
+/// threads go to the races first: a racer plans on its own threads only when races are fewer.
 std::vector<RaceResult> race_all(const std::vector<RaceTask>& tasks, const CommonOptions& c, int jobs) {
+  const int planner_threads = std::max<int>(1, jobs / std::max<std::size_t>(1, tasks.size()));
   return parallel_map<RaceResult>(tasks.size(), jobs, [&](std::size_t k) {
     const RaceTask& t = tasks[k];
     CommonOptions one = c;
     one.seed = t.seed;
-    return race(*t.world, t.racer, one);
+    return race(*t.world, t.racer, one, planner_threads);
   });
 }
 

@@ -103,14 +103,17 @@ void BM_HybridAStar(benchmark::State& state) {
   state.SetLabel(w.name);
 }
 
-// Everything before the car's release: Hybrid A*, smoothing, profiles, verifying drives.
+// Everything before the car's release: Hybrid A*, smoothing, profiles, verifying drives, on
+// one thread and on two (its two routes at once).
 void BM_CarPlan(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
+  RaceOptions opt;
+  opt.planner_threads = static_cast<int>(state.range(1));
   double scale = 0;
   const auto racer = make_car_racer();
-  for (auto _ : state) scale = static_cast<const CarRacePlan&>(*racer->plan(w, RaceOptions{})).speed_scale;
+  for (auto _ : state) scale = static_cast<const CarRacePlan&>(*racer->plan(w, opt)).speed_scale;
   state.counters["speed_scale"] = scale;
-  state.SetLabel(w.name);
+  state.SetLabel(w.name + (opt.planner_threads == 1 ? " 1 thread" : " 2 threads"));
 }
 
 // The car race after the release: raycast vehicle, contacts, control, recording.
@@ -165,7 +168,7 @@ BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CarPlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CarPlan)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Snapshot)
     ->Args({0, 0})

@@ -88,14 +88,13 @@ class FairingSystem {
     for (int i = 0; i < n_; ++i) b[i] = weight(i) * y[i];
     return solver_.solve(b);
   }
-  /// The same step for both ground coordinates of a path.
+  /// The same step for both ground coordinates of a path, solved together.
   Path2 step(const Path2& p) const {
-    Eigen::VectorXd x(n_), z(n_);
-    for (int i = 0; i < n_; ++i) x[i] = p[i].x(), z[i] = p[i].y();
-    x = smooth(x);
-    z = smooth(z);
+    Eigen::MatrixX2d b(n_, 2);
+    for (int i = 0; i < n_; ++i) b.row(i) << weight(i) * p[i].x(), weight(i) * p[i].y();
+    const Eigen::MatrixX2d y = solver_.solve(b);
     Path2 out(n_);
-    for (int i = 0; i < n_; ++i) out[i] = {x[i], z[i]};
+    for (int i = 0; i < n_; ++i) out[i] = {y(i, 0), y(i, 1)};
     return out;
   }
 

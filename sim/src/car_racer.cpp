@@ -1,4 +1,5 @@
 // The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
+#include "vehsim/core/parallel.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
@@ -188,12 +189,27 @@ class CarRacer final : public Racer {
   const Vehicle& vehicle() const override { return *vehicle_; }
 
   /// Each route's lines are driven in the simulator at falling speed scales, and the fastest run
-  /// that finishes without touching a wall wins.
+  /// that finishes without touching a wall wins. The routes are independent and may be planned
+  /// on threads of their own (opt.planner_threads); they are merged in route order, so the plan
+  /// is the one a single thread makes.
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
-    auto best = std::make_unique<CarRacePlan>();
-    Candidate state{best.get(), std::numeric_limits<double>::infinity(), false};
-    for (const HybridAStarParams& hp : {HybridAStarParams{}, coarse_search()}) try_route(w, opt, hp, state);
-    if (!state.solved) best->failure = failure_reason(best->status);
+    const HybridAStarParams searches[] = {HybridAStarParams{}, coarse_search()};
+    const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
+    std::vector<Route> routes = parallel_map<Route>(std::size(searches), threads, [&](std::size_t k) {
+      Route r;
+      Candidate state{&r.plan, std::numeric_limits<double>::infinity(), false};
+      try_route(w, opt, searches[k], state);
+      r.best_s = state.best_s;
+      r.solved = state.solved;
+      return r;
+    });
+    // As if raced one after the other: a later route wins when the earlier drove nothing, or
+    // when it drove clean strictly faster.
+    std::size_t pick = 0;
+    for (std::size_t k = 1; k < routes.size(); ++k)
+      if (!routes[pick].solved || (routes[k].solved && routes[k].best_s < routes[pick].best_s)) pick = k;
+    auto best = std::make_unique<CarRacePlan>(std::move(routes[pick].plan));
+    if (!routes[pick].solved) best->failure = failure_reason(best->status);
     return best;
   }
 
@@ -206,6 +222,12 @@ class CarRacer final : public Racer {
     CarRacePlan* best;
     double best_s;
     bool solved;
+  };
+  /// One route's outcome: its best plan, the time of its fastest clean drive, whether it drove.
+  struct Route {
+    CarRacePlan plan;
+    double best_s = std::numeric_limits<double>::infinity();
+    bool solved = false;
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.

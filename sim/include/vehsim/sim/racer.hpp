@@ -25,6 +25,8 @@ struct RaceOptions {
   long planner_iterations = 60000;                ///< deterministic budget (hard cap)
   long planner_iterations_after_solution = 3000;  ///< stop this long after the first solution
   double planner_time_s = 0.0;                    ///< optional wall-clock cap (breaks bit-identical replays)
+  /// Threads a racer may plan on (0: the machine's); the plan is the same for any number.
+  int planner_threads = 0;
   SimulationOptions simulation() const { return {collision_penalty, give_up_s, false}; }
   Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
 };
