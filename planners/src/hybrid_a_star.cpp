@@ -30,27 +30,45 @@ constexpr std::size_t kInitialNodes = 1 << 16;
 constexpr int kMaxGridCellsPerSide = 2048;         // heuristic raster: coarser on race regions over 1 km (0.5 m)
 constexpr std::int64_t kKeyRowStride = 1LL << 31;  // more bins than any region has per side
 constexpr int kStartSteer = 2;                     // index of the zero steer in kSteerFractions
-constexpr std::size_t kRsTablesKept = 16;          // turning radii whose tables the process keeps
-constexpr double kRoomySlackM = 1e-6;              // rounding room in the roomy raster's radius
+constexpr int kSteers = static_cast<int>(std::size(kSteerFractions));
+constexpr std::size_t kRsTablesKept = 16;  // turning radii whose tables the process keeps
+constexpr double kRoomySlackM = 1e-6;      // rounding room in the roomy raster's radius
 
 /// Unit vector of a heading: (cos, sin).
 GroundPoint ahead_of(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
 
-/// Pose after driving arc length `s_m` (signed) at curvature `kappa` from `p`, whose heading's
-/// unit vector is `ahead` (computed once for all the steps of a primitive).
-Pose2 drive(const Pose2& p, const GroundPoint& ahead, double kappa, double s_m) {
-  Pose2 q = p;
-  if (std::abs(kappa) < kStraightCurvature) {
-    q.x_m += s_m * ahead.x();
-    q.z_m += s_m * ahead.y();
-  } else {
-    const double dth = kappa * s_m;
-    q.x_m += (std::sin(p.heading_rad + dth) - ahead.y()) / kappa;
-    q.z_m += (ahead.x() - std::cos(p.heading_rad + dth)) / kappa;
-    q.heading_rad = p.heading_rad + dth;
-  }
-  q.heading_rad = wrap_angle(q.heading_rad);
-  return q;
+/// One step along a motion primitive, in the frame of the pose it starts from (x ahead, z to
+/// the left): the displacement, the turn, and the turn's unit vector.
+struct LocalStep {
+  GroundPoint offset;
+  double turn_rad;
+  GroundPoint turn;  // (cos, sin) of turn_rad
+};
+
+/// The step of arc length `s_m` (signed) at curvature `kappa`.
+LocalStep local_step(double kappa, double s_m) {
+  if (std::abs(kappa) < kStraightCurvature) return {{s_m, 0.0}, 0.0, {1.0, 0.0}};
+  const double th = kappa * s_m;
+  return {{std::sin(th) / kappa, (1 - std::cos(th)) / kappa}, th, ahead_of(th)};
+}
+
+/// A pose with its heading's unit vector, so that steps from it need no trigonometry.
+struct OrientedPose {
+  Pose2 pose;
+  GroundPoint ahead;
+};
+
+/// Pose after `step` from `from` (whose heading's unit vector is `ahead`).
+OrientedPose drive(const Pose2& from, const GroundPoint& ahead, const LocalStep& step) {
+  const GroundPoint left(-ahead.y(), ahead.x());
+  const GroundPoint p = GroundPoint(from.x_m, from.z_m) + step.offset.x() * ahead + step.offset.y() * left;
+  const GroundPoint dir = step.turn.x() * ahead + step.turn.y() * left;
+  // Into [-pi, pi): a primitive turns less than a full turn, so this loops once at most
+  // (cheaper than wrap_angle's fmod).
+  double heading = from.heading_rad + step.turn_rad;
+  while (heading >= M_PI) heading -= 2 * M_PI;
+  while (heading < -M_PI) heading += 2 * M_PI;
+  return {{p.x(), p.y(), heading}, dir};
 }
 
 struct Node {
@@ -227,6 +245,9 @@ struct HybridAStar::Search {
   const double kappa_max;
   const double heading_bin;
   const int steps_per_primitive;
+  // steps[(dir_index * kSteers + steer) * steps_per_primitive + m - 1]: the m-th step of that
+  // primitive, dir_index 0 forward and 1 reverse.
+  std::vector<LocalStep> steps;
   HybridAStarResult res;
   std::vector<Node> nodes;
   std::unordered_map<std::int64_t, int> best_in_bin;
@@ -242,7 +263,16 @@ struct HybridAStar::Search {
         goal(g),
         kappa_max(std::tan(h.car_.max_steer_rad) / h.car_.wheelbase_m),
         heading_bin(2 * M_PI / P.headings),
-        steps_per_primitive(static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM))) {}
+        steps_per_primitive(static_cast<int>(std::ceil(P.primitive_length_m / kSubstepM))) {
+    for (int dir : {1, -1})
+      for (double steer : kSteerFractions)
+        for (int m = 1; m <= steps_per_primitive; ++m)
+          steps.push_back(local_step(steer * kappa_max, dir * P.primitive_length_m * m / steps_per_primitive));
+  }
+
+  const LocalStep* primitive(int dir, int si) const {
+    return &steps[static_cast<std::size_t>(((dir > 0 ? 0 : 1) * kSteers + si) * steps_per_primitive)];
+  }
 
   /// The pose's bin: P.xy_resolution_m cells over the race region (however coarse the heuristic's
   /// raster is), P.headings headings.
@@ -264,11 +294,10 @@ struct HybridAStar::Search {
     for (std::size_t k = 1; k < chain.size(); ++k) {
       const Node& n = nodes[chain[k]];
       const Node& from = nodes[chain[k - 1]];
-      const double kappa = kSteerFractions[n.steer] * kappa_max;
       const GroundPoint ahead = ahead_of(from.pose.heading_rad);
-      for (int m = 1; m <= steps_per_primitive; ++m)
-        path.push_back({drive(from.pose, ahead, kappa, n.direction * P.primitive_length_m * m / steps_per_primitive),
-                        n.direction});
+      const LocalStep* prim = primitive(n.direction, n.steer);
+      for (int m = 0; m < steps_per_primitive; ++m)
+        path.push_back({drive(from.pose, ahead, prim[m]).pose, n.direction});
       path.back().pose = n.pose;
     }
     path.insert(path.end(), rest.begin(), rest.end());
@@ -315,12 +344,13 @@ struct HybridAStar::Search {
   /// Pushes the successor of node `id` by one primitive, unless it hits a wall or its bin
   /// already holds a node at least as cheap.
   void expand(int id, const Node& cur, const GroundPoint& cur_ahead, int dir, int si) {
-    const double kappa = kSteerFractions[si] * kappa_max;
+    const LocalStep* prim = primitive(dir, si);
     Pose2 q = cur.pose;
     bool ok = true;
-    for (int m = 1; m <= steps_per_primitive && ok; ++m) {
-      q = drive(cur.pose, cur_ahead, kappa, dir * P.primitive_length_m * m / steps_per_primitive);
-      ok = planner.pose_free(q, ahead_of(q.heading_rad));
+    for (int m = 0; m < steps_per_primitive && ok; ++m) {
+      const OrientedPose o = drive(cur.pose, cur_ahead, prim[m]);
+      q = o.pose;
+      ok = planner.pose_free(q, o.ahead);
     }
     if (!ok) return;
     const double g = cur.g + primitive_cost(cur, q, dir, si);
@@ -349,7 +379,6 @@ struct HybridAStar::Search {
     nodes.push_back({start, 0.0, -1, 1, kStartSteer, false});
     best_in_bin[key_of(start)] = 0;
     open.push({P.heuristic_weight * impl.heuristic(start, goal), pushes++, 0});
-    constexpr int kSteers = static_cast<int>(std::size(kSteerFractions));
     while (!open.empty()) {
       const auto [f, order, id] = open.top();
       open.pop();
