@@ -267,7 +267,20 @@ TEST(Hardening, AStartAboveTheWallsOfAFlatWorldIsRefused) {
 }
 
 TEST(Hardening, ASpentPlanningBudgetIsBlamedOnTheBudget) {
-  expect_refused(run_vehsim("run --world " + terrain("A") + " --iterations 1"), terrain("A"),
+  // A wall of 5.8 m cells with one free cell: a slit 0.28 m wider than the drone's sphere with
+  // its thin margin, too narrow for any centre of the 2 m raster that guides RRT*, so only
+  // sampling finds the way (it does, given the default budget), and one iteration does not.
+  std::string rows;
+  for (int i = 0; i < 9; ++i) {
+    rows += i ? ",[" : "[";
+    for (int j = 0; j < 9; ++j) rows += std::string(j ? "," : "") + (i == 4 && j != 1 ? "1" : "0");
+    rows += "]";
+  }
+  const std::string slit = write("slit.json",
+                                 R"({"x_low": 0, "x_high": 52.2, "x_N": 9, "z_low": 0, "z_high": 52.2, "z_N": 9,
+      "start_pos": {"x": 8.7, "y": 0, "z": 30}, "goal_pos": {"x": 43.5, "y": 0, "z": 30},
+      "traversability": [)" + rows + "]}");
+  expect_refused(run_vehsim("run --world " + slit + " --iterations 1"), slit,
                  "field '--iterations': the drone's RRT* found no path within its budget of 1 iterations");
 }
 

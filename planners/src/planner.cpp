@@ -23,27 +23,20 @@ constexpr double kStartNudgeM = 1e-3;  // a moved start ends this far inside the
 
 constexpr double kGuideCellM = 2.0;          // the any-angle guide's raster...
 constexpr int kGuideMaxCellsPerSide = 2048;  // ...coarser on race regions over 2 km across
-constexpr double kGuideRetryShare = 1.02;    // an RRT* path this much longer than the guide is searched again
 
-/// RRT*, then, where its path is more than 2% longer than an any-angle raster path (a different,
-/// longer way round, which sampling alone finds slowly on large maps), RRT* again with that path
-/// as its first solution; the shorter of the two.
+/// An any-angle raster path first (the way round; sampling alone finds the right one slowly on
+/// large maps), then RRT* with that path as its first solution; plain RRT* where the raster
+/// finds no way.
 PlannerResult guided(const InformedRrtStar& rrt, DiscPlanningProblem pb, const Termination& budget, const World& w) {
-  PlannerResult res = rrt.solve(pb, budget);
-  if (res.status != PlannerStatus::kExactSolution) return res;
   const auto t0 = std::chrono::steady_clock::now();
   const Box2 region = pb.sample_bounds;
   const FreeSpaceGrid grid(w, *pb.clearance, raster_cell_m(region, kGuideCellM, kGuideMaxCellsPerSide), region);
   const AnyAnglePath guide = any_angle_path(*pb.clearance, grid, pb.start_m, pb.goal);
   const double guide_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (guide.found) pb.guide = guide.path;
+  PlannerResult res = rrt.solve(pb, budget);
   res.solve_time_s += guide_s;
-  if (!guide.found || res.path_length_m <= kGuideRetryShare * guide.length_m) return res;
-  pb.guide = guide.path;
-  PlannerResult again = rrt.solve(pb, budget);
-  again.solve_time_s += res.solve_time_s;
-  again.iterations += res.iterations;
-  if (again.status != PlannerStatus::kExactSolution || again.path_length_m >= res.path_length_m) return res;
-  return again;
+  return res;
 }
 
 class RrtStarPlanner final : public PathPlanner {
