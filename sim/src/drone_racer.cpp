@@ -25,13 +25,21 @@ constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
 constexpr double kGroundMarginM = 1.0;
 constexpr double kGroundDiscMarginM = 0.5;
 
-/// Racing-line settings: the smoothing stiffness (0: the path itself) and the share of the
-/// acceleration limit the speed profile may use.
+// Lines smoothed this close to the walls (beyond the radius; verified at half of it, above the
+// rollout's margin) cut corners tighter than the planner's margin allows; the rollout decides.
+constexpr double kTightLineMarginM = 0.05;
+static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verified outside the rollout's margin");
+
+/// Racing-line settings: the smoothing stiffness (0: the path itself), the share of the
+/// acceleration limit the speed profile may use, and the clearance beyond the radius it is
+/// smoothed at (negative: the planning margin times kSmoothShare, verified at kVerifyShare).
 struct LineAttempt {
   double stiffness;
   double accel_fraction;
+  double smooth_margin_m = -1;
 };
-constexpr LineAttempt kLines[] = {{0.02, 0.99}, {0.05, 0.99}};
+constexpr LineAttempt kLines[] = {
+    {0.02, 0.99}, {0.05, 0.99}, {0.02, 0.99, kTightLineMarginM}, {0.05, 0.99, kTightLineMarginM}};
 // If no racing line is clear, the planner's own path, slower but with its full clearance margin.
 constexpr LineAttempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
 
@@ -170,13 +178,15 @@ class DroneRacer final : public Racer {
     return make_rrt_star_planner(p_.radius_m, margin_m)->solve(req);
   }
 
-  /// Racing lines from a few smoothing stiffnesses; the fastest whose rollout stays clear wins.
+  /// Racing lines from a few smoothing stiffnesses and clearances; the fastest whose rollout
+  /// stays clear wins.
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
     const FlightSpace space{w, rollout_walls, p_.radius_m};
-    const WallClearance smooth_walls(w, p_.radius_m + margin_m * kSmoothShare);
-    const WallClearance verify_walls(w, p_.radius_m + margin_m * kVerifyShare);
     auto attempt = [&](const LineAttempt& at) {
+      const bool tight = at.smooth_margin_m >= 0;
+      const WallClearance smooth_walls(w, p_.radius_m + (tight ? at.smooth_margin_m : margin_m * kSmoothShare));
+      const WallClearance verify_walls(w, p_.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * kVerifyShare));
       RacingLineParams lp;
       lp.stiffness = at.stiffness;
       lp.clearance_m = smooth_walls.radius_m();
