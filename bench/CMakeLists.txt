@@ -16,3 +16,8 @@ endif()
 add_executable(vehsim_corpus_paths corpus_paths.cpp reference_path.cpp)
 target_link_libraries(vehsim_corpus_paths PRIVATE vehsim_sim)
 target_compile_definitions(vehsim_corpus_paths PRIVATE VEHSIM_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
+
+# The car's distance-only lower bound on the course terrains, from a straight full-throttle run.
+add_executable(vehsim_car_bound car_bound.cpp)
+target_link_libraries(vehsim_car_bound PRIVATE vehsim_sim)
+target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")

@@ -18,6 +18,10 @@ out=bench/RESULTS.md
     build/bin/vehsim_bench_ompl
     echo
   fi
+  echo "## Car: distance-only lower bound (a straight full-throttle run in Bullet)"
+  echo
+  build/bin/vehsim_car_bound
+  echo
   echo "## Google Benchmark"
   echo
   echo '```'
