@@ -33,13 +33,13 @@ static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verifie
 /// Racing-line settings: the smoothing stiffness (0: the path itself), the share of the
 /// acceleration limit the speed profile may use, and the clearance beyond the radius it is
 /// smoothed at (negative: the planning margin times kSmoothShare, verified at kVerifyShare).
+/// After kLines, the stiffness of the fastest clear one is tried again at kTightLineMarginM.
 struct LineAttempt {
   double stiffness;
   double accel_fraction;
   double smooth_margin_m = -1;
 };
-constexpr LineAttempt kLines[] = {
-    {0.02, 0.99}, {0.05, 0.99}, {0.02, 0.99, kTightLineMarginM}, {0.05, 0.99, kTightLineMarginM}};
+constexpr LineAttempt kLines[] = {{0.02, 0.99}, {0.05, 0.99}};
 // If no racing line is clear, the planner's own path, slower but with its full clearance margin.
 constexpr LineAttempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
 
@@ -192,20 +192,24 @@ class DroneRacer final : public Racer {
       lp.clearance_m = smooth_walls.radius_m();
       Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
                                     : resample(plan.path, kUnsmoothedSpacingM);
-      if (line.size() < 2) return;
+      if (line.size() < 2) return false;
       line = extend_through_goal(line, verify_walls, kRunThroughGoalM);
       TimedTrajectory traj = time_line(w, line, at.accel_fraction);
       const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
-      if (!better) return;
+      if (!better) return false;
       plan.racing_line = std::move(line);
       plan.trajectory = std::move(traj);
       plan.predicted_time_s = r.time_s;
       plan.rollout_clear = clear;
+      return true;
     };
-    for (const LineAttempt& at : kLines) attempt(at);
+    double best_stiffness = 0;
+    for (const LineAttempt& at : kLines)
+      if (attempt(at) && plan.rollout_clear) best_stiffness = at.stiffness;
+    if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
   }
