@@ -150,6 +150,38 @@ TEST(RacingLine, StaysClearAndIsNoSlowerThanThePath) {
   EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(r.path, 1.0), lim).duration_s());
 }
 
+TEST(MinimumTimeLine, ReachesTheGoalSoonerStaysClearAndIsDeterministic) {
+  Fixture f("D");
+  const PlannerResult r = InformedRrtStar().solve(f.problem, {60000, 0.0, 3000});
+  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
+  const WallClearance smooth_walls(f.world, 2.9), verify(f.world, 2.8);
+  RacingLineParams prm;
+  prm.clearance_m = 2.9;
+  const Path2 line = smooth_racing_line(r.path, smooth_walls, verify, prm);
+  ASSERT_GT(line.size(), 10u);
+  const MotionLimits lim{15, 14.85};
+  const Path2 fast = minimum_time_line(line, verify, f.problem.goal, lim);
+  ASSERT_EQ(fast.size(), line.size());
+  expect_free(fast, verify);
+  EXPECT_EQ(fast.front(), line.front());
+  EXPECT_EQ(fast.back(), line.back());
+  const double before = time_to_goal_s(time_parameterize(line, lim), f.problem.goal);
+  const double after = time_to_goal_s(time_parameterize(fast, lim), f.problem.goal);
+  EXPECT_LT(after, before - 0.1) << "D's racing line has room to be reshaped for time";
+  EXPECT_EQ(minimum_time_line(line, verify, f.problem.goal, lim), fast);
+}
+
+TEST(MinimumTimeLine, LeavesAStraightRunAtTopSpeedAsItIs) {
+  Fixture f("A");
+  const WallClearance none(f.world, 0.0);
+  const GroundPoint a = f.world.start_ground();
+  Path2 straight;
+  for (int k = 0; k <= 40; ++k) straight.push_back(a + GroundPoint(0.0, k * 1.0));  // along +z, 40 m
+  const GoalDisc goal{a + GroundPoint(0.0, 50.0), 10.0};  // entered at the line's end
+  const MotionLimits lim{15, 15};
+  EXPECT_EQ(minimum_time_line(straight, none, goal, lim), straight);
+}
+
 TEST(Trajectory, CrestsCapTheSpeedAtTheirVerticalRadius) {
   // A straight 200 m line over a crest of vertical radius 20 m between s = 90 and 110.
   const Path2 line = resample({{0, 0}, {200, 0}}, 1.0);

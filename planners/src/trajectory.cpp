@@ -10,6 +10,10 @@
 
 namespace vehsim {
 
+namespace {
+constexpr double kTimeGainS = 1e-6;  // a move must save more than this
+}  // namespace
+
 Path2 resample(const Path2& path, double spacing_m) {
   if (path.size() < 2) return path;
   std::vector<double> s(path.size(), 0.0);
@@ -306,6 +310,110 @@ std::vector<double> fair_altitude(const Path2& curve, const std::vector<double>&
     project(y);
   }
   return {y.data(), y.data() + n};
+}
+
+}  // namespace vehsim
+
+namespace vehsim {
+
+double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
+  const auto& k = t.knots();
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if (!goal.contains(k[i].p_m)) continue;
+    if (i == 0) return k[0].t_s;
+    const double f = entry_fraction(k[i - 1].p_m, k[i].p_m, goal);
+    return k[i - 1].t_s + f * (k[i].t_s - k[i - 1].t_s);
+  }
+  return t.duration_s();
+}
+
+namespace {
+
+/// The line as lateral bumps on a fixed base: point i moves by sum_k height[k] * weight(k, i)
+/// along its normal.
+class BumpedLine {
+ public:
+  BumpedLine(const Path2& base, const MinimumTimeParams& p) : base_(base) {
+    std::vector<double> s(base.size(), 0.0);
+    for (std::size_t i = 1; i < base.size(); ++i) s[i] = s[i - 1] + (base[i] - base[i - 1]).norm();
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      const GroundPoint t = path_tangent(base, i).normalized();
+      normal_.push_back({-t.y(), t.x()});
+    }
+    for (double c = p.bump_spacing_m; c < s.back() - p.bump_spacing_m / 2; c += p.bump_spacing_m) {
+      Bump b;
+      for (std::size_t i = 1; i + 1 < base.size(); ++i) {
+        const double u = (s[i] - c) / p.bump_half_width_m;
+        if (std::abs(u) >= 1) continue;
+        if (b.weights.empty()) b.first = i;
+        b.weights.push_back(0.5 * (1 + std::cos(M_PI * u)));
+      }
+      if (!b.weights.empty()) bumps_.push_back(std::move(b));
+    }
+    heights_.assign(bumps_.size(), 0.0);
+    line_ = base;
+  }
+  std::size_t size() const { return bumps_.size(); }
+  const Path2& line() const { return line_; }
+  /// Raises bump k by dh; returns the first and one-past-last point moved.
+  std::pair<std::size_t, std::size_t> raise(std::size_t k, double dh) {
+    const Bump& b = bumps_[k];
+    heights_[k] += dh;
+    for (std::size_t j = 0; j < b.weights.size(); ++j) line_[b.first + j] += dh * b.weights[j] * normal_[b.first + j];
+    return {b.first, b.first + b.weights.size()};
+  }
+
+ private:
+  struct Bump {
+    std::size_t first = 0;
+    std::vector<double> weights;
+  };
+  Path2 base_, line_;
+  std::vector<GroundPoint> normal_;
+  std::vector<Bump> bumps_;
+  std::vector<double> heights_;
+};
+
+/// Every piece of `line` touching points [from, to) is free.
+bool pieces_free(const Path2& line, std::pair<std::size_t, std::size_t> moved, const WallClearance& walls) {
+  const std::size_t a = moved.first > 0 ? moved.first - 1 : 0;
+  const std::size_t b = std::min(moved.second, line.size() - 1);
+  for (std::size_t i = a; i < b; ++i)
+    if (!walls.segment_free(line[i], line[i + 1])) return false;
+  return true;
+}
+
+}  // namespace
+
+Path2 minimum_time_line(const Path2& line, const WallClearance& walls, const GoalDisc& goal, const MotionLimits& limits,
+                        const MinimumTimeParams& p) {
+  if (line.size() < 4) return line;
+  BumpedLine bumped(line, p);
+  const int budget =
+      static_cast<int>(std::min<long>(p.max_evaluations, p.max_point_timings / static_cast<long>(line.size())));
+  auto time_of = [&](const Path2& l) { return time_to_goal_s(time_parameterize(l, limits), goal); };
+  double best = time_of(line);
+  int evaluations = 1;
+  for (double step = p.first_step_m; step >= p.last_step_m && evaluations < budget;) {
+    bool improved = false;
+    for (std::size_t k = 0; k < bumped.size() && evaluations < budget; ++k) {
+      for (const double dh : {step, -step}) {
+        const auto moved = bumped.raise(k, dh);
+        if (pieces_free(bumped.line(), moved, walls)) {
+          ++evaluations;
+          const double t = time_of(bumped.line());
+          if (t < best - kTimeGainS) {
+            best = t;
+            improved = true;
+            break;
+          }
+        }
+        bumped.raise(k, -dh);
+      }
+    }
+    if (!improved) step /= 2;
+  }
+  return bumped.line();
 }
 
 }  // namespace vehsim

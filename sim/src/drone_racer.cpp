@@ -29,6 +29,8 @@ constexpr double kGroundDiscMarginM = 0.5;
 // rollout's margin) cut corners tighter than the planner's margin allows; the rollout decides.
 constexpr double kTightLineMarginM = 0.05;
 static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verified outside the rollout's margin");
+// Clearances beyond the radius the fastest line is reshaped for time at, tightest first.
+constexpr double kReshapeMarginsM[] = {0.2, 0.4};
 
 /// Racing-line settings: the smoothing stiffness (0: the path itself), the share of the
 /// acceleration limit the speed profile may use, and the clearance beyond the radius it is
@@ -183,18 +185,9 @@ class DroneRacer final : public Racer {
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
     const FlightSpace space{w, rollout_walls, p_.radius_m};
-    auto attempt = [&](const LineAttempt& at) {
-      const bool tight = at.smooth_margin_m >= 0;
-      const WallClearance smooth_walls(w, p_.radius_m + (tight ? at.smooth_margin_m : margin_m * kSmoothShare));
-      const WallClearance verify_walls(w, p_.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * kVerifyShare));
-      RacingLineParams lp;
-      lp.stiffness = at.stiffness;
-      lp.clearance_m = smooth_walls.radius_m();
-      Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
-                                    : resample(plan.path, kUnsmoothedSpacingM);
-      if (line.size() < 2) return false;
-      line = extend_through_goal(line, verify_walls, kRunThroughGoalM);
-      TimedTrajectory traj = time_line(w, line, at.accel_fraction);
+    // Flies `line` in a rollout; keeps it when it is the fastest clear one yet.
+    auto fly = [&](Path2 line, double accel_fraction) {
+      TimedTrajectory traj = time_line(w, line, accel_fraction);
       const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
@@ -206,10 +199,35 @@ class DroneRacer final : public Racer {
       plan.rollout_clear = clear;
       return true;
     };
+    auto attempt = [&](const LineAttempt& at) {
+      const bool tight = at.smooth_margin_m >= 0;
+      const WallClearance smooth_walls(w, p_.radius_m + (tight ? at.smooth_margin_m : margin_m * kSmoothShare));
+      const WallClearance verify_walls(w, p_.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * kVerifyShare));
+      RacingLineParams lp;
+      lp.stiffness = at.stiffness;
+      lp.clearance_m = smooth_walls.radius_m();
+      Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
+                                    : resample(plan.path, kUnsmoothedSpacingM);
+      if (line.size() < 2) return false;
+      return fly(extend_through_goal(line, verify_walls, kRunThroughGoalM), at.accel_fraction);
+    };
     double best_stiffness = 0;
     for (const LineAttempt& at : kLines)
       if (attempt(at) && plan.rollout_clear) best_stiffness = at.stiffness;
     if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
+    if (plan.rollout_clear && !w.has_heightfield) {
+      // The fastest line, reshaped for time under the profile's own limits, at a few clearances
+      // (the reshaped line runs at the friction limit, so the tracking needs room); the rollout
+      // decides.
+      const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
+      const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
+      const Path2 base = plan.racing_line;
+      for (const double margin : kReshapeMarginsM) {
+        const WallClearance reshape_walls(w, p_.radius_m + margin);
+        if (fly(minimum_time_line(base, reshape_walls, goal, lim), kLines[0].accel_fraction) && plan.rollout_clear)
+          break;  // the tightest clearance whose line flies clear and faster
+      }
+    }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
   }

@@ -2,6 +2,7 @@
 // then a speed profile under a speed limit and a friction circle |a_tangential, a_centripetal| <= a_max.
 #pragma once
 
+#include "vehsim/core/planning.hpp"
 #include "vehsim/core/trajectory.hpp"
 #include "vehsim/planners/planning_problem.hpp"
 #include "vehsim/worlds/ground.hpp"
@@ -60,6 +61,26 @@ TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits
 TimedTrajectory time_parameterize_3d(const Path2& curve, const std::vector<double>& altitude_m,
                                      const MotionLimits& limits, double v_start_mps = 0.0,
                                      std::optional<double> v_end_mps = std::nullopt);
+
+struct MinimumTimeParams {
+  double bump_spacing_m = 4.0;      ///< one lateral bump every this much arc length
+  double bump_half_width_m = 8.0;   ///< each a raised cosine this wide on either side
+  double first_step_m = 1.0;        ///< the first lateral move tried, halved when no move helps
+  double last_step_m = 0.05;        ///< stop below this
+  int max_evaluations = 2000;       ///< timings of a trial line, at most...
+  long max_point_timings = 1200000;  ///< ...and at most this many points timed over all of them
+};
+
+/// Time at which `t` first reaches the disc `goal` (interpolated between knots); its duration
+/// when it never does.
+double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal);
+
+/// Reshapes `line` (about evenly spaced, both ends fixed) for the least time to `goal` under
+/// `limits`: coordinate descent on the heights of smooth lateral bumps along the line's normals,
+/// each move kept when the profile's time to the goal drops and every piece of the moved line
+/// stays free for `walls`. Deterministic; returns `line` itself when nothing helps.
+Path2 minimum_time_line(const Path2& line, const WallClearance& walls, const GoalDisc& goal, const MotionLimits& limits,
+                        const MinimumTimeParams& params = {});
 
 struct AltitudeParams {
   double stiffness = 0.01;  ///< proximal weight of one implicit smoothing step (smaller: smoother)
