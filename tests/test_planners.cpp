@@ -134,30 +134,40 @@ TEST(Trajectory, ResampleKeepsEndsAndSpacing) {
   for (std::size_t k = 1; k < p.size(); ++k) EXPECT_LE((p[k] - p[k - 1]).norm(), 1.0 + 1e-9);
 }
 
+/// RRT*'s path on a terrain and its racing line smoothed at 2.9 m, verified at 2.8 m.
+struct RacingLineCase {
+  Fixture f;
+  PlannerResult path;
+  WallClearance verify;
+  Path2 line;
+  explicit RacingLineCase(const std::string& letter)
+      : f(letter), path(InformedRrtStar().solve(f.problem, {60000, 0.0, 3000})), verify(f.world, 2.8) {
+    const WallClearance smooth_walls(f.world, 2.9);
+    RacingLineParams prm;
+    prm.clearance_m = 2.9;
+    if (path.status == PlannerStatus::kExactSolution) line = smooth_racing_line(path.path, smooth_walls, verify, prm);
+  }
+};
+
 TEST(RacingLine, StaysClearAndIsNoSlowerThanThePath) {
-  Fixture f("A");
-  const PlannerResult r = InformedRrtStar().solve(f.problem, {60000, 0.0, 3000});
-  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
-  const WallClearance smooth_walls(f.world, 2.9), verify(f.world, 2.8);
-  RacingLineParams prm;
-  prm.clearance_m = 2.9;
-  const Path2 line = smooth_racing_line(r.path, smooth_walls, verify, prm);
+  const RacingLineCase c("A");
+  ASSERT_EQ(c.path.status, PlannerStatus::kExactSolution);
+  const Path2& line = c.line;
+  const WallClearance& verify = c.verify;
   ASSERT_GT(line.size(), 10u);
   expect_free(line, verify);
-  EXPECT_EQ(line.front(), r.path.front());
-  EXPECT_EQ(line.back(), r.path.back());
+  EXPECT_EQ(line.front(), c.path.path.front());
+  EXPECT_EQ(line.back(), c.path.path.back());
   const MotionLimits lim{15, 14};
-  EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(r.path, 1.0), lim).duration_s());
+  EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(c.path.path, 1.0), lim).duration_s());
 }
 
 TEST(MinimumTimeLine, ReachesTheGoalSoonerStaysClearAndIsDeterministic) {
-  Fixture f("D");
-  const PlannerResult r = InformedRrtStar().solve(f.problem, {60000, 0.0, 3000});
-  ASSERT_EQ(r.status, PlannerStatus::kExactSolution);
-  const WallClearance smooth_walls(f.world, 2.9), verify(f.world, 2.8);
-  RacingLineParams prm;
-  prm.clearance_m = 2.9;
-  const Path2 line = smooth_racing_line(r.path, smooth_walls, verify, prm);
+  const RacingLineCase c("D");
+  ASSERT_EQ(c.path.status, PlannerStatus::kExactSolution);
+  const Path2& line = c.line;
+  const WallClearance& verify = c.verify;
+  const Fixture& f = c.f;
   ASSERT_GT(line.size(), 10u);
   const MotionLimits lim{15, 14.85};
   const Path2 fast = minimum_time_line(line, verify, f.problem.goal, lim);
@@ -177,7 +187,7 @@ TEST(MinimumTimeLine, LeavesAStraightRunAtTopSpeedAsItIs) {
   const GroundPoint a = f.world.start_ground();
   Path2 straight;
   for (int k = 0; k <= 40; ++k) straight.push_back(a + GroundPoint(0.0, k * 1.0));  // along +z, 40 m
-  const GoalDisc goal{a + GroundPoint(0.0, 50.0), 10.0};  // entered at the line's end
+  const GoalDisc goal{a + GroundPoint(0.0, 50.0), 10.0};                            // entered at the line's end
   const MotionLimits lim{15, 15};
   EXPECT_EQ(minimum_time_line(straight, none, goal, lim), straight);
 }
