@@ -63,11 +63,11 @@ TimedTrajectory time_parameterize_3d(const Path2& curve, const std::vector<doubl
                                      std::optional<double> v_end_mps = std::nullopt);
 
 struct MinimumTimeParams {
-  double bump_spacing_m = 4.0;      ///< one lateral bump every this much arc length
-  double bump_half_width_m = 8.0;   ///< each a raised cosine this wide on either side
-  double first_step_m = 1.0;        ///< the first lateral move tried, halved when no move helps
-  double last_step_m = 0.05;        ///< stop below this
-  int max_evaluations = 2000;       ///< timings of a trial line, at most...
+  double bump_spacing_m = 4.0;       ///< one lateral bump every this much arc length
+  double bump_half_width_m = 8.0;    ///< each a raised cosine this wide on either side
+  double first_step_m = 1.0;         ///< the first lateral move tried, halved when no move helps
+  double last_step_m = 0.05;         ///< stop below this
+  int max_evaluations = 2000;        ///< timings of a trial line, at most...
   long max_point_timings = 1200000;  ///< ...and at most this many points timed over all of them
 };
 
