@@ -316,15 +316,39 @@ std::vector<double> fair_altitude(const Path2& curve, const std::vector<double>&
 
 namespace vehsim {
 
-double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
-  const auto& k = t.knots();
-  for (std::size_t i = 0; i < k.size(); ++i) {
-    if (!goal.contains(k[i].p_m)) continue;
-    if (i == 0) return k[0].t_s;
-    const double f = entry_fraction(k[i - 1].p_m, k[i].p_m, goal);
-    return k[i - 1].t_s + f * (k[i].t_s - k[i - 1].t_s);
+namespace {
+
+/// Time at which points `p` reached at times `t` first enter `goal`; the last time if never.
+double entry_time_s(const std::vector<GroundPoint>& p, const std::vector<double>& t, const GoalDisc& goal) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!goal.contains(p[i])) continue;
+    if (i == 0) return t[0];
+    const double f = entry_fraction(p[i - 1], p[i], goal);
+    return t[i - 1] + f * (t[i] - t[i - 1]);
   }
-  return t.duration_s();
+  return t.empty() ? 0.0 : t.back();
+}
+
+/// time_to_goal_s(time_parameterize(c, lim), goal) without building the trajectory: the same
+/// profile, the same knot times, the same number.
+double profile_time_to_goal_s(const Path2& c, const MotionLimits& lim, const GoalDisc& goal) {
+  if (c.size() < 2) return 0.0;
+  std::vector<double> ds(c.size() - 1);
+  for (std::size_t i = 0; i + 1 < c.size(); ++i) ds[i] = (c[i + 1] - c[i]).norm();
+  const std::vector<double> v = speed_profile(ds, curvature(c), lim, 0.0, std::nullopt);
+  return entry_time_s(c, knot_times(ds, v), goal);
+}
+
+}  // namespace
+
+double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
+  std::vector<GroundPoint> p;
+  std::vector<double> times;
+  for (const TrajectorySample& k : t.knots()) {
+    p.push_back(k.p_m);
+    times.push_back(k.t_s);
+  }
+  return entry_time_s(p, times, goal);
 }
 
 namespace {
@@ -391,7 +415,7 @@ Path2 minimum_time_line(const Path2& line, const WallClearance& walls, const Goa
   BumpedLine bumped(line, p);
   const int budget =
       static_cast<int>(std::min<long>(p.max_evaluations, p.max_point_timings / static_cast<long>(line.size())));
-  auto time_of = [&](const Path2& l) { return time_to_goal_s(time_parameterize(l, limits), goal); };
+  auto time_of = [&](const Path2& l) { return profile_time_to_goal_s(l, limits, goal); };
   double best = time_of(line);
   int evaluations = 1;
   for (double step = p.first_step_m; step >= p.last_step_m && evaluations < budget;) {
