@@ -197,10 +197,7 @@ class CarRacer final : public Racer {
     const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
     std::vector<Route> routes = parallel_map<Route>(std::size(searches), threads, [&](std::size_t k) {
       Route r;
-      Candidate state{&r.plan, std::numeric_limits<double>::infinity(), false};
-      try_route(w, opt, searches[k], state);
-      r.best_s = state.best_s;
-      r.solved = state.solved;
+      try_route(w, opt, searches[k], r);
       return r;
     });
     // As if raced one after the other: a later route wins when the earlier drove nothing, or
@@ -218,11 +215,6 @@ class CarRacer final : public Racer {
   }
 
  private:
-  struct Candidate {
-    CarRacePlan* best;
-    double best_s;
-    bool solved;
-  };
   /// One route's outcome: its best plan, the time of its fastest clean drive, whether it drove.
   struct Route {
     CarRacePlan plan;
@@ -236,13 +228,13 @@ class CarRacer final : public Racer {
     return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - kGoalInsetM};
   }
 
-  void try_route(const World& w, const RaceOptions& opt, const HybridAStarParams& hp, Candidate& c) const {
+  void try_route(const World& w, const RaceOptions& opt, const HybridAStarParams& hp, Route& c) const {
     HybridAStar planner(w, p_.shape(), hp);
     CarRacePlan trial;
     const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
     describe_search(search, trial);
     if (search.status != PlannerStatus::kExactSolution) {
-      if (!c.solved) *c.best = trial;
+      if (!c.solved) c.plan = trial;
       return;
     }
     std::vector<std::vector<Stretch>> lines;  // one set per line choice, reused at every scale
@@ -288,7 +280,7 @@ class CarRacer final : public Racer {
 
   /// Drives `trial` until its first wall contact; keeps it when it is the fastest clean run yet
   /// (or the first solved route at all). Returns whether it drove clean.
-  bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Candidate& c) const {
+  bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Route& c) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
     so.give_up_s =
@@ -298,10 +290,10 @@ class CarRacer final : public Racer {
     const bool clean = r.finished && r.collisions == 0;
     if ((clean && r.race_time_s < c.best_s) || !c.solved) {
       if (clean) c.best_s = r.race_time_s;
-      *c.best = trial;
-      c.best->verified = clean;
-      c.best->racing_line.clear();
-      for (const CarReference& ref : trial.reference) c.best->racing_line.push_back({ref.pose.x_m, ref.pose.z_m});
+      c.plan = trial;
+      c.plan.verified = clean;
+      c.plan.racing_line.clear();
+      for (const CarReference& ref : trial.reference) c.plan.racing_line.push_back({ref.pose.x_m, ref.pose.z_m});
       c.solved = true;
     }
     return clean;
