@@ -353,11 +353,11 @@ double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
 
 namespace {
 
-/// The line as lateral bumps on a fixed base: point i moves by sum_k height[k] * weight(k, i)
-/// along its normal.
+/// A line moved by lateral bumps: point i of the base moves by the sum over bumps k of
+/// height[k] * weight(k, i) along the base's normal at i.
 class BumpedLine {
  public:
-  BumpedLine(const Path2& base, const MinimumTimeParams& p) : base_(base) {
+  BumpedLine(const Path2& base, const MinimumTimeParams& p) : line_(base) {
     std::vector<double> s(base.size(), 0.0);
     for (std::size_t i = 1; i < base.size(); ++i) s[i] = s[i - 1] + (base[i] - base[i - 1]).norm();
     for (std::size_t i = 0; i < base.size(); ++i) {
@@ -374,15 +374,12 @@ class BumpedLine {
       }
       if (!b.weights.empty()) bumps_.push_back(std::move(b));
     }
-    heights_.assign(bumps_.size(), 0.0);
-    line_ = base;
   }
   std::size_t size() const { return bumps_.size(); }
   const Path2& line() const { return line_; }
   /// Raises bump k by dh; returns the first and one-past-last point moved.
   std::pair<std::size_t, std::size_t> raise(std::size_t k, double dh) {
     const Bump& b = bumps_[k];
-    heights_[k] += dh;
     for (std::size_t j = 0; j < b.weights.size(); ++j) line_[b.first + j] += dh * b.weights[j] * normal_[b.first + j];
     return {b.first, b.first + b.weights.size()};
   }
@@ -392,13 +389,12 @@ class BumpedLine {
     std::size_t first = 0;
     std::vector<double> weights;
   };
-  Path2 base_, line_;
-  std::vector<GroundPoint> normal_;
+  Path2 line_;
+  std::vector<GroundPoint> normal_;  // of the base
   std::vector<Bump> bumps_;
-  std::vector<double> heights_;
 };
 
-/// Every piece of `line` touching points [from, to) is free.
+/// Every piece of `line` touching the points `moved` ([first, second)) is free.
 bool pieces_free(const Path2& line, std::pair<std::size_t, std::size_t> moved, const WallClearance& walls) {
   const std::size_t a = moved.first > 0 ? moved.first - 1 : 0;
   const std::size_t b = std::min(moved.second, line.size() - 1);
