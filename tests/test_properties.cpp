@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <queue>
 #include <random>
@@ -266,6 +267,73 @@ TEST(Properties, GoalDistancesEqualAHeapDijkstraBitForBit) {
     ASSERT_EQ(got.size(), want.size());
     for (std::size_t c = 0; c < got.size(); ++c) ASSERT_EQ(got[c], want[c]) << k << ": cell " << c;
   }
+}
+
+/// Breadth-first over a built raster from the free cell nearest `start` (among the 5 x 5 around
+/// its cell): the textbook reference for the reachability proofs.
+bool bfs_reachable(const FreeSpaceGrid& grid, const GroundPoint& start, const GroundPoint& goal, double radius_m) {
+  int cx = static_cast<int>(std::floor((start.x() - grid.centre(0, 0).x()) / grid.resolution_m() + 0.5));
+  int cz = static_cast<int>(std::floor((start.y() - grid.centre(0, 0).y()) / grid.resolution_m() + 0.5));
+  int s = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int ix = std::max(0, cx - 2); ix <= std::min(grid.nx() - 1, cx + 2); ++ix)
+    for (int iz = std::max(0, cz - 2); iz <= std::min(grid.nz() - 1, cz + 2); ++iz)
+      if (grid.free(ix, iz) && (grid.centre(ix, iz) - start).squaredNorm() < best) {
+        best = (grid.centre(ix, iz) - start).squaredNorm();
+        s = ix * grid.nz() + iz;
+      }
+  if (s < 0) return false;
+  const double r = grid.goal_cells_radius_m(radius_m);
+  std::vector<char> seen(static_cast<std::size_t>(grid.nx()) * grid.nz(), 0);
+  std::queue<int> queue;
+  queue.push(s);
+  seen[s] = 1;
+  while (!queue.empty()) {
+    const int k = queue.front();
+    queue.pop();
+    const int ix = k / grid.nz(), iz = k % grid.nz();
+    if ((grid.centre(ix, iz) - goal).norm() <= r) return true;
+    grid.for_each_step(ix, iz, [&](int jx, int jz) {
+      if (!seen[jx * grid.nz() + jz]) {
+        seen[jx * grid.nz() + jz] = 1;
+        queue.push(jx * grid.nz() + jz);
+      }
+    });
+  }
+  return false;
+}
+
+TEST(Properties, ReachabilityWithoutARasterAnswersAsBreadthFirstOverTheRaster) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> radius(0.0, 3.0), cell(0.2, 3.0), unit(0.0, 1.0);
+  int yes = 0, no = 0;
+  for (int k = 0; k < kWorlds; ++k) {
+    const RandomWorld r = random_world(rng);
+    const WallClearance clearance(r.world, radius(rng));
+    const Box2 map = clearance.bounds();
+    auto somewhere = [&] { return GroundPoint(map.min_m.x() + unit(rng) * map.size().x(), map.min_m.y() + unit(rng) * map.size().y()); };
+    const GroundPoint a = somewhere(), b = somewhere();
+    const Box2 region = k % 2 ? map : Box2{a.cwiseMin(b), a.cwiseMax(b) + GroundPoint(1, 1)};
+    auto inside = [&] {
+      return GroundPoint(region.min_m.x() + unit(rng) * region.size().x(), region.min_m.y() + unit(rng) * region.size().y());
+    };
+    const double res = cell(rng);
+    const GroundPoint hole = somewhere();
+    const double hole_r = map.size().maxCoeff() * unit(rng) / 6;
+    const std::function<bool(const GroundPoint&)> blocked = [&](const GroundPoint& p) { return (p - hole).norm() < hole_r; };
+    FreeSpaceGrid grid(r.world, clearance, res, region);
+    grid.block(blocked);
+    for (int q = 0; q < 20; ++q) {
+      const GroundPoint start = inside(), goal = inside();
+      const double goal_r = 4 * unit(rng);
+      const bool want = bfs_reachable(grid, start, goal, goal_r);
+      ASSERT_EQ(disc_reachable(clearance, region, res, blocked, start, goal, goal_r), want) << k << ": query " << q;
+      ASSERT_EQ(grid.reachable(start, goal, goal_r), want) << k << ": query " << q;
+      (want ? yes : no) += 1;
+    }
+  }
+  EXPECT_GT(yes, kWorlds);  // both answers are a fair share
+  EXPECT_GT(no, kWorlds);
 }
 
 TEST(Properties, TheCarPlannersFootprintTestIsTheExactRectangleTest) {

@@ -1,5 +1,7 @@
 #include "vehsim/planners/trajectory.hpp"
 
+#include "speed_law.hpp"
+
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
@@ -37,11 +39,7 @@ Path2 resample(const Path2& path, double spacing_m) {
 
 std::vector<double> curvature(const Path2& p) {
   std::vector<double> k(p.size(), 0.0);
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    const GroundPoint a = p[i] - p[i - 1], b = p[i + 1] - p[i], c = p[i + 1] - p[i - 1];
-    const double den = a.norm() * b.norm() * c.norm();
-    if (den > 1e-12) k[i] = 2.0 * (a.x() * b.y() - a.y() * b.x()) / den;
-  }
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) k[i] = speed_law::curvature_at(p, i);
   if (p.size() >= 3) {
     k.front() = k[1];
     k.back() = k[p.size() - 2];
@@ -184,29 +182,16 @@ std::vector<double> speed_profile(const std::vector<double>& ds, const std::vect
                                   const GroundTerms* ground = nullptr) {
   const std::size_t n = kappa.size();
   std::vector<double> v(n);
-  const double a_max = lim.max_accel_mps2;
   for (std::size_t i = 0; i < n; ++i) {
-    const double k = std::abs(kappa[i]);
-    v[i] = k > 1e-9 ? std::min(lim.max_speed_mps, std::sqrt(a_max / k)) : lim.max_speed_mps;
+    v[i] = speed_law::curvature_cap_mps(kappa[i], lim);
     if (ground) v[i] = std::min(v[i], ground->cap_mps[i]);
   }
-  auto tangential = [&](double speed, double k, double cap) {
-    const double lat = speed * speed * std::abs(k);
-    const double t = std::sqrt(std::max(0.0, a_max * a_max - lat * lat));
-    return cap > 0 ? std::min(t, cap) : t;
-  };
   v[0] = std::min(v[0], v_start);
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    double a = tangential(v[i], kappa[i], lim.max_drive_accel_mps2);
-    if (ground) a += ground->along_mps2[i];
-    v[i + 1] = std::min(v[i + 1], std::sqrt(std::max(0.0, v[i] * v[i] + 2 * a * ds[i])));
-  }
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    v[i + 1] = std::min(v[i + 1], speed_law::accelerated_mps(v[i], kappa[i], ds[i], lim, ground ? ground->along_mps2[i] : 0.0));
   if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
-  for (std::size_t i = n - 1; i-- > 0;) {
-    double d = tangential(v[i + 1], kappa[i + 1], lim.max_brake_decel_mps2);
-    if (ground) d -= ground->along_mps2[i + 1];
-    v[i] = std::min(v[i], std::sqrt(std::max(0.0, v[i + 1] * v[i + 1] + 2 * d * ds[i])));
-  }
+  for (std::size_t i = n - 1; i-- > 0;)
+    v[i] = std::min(v[i], speed_law::braked_mps(v[i + 1], kappa[i + 1], ds[i], lim, ground ? ground->along_mps2[i + 1] : 0.0));
   return v;
 }
 
@@ -219,10 +204,7 @@ double tangential_accel(const std::vector<double>& ds, const std::vector<double>
 /// Knot times from the speeds: constant tangential acceleration on each segment.
 std::vector<double> knot_times(const std::vector<double>& ds, const std::vector<double>& v) {
   std::vector<double> t(v.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-    const double vs = v[i] + v[i + 1];
-    t[i + 1] = t[i] + (vs > 1e-12 ? 2 * ds[i] / vs : 0.0);
-  }
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) t[i + 1] = t[i] + speed_law::segment_time_s(ds[i], v[i], v[i + 1]);
   return t;
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 namespace vehsim {
 
@@ -58,10 +59,11 @@ void check_race_input(const World& w, double radius_m, double altitude_m, const 
     throw InputError(w.source_path, "goal_tolerance", what);
   }
   const Box2 region = race_region(w);
-  FreeSpaceGrid grid(w, exact, raster_cell_m(region, kReachabilityCellM, kReachabilityMaxCells), region);
   const bool limited = w.has_heightfield && std::isfinite(max_grade);
-  if (limited) grid.block([&](const GroundPoint& p) { return ground_grade(w, p, kGradeBaselineM) > max_grade; });
-  if (!grid.reachable(s, w.goal_ground(), goal_r - kGoalInsetM)) {
+  std::function<bool(const GroundPoint&)> steep;
+  if (limited) steep = [&](const GroundPoint& p) { return ground_grade(w, p, kGradeBaselineM) > max_grade; };
+  const double cell_m = raster_cell_m(region, kReachabilityCellM, kReachabilityMaxCells);
+  if (!disc_reachable(exact, region, cell_m, steep, s, w.goal_ground(), goal_r - kGoalInsetM)) {
     if (limited) {
       std::snprintf(what, sizeof what,
                     "no way for a %s of radius %.2f m from the start into %.2f m of %s without crossing walls or "

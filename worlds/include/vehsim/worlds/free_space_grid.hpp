@@ -11,6 +11,20 @@
 
 namespace vehsim {
 
+/// The moves of every search over a raster of disc positions: to each free 8-neighbour of cell
+/// (ix, iz) inside nx x nz cells that a disc reaches without cutting a corner (a diagonal step
+/// needs both orthogonal neighbours free), the orthogonal ones first.
+template <class Free, class Step>
+void for_each_raster_step(int ix, int iz, int nx, int nz, Free&& free, Step&& step) {
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  for (int m = 0; m < 8; ++m) {
+    const int jx = ix + kDx[m], jz = iz + kDz[m];
+    if (jx < 0 || jz < 0 || jx >= nx || jz >= nz || !free(jx, jz)) continue;
+    if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+    step(jx, jz);
+  }
+}
+
 /// Immutable once built: every query may be called from several threads at once.
 class FreeSpaceGrid {
  public:
@@ -40,13 +54,7 @@ class FreeSpaceGrid {
   /// search over the grid, the orthogonal ones first.
   template <class Step>
   void for_each_step(int ix, int iz, Step&& step) const {
-    static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-    for (int m = 0; m < 8; ++m) {
-      const int jx = ix + kDx[m], jz = iz + kDz[m];
-      if (jx < 0 || jz < 0 || jx >= nx_ || jz >= nz_ || !free(jx, jz)) continue;
-      if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
-      step(jx, jz);
-    }
+    for_each_raster_step(ix, iz, nx_, nz_, [this](int jx, int jz) { return free(jx, jz); }, step);
   }
 
   /// Goal discs: a disc narrower than a cell may hold no cell centre, so the cells whose centre
@@ -54,7 +62,7 @@ class FreeSpaceGrid {
   double goal_cells_radius_m(double goal_radius_m) const;
 
   /// True when some free cell inside the disc (goal_m, goal_radius_m) is 8-connected through free
-  /// cells to the free cell nearest `start_m`.
+  /// cells to the free cell nearest `start_m` (within two cells of the start's cell).
   bool reachable(const GroundPoint& start_m, const GroundPoint& goal_m, double goal_radius_m) const;
 
   /// 8-connected Dijkstra distance (metres) from every free cell to the free cells inside the goal
@@ -63,11 +71,18 @@ class FreeSpaceGrid {
 
  private:
   std::size_t index(int ix, int iz) const { return static_cast<std::size_t>(ix) * nz_ + iz; }
-  int nearest_free(const GroundPoint& p) const;
 
   double x0_m_, z0_m_, res_m_;
   int nx_, nz_;
   std::vector<std::uint8_t> free_;
 };
+
+/// FreeSpaceGrid(world, clearance, resolution_m, region) with the cells `blocked` (may be empty)
+/// then marked occupied, asked reachable(start_m, goal_m, goal_radius_m): the same answer, but no
+/// raster is built. A best-first search towards the goal tests a cell's centre only when it
+/// reaches the cell, so an open map costs about the cells along the way, not the map's area.
+bool disc_reachable(const WallClearance& clearance, const Box2& region, double resolution_m,
+                    const std::function<bool(const GroundPoint&)>& blocked, const GroundPoint& start_m,
+                    const GroundPoint& goal_m, double goal_radius_m);
 
 }  // namespace vehsim
