@@ -1,5 +1,6 @@
 #include "test_util.hpp"
 #include "vehsim/planners/any_angle.hpp"
+#include "vehsim/planners/line_timer.hpp"
 #include "vehsim/planners/planner.hpp"
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 using namespace vehsim;
 
@@ -190,6 +192,33 @@ TEST(MinimumTimeLine, LeavesAStraightRunAtTopSpeedAsItIs) {
   const GoalDisc goal{a + GroundPoint(0.0, 50.0), 10.0};                            // entered at the line's end
   const MotionLimits lim{15, 15};
   EXPECT_EQ(minimum_time_line(straight, none, goal, lim), straight);
+}
+
+TEST(LineTimer, RetimesMovesAsAWholeTimingWouldAndDependsOnlyOnThePoints) {
+  const RacingLineCase c("D");
+  ASSERT_GT(c.line.size(), 100u);
+  const GoalDisc& goal = c.f.problem.goal;
+  const MotionLimits lim{15, 14.85};
+  LineTimer timer(c.line, lim, goal);
+  const double start = timer.time_to_goal_s();
+  EXPECT_NEAR(start, time_to_goal_s(time_parameterize(c.line, lim), goal), 1e-9);
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<std::size_t> where(0, c.line.size() - 1), span(1, 40);
+  std::uniform_real_distribution<double> shift(-1.5, 1.5);
+  std::size_t work = 0;
+  for (int m = 0; m < 300; ++m) {
+    const std::size_t first = where(rng), count = std::min(span(rng), c.line.size() - first);
+    std::vector<GroundPoint> moved(timer.line().begin() + first, timer.line().begin() + first + count);
+    for (GroundPoint& q : moved) q += GroundPoint(shift(rng), shift(rng));
+    work += timer.move(first, moved);
+    ASSERT_NEAR(timer.time_to_goal_s(), time_to_goal_s(time_parameterize(timer.line(), lim), goal), 1e-9) << m;
+    // The same points timed from scratch: the same number, bit for bit, whatever came before.
+    ASSERT_EQ(timer.time_to_goal_s(), LineTimer(timer.line(), lim, goal).time_to_goal_s()) << m;
+  }
+  EXPECT_LT(work, 300 * c.line.size() / 2) << "moves retime what they change, not the whole line";
+  timer.move(0, c.line);
+  EXPECT_EQ(timer.time_to_goal_s(), start);
+  EXPECT_THROW(timer.move(c.line.size() - 1, std::vector<GroundPoint>(2)), std::out_of_range);
 }
 
 TEST(Trajectory, CrestsCapTheSpeedAtTheirVerticalRadius) {

@@ -1,6 +1,7 @@
 #include "vehsim/planners/trajectory.hpp"
 
 #include "speed_law.hpp"
+#include "vehsim/planners/line_timer.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/Sparse>
@@ -311,16 +312,6 @@ double entry_time_s(const std::vector<GroundPoint>& p, const std::vector<double>
   return t.empty() ? 0.0 : t.back();
 }
 
-/// time_to_goal_s(time_parameterize(c, lim), goal) without building the trajectory: the same
-/// profile, the same knot times, the same number.
-double profile_time_to_goal_s(const Path2& c, const MotionLimits& lim, const GoalDisc& goal) {
-  if (c.size() < 2) return 0.0;
-  std::vector<double> ds(c.size() - 1);
-  for (std::size_t i = 0; i + 1 < c.size(); ++i) ds[i] = (c[i + 1] - c[i]).norm();
-  const std::vector<double> v = speed_profile(ds, curvature(c), lim, 0.0, std::nullopt);
-  return entry_time_s(c, knot_times(ds, v), goal);
-}
-
 }  // namespace
 
 double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
@@ -335,11 +326,11 @@ double time_to_goal_s(const TimedTrajectory& t, const GoalDisc& goal) {
 
 namespace {
 
-/// A line moved by lateral bumps: point i of the base moves by the sum over bumps k of
-/// height[k] * weight(k, i) along the base's normal at i.
-class BumpedLine {
+/// Smooth lateral bumps along a base line: bump k moves point i by height * weight(k, i) along
+/// the base's normal at i (a raised cosine in arc length).
+class Bumps {
  public:
-  BumpedLine(const Path2& base, const MinimumTimeParams& p) : line_(base) {
+  Bumps(const Path2& base, const MinimumTimeParams& p) {
     std::vector<double> s(base.size(), 0.0);
     for (std::size_t i = 1; i < base.size(); ++i) s[i] = s[i - 1] + (base[i] - base[i - 1]).norm();
     for (std::size_t i = 0; i < base.size(); ++i) {
@@ -358,12 +349,13 @@ class BumpedLine {
     }
   }
   std::size_t size() const { return bumps_.size(); }
-  const Path2& line() const { return line_; }
-  /// Raises bump k by dh; returns the first and one-past-last point moved.
-  std::pair<std::size_t, std::size_t> raise(std::size_t k, double dh) {
+  /// The points of `line` bump k covers, raised by dh, into `out`; returns the first one's index.
+  std::size_t raised(std::size_t k, double dh, const Path2& line, std::vector<GroundPoint>* out) const {
     const Bump& b = bumps_[k];
-    for (std::size_t j = 0; j < b.weights.size(); ++j) line_[b.first + j] += dh * b.weights[j] * normal_[b.first + j];
-    return {b.first, b.first + b.weights.size()};
+    out->resize(b.weights.size());
+    for (std::size_t j = 0; j < b.weights.size(); ++j)
+      (*out)[j] = line[b.first + j] + dh * b.weights[j] * normal_[b.first + j];
+    return b.first;
   }
 
  private:
@@ -371,17 +363,19 @@ class BumpedLine {
     std::size_t first = 0;
     std::vector<double> weights;
   };
-  Path2 line_;
   std::vector<GroundPoint> normal_;  // of the base
   std::vector<Bump> bumps_;
 };
 
-/// Every piece of `line` touching the points `moved` ([first, second)) is free.
-bool pieces_free(const Path2& line, std::pair<std::size_t, std::size_t> moved, const WallClearance& walls) {
-  const std::size_t a = moved.first > 0 ? moved.first - 1 : 0;
-  const std::size_t b = std::min(moved.second, line.size() - 1);
+/// Every piece of `line` with points first, first + 1, ... replaced by `moved` is free.
+bool pieces_free(const Path2& line, std::size_t first, const std::vector<GroundPoint>& moved,
+                 const WallClearance& walls) {
+  auto at = [&](std::size_t i) -> const GroundPoint& {
+    return i >= first && i - first < moved.size() ? moved[i - first] : line[i];
+  };
+  const std::size_t a = first > 0 ? first - 1 : 0, b = std::min(first + moved.size(), line.size() - 1);
   for (std::size_t i = a; i < b; ++i)
-    if (!walls.segment_free(line[i], line[i + 1])) return false;
+    if (!walls.segment_free(at(i), at(i + 1))) return false;
   return true;
 }
 
@@ -390,32 +384,34 @@ bool pieces_free(const Path2& line, std::pair<std::size_t, std::size_t> moved, c
 Path2 minimum_time_line(const Path2& line, const WallClearance& walls, const GoalDisc& goal, const MotionLimits& limits,
                         const MinimumTimeParams& p) {
   if (line.size() < 4) return line;
-  BumpedLine bumped(line, p);
-  const int budget =
-      static_cast<int>(std::min<long>(p.max_evaluations, p.max_point_timings / static_cast<long>(line.size())));
-  auto time_of = [&](const Path2& l) { return profile_time_to_goal_s(l, limits, goal); };
-  double best = time_of(line);
+  const Bumps bumps(line, p);
+  LineTimer timer(line, limits, goal);
+  double best = timer.time_to_goal_s();
   int evaluations = 1;
-  for (double step = p.first_step_m; step >= p.last_step_m && evaluations < budget;) {
+  long work = 0;
+  auto within_budget = [&] { return evaluations < p.max_evaluations && work < p.max_point_timings; };
+  std::vector<GroundPoint> trial, kept;
+  for (double step = p.first_step_m; step >= p.last_step_m && within_budget();) {
     bool improved = false;
-    for (std::size_t k = 0; k < bumped.size() && evaluations < budget; ++k) {
+    for (std::size_t k = 0; k < bumps.size() && within_budget(); ++k) {
       for (const double dh : {step, -step}) {
-        const auto moved = bumped.raise(k, dh);
-        if (pieces_free(bumped.line(), moved, walls)) {
-          ++evaluations;
-          const double t = time_of(bumped.line());
-          if (t < best - kTimeGainS) {
-            best = t;
-            improved = true;
-            break;
-          }
+        const std::size_t first = bumps.raised(k, dh, timer.line(), &trial);
+        if (!pieces_free(timer.line(), first, trial, walls)) continue;
+        ++evaluations;
+        kept.assign(timer.line().begin() + first, timer.line().begin() + first + trial.size());
+        work += timer.move(first, trial);
+        const double t = timer.time_to_goal_s();
+        if (t < best - kTimeGainS) {
+          best = t;
+          improved = true;
+          break;
         }
-        bumped.raise(k, -dh);
+        work += timer.move(first, kept);  // back exactly as it was
       }
     }
     if (!improved) step /= 2;
   }
-  return bumped.line();
+  return timer.line();
 }
 
 }  // namespace vehsim

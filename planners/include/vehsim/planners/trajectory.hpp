@@ -68,7 +68,7 @@ struct MinimumTimeParams {
   double first_step_m = 1.0;         ///< the first lateral move tried, halved when no move helps
   double last_step_m = 0.05;         ///< stop below this
   int max_evaluations = 2000;        ///< timings of a trial line, at most...
-  long max_point_timings = 1200000;  ///< ...and at most this many points timed over all of them
+  long max_point_timings = 1200000;  ///< ...and at most this many point speeds retimed over all of them
 };
 
 /// Time at which `t` first reaches the disc `goal` (interpolated between knots); its duration
