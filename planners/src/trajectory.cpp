@@ -17,7 +17,12 @@ namespace {
 constexpr double kTimeGainS = 1e-6;  // a move must save more than this
 }  // namespace
 
-Path2 resample(const Path2& path, double spacing_m) {
+namespace {
+
+/// resample(); with `from`, also the segment of `path` each new point lies on (k: between points
+/// k - 1 and k).
+Path2 resample_from(const Path2& path, double spacing_m, std::vector<std::size_t>* from) {
+  if (from) from->clear();
   if (path.size() < 2) return path;
   std::vector<double> s(path.size(), 0.0);
   for (std::size_t k = 1; k < path.size(); ++k) s[k] = s[k - 1] + (path[k] - path[k - 1]).norm();
@@ -32,11 +37,16 @@ Path2 resample(const Path2& path, double spacing_m) {
     const double len = s[seg] - s[seg - 1];
     const double u = len > 0 ? std::clamp((target - s[seg - 1]) / len, 0.0, 1.0) : 0.0;
     out.push_back(path[seg - 1] + u * (path[seg] - path[seg - 1]));
+    if (from) from->push_back(seg);
   }
   out.front() = path.front();
   out.back() = path.back();
   return out;
 }
+
+}  // namespace
+
+Path2 resample(const Path2& path, double spacing_m) { return resample_from(path, spacing_m, nullptr); }
 
 std::vector<double> curvature(const Path2& p) {
   std::vector<double> k(p.size(), 0.0);
@@ -116,7 +126,12 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
   if (p.size() < 4) return p;
   std::optional<FairingSystem> sys;
   const GroundPoint first = p.front(), last = p.back();
-  std::vector<double> dist;
+  // dist: this iteration's distance to the walls per point (a lower bound after a push); lower: a
+  // lower bound carried between iterations (distance is 1-Lipschitz), so that a point surely
+  // beyond the query's cap is not queried: the query would answer the cap.
+  std::vector<double> dist, lower(p.size(), -std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> from;
+  const double band = prm.clearance_m + prm.influence_m, cap = band + prm.max_step_m;
   for (int it = 0; it < prm.iterations; ++it) {
     const int n = static_cast<int>(p.size());
     if (!sys || sys->size() != n) {
@@ -125,11 +140,14 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
     }
     // One distance query per point serves both the soft push and, after the smoothing step,
     // the test whether the point can have come closer than the hard clearance.
-    const double band = prm.clearance_m + prm.influence_m;
     dist.resize(n);
     for (int i = 1; i + 1 < n; ++i) {
+      if (lower[i] >= cap) {
+        dist[i] = cap;
+        continue;
+      }
       GroundPoint away;
-      dist[i] = walls.distance(p[i], band + prm.max_step_m, &away);
+      dist[i] = walls.distance(p[i], cap, &away);
       if (prm.repulsion > 0 && dist[i] < band) {
         const double push = prm.repulsion * (band - dist[i]);
         p[i] += push * away;
@@ -142,12 +160,26 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
       const double len = step.norm();
       if (len > prm.max_step_m) step *= prm.max_step_m / len;
       p[i] += step;
-      if (dist[i] - std::min(len, prm.max_step_m) < prm.clearance_m) p[i] = project_free(p[i], walls, prm.clearance_m);
+      lower[i] = dist[i] - std::min(len, prm.max_step_m);
+      if (lower[i] < prm.clearance_m) {
+        p[i] = project_free(p[i], walls, prm.clearance_m);
+        lower[i] = -std::numeric_limits<double>::infinity();
+      }
     }
     p.front() = first;
     p.back() = last;
     // Keep spacing even, or the energy would let points bunch up at corners.
-    if (it % 5 == 4) p = resample(p, prm.spacing_m);
+    if (it % 5 == 4) {
+      Path2 even = resample_from(p, prm.spacing_m, &from);
+      std::vector<double> carried(even.size());
+      for (std::size_t k = 0; k < even.size(); ++k) {
+        const std::size_t j = from[k];
+        carried[k] = j == 0 ? lower[0]
+                            : std::max(lower[j - 1] - (even[k] - p[j - 1]).norm(), lower[j] - (even[k] - p[j]).norm());
+      }
+      p = std::move(even);
+      lower = std::move(carried);
+    }
   }
   // The ends were given: a segment at an end that is itself closer to a wall than `verify`
   // allows is the caller's to vouch for.
