@@ -39,13 +39,14 @@ void BM_RrtStar(benchmark::State& state) {
   pb.goal = {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + 3.0) - 0.05};
   pb.sample_bounds = cc.bounds();
   const RaceOptions opt;
+  const long after_solution = 3000;  // RRT* alone, unguided: the budget of the OMPL comparison
   std::uint64_t seed = 1;
   double length = 0, first = 0;
   for (auto _ : state) {
     RrtStarParams p;
     p.seed = seed++;
     const PlannerResult r =
-        InformedRrtStar(p).solve(pb, {opt.planner_iterations, 0, opt.planner_iterations_after_solution});
+        InformedRrtStar(p).solve(pb, {opt.planner_iterations, 0, after_solution});
     length += r.path_length_m;
     first += r.first_solution_s;
   }
