@@ -85,6 +85,14 @@ void BM_DroneSim(benchmark::State& state) {
   state.SetLabel(w.name);
 }
 
+// The proof before any planning that the drone's sphere can get from the start into the goal.
+void BM_ReachabilityProof(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const Racer& drone = RacerRegistry::global().get("drone");
+  for (auto _ : state) drone.check(w);
+  state.SetLabel(w.name);
+}
+
 // Hybrid A* for the car, first solve of a fresh planner (goal field included) and warm solves.
 void BM_HybridAStar(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
@@ -168,6 +176,7 @@ void BM_BareBulletSphere(benchmark::State& state) {
 BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReachabilityProof)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarPlan)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

@@ -121,6 +121,15 @@ void WallClearance::for_buckets_near_segment(const GroundPoint& a, const GroundP
   }
 }
 
+void WallClearance::for_each_wall_near(const Box2& area, const std::function<void(const Box2&)>& visit) const {
+  // A wall within radius_m() of a point is listed in that point's bucket (walls are bucketed
+  // inflated by the radius): the buckets the area covers list them all.
+  for_buckets_near_segment(area.min_m, area.max_m, std::numeric_limits<double>::min(), [&](const Box2& b) {
+    visit(b);
+    return true;
+  });
+}
+
 bool WallClearance::point_free(const GroundPoint& p) const { return segment_free(p, p); }
 
 bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) const {

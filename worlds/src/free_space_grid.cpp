@@ -30,6 +30,32 @@ struct RasterShape {
   int cell_z(double z) const { return static_cast<int>(std::floor((z - z0_m) / res_m)); }
 };
 
+/// Writes whether the disc of `clearance` may sit at each cell centre of the block
+/// [ix0, ix1) x [iz0, iz1): inside the map by its radius, then every wall's inflated footprint
+/// stamped out (no query per cell). `walls` calls its visitor with every wall that may block a
+/// cell of the block; `set(ix, iz, free)` receives each answer (false ones possibly twice).
+template <class Walls, class Set>
+void rasterise(const RasterShape& r, const WallClearance& clearance, int ix0, int ix1, int iz0, int iz1,
+               Walls&& walls, Set&& set) {
+  const double rad = clearance.radius_m();
+  const Box2& bounds = clearance.bounds();
+  for (int ix = ix0; ix < ix1; ++ix)
+    for (int iz = iz0; iz < iz1; ++iz) {
+      const GroundPoint c = r.centre(ix, iz);
+      set(ix, iz, c.x() >= bounds.min_m.x() + rad && c.x() <= bounds.max_m.x() - rad &&
+                      c.y() >= bounds.min_m.y() + rad && c.y() <= bounds.max_m.y() - rad);
+    }
+  walls([&](const Box2& b) {
+    const int i0 = std::max(ix0, static_cast<int>(std::floor((b.min_m.x() - rad - r.x0_m) / r.res_m)));
+    const int i1 = std::min(ix1 - 1, static_cast<int>(std::floor((b.max_m.x() + rad - r.x0_m) / r.res_m)));
+    const int j0 = std::max(iz0, static_cast<int>(std::floor((b.min_m.y() - rad - r.z0_m) / r.res_m)));
+    const int j1 = std::min(iz1 - 1, static_cast<int>(std::floor((b.max_m.y() + rad - r.z0_m) / r.res_m)));
+    for (int ix = i0; ix <= i1; ++ix)
+      for (int iz = j0; iz <= j1; ++iz)
+        if (distance_sq(r.centre(ix, iz), b) < rad * rad) set(ix, iz, false);
+  });
+}
+
 /// The free cell nearest p among the 5 x 5 around p's cell (first in x, then z, on ties); -1 when
 /// none. Cells are numbered ix * nz + iz.
 template <class Free>
@@ -52,48 +78,67 @@ int nearest_free_cell(const RasterShape& r, Free&& free, const GroundPoint& p) {
 /// Whether a cell whose centre lies within goal_r of goal_m is connected to the free cell nearest
 /// start_m by raster steps. Best-first on the straight distance to the goal (ties in the order
 /// cells were found): it ends on reaching the goal, or when every connected cell was seen.
-/// `seen(k)` marks cell k and says whether it already was.
+/// `seen(ix, iz)` marks the cell and says whether it already was.
 template <class Free, class Seen>
 bool best_first_reachable(const RasterShape& r, Free&& free, Seen&& seen, const GroundPoint& start_m,
                           const GroundPoint& goal_m, double goal_r) {
   const int s = nearest_free_cell(r, free, start_m);
   if (s < 0) return false;
-  using Item = std::tuple<double, std::uint64_t, int>;  // distance to the goal, order found, cell
+  struct Item {
+    double to_goal_m;
+    std::uint64_t order;  // found before: taken before on a tie
+    int ix, iz;
+    bool operator>(const Item& o) const { return to_goal_m != o.to_goal_m ? to_goal_m > o.to_goal_m : order > o.order; }
+  };
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   std::uint64_t found = 0;
   auto discover = [&](int ix, int iz) {
-    const int k = ix * r.nz + iz;
-    if (!seen(k)) open.emplace((r.centre(ix, iz) - goal_m).norm(), found++, k);
+    if (!seen(ix, iz)) open.push({(r.centre(ix, iz) - goal_m).norm(), found++, ix, iz});
   };
   discover(s / r.nz, s % r.nz);
   while (!open.empty()) {
-    const auto [d, order, k] = open.top();
+    const Item at = open.top();
     open.pop();
-    if (d <= goal_r) return true;
-    for_each_raster_step(k / r.nz, k % r.nz, r.nx, r.nz, free, discover);
+    if (at.to_goal_m <= goal_r) return true;
+    for_each_raster_step(at.ix, at.iz, r.nx, r.nz, free, discover);
   }
   return false;
 }
 
 /// One byte of flags per cell of a raster, kept in 64 x 64 tiles made when first touched: a
-/// search that sees a few cells of a 4096 x 4096 raster allocates a few tiles.
+/// search that sees a few cells of a 4096 x 4096 raster makes a few tiles. A new tile is handed
+/// to `fill(ix0, ix1, iz0, iz1, at)` with its cell range and an accessor `at(ix, iz)` to set up.
+template <class Fill>
 class LazyCellFlags {
  public:
-  explicit LazyCellFlags(const RasterShape& r) : nz_(r.nz), tiles_z_((r.nz + kTile - 1) / kTile) {
+  LazyCellFlags(const RasterShape& r, Fill fill)
+      : nx_(r.nx), nz_(r.nz), tiles_z_((r.nz + kTile - 1) / kTile), fill_(std::move(fill)) {
     tiles_.resize(static_cast<std::size_t>((r.nx + kTile - 1) / kTile) * tiles_z_);
   }
   std::uint8_t& at(int ix, int iz) {
-    std::unique_ptr<Tile>& t = tiles_[static_cast<std::size_t>(ix / kTile) * tiles_z_ + iz / kTile];
-    if (!t) t = std::make_unique<Tile>();  // value-initialised: all flags clear
+    const std::size_t index = static_cast<std::size_t>(ix / kTile) * tiles_z_ + iz / kTile;
+    if (index == last_index_) return (*last_)[(ix % kTile) * kTile + iz % kTile];  // most steps stay in a tile
+    std::unique_ptr<Tile>& t = tiles_[index];
+    if (!t) {
+      t = std::make_unique<Tile>();  // value-initialised: all flags clear
+      Tile& made = *t;
+      const int ix0 = ix / kTile * kTile, iz0 = iz / kTile * kTile;
+      fill_(ix0, std::min(nx_, ix0 + kTile), iz0, std::min(nz_, iz0 + kTile),
+            [&](int jx, int jz) -> std::uint8_t& { return made[(jx % kTile) * kTile + jz % kTile]; });
+    }
+    last_index_ = index;
+    last_ = t.get();
     return (*t)[(ix % kTile) * kTile + iz % kTile];
   }
-  std::uint8_t& at(int k) { return at(k / nz_, k % nz_); }
 
  private:
   static constexpr int kTile = 64;
   using Tile = std::array<std::uint8_t, kTile * kTile>;
-  int nz_, tiles_z_;
+  int nx_, nz_, tiles_z_;
+  Fill fill_;
   std::vector<std::unique_ptr<Tile>> tiles_;
+  std::size_t last_index_ = static_cast<std::size_t>(-1);
+  Tile* last_ = nullptr;
 };
 
 }  // namespace
@@ -101,19 +146,24 @@ class LazyCellFlags {
 bool disc_reachable(const WallClearance& clearance, const Box2& region, double resolution_m,
                     const std::function<bool(const GroundPoint&)>& blocked, const GroundPoint& start_m,
                     const GroundPoint& goal_m, double goal_radius_m) {
-  enum : std::uint8_t { kTested = 1, kFree = 2, kSeen = 4 };
+  enum : std::uint8_t { kFree = 1, kSeen = 2 };
   const RasterShape r(region, resolution_m);
-  LazyCellFlags flags(r);
-  auto free = [&](int ix, int iz) {
-    std::uint8_t& f = flags.at(ix, iz);
-    if (!(f & kTested)) {
-      const GroundPoint c = r.centre(ix, iz);
-      f |= kTested | (clearance.point_free(c) && !(blocked && blocked(c)) ? kFree : 0);
-    }
-    return (f & kFree) != 0;
+  // A tile is rasterised whole when the search first touches it, walls stamped as FreeSpaceGrid
+  // stamps them, then the `blocked` test on its free cells.
+  auto fill = [&](int ix0, int ix1, int iz0, int iz1, auto&& at) {
+    const Box2 area{r.centre(ix0, iz0), r.centre(ix1 - 1, iz1 - 1)};
+    rasterise(
+        r, clearance, ix0, ix1, iz0, iz1, [&](auto&& stamp) { clearance.for_each_wall_near(area, stamp); },
+        [&](int ix, int iz, bool free) { at(ix, iz) = free ? kFree : 0; });
+    if (blocked)
+      for (int ix = ix0; ix < ix1; ++ix)
+        for (int iz = iz0; iz < iz1; ++iz)
+          if (at(ix, iz) && blocked(r.centre(ix, iz))) at(ix, iz) = 0;
   };
-  auto seen = [&](int k) {
-    std::uint8_t& f = flags.at(k);
+  LazyCellFlags flags(r, fill);
+  auto free = [&](int ix, int iz) { return (flags.at(ix, iz) & kFree) != 0; };
+  auto seen = [&](int ix, int iz) {
+    std::uint8_t& f = flags.at(ix, iz);
     const bool was = f & kSeen;
     f |= kSeen;
     return was;
@@ -132,24 +182,12 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance,
   nx_ = shape.nx;
   nz_ = shape.nz;
   free_.assign(static_cast<std::size_t>(nx_) * nz_, 0);
-  const double r = clearance.radius_m();
-  const Box2& bounds = clearance.bounds();
-  for (int ix = 0; ix < nx_; ++ix)
-    for (int iz = 0; iz < nz_; ++iz) {
-      const GroundPoint c = centre(ix, iz);
-      free_[index(ix, iz)] = c.x() >= bounds.min_m.x() + r && c.x() <= bounds.max_m.x() - r &&
-                             c.y() >= bounds.min_m.y() + r && c.y() <= bounds.max_m.y() - r;
-    }
-  // Stamp each wall's inflated footprint instead of querying every cell.
-  for (const Box2& b : world.walls) {
-    const int i0 = std::max(0, static_cast<int>(std::floor((b.min_m.x() - r - x0_m_) / res_m_)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((b.max_m.x() + r - x0_m_) / res_m_)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((b.min_m.y() - r - z0_m_) / res_m_)));
-    const int j1 = std::min(nz_ - 1, static_cast<int>(std::floor((b.max_m.y() + r - z0_m_) / res_m_)));
-    for (int ix = i0; ix <= i1; ++ix)
-      for (int iz = j0; iz <= j1; ++iz)
-        if (distance_sq(centre(ix, iz), b) < r * r) free_[index(ix, iz)] = 0;
-  }
+  rasterise(
+      shape, clearance, 0, nx_, 0, nz_,
+      [&](auto&& stamp) {
+        for (const Box2& b : world.walls) stamp(b);
+      },
+      [&](int ix, int iz, bool free) { free_[index(ix, iz)] = free; });
 }
 
 void FreeSpaceGrid::block(const std::function<bool(const GroundPoint&)>& blocked) {
@@ -208,7 +246,7 @@ std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, d
 bool FreeSpaceGrid::reachable(const GroundPoint& start_m, const GroundPoint& goal_m, double goal_radius_m) const {
   const RasterShape shape(x0_m_, z0_m_, res_m_, nx_, nz_);
   std::vector<std::uint8_t> seen(free_.size(), 0);
-  auto mark = [&](int k) { return std::exchange(seen[k], 1) != 0; };
+  auto mark = [&](int ix, int iz) { return std::exchange(seen[index(ix, iz)], 1) != 0; };
   auto free_cell = [this](int ix, int iz) { return free(ix, iz); };
   return best_first_reachable(shape, free_cell, mark, start_m, goal_m, goal_cells_radius_m(goal_radius_m));
 }

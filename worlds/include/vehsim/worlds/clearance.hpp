@@ -4,6 +4,7 @@
 
 #include "vehsim/worlds/world.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace vehsim {
@@ -40,6 +41,9 @@ class WallClearance {
   /// Distance from p to the nearest wall, capped at `cap_m`; also the unit direction pointing
   /// away from that wall (zero when nothing is within the cap or p is inside a wall).
   double distance(const GroundPoint& p, double cap_m, GroundPoint* away = nullptr) const;
+  /// Calls `visit` once for each wall that may lie within radius_m() of a point of `area`: every
+  /// such wall, and maybe a few beyond (those sharing a bucket).
+  void for_each_wall_near(const Box2& area, const std::function<void(const Box2&)>& visit) const;
 
  private:
   template <class Each>
@@ -47,7 +51,7 @@ class WallClearance {
   template <class Visit>
   void for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m, Visit&& visit) const;
 
-  std::vector<Box2> boxes_;  // walls plus four slabs outside the map
+  std::vector<Box2> boxes_;  // the walls
   Box2 bounds_;
   double radius_m_;
   double bucket_m_;
