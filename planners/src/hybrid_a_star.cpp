@@ -73,6 +73,7 @@ OrientedPose drive(const Pose2& from, const GroundPoint& ahead, const LocalStep&
 
 struct Node {
   Pose2 pose;
+  GroundPoint ahead;  // (cos, sin) of the pose's heading, carried along the primitives
   double g = 0;
   int parent = -1;
   int direction = 1;
@@ -199,10 +200,11 @@ struct HybridAStar::Impl {
     return field[static_cast<std::size_t>(ix) * grid.nz() + iz];
   }
 
-  double heuristic(const Pose2& p, const GoalDisc& goal) const {
+  /// `ahead`: the unit vector of p's heading.
+  double heuristic(const Pose2& p, const GroundPoint& ahead, const GoalDisc& goal) const {
     const double d2 = grid_distance(p);
     const double dx = goal.centre_m.x() - p.x_m, dz = goal.centre_m.y() - p.z_m;
-    const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad);
+    const double c = ahead.x(), s = ahead.y();
     const double rs = rs_table->at(c * dx + s * dz, -s * dx + c * dz) - goal.radius_m;
     return std::max({d2, rs, 0.0});
   }
@@ -294,10 +296,9 @@ struct HybridAStar::Search {
     for (std::size_t k = 1; k < chain.size(); ++k) {
       const Node& n = nodes[chain[k]];
       const Node& from = nodes[chain[k - 1]];
-      const GroundPoint ahead = ahead_of(from.pose.heading_rad);
       const LocalStep* prim = primitive(n.direction, n.steer);
       for (int m = 0; m < steps_per_primitive; ++m)
-        path.push_back({drive(from.pose, ahead, prim[m]).pose, n.direction});
+        path.push_back({drive(from.pose, from.ahead, prim[m]).pose, n.direction});
       path.back().pose = n.pose;
     }
     path.insert(path.end(), rest.begin(), rest.end());
@@ -345,14 +346,14 @@ struct HybridAStar::Search {
   /// already holds a node at least as cheap.
   void expand(int id, const Node& cur, const GroundPoint& cur_ahead, int dir, int si) {
     const LocalStep* prim = primitive(dir, si);
-    Pose2 q = cur.pose;
+    OrientedPose o{cur.pose, cur_ahead};
     bool ok = true;
     for (int m = 0; m < steps_per_primitive && ok; ++m) {
-      const OrientedPose o = drive(cur.pose, cur_ahead, prim[m]);
-      q = o.pose;
-      ok = planner.pose_free(q, o.ahead);
+      o = drive(cur.pose, cur_ahead, prim[m]);
+      ok = planner.pose_free(o.pose, o.ahead);
     }
     if (!ok) return;
+    const Pose2& q = o.pose;
     const double g = cur.g + primitive_cost(cur, q, dir, si);
     const std::int64_t key = key_of(q);
     auto it = best_in_bin.find(key);
@@ -360,10 +361,10 @@ struct HybridAStar::Search {
       const Node& other = nodes[it->second];
       if (other.closed || other.g <= g + kCostTie) return;
     }
-    const double hq = impl.heuristic(q, goal);
+    const double hq = impl.heuristic(q, o.ahead, goal);
     if (!std::isfinite(hq)) return;
     const int nid = static_cast<int>(nodes.size());
-    nodes.push_back({q, g, id, dir, si, false});
+    nodes.push_back({q, o.ahead, g, id, dir, si, false});
     if (it != best_in_bin.end()) {
       nodes[it->second].closed = true;  // superseded
       it->second = nid;
@@ -376,9 +377,10 @@ struct HybridAStar::Search {
   /// Best-first expansion until the goal, a shot into it, the budget, or an empty open list.
   PlannerStatus run() {
     nodes.reserve(kInitialNodes);
-    nodes.push_back({start, 0.0, -1, 1, kStartSteer, false});
+    const GroundPoint start_ahead = ahead_of(start.heading_rad);
+    nodes.push_back({start, start_ahead, 0.0, -1, 1, kStartSteer, false});
     best_in_bin[key_of(start)] = 0;
-    open.push({P.heuristic_weight * impl.heuristic(start, goal), pushes++, 0});
+    open.push({P.heuristic_weight * impl.heuristic(start, start_ahead, goal), pushes++, 0});
     while (!open.empty()) {
       const auto [f, order, id] = open.top();
       open.pop();
@@ -387,7 +389,7 @@ struct HybridAStar::Search {
       nodes[id].closed = true;
       const Node cur = nodes[id];
       if (++res.expansions > P.max_expansions) return PlannerStatus::kBudgetSpent;
-      if (goal.contains(planner.centre_of(cur.pose))) {
+      if (goal.contains(planner.centre_of(cur.pose, cur.ahead))) {
         build(id, {});
         return PlannerStatus::kExactSolution;
       }
@@ -398,10 +400,9 @@ struct HybridAStar::Search {
         build(id, tail);
         return PlannerStatus::kExactSolution;
       }
-      const GroundPoint ahead = ahead_of(cur.pose.heading_rad);
       for (int dir : {1, -1}) {
         if (dir < 0 && !P.allow_reverse) continue;
-        for (int si = 0; si < kSteers; ++si) expand(id, cur, ahead, dir, si);
+        for (int si = 0; si < kSteers; ++si) expand(id, cur, cur.ahead, dir, si);
       }
     }
     return PlannerStatus::kNoSolution;  // every bin the car can reach was closed
