@@ -435,6 +435,7 @@ namespace {
 
 constexpr double kPullSpacingsM[] = {4.0, 2.0, 1.0};  // vertex spacings of the elastic pull, coarse first
 constexpr double kMinPullShare = 0.1;                 // a vertex moves at least this share of the way, or not at all
+constexpr double kSettledM = 1e-6;                    // a vertex this close to its neighbours' midpoint stays
 
 /// Moves `q` toward `target` by the largest of 1, 1/2, 1/4, ... (down to kMinPullShare) for which
 /// `ok` holds; false when none does.
@@ -453,9 +454,12 @@ bool pull(GroundPoint& q, const GroundPoint& target, Ok&& ok) {
 /// One pass of the elastic pull: each vertex toward the midpoint of its neighbours, as far as
 /// stays free, then the end onto the goal boundary nearest the previous vertex.
 void pull_pass(Path2& path, const WallClearance& cc, const GoalDisc& goal) {
-  for (std::size_t k = 1; k + 1 < path.size(); ++k)
-    pull(path[k], 0.5 * (path[k - 1] + path[k + 1]),
+  for (std::size_t k = 1; k + 1 < path.size(); ++k) {
+    const GroundPoint mid = 0.5 * (path[k - 1] + path[k + 1]);
+    if ((mid - path[k]).squaredNorm() < kSettledM * kSettledM) continue;  // on a straight stretch already
+    pull(path[k], mid,
          [&](const GroundPoint& q) { return cc.segment_free(path[k - 1], q) && cc.segment_free(q, path[k + 1]); });
+  }
   const GroundPoint prev = path[path.size() - 2];
   const GroundPoint off = prev - goal.centre_m;
   if (off.norm() > goal.radius_m)
