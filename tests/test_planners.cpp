@@ -194,7 +194,7 @@ TEST(MinimumTimeLine, LeavesAStraightRunAtTopSpeedAsItIs) {
   EXPECT_EQ(minimum_time_line(straight, none, goal, lim), straight);
 }
 
-TEST(LineTimer, RetimesMovesAsAWholeTimingWouldAndDependsOnlyOnThePoints) {
+TEST(LineTimer, RetimesMovesAsAWholeTimingWouldUndoesThemAndDependsOnlyOnThePoints) {
   const RacingLineCase c("D");
   ASSERT_GT(c.line.size(), 100u);
   const GoalDisc& goal = c.f.problem.goal;
@@ -210,6 +210,14 @@ TEST(LineTimer, RetimesMovesAsAWholeTimingWouldAndDependsOnlyOnThePoints) {
     const std::size_t first = where(rng), count = std::min(span(rng), c.line.size() - first);
     std::vector<GroundPoint> moved(timer.line().begin() + first, timer.line().begin() + first + count);
     for (GroundPoint& q : moved) q += GroundPoint(shift(rng), shift(rng));
+    if (m % 3 == 0) {  // a move undone leaves no trace
+      const Path2 before = timer.line();
+      const double t_before = timer.time_to_goal_s();
+      timer.move(first, moved);
+      timer.undo();
+      ASSERT_EQ(timer.line(), before) << m;
+      ASSERT_EQ(timer.time_to_goal_s(), t_before) << m;
+    }
     work += timer.move(first, moved);
     ASSERT_NEAR(timer.time_to_goal_s(), time_to_goal_s(time_parameterize(timer.line(), lim), goal), 1e-9) << m;
     // The same points timed from scratch: the same number, bit for bit, whatever came before.
@@ -219,6 +227,8 @@ TEST(LineTimer, RetimesMovesAsAWholeTimingWouldAndDependsOnlyOnThePoints) {
   timer.move(0, c.line);
   EXPECT_EQ(timer.time_to_goal_s(), start);
   EXPECT_THROW(timer.move(c.line.size() - 1, std::vector<GroundPoint>(2)), std::out_of_range);
+  timer.undo();
+  EXPECT_THROW(timer.undo(), std::logic_error) << "one undo per move";
 }
 
 TEST(Trajectory, CrestsCapTheSpeedAtTheirVerticalRadius) {

@@ -20,6 +20,22 @@ struct LineTimer::State {
   // and time; per block of segments: the sum of their times. `entry`: first point in the goal.
   std::vector<double> kappa, cap, fwd, v, ds, dt, block;
   std::size_t entry = 0;
+  // What the last move overwrote, for undo(): every number (its slot and old value), the points
+  // and the entry.
+  struct Overwritten {
+    double* slot;
+    double value;
+  };
+  std::vector<Overwritten> journal;
+  std::size_t journal_first = 0, journal_entry = 0;
+  Path2 journal_points;
+  bool journal_valid = false;
+  bool journaling = false;
+
+  void set(double& slot, double value) {
+    if (journaling) journal.push_back({&slot, slot});
+    slot = value;
+  }
 
   std::size_t n() const { return p.size(); }
   /// Recomputes everything moved points [a, b) change; `full` compares with nothing (the start).
@@ -33,12 +49,12 @@ std::size_t LineTimer::State::retime(std::size_t a, std::size_t b, bool full) {
   const std::size_t last = n() - 1;
   // Segment lengths and curvatures next to the moved points.
   const std::size_t dlo = a > 0 ? a - 1 : 0, dhi = std::min(b, last);  // segments [dlo, dhi)
-  for (std::size_t i = dlo; i < dhi; ++i) ds[i] = (p[i + 1] - p[i]).norm();
+  for (std::size_t i = dlo; i < dhi; ++i) set(ds[i], (p[i + 1] - p[i]).norm());
   std::size_t klo = std::max<std::size_t>(1, a > 0 ? a - 1 : 0), khi = std::min(last - 1, b);  // points [klo, khi]
-  for (std::size_t i = klo; i <= khi; ++i) kappa[i] = curvature_at(p, i);
-  if (klo == 1) kappa[0] = kappa[1], klo = 0;  // the ends take their neighbour's, as curvature()
-  if (khi == last - 1) kappa[last] = kappa[last - 1], khi = last;
-  for (std::size_t i = klo; i <= khi; ++i) cap[i] = curvature_cap_mps(kappa[i], lim);
+  for (std::size_t i = klo; i <= khi; ++i) set(kappa[i], curvature_at(p, i));
+  if (klo == 1) set(kappa[0], kappa[1]), klo = 0;  // the ends take their neighbour's, as curvature()
+  if (khi == last - 1) set(kappa[last], kappa[last - 1]), khi = last;
+  for (std::size_t i = klo; i <= khi; ++i) set(cap[i], curvature_cap_mps(kappa[i], lim));
   // Forward pass from the first speed these change, until it meets its previous speeds again.
   std::size_t work = 0;
   const std::size_t f0 = std::min(klo, dlo + 1), f1 = std::min(last, std::max(khi, dhi) + 1);
@@ -49,7 +65,7 @@ std::size_t LineTimer::State::retime(std::size_t a, std::size_t b, bool full) {
       fend = i;
       break;
     }
-    fwd[i] = now;
+    set(fwd[i], now);
   }
   // Backward pass from the last forward speed that changed, likewise.
   const std::size_t top = fend == n() ? last : fend - 1;
@@ -61,15 +77,15 @@ std::size_t LineTimer::State::retime(std::size_t a, std::size_t b, bool full) {
       vlo = i + 1;
       break;
     }
-    v[i] = now;
+    set(v[i], now);
   }
   // Segment times where a speed or a length changed, and their blocks' sums.
   const std::size_t tlo = std::min(vlo > 0 ? vlo - 1 : 0, dlo), thi = std::min(last, std::max(top + 1, dhi));
-  for (std::size_t i = tlo; i < thi; ++i) dt[i] = segment_time_s(ds[i], v[i], v[i + 1]);
+  for (std::size_t i = tlo; i < thi; ++i) set(dt[i], segment_time_s(ds[i], v[i], v[i + 1]));
   for (std::size_t k = tlo / kBlock; k * kBlock < thi; ++k) {
     double sum = 0;
     for (std::size_t i = k * kBlock; i < std::min(dt.size(), (k + 1) * kBlock); ++i) sum += dt[i];
-    block[k] = sum;
+    set(block[k], sum);
   }
   update_entry(a, b, full);
   return work;
@@ -117,9 +133,12 @@ LineTimer::LineTimer(Path2 line, const MotionLimits& limits, const GoalDisc& goa
   if (n >= 3) s.retime(0, n, true);  // shorter lines are timed whole when asked
 }
 
-LineTimer::LineTimer(const LineTimer& o) : s_(std::make_unique<State>(*o.s_)) {}
+LineTimer::LineTimer(const LineTimer& o) : s_(std::make_unique<State>(*o.s_)) { s_->journal_valid = false; }
 LineTimer& LineTimer::operator=(const LineTimer& o) {
-  if (this != &o) *s_ = *o.s_;
+  if (this != &o) {
+    *s_ = *o.s_;
+    s_->journal_valid = false;  // its slots point into the other timer
+  }
   return *this;
 }
 LineTimer::~LineTimer() = default;
@@ -140,9 +159,28 @@ std::size_t LineTimer::move(std::size_t first, std::span<const GroundPoint> poin
   State& s = *s_;
   if (first > s.n() || points.size() > s.n() - first) throw std::out_of_range("LineTimer::move: past the line's end");
   if (points.empty()) return 0;
-  std::copy(points.begin(), points.end(), s.p.begin() + static_cast<std::ptrdiff_t>(first));
+  const auto at = s.p.begin() + static_cast<std::ptrdiff_t>(first);
+  s.journal.clear();
+  s.journal_points.assign(at, at + static_cast<std::ptrdiff_t>(points.size()));
+  s.journal_first = first;
+  s.journal_entry = s.entry;
+  s.journal_valid = true;
+  std::copy(points.begin(), points.end(), at);
   if (s.n() < 3) return 0;
-  return s.retime(first, first + points.size(), false);
+  s.journaling = true;
+  const std::size_t work = s.retime(first, first + points.size(), false);
+  s.journaling = false;
+  return work;
+}
+
+void LineTimer::undo() {
+  State& s = *s_;
+  if (!s.journal_valid) throw std::logic_error("LineTimer::undo: no move to undo");
+  for (auto it = s.journal.rbegin(); it != s.journal.rend(); ++it) *it->slot = it->value;
+  std::copy(s.journal_points.begin(), s.journal_points.end(), s.p.begin() + static_cast<std::ptrdiff_t>(s.journal_first));
+  s.entry = s.journal_entry;
+  s.journal.clear();
+  s.journal_valid = false;
 }
 
 }  // namespace vehsim

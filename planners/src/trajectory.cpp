@@ -381,12 +381,17 @@ class Bumps {
     }
   }
   std::size_t size() const { return bumps_.size(); }
-  /// The points of `line` bump k covers, raised by dh, into `out`; returns the first one's index.
-  std::size_t raised(std::size_t k, double dh, const Path2& line, std::vector<GroundPoint>* out) const {
+  /// The points of `line` bump k covers, raised by dh, into `out`, and how far each moved into
+  /// `shift_m`; returns the first one's index.
+  std::size_t raised(std::size_t k, double dh, const Path2& line, std::vector<GroundPoint>* out,
+                     std::vector<double>* shift_m) const {
     const Bump& b = bumps_[k];
     out->resize(b.weights.size());
-    for (std::size_t j = 0; j < b.weights.size(); ++j)
+    shift_m->resize(b.weights.size());
+    for (std::size_t j = 0; j < b.weights.size(); ++j) {
       (*out)[j] = line[b.first + j] + dh * b.weights[j] * normal_[b.first + j];
+      (*shift_m)[j] = std::abs(dh) * b.weights[j];  // the normals are unit vectors
+    }
     return b.first;
   }
 
@@ -399,17 +404,48 @@ class Bumps {
   std::vector<Bump> bumps_;
 };
 
-/// Every piece of `line` with points first, first + 1, ... replaced by `moved` is free.
-bool pieces_free(const Path2& line, std::size_t first, const std::vector<GroundPoint>& moved,
-                 const WallClearance& walls) {
-  auto at = [&](std::size_t i) -> const GroundPoint& {
-    return i >= first && i - first < moved.size() ? moved[i - first] : line[i];
-  };
-  const std::size_t a = first > 0 ? first - 1 : 0, b = std::min(first + moved.size(), line.size() - 1);
-  for (std::size_t i = a; i < b; ++i)
-    if (!walls.segment_free(at(i), at(i + 1))) return false;
-  return true;
-}
+/// Lower bounds on the wall distance of a line's points, kept as they move, so that most pieces
+/// are proven free without a query: a piece of length L whose ends are at least d from every
+/// wall stays at least d - L/2 away. Where that does not prove it, the exact test decides.
+class FreePieces {
+ public:
+  FreePieces(const Path2& line, const WallClearance& walls) : walls_(walls), clear_m_(line.size()) {
+    for (std::size_t i = 0; i < line.size(); ++i) refresh(line, i);
+  }
+  /// Every piece of `line` with points first, first + 1, ... moved to `moved` (each by at most
+  /// `shift_m[j]`) is free.
+  bool free(const Path2& line, std::size_t first, const std::vector<GroundPoint>& moved,
+            const std::vector<double>& shift_m) const {
+    auto at = [&](std::size_t i) -> const GroundPoint& {
+      return i >= first && i - first < moved.size() ? moved[i - first] : line[i];
+    };
+    auto bound = [&](std::size_t i) {
+      return i >= first && i - first < moved.size() ? clear_m_[i] - shift_m[i - first] : clear_m_[i];
+    };
+    const std::size_t a = first > 0 ? first - 1 : 0, b = std::min(first + moved.size(), line.size() - 1);
+    for (std::size_t i = a; i < b; ++i) {
+      const GroundPoint &p = at(i), &q = at(i + 1);
+      if (std::min(bound(i), bound(i + 1)) - 0.5 * (q - p).norm() >= walls_.radius_m()) continue;
+      if (!walls_.segment_free(p, q)) return false;
+    }
+    return true;
+  }
+  /// Points first, ... of `line` were moved by at most `shift_m`: their bounds follow.
+  void moved(const Path2& line, std::size_t first, const std::vector<double>& shift_m) {
+    for (std::size_t j = 0; j < shift_m.size(); ++j) {
+      clear_m_[first + j] -= shift_m[j];
+      if (clear_m_[first + j] < walls_.radius_m() + kRefreshM) refresh(line, first + j);
+    }
+  }
+
+ private:
+  static constexpr double kRefreshM = 1.0;  // a bound this close to the radius is queried again
+  static constexpr double kReachM = 4.0;    // queries look this far beyond the radius
+  void refresh(const Path2& line, std::size_t i) { clear_m_[i] = walls_.distance(line[i], walls_.radius_m() + kReachM); }
+
+  const WallClearance& walls_;
+  std::vector<double> clear_m_;
+};
 
 }  // namespace
 
@@ -422,23 +458,25 @@ Path2 minimum_time_line(const Path2& line, const WallClearance& walls, const Goa
   int evaluations = 1;
   long work = 0;
   auto within_budget = [&] { return evaluations < p.max_evaluations && work < p.max_point_timings; };
-  std::vector<GroundPoint> trial, kept;
+  FreePieces pieces(line, walls);
+  std::vector<GroundPoint> trial;
+  std::vector<double> shift_m;
   for (double step = p.first_step_m; step >= p.last_step_m && within_budget();) {
     bool improved = false;
     for (std::size_t k = 0; k < bumps.size() && within_budget(); ++k) {
       for (const double dh : {step, -step}) {
-        const std::size_t first = bumps.raised(k, dh, timer.line(), &trial);
-        if (!pieces_free(timer.line(), first, trial, walls)) continue;
+        const std::size_t first = bumps.raised(k, dh, timer.line(), &trial, &shift_m);
+        if (!pieces.free(timer.line(), first, trial, shift_m)) continue;
         ++evaluations;
-        kept.assign(timer.line().begin() + first, timer.line().begin() + first + trial.size());
         work += timer.move(first, trial);
         const double t = timer.time_to_goal_s();
         if (t < best - kTimeGainS) {
           best = t;
           improved = true;
+          pieces.moved(timer.line(), first, shift_m);
           break;
         }
-        work += timer.move(first, kept);  // back exactly as it was
+        timer.undo();  // back exactly as it was
       }
     }
     if (!improved) step /= 2;

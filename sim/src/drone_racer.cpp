@@ -29,8 +29,11 @@ constexpr double kGroundDiscMarginM = 0.5;
 // rollout's margin) cut corners tighter than the planner's margin allows; the rollout decides.
 constexpr double kTightLineMarginM = 0.05;
 static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verified outside the rollout's margin");
-// Clearances beyond the radius the fastest line is reshaped for time at, tightest first.
+// Clearances beyond the radius each clear line is reshaped for time at, tightest first.
 constexpr double kReshapeMarginsM[] = {0.2, 0.4};
+// The reshaping's passes: bumps every 4 m (16 m wide) from 1 m moves, then every 2 m (8 m wide)
+// from 0.25 m moves on the result, each to 5 cm moves or 2000 trial timings.
+const MinimumTimeParams kReshapePasses[] = {{4.0, 8.0, 1.0, 0.05, 2000}, {2.0, 4.0, 0.25, 0.05, 2000}};
 
 /// Racing-line settings: the smoothing stiffness (0: the path itself), the share of the
 /// acceleration limit the speed profile may use, and the clearance beyond the radius it is
@@ -180,16 +183,21 @@ class DroneRacer final : public Racer {
     return make_rrt_star_planner(p_.radius_m, margin_m)->solve(req);
   }
 
-  /// Racing lines from a few smoothing stiffnesses and clearances; the fastest whose rollout
-  /// stays clear wins.
+  /// Racing lines from a few smoothing stiffnesses and clearances, then each clear one reshaped
+  /// for time; the fastest whose rollout stays clear wins.
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
     const FlightSpace space{w, rollout_walls, p_.radius_m};
+    std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
+    bool collect = true;             // ...gathered until the reshaping starts
+    bool last_clear = false;         // whether the last line flown stayed clear
     // Flies `line` in a rollout; keeps it when it is the fastest clear one yet.
     auto fly = [&](Path2 line, double accel_fraction) {
       TimedTrajectory traj = time_line(w, line, accel_fraction);
       const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
       const bool clear = r.clear && r.finished;
+      last_clear = clear;
+      if (clear && collect) clear_lines.push_back(line);
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
       if (!better) return false;
@@ -215,18 +223,21 @@ class DroneRacer final : public Racer {
     for (const LineAttempt& at : kLines)
       if (attempt(at) && plan.rollout_clear) best_stiffness = at.stiffness;
     if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
-    if (plan.rollout_clear && !w.has_heightfield) {
-      // The fastest line, reshaped for time under the profile's own limits, at a few clearances
+    if (!w.has_heightfield) {
+      // Each clear line, reshaped for time under the profile's own limits, at a few clearances
       // (the reshaped line runs at the friction limit, so the tracking needs room); the rollout
-      // decides.
+      // decides. Not only the fastest: a slower line may reshape into a faster one.
       const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
       const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
-      const Path2 base = plan.racing_line;
-      for (const double margin : kReshapeMarginsM) {
-        const WallClearance reshape_walls(w, p_.radius_m + margin);
-        if (fly(minimum_time_line(base, reshape_walls, goal, lim), kLines[0].accel_fraction) && plan.rollout_clear)
-          break;  // the tightest clearance whose line flies clear and faster
-      }
+      collect = false;
+      for (const Path2& base : clear_lines)
+        for (const double margin : kReshapeMarginsM) {
+          const WallClearance reshape_walls(w, p_.radius_m + margin);
+          Path2 ml = base;
+          for (const MinimumTimeParams& pass : kReshapePasses) ml = minimum_time_line(ml, reshape_walls, goal, lim, pass);
+          fly(ml, kLines[0].accel_fraction);
+          if (last_clear) break;  // the tightest clearance whose line flies clear
+        }
     }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);

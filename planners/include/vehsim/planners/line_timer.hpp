@@ -31,6 +31,10 @@ class LineTimer {
   /// recomputed (a measure of the work, for budgets).
   /// @throws std::out_of_range when the points run past the end of the line.
   std::size_t move(std::size_t first, std::span<const GroundPoint> points);
+  /// Puts the line and its timing back exactly as they were before the last move (once per move;
+  /// a copy of a timer has nothing to undo).
+  /// @throws std::logic_error when there is no move to undo.
+  void undo();
 
  private:
   struct State;
