@@ -223,10 +223,11 @@ class DroneRacer final : public Racer {
     for (const LineAttempt& at : kLines)
       if (attempt(at) && plan.rollout_clear) best_stiffness = at.stiffness;
     if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
-    if (!w.has_heightfield) {
+    {
       // Each clear line, reshaped for time under the profile's own limits, at a few clearances
       // (the reshaped line runs at the friction limit, so the tracking needs room); the rollout
-      // decides. Not only the fastest: a slower line may reshape into a faster one.
+      // decides. Not only the fastest: a slower line may reshape into a faster one. Over a
+      // heightfield the reshaping times the line on the ground plane; the rollout flies it in 3D.
       const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
       const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
       collect = false;
