@@ -164,7 +164,6 @@ std::vector<CarReference> build_reference(const World& w, const std::vector<Stre
 }
 
 constexpr LineChoice kLineChoices[] = {{Smoothing::kBodyCentre, 0.3},
-                                       {Smoothing::kBodyCentre, 1.0},
                                        {Smoothing::kRearAxle, 0.3},
                                        {Smoothing::kRearAxle, 1.0},
                                        {Smoothing::kNone, 0.0}};
