@@ -163,6 +163,9 @@ std::vector<CarReference> build_reference(const World& w, const std::vector<Stre
   return ref;
 }
 
+/// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
+/// or the search's own path. (A fifth, the body centre at 1 m of margin, won no race on A–E or
+/// the heightfields and moved no median over the corpus.)
 constexpr LineChoice kLineChoices[] = {{Smoothing::kBodyCentre, 0.3},
                                        {Smoothing::kRearAxle, 0.3},
                                        {Smoothing::kRearAxle, 1.0},
