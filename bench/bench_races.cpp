@@ -45,8 +45,7 @@ void BM_RrtStar(benchmark::State& state) {
   for (auto _ : state) {
     RrtStarParams p;
     p.seed = seed++;
-    const PlannerResult r =
-        InformedRrtStar(p).solve(pb, {opt.planner_iterations, 0, after_solution});
+    const PlannerResult r = InformedRrtStar(p).solve(pb, {opt.planner_iterations, 0, after_solution});
     length += r.path_length_m;
     first += r.first_solution_s;
   }

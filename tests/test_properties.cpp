@@ -311,16 +311,21 @@ TEST(Properties, ReachabilityWithoutARasterAnswersAsBreadthFirstOverTheRaster) {
     const RandomWorld r = random_world(rng);
     const WallClearance clearance(r.world, radius(rng));
     const Box2 map = clearance.bounds();
-    auto somewhere = [&] { return GroundPoint(map.min_m.x() + unit(rng) * map.size().x(), map.min_m.y() + unit(rng) * map.size().y()); };
+    auto somewhere = [&] {
+      return GroundPoint(map.min_m.x() + unit(rng) * map.size().x(), map.min_m.y() + unit(rng) * map.size().y());
+    };
     const GroundPoint a = somewhere(), b = somewhere();
     const Box2 region = k % 2 ? map : Box2{a.cwiseMin(b), a.cwiseMax(b) + GroundPoint(1, 1)};
     auto inside = [&] {
-      return GroundPoint(region.min_m.x() + unit(rng) * region.size().x(), region.min_m.y() + unit(rng) * region.size().y());
+      return GroundPoint(region.min_m.x() + unit(rng) * region.size().x(),
+                         region.min_m.y() + unit(rng) * region.size().y());
     };
     const double res = cell(rng);
     const GroundPoint hole = somewhere();
     const double hole_r = map.size().maxCoeff() * unit(rng) / 6;
-    const std::function<bool(const GroundPoint&)> blocked = [&](const GroundPoint& p) { return (p - hole).norm() < hole_r; };
+    const std::function<bool(const GroundPoint&)> blocked = [&](const GroundPoint& p) {
+      return (p - hole).norm() < hole_r;
+    };
     FreeSpaceGrid grid(r.world, clearance, res, region);
     grid.block(blocked);
     for (int q = 0; q < 20; ++q) {

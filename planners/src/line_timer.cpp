@@ -60,7 +60,8 @@ std::size_t LineTimer::State::retime(std::size_t a, std::size_t b, bool full) {
   const std::size_t f0 = std::min(klo, dlo + 1), f1 = std::min(last, std::max(khi, dhi) + 1);
   std::size_t fend = n();
   for (std::size_t i = f0; i <= last; ++i, ++work) {
-    const double now = i == 0 ? std::min(cap[0], 0.0) : std::min(cap[i], accelerated_mps(fwd[i - 1], kappa[i - 1], ds[i - 1], lim));
+    const double now =
+        i == 0 ? std::min(cap[0], 0.0) : std::min(cap[i], accelerated_mps(fwd[i - 1], kappa[i - 1], ds[i - 1], lim));
     if (!full && i > f1 && now == fwd[i]) {
       fend = i;
       break;
@@ -116,8 +117,7 @@ double LineTimer::State::time_before(std::size_t point) const {
   return t;
 }
 
-LineTimer::LineTimer(Path2 line, const MotionLimits& limits, const GoalDisc& goal)
-    : s_(std::make_unique<State>()) {
+LineTimer::LineTimer(Path2 line, const MotionLimits& limits, const GoalDisc& goal) : s_(std::make_unique<State>()) {
   State& s = *s_;
   s.p = std::move(line);
   s.lim = limits;
@@ -177,7 +177,8 @@ void LineTimer::undo() {
   State& s = *s_;
   if (!s.journal_valid) throw std::logic_error("LineTimer::undo: no move to undo");
   for (auto it = s.journal.rbegin(); it != s.journal.rend(); ++it) *it->slot = it->value;
-  std::copy(s.journal_points.begin(), s.journal_points.end(), s.p.begin() + static_cast<std::ptrdiff_t>(s.journal_first));
+  std::copy(s.journal_points.begin(), s.journal_points.end(),
+            s.p.begin() + static_cast<std::ptrdiff_t>(s.journal_first));
   s.entry = s.journal_entry;
   s.journal.clear();
   s.journal_valid = false;

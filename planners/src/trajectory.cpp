@@ -221,10 +221,12 @@ std::vector<double> speed_profile(const std::vector<double>& ds, const std::vect
   }
   v[0] = std::min(v[0], v_start);
   for (std::size_t i = 0; i + 1 < n; ++i)
-    v[i + 1] = std::min(v[i + 1], speed_law::accelerated_mps(v[i], kappa[i], ds[i], lim, ground ? ground->along_mps2[i] : 0.0));
+    v[i + 1] = std::min(v[i + 1],
+                        speed_law::accelerated_mps(v[i], kappa[i], ds[i], lim, ground ? ground->along_mps2[i] : 0.0));
   if (v_end) v[n - 1] = std::min(v[n - 1], *v_end);
   for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], speed_law::braked_mps(v[i + 1], kappa[i + 1], ds[i], lim, ground ? ground->along_mps2[i + 1] : 0.0));
+    v[i] = std::min(
+        v[i], speed_law::braked_mps(v[i + 1], kappa[i + 1], ds[i], lim, ground ? ground->along_mps2[i + 1] : 0.0));
   return v;
 }
 
@@ -441,7 +443,9 @@ class FreePieces {
  private:
   static constexpr double kRefreshM = 1.0;  // a bound this close to the radius is queried again
   static constexpr double kReachM = 4.0;    // queries look this far beyond the radius
-  void refresh(const Path2& line, std::size_t i) { clear_m_[i] = walls_.distance(line[i], walls_.radius_m() + kReachM); }
+  void refresh(const Path2& line, std::size_t i) {
+    clear_m_[i] = walls_.distance(line[i], walls_.radius_m() + kReachM);
+  }
 
   const WallClearance& walls_;
   std::vector<double> clear_m_;

@@ -166,10 +166,8 @@ std::vector<CarReference> build_reference(const World& w, const std::vector<Stre
 /// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
 /// or the search's own path. (A fifth, the body centre at 1 m of margin, won no race on A–E or
 /// the heightfields and moved no median over the corpus.)
-constexpr LineChoice kLineChoices[] = {{Smoothing::kBodyCentre, 0.3},
-                                       {Smoothing::kRearAxle, 0.3},
-                                       {Smoothing::kRearAxle, 1.0},
-                                       {Smoothing::kNone, 0.0}};
+constexpr LineChoice kLineChoices[] = {
+    {Smoothing::kBodyCentre, 0.3}, {Smoothing::kRearAxle, 0.3}, {Smoothing::kRearAxle, 1.0}, {Smoothing::kNone, 0.0}};
 
 /// Hybrid A* resolutions tried: the default (0.5 m, 3.3 m primitives) and a coarse one. Two
 /// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,

@@ -235,7 +235,8 @@ class DroneRacer final : public Racer {
         for (const double margin : kReshapeMarginsM) {
           const WallClearance reshape_walls(w, p_.radius_m + margin);
           Path2 ml = base;
-          for (const MinimumTimeParams& pass : kReshapePasses) ml = minimum_time_line(ml, reshape_walls, goal, lim, pass);
+          for (const MinimumTimeParams& pass : kReshapePasses)
+            ml = minimum_time_line(ml, reshape_walls, goal, lim, pass);
           fly(ml, kLines[0].accel_fraction);
           if (last_clear) break;  // the tightest clearance whose line flies clear
         }

@@ -35,15 +35,16 @@ struct RasterShape {
 /// stamped out (no query per cell). `walls` calls its visitor with every wall that may block a
 /// cell of the block; `set(ix, iz, free)` receives each answer (false ones possibly twice).
 template <class Walls, class Set>
-void rasterise(const RasterShape& r, const WallClearance& clearance, int ix0, int ix1, int iz0, int iz1,
-               Walls&& walls, Set&& set) {
+void rasterise(const RasterShape& r, const WallClearance& clearance, int ix0, int ix1, int iz0, int iz1, Walls&& walls,
+               Set&& set) {
   const double rad = clearance.radius_m();
   const Box2& bounds = clearance.bounds();
   for (int ix = ix0; ix < ix1; ++ix)
     for (int iz = iz0; iz < iz1; ++iz) {
       const GroundPoint c = r.centre(ix, iz);
-      set(ix, iz, c.x() >= bounds.min_m.x() + rad && c.x() <= bounds.max_m.x() - rad &&
-                      c.y() >= bounds.min_m.y() + rad && c.y() <= bounds.max_m.y() - rad);
+      set(ix, iz,
+          c.x() >= bounds.min_m.x() + rad && c.x() <= bounds.max_m.x() - rad && c.y() >= bounds.min_m.y() + rad &&
+              c.y() <= bounds.max_m.y() - rad);
     }
   walls([&](const Box2& b) {
     const int i0 = std::max(ix0, static_cast<int>(std::floor((b.min_m.x() - rad - r.x0_m) / r.res_m)));

@@ -20,13 +20,13 @@ namespace vehsim {
 /// How one race is run; planner budgets for racers that plan by iterations.
 struct RaceOptions {
   std::uint64_t seed = 1;
-  bool collision_penalty = true;                  ///< the course's: each collision halves the acceleration limit
-  double give_up_s = rules::kGiveUpS;             ///< counted as did-not-finish
-  long planner_iterations = 60000;                ///< deterministic budget (hard cap)
+  bool collision_penalty = true;       ///< the course's: each collision halves the acceleration limit
+  double give_up_s = rules::kGiveUpS;  ///< counted as did-not-finish
+  long planner_iterations = 60000;     ///< deterministic budget (hard cap)
   /// Stop this long after the first solution. The drone's first solution is its any-angle guide,
   /// within a few percent of the shortest already: a thousand iterations refine it.
   long planner_iterations_after_solution = 1000;
-  double planner_time_s = 0.0;                    ///< optional wall-clock cap (breaks bit-identical replays)
+  double planner_time_s = 0.0;  ///< optional wall-clock cap (breaks bit-identical replays)
   /// Threads a racer may plan on (0: the machine's); the plan is the same for any number.
   int planner_threads = 0;
   SimulationOptions simulation() const { return {collision_penalty, give_up_s, false}; }

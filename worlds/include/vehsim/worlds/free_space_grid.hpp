@@ -54,7 +54,8 @@ class FreeSpaceGrid {
   /// search over the grid, the orthogonal ones first.
   template <class Step>
   void for_each_step(int ix, int iz, Step&& step) const {
-    for_each_raster_step(ix, iz, nx_, nz_, [this](int jx, int jz) { return free(jx, jz); }, step);
+    for_each_raster_step(
+        ix, iz, nx_, nz_, [this](int jx, int jz) { return free(jx, jz); }, step);
   }
 
   /// Goal discs: a disc narrower than a cell may hold no cell centre, so the cells whose centre
