@@ -1,6 +1,7 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
+#include "sweep_command.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/render/race_snapshot.hpp"
@@ -451,7 +452,9 @@ struct Cli {
   RaceSelection sel;
   std::string render_world, render_csv, render_plan, render_png, render_vehicle;
   std::vector<std::string> racers_plugins;
-  CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr;
+  SweepArgs sweep;
+  std::vector<std::string> sweep_plugins;
+  CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
 };
 
 void add_run_command(CLI::App& app, Cli& o) {
@@ -504,6 +507,21 @@ void add_racers_command(CLI::App& app, Cli& o) {
   add_plugin_option(o.racers, o.racers_plugins);
 }
 
+void add_sweep_command(CLI::App& app, Cli& o) {
+  CLI::App* s = o.sweep_cmd =
+      app.add_subcommand("sweep", "Race a grid of worlds x racers x seeds x options into JSON Lines");
+  s->add_option("spec", o.sweep.spec, "Sweep spec (.json)")->required();
+  s->add_option("--out", o.sweep.out, "Results, one JSON object per run (written whole at the end; resumable)");
+  s->add_option("--shard", o.sweep.shard, "Race only shard K of N (runs whose index is K-1 modulo N)");
+  o.sweep.jobs = hardware_jobs();
+  s->add_option("--jobs", o.sweep.jobs,
+                "Races run at once (default: the machine's threads); results do not depend on it")
+      ->check(CLI::Range(1, kMaxJobs))
+      ->capture_default_str();
+  s->add_flag("--list", o.sweep.list, "Print the runs (one JSON object each) instead of racing them");
+  add_plugin_option(s, o.sweep_plugins);
+}
+
 int dispatch(Cli& o) {
   if (*o.run) {
     WorldOverrides ov;
@@ -519,6 +537,10 @@ int dispatch(Cli& o) {
     return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_vehicle, o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins);
+  if (*o.sweep_cmd) {
+    load_plugins(o.sweep_plugins);
+    return cmd_sweep(o.sweep);
+  }
   return cmd_race(o.sel, o.race_opt, o.race_pic);
 }
 
@@ -533,6 +555,7 @@ int main(int argc, char** argv) {
   add_race_command(app, o);
   add_render_command(app, o);
   add_racers_command(app, o);
+  add_sweep_command(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 namespace {
 
@@ -268,4 +269,95 @@ TEST(Cli, RacesOnSeveralThreadsGiveWhatOneThreadGives) {
   EXPECT_EQ(vehsim::test::read_file((vehsim::test::scratch_dir("cli_jobs") / "one.json").string()),
             vehsim::test::read_file((vehsim::test::scratch_dir("cli_jobs") / "four.json").string()));
   EXPECT_EQ(run_vehsim("race --jobs 0 --only terrainC").status, 2);
+}
+
+namespace {
+
+/// A sweep over terrain C: drone and car, seeds 1 and 2 (four runs).
+std::string sweep_spec(const std::filesystem::path& dir) {
+  return vehsim::test::write_file(
+      dir, "spec.json",
+      "{\"worlds\": [\"" + terrain("C") + "\"], \"racers\": [\"drone\", \"car\"], \"seeds\": [\"1-2\"]}");
+}
+
+/// The lines of a results file without the fields that differ from run to run (wall clock).
+std::vector<nlohmann::json> sweep_lines(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::istringstream in(vehsim::test::read_file(path));
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    j.erase("planning_time_s");
+    j.erase("started_utc");
+    out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Cli, SweepResultsDoNotDependOnJobsAndItsShardsMakeTheWhole) {
+  const auto dir = vehsim::test::scratch_dir("cli_sweep");
+  const std::string spec = sweep_spec(dir);
+  const std::string one = (dir / "one.jsonl").string(), two = (dir / "two.jsonl").string();
+  ASSERT_EQ(run_vehsim("sweep " + spec + " --out " + one + " --jobs 1").status, 0);
+  ASSERT_EQ(run_vehsim("sweep " + spec + " --out " + two + " --jobs 2").status, 0);
+  const auto whole = sweep_lines(one);
+  ASSERT_EQ(whole.size(), 4u);
+  EXPECT_EQ(sweep_lines(two), whole);
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_EQ(whole[k]["run"], k);
+    EXPECT_EQ(whole[k]["finished"], true);
+    for (const char* key :
+         {"world_file", "racer", "seed", "options", "trajectory_hash", "vehsim_version", "git_commit", "host"})
+      EXPECT_TRUE(whole[k].contains(key)) << key;
+  }
+  EXPECT_EQ(whole[2]["racer"], "car");
+  std::vector<nlohmann::json> merged;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string part = (dir / ("shard" + std::to_string(k) + ".jsonl")).string();
+    ASSERT_EQ(run_vehsim("sweep " + spec + " --out " + part + " --shard " + std::to_string(k) + "/3").status, 0);
+    for (auto& j : sweep_lines(part)) merged.push_back(j);
+  }
+  std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a["run"] < b["run"]; });
+  EXPECT_EQ(merged, whole);
+  const CliRun list = run_vehsim("sweep " + spec + " --list --shard 2/3");
+  EXPECT_EQ(list.status, 0);
+  EXPECT_EQ(std::count(list.out.begin(), list.out.end(), '\n'), 1);  // run 1 only
+  EXPECT_NE(list.out.find("\"run\":1"), std::string::npos);
+}
+
+TEST(Cli, SweepResumesAnInterruptedShardKeepingItsWholeLines) {
+  const auto dir = vehsim::test::scratch_dir("cli_sweep_resume");
+  const std::string spec = sweep_spec(dir);
+  const std::string full = (dir / "full.jsonl").string(), out = (dir / "out.jsonl").string();
+  ASSERT_EQ(run_vehsim("sweep " + spec + " --out " + full).status, 0);
+  std::string first;
+  std::getline(std::istringstream(vehsim::test::read_file(full)) >> std::ws, first);
+  // What a killed run leaves: no results file, a partial one with a whole line and a cut one.
+  vehsim::test::write_file(dir, "out.jsonl.partial", first + "\n{\"run\": 3, \"fini");
+  const CliRun r = run_vehsim("sweep " + spec + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("1 already done"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  std::string again;
+  std::getline(std::istringstream(vehsim::test::read_file(out)) >> std::ws, again);
+  EXPECT_EQ(again, first) << "the line raced before is kept, not raced again";
+  EXPECT_EQ(sweep_lines(out), sweep_lines(full));
+  // A finished shard is left alone; another shard's file is refused.
+  EXPECT_EQ(run_vehsim("sweep " + spec + " --out " + out).status, 0);
+  const CliRun other = run_vehsim("sweep " + spec + " --out " + out + " --shard 1/2");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("--out"), std::string::npos) << other.err;
+}
+
+TEST(Cli, SweepRefusesABadSpecInOneLine) {
+  const auto dir = vehsim::test::scratch_dir("cli_sweep_bad");
+  const std::string spec =
+      vehsim::test::write_file(dir, "spec.json", R"({"worlds": ["x.json"], "racers": ["drone"], "seeds": [1]})");
+  const CliRun r = run_vehsim("sweep " + spec + " --out " + (dir / "r.jsonl").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("worlds[0]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.jsonl"));
+  EXPECT_EQ(run_vehsim("sweep " + spec + " --shard 3/2 --list").status, 2);
 }

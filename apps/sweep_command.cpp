@@ -1,0 +1,190 @@
+#include "sweep_command.hpp"
+
+#include "vehsim/core/error.hpp"
+#include "vehsim/core/output_file.hpp"
+#include "vehsim/core/parallel.hpp"
+#include "vehsim/sim/race_io.hpp"
+#include "vehsim/sim/sweep.hpp"
+
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#ifndef VEHSIM_VERSION
+#define VEHSIM_VERSION "unknown"
+#endif
+#ifndef VEHSIM_GIT_COMMIT
+#define VEHSIM_GIT_COMMIT "unknown"
+#endif
+
+namespace vehsim {
+
+using nlohmann::json;
+
+namespace {
+
+/// "K/N" with 1 <= K <= N.
+std::pair<int, int> parse_shard(const std::string& text) {
+  int k = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
+    throw InputError("(command line)", "--shard", "expected K/N with 1 <= K <= N, got '" + text + "'");
+  return {k, n};
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  return gethostname(buf, sizeof buf - 1) == 0 ? buf : "unknown";
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+/// The run's coordinates in the grid, which name it in a results file.
+json coordinates(const SweepSpec& spec, const SweepRun& r) {
+  json options = json::object();
+  for (const auto& [name, value] : r.options) {
+    if (sweep_option_is_flag(name))
+      options[name] = value != 0;
+    else if (std::floor(value) == value && std::abs(value) < 9e15)
+      options[name] = static_cast<long long>(value);  // whole numbers as such
+    else
+      options[name] = value;
+  }
+  return {{"run", r.index},
+          {"world_file", spec.worlds[r.world]},
+          {"racer", r.racer},
+          {"seed", r.seed},
+          {"options", options}};
+}
+
+/// One results line: the race's summary (as `run --json` prints it), its coordinates, and where and
+/// when it ran. A world the racer refuses is a result too: `refused` holds the reason.
+json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const std::string& started) {
+  json line;
+  try {
+    line = json::parse(summary_json(run_race(w, RacerRegistry::global().get(r.racer), sweep_race_options(r))));
+  } catch (const InputError& e) {
+    line = {{"world", w.name}, {"finished", false}, {"refused", e.what()}};
+  }
+  line.update(coordinates(spec, r));
+  line["vehsim_version"] = VEHSIM_VERSION;
+  line["git_commit"] = VEHSIM_GIT_COMMIT;
+  line["host"] = host_name();
+  line["started_utc"] = started;
+  return line;
+}
+
+/// The lines of an earlier, interrupted attempt at this shard: each whole line naming one of its
+/// runs with the same coordinates; anything else (a line cut off by a kill) is dropped.
+std::map<std::size_t, std::string> resumable_lines(const std::string& partial, const SweepSpec& spec,
+                                                   const std::map<std::size_t, SweepRun>& wanted) {
+  std::map<std::size_t, std::string> kept;
+  std::ifstream in(partial);
+  std::string text;
+  while (std::getline(in, text)) {
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) continue;
+    const auto it = wanted.find(j["run"].get<std::size_t>());
+    if (it == wanted.end()) continue;
+    const json c = coordinates(spec, it->second);
+    bool same = true;
+    for (auto f = c.begin(); f != c.end(); ++f) same = same && j.contains(f.key()) && j[f.key()] == *f;
+    if (same) kept[it->first] = text;
+  }
+  return kept;
+}
+
+/// Whether the results file holds this shard's runs and nothing else.
+bool holds_exactly(const std::string& path, const SweepSpec& spec, const std::map<std::size_t, SweepRun>& wanted) {
+  std::ifstream in(path);
+  std::size_t lines = 0;
+  for (std::string text; std::getline(in, text);) ++lines;
+  return lines == wanted.size() && resumable_lines(path, spec, wanted).size() == wanted.size();
+}
+
+void list_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
+  for (const SweepRun& r : runs) std::cout << coordinates(spec, r).dump() << "\n";
+}
+
+}  // namespace
+
+int cmd_sweep(const SweepArgs& a) {
+  const SweepSpec spec = parse_sweep_spec(read_input_file(a.spec), a.spec, RacerRegistry::global());
+  std::vector<SweepRun> runs = expand_sweep(spec);
+  if (!a.shard.empty()) {
+    const auto [k, n] = parse_shard(a.shard);
+    runs = sweep_shard(runs, k, n);
+  }
+  if (a.list) {
+    list_runs(spec, runs);
+    return 0;
+  }
+  if (a.out.empty()) throw InputError("(command line)", "--out", "give the results file (or --list)");
+  check_output_file(a.out, "--out");
+  std::map<std::size_t, SweepRun> wanted;
+  for (const SweepRun& r : runs) wanted[r.index] = r;
+  if (std::filesystem::exists(a.out)) {
+    // A finished shard: done if it holds exactly these runs, refused if anything else.
+    if (holds_exactly(a.out, spec, wanted)) {
+      std::cerr << "vehsim: " << a.out << " already holds all " << wanted.size() << " runs of this shard\n";
+      return 0;
+    }
+    throw InputError(a.out, "--out", "exists and holds other runs than this sweep's shard");
+  }
+  // Every world loads before the first race: a bad file stops the sweep up front.
+  std::vector<World> worlds;
+  for (const std::string& f : spec.world_files) worlds.push_back(load_world(f));
+  const std::string partial = a.out + ".partial";
+  std::map<std::size_t, std::string> done = resumable_lines(partial, spec, wanted);
+  {
+    AtomicFile clean(partial);  // the kept lines only: a cut-off tail would spoil what follows
+    for (const auto& [index, text] : done) clean.write(text + "\n");
+    clean.commit();
+  }
+  std::vector<SweepRun> todo;
+  for (const SweepRun& r : runs)
+    if (!done.count(r.index)) todo.push_back(r);
+  std::cerr << "vehsim: " << runs.size() << " runs in this shard, " << done.size() << " already done\n";
+  std::FILE* log = std::fopen(partial.c_str(), "a");
+  if (!log) throw InputError(partial, "file", "cannot append");
+  // Batches of `jobs` races; each batch's lines reach the file before the next starts.
+  const std::size_t batch = static_cast<std::size_t>(std::max(1, a.jobs));
+  for (std::size_t first = 0; first < todo.size(); first += batch) {
+    const std::size_t count = std::min(batch, todo.size() - first);
+    const std::string started = utc_now();
+    const std::vector<std::string> lines = parallel_map<std::string>(count, a.jobs, [&](std::size_t k) {
+      const SweepRun& r = todo[first + k];
+      return race_line(spec, r, worlds[r.world], started).dump();
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+      std::fputs((lines[k] + "\n").c_str(), log);
+      done[todo[first + k].index] = lines[k];
+    }
+    if (std::fflush(log) != 0) throw InputError(partial, "file", "cannot write");
+  }
+  std::fclose(log);
+  AtomicFile out(a.out);  // the shard whole, in run order, or nothing
+  for (const auto& [index, text] : done) out.write(text + "\n");
+  out.commit();
+  std::filesystem::remove(partial);
+  return 0;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,20 @@
+// `vehsim sweep`: races the runs of a sweep spec (or one shard of them) into a JSON Lines file.
+#pragma once
+
+#include <string>
+
+namespace vehsim {
+
+struct SweepArgs {
+  std::string spec;   ///< the spec file
+  std::string out;    ///< JSON Lines results; empty with `list`
+  std::string shard;  ///< "K/N", empty: all runs
+  int jobs = 1;       ///< races at once; results do not depend on it
+  bool list = false;  ///< print the runs instead of racing them
+};
+
+/// Exit status 0 when every run of the shard has its line in `out` (raced now or before).
+/// @throws InputError for a bad spec, shard, world or output file.
+int cmd_sweep(const SweepArgs& args);
+
+}  // namespace vehsim

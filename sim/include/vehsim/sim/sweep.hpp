@@ -1,0 +1,61 @@
+// Sweeps: a grid of races given by a JSON spec, expanded in a fixed order so that run k is the
+// same race on every machine, and split into deterministic shards for a cluster.
+#pragma once
+
+#include "vehsim/sim/racer.hpp"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vehsim {
+
+/// A sweep spec, read from JSON:
+///   {"worlds": ["worlds/dd2438/*.json", "my_maps/"], "racers": ["drone", "car"],
+///    "seeds": [1, "3-5"], "options": {"planner_iterations_after_solution": [1000, 3000]}}
+/// `worlds`: files, directories (their .json terrains, sorted) and globs (matches sorted), relative
+/// to the spec's directory unless absolute. `racers` (or `vehicles`): registered racer names.
+/// `seeds`: whole numbers and inclusive ranges "A-B". `options` (may be left out): a RaceOptions
+/// field by name and the list of its values; see sweep_option_names().
+struct SweepSpec {
+  std::vector<std::string> worlds;       ///< world files, expanded, as the spec names them
+  std::vector<std::string> world_files;  ///< the same, as paths to open
+  std::vector<std::string> racers;
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::pair<std::string, std::vector<double>>> options;  ///< sorted by name
+};
+
+/// One race of a sweep.
+struct SweepRun {
+  std::size_t index = 0;  ///< position in the expanded grid
+  std::size_t world = 0;  ///< index into SweepSpec::worlds
+  std::string racer;
+  std::uint64_t seed = 0;
+  std::vector<std::pair<std::string, double>> options;  ///< one value per spec option
+};
+
+/// Most runs one spec may expand to.
+constexpr std::size_t kMaxSweepRuns = 10'000'000;
+
+/// Reads and checks a spec (racer names against `registry`).
+/// @throws InputError naming `path` and the field ("seeds[2]", "options.give_up_s[0]").
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, const RacerRegistry& registry);
+
+/// The runs in their fixed order: worlds outermost, then racers, then seeds, then the options'
+/// values (options sorted by name, the last varying fastest).
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
+
+/// Shard k of n (1 <= k <= n): the runs whose index is k - 1 modulo n (round-robin, so every shard
+/// gets a share of every world and racer).
+std::vector<SweepRun> sweep_shard(const std::vector<SweepRun>& runs, int k, int n);
+
+/// The option names a spec may sweep: RaceOptions fields.
+std::vector<std::string> sweep_option_names();
+/// Whether the option is true/false (its values are 1 and 0); false for unknown names.
+bool sweep_option_is_flag(const std::string& name);
+
+/// `base` with the run's seed and option values.
+RaceOptions sweep_race_options(const SweepRun& run, RaceOptions base = {});
+
+}  // namespace vehsim

@@ -1,0 +1,272 @@
+#include "vehsim/sim/sweep.hpp"
+
+#include "vehsim/core/error.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <glob.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <set>
+
+namespace vehsim {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class OptionKind { kWhole, kNumber, kFlag };
+
+/// A RaceOptions field a sweep may vary: its name, kind, allowed range and how to set it.
+struct SweepOption {
+  const char* name;
+  OptionKind kind;
+  double min, max;
+  void (*set)(RaceOptions&, double);
+};
+
+const SweepOption kOptions[] = {
+    {"planner_iterations", OptionKind::kWhole, 1, 1e7,
+     [](RaceOptions& o, double v) { o.planner_iterations = static_cast<long>(v); }},
+    {"planner_iterations_after_solution", OptionKind::kWhole, 0, 1e7,
+     [](RaceOptions& o, double v) { o.planner_iterations_after_solution = static_cast<long>(v); }},
+    {"planner_time_s", OptionKind::kNumber, 0, 3600, [](RaceOptions& o, double v) { o.planner_time_s = v; }},
+    {"give_up_s", OptionKind::kNumber, 1e-3, 1e6, [](RaceOptions& o, double v) { o.give_up_s = v; }},
+    {"collision_penalty", OptionKind::kFlag, 0, 1, [](RaceOptions& o, double v) { o.collision_penalty = v != 0; }},
+};
+
+const SweepOption* find_option(const std::string& name) {
+  for (const SweepOption& o : kOptions)
+    if (name == o.name) return &o;
+  return nullptr;
+}
+
+std::string option_list() {
+  std::string s;
+  for (const SweepOption& o : kOptions) s += (s.empty() ? "" : ", ") + std::string(o.name);
+  return s;
+}
+
+/// The files one `worlds` entry names, each as the spec names it and as a path to open.
+void expand_world_entry(const std::string& entry, const fs::path& spec_dir, const std::string& path,
+                        const std::string& field, std::vector<std::string>* names, std::vector<std::string>* files) {
+  const fs::path given(entry);
+  const fs::path resolved = given.is_absolute() ? given : spec_dir / given;
+  auto add = [&](const fs::path& file, const fs::path& shown) {
+    names->push_back(shown.lexically_normal().string());
+    files->push_back(file.lexically_normal().string());
+  };
+  if (entry.find_first_of("*?[") != std::string::npos) {
+    glob_t g{};
+    const int rc = ::glob(resolved.string().c_str(), 0, nullptr, &g);
+    std::vector<std::string> matches(g.gl_pathv, g.gl_pathv + (rc == 0 ? g.gl_pathc : 0));
+    globfree(&g);
+    if (matches.empty()) throw InputError(path, field, "no file matches '" + entry + "'");
+    std::sort(matches.begin(), matches.end());
+    for (const std::string& m : matches) {
+      const fs::path shown = given.is_absolute() ? fs::path(m) : fs::path(m).lexically_relative(spec_dir);
+      add(m, shown);
+    }
+    return;
+  }
+  std::error_code ec;
+  if (fs::is_directory(resolved, ec)) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(resolved, ec))
+      if (e.path().extension() == ".json") found.push_back(e.path().filename().string());
+    if (ec) throw InputError(path, field, "cannot read directory '" + entry + "' (" + ec.message() + ")");
+    if (found.empty()) throw InputError(path, field, "no .json terrains in directory '" + entry + "'");
+    std::sort(found.begin(), found.end());
+    for (const std::string& f : found) add(resolved / f, given / f);
+    return;
+  }
+  if (!fs::is_regular_file(resolved, ec)) throw InputError(path, field, "no such file or directory '" + entry + "'");
+  add(resolved, given);
+}
+
+/// A whole number from the start of `text` to its end (no sign, no spaces).
+bool parse_whole(std::string_view text, std::uint64_t* v) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *v);
+  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
+}
+
+std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& path) {
+  if (!seeds.is_array() || seeds.empty()) throw InputError(path, "seeds", "expected a non-empty list");
+  std::vector<std::uint64_t> out;
+  std::set<std::uint64_t> seen;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    const std::string field = "seeds[" + std::to_string(k) + "]";
+    const json& s = seeds[k];
+    std::uint64_t lo = 0, hi = 0;
+    if (s.is_number_unsigned()) {
+      lo = hi = s.get<std::uint64_t>();
+    } else if (s.is_string()) {
+      const std::string t = s.get<std::string>();
+      const auto dash = t.find('-');
+      if (dash == std::string::npos || !parse_whole(std::string_view(t).substr(0, dash), &lo) ||
+          !parse_whole(std::string_view(t).substr(dash + 1), &hi) || lo > hi)
+        throw InputError(path, field, "expected a range \"A-B\" of whole numbers with A <= B, got " + s.dump());
+    } else {
+      throw InputError(path, field, "expected a whole number or a range \"A-B\", got " + s.dump());
+    }
+    if (hi - lo >= kMaxSweepRuns || out.size() + (hi - lo) >= kMaxSweepRuns)
+      throw InputError(path, field, "more than " + std::to_string(kMaxSweepRuns) + " seeds");
+    for (std::uint64_t v = lo;; ++v) {
+      if (!seen.insert(v).second) throw InputError(path, field, "seed " + std::to_string(v) + " given twice");
+      out.push_back(v);
+      if (v == hi) break;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> parse_racers(const json& list, const std::string& key, const std::string& path,
+                                      const RacerRegistry& registry) {
+  if (!list.is_array() || list.empty()) throw InputError(path, key, "expected a non-empty list of racer names");
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string field = key + "[" + std::to_string(k) + "]";
+    if (!list[k].is_string()) throw InputError(path, field, "expected a racer name, got " + list[k].dump());
+    const std::string name = list[k].get<std::string>();
+    if (!registry.find(name)) throw InputError(path, field, "no racer named '" + name + "' (see vehsim racers)");
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      throw InputError(path, field, "racer '" + name + "' given twice");
+    out.push_back(name);
+  }
+  return out;
+}
+
+double option_value(const SweepOption& o, const json& v, const std::string& path, const std::string& field) {
+  double x = 0;
+  if (o.kind == OptionKind::kFlag) {
+    if (!v.is_boolean()) throw InputError(path, field, "expected true or false, got " + v.dump());
+    return v.get<bool>() ? 1 : 0;
+  }
+  if (o.kind == OptionKind::kWhole ? !(v.is_number_integer() || v.is_number_unsigned()) : !v.is_number())
+    throw InputError(path, field,
+                     std::string(o.kind == OptionKind::kWhole ? "expected a whole number" : "expected a number") +
+                         ", got " + v.dump());
+  x = v.get<double>();
+  if (!std::isfinite(x) || x < o.min || x > o.max) {
+    char range[96];
+    std::snprintf(range, sizeof range, "expected %g to %g, got ", o.min, o.max);
+    throw InputError(path, field, range + v.dump());
+  }
+  return x;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> parse_options(const json& options, const std::string& path) {
+  if (!options.is_object()) throw InputError(path, "options", "expected an object of option: [values]");
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  for (auto it = options.begin(); it != options.end(); ++it) {
+    const std::string field = "options." + it.key();
+    const SweepOption* o = find_option(it.key());
+    if (!o) throw InputError(path, field, "no such option; one of " + option_list());
+    if (!it->is_array() || it->empty()) throw InputError(path, field, "expected a non-empty list of values");
+    std::vector<double> values;
+    for (std::size_t k = 0; k < it->size(); ++k) {
+      const double v = option_value(*o, (*it)[k], path, field + "[" + std::to_string(k) + "]");
+      if (std::find(values.begin(), values.end(), v) != values.end())
+        throw InputError(path, field + "[" + std::to_string(k) + "]", "value given twice");
+      values.push_back(v);
+    }
+    out.emplace_back(it.key(), std::move(values));  // in the order of their names (JSON objects are sorted)
+  }
+  return out;
+}
+
+}  // namespace
+
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, const RacerRegistry& registry) {
+  check_json_document(text, path);
+  const json j = json::parse(text);
+  if (!j.is_object()) throw InputError(path, "(top level)", "expected a JSON object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    static const std::set<std::string> known{"worlds", "racers", "vehicles", "seeds", "options"};
+    if (it.key() == "movingai") throw InputError(path, "movingai", "MovingAI query sets are not supported yet");
+    if (!known.count(it.key())) throw InputError(path, it.key(), "unknown key");
+  }
+  SweepSpec spec;
+  if (!j.contains("worlds") || !j["worlds"].is_array() || j["worlds"].empty())
+    throw InputError(path, "worlds", "expected a non-empty list of files, directories or globs");
+  const fs::path spec_dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  for (std::size_t k = 0; k < j["worlds"].size(); ++k) {
+    const std::string field = "worlds[" + std::to_string(k) + "]";
+    const json& e = j["worlds"][k];
+    if (!e.is_string() || e.get<std::string>().empty())
+      throw InputError(path, field, "expected a path, got " + e.dump());
+    expand_world_entry(e.get<std::string>(), spec_dir, path, field, &spec.worlds, &spec.world_files);
+  }
+  for (std::size_t a = 0; a < spec.world_files.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (spec.world_files[a] == spec.world_files[b])
+        throw InputError(path, "worlds", "world '" + spec.worlds[a] + "' given twice");
+  if (j.contains("racers") == j.contains("vehicles"))
+    throw InputError(path, "racers", "give the racers as either \"racers\" or \"vehicles\"");
+  const std::string racer_key = j.contains("racers") ? "racers" : "vehicles";
+  spec.racers = parse_racers(j[racer_key], racer_key, path, registry);
+  if (!j.contains("seeds")) throw InputError(path, "seeds", "missing");
+  spec.seeds = parse_seeds(j["seeds"], path);
+  if (j.contains("options")) spec.options = parse_options(j["options"], path);
+  // The grid's size, without overflow.
+  double runs = static_cast<double>(spec.worlds.size()) * spec.racers.size() * spec.seeds.size();
+  for (const auto& [name, values] : spec.options) runs *= static_cast<double>(values.size());
+  if (runs > static_cast<double>(kMaxSweepRuns))
+    throw InputError(path, "(top level)", "the grid has more than " + std::to_string(kMaxSweepRuns) + " runs");
+  return spec;
+}
+
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
+  std::size_t combos = 1;
+  for (const auto& [name, values] : spec.options) combos *= values.size();
+  std::vector<SweepRun> runs;
+  runs.reserve(spec.worlds.size() * spec.racers.size() * spec.seeds.size() * combos);
+  for (std::size_t w = 0; w < spec.worlds.size(); ++w)
+    for (const std::string& racer : spec.racers)
+      for (std::uint64_t seed : spec.seeds)
+        for (std::size_t c = 0; c < combos; ++c) {
+          SweepRun r{runs.size(), w, racer, seed, {}};
+          // Mixed radix, the last option fastest.
+          std::size_t rest = c;
+          r.options.resize(spec.options.size());
+          for (std::size_t o = spec.options.size(); o-- > 0;) {
+            const auto& values = spec.options[o].second;
+            r.options[o] = {spec.options[o].first, values[rest % values.size()]};
+            rest /= values.size();
+          }
+          runs.push_back(std::move(r));
+        }
+  return runs;
+}
+
+std::vector<SweepRun> sweep_shard(const std::vector<SweepRun>& runs, int k, int n) {
+  if (n < 1 || k < 1 || k > n) throw std::invalid_argument("sweep_shard: expected 1 <= k <= n");
+  std::vector<SweepRun> out;
+  for (const SweepRun& r : runs)
+    if (r.index % static_cast<std::size_t>(n) == static_cast<std::size_t>(k - 1)) out.push_back(r);
+  return out;
+}
+
+std::vector<std::string> sweep_option_names() {
+  std::vector<std::string> names;
+  for (const SweepOption& o : kOptions) names.push_back(o.name);
+  return names;
+}
+
+bool sweep_option_is_flag(const std::string& name) {
+  const SweepOption* o = find_option(name);
+  return o && o->kind == OptionKind::kFlag;
+}
+
+RaceOptions sweep_race_options(const SweepRun& run, RaceOptions base) {
+  base.seed = run.seed;
+  for (const auto& [name, value] : run.options) find_option(name)->set(base, value);
+  return base;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,100 @@
+// Sweep specs: their grid in its fixed order, shards that split it, and refusals naming the field.
+#include "test_util.hpp"
+#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/sim/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace vehsim {
+namespace {
+
+/// A spec in a scratch directory beside copies of terrain C: maps/a.json, maps/b.json, more/c.json.
+std::string spec_file(const std::string& name, const std::string& body) {
+  const auto dir = test::scratch_dir("sweep_" + name);
+  const std::string terrain = test::read_file(test::world_path("C"));
+  for (const char* sub : {"maps", "more"}) std::filesystem::create_directories(dir / sub);
+  test::write_file(dir / "maps", "a.json", terrain);
+  test::write_file(dir / "maps", "b.json", terrain);
+  test::write_file(dir / "more", "c.json", terrain);
+  return test::write_file(dir, "spec.json", body);
+}
+
+SweepSpec parse(const std::string& path) {
+  return parse_sweep_spec(test::read_file(path), path, RacerRegistry::global());
+}
+
+TEST(Sweep, ExpandsWorldsRacersSeedsAndOptionsInItsDocumentedOrder) {
+  const std::string path =
+      spec_file("order", R"({"worlds": ["maps/*.json", "more"], "racers": ["drone", "car"], "seeds": [7, "1-2"],
+                   "options": {"planner_iterations_after_solution": [500, 1000], "collision_penalty": [true, false]}})");
+  const SweepSpec spec = parse(path);
+  EXPECT_EQ(spec.worlds, (std::vector<std::string>{"maps/a.json", "maps/b.json", "more/c.json"}));
+  const std::vector<SweepRun> runs = expand_sweep(spec);
+  ASSERT_EQ(runs.size(), 3u * 2 * 3 * 2 * 2);
+  // Options sorted by name (collision_penalty, planner_...), the last fastest; then seeds, racers, worlds.
+  EXPECT_EQ(runs[0].options[0], (std::pair<std::string, double>{"collision_penalty", 1}));
+  EXPECT_EQ(runs[1].options[1].second, 1000);
+  EXPECT_EQ(runs[2].options[0].second, 0);
+  EXPECT_EQ(runs[4].seed, 1u);
+  EXPECT_EQ(runs[0].seed, 7u);
+  EXPECT_EQ(runs[12].racer, "car");
+  EXPECT_EQ(runs[24].world, 1u);
+  for (std::size_t k = 0; k < runs.size(); ++k) EXPECT_EQ(runs[k].index, k);
+  const RaceOptions o = sweep_race_options(runs[3]);
+  EXPECT_EQ(o.seed, 7u);
+  EXPECT_FALSE(o.collision_penalty);
+  EXPECT_EQ(o.planner_iterations_after_solution, 1000);
+}
+
+TEST(Sweep, ShardsSplitTheRunsRoundRobinWithoutOverlap) {
+  const SweepSpec spec =
+      parse(spec_file("shards", R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": ["1-10"]})"));
+  const std::vector<SweepRun> runs = expand_sweep(spec);
+  std::set<std::size_t> seen;
+  for (int k = 1; k <= 4; ++k)
+    for (const SweepRun& r : sweep_shard(runs, k, 4)) {
+      EXPECT_EQ(r.index % 4, static_cast<std::size_t>(k - 1));
+      EXPECT_TRUE(seen.insert(r.index).second);
+    }
+  EXPECT_EQ(seen.size(), runs.size());
+  EXPECT_THROW(sweep_shard(runs, 5, 4), std::invalid_argument);
+}
+
+TEST(Sweep, BadSpecsAreRefusedNamingTheField) {
+  struct Case {
+    std::string body, field;
+  };
+  const Case cases[] = {
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": ["3-1"]})", "seeds[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1, "0-1"]})", "seeds[1]"},  // 1 twice
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [-1]})", "seeds[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["plane"], "seeds": [1]})", "racers[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "vehicles": ["car"], "seeds": [1]})", "racers"},
+      {R"({"worlds": ["maps/nothing*.json"], "racers": ["drone"], "seeds": [1]})", "worlds[0]"},
+      {R"({"worlds": ["missing.json"], "racers": ["drone"], "seeds": [1]})", "worlds[0]"},
+      {R"({"worlds": ["maps/a.json", "maps/a.json"], "racers": ["drone"], "seeds": [1]})", "worlds"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"speed": [1]}})", "options.speed"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"planner_iterations": [0]}})",
+       "options.planner_iterations[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"give_up_s": ["x"]}})",
+       "options.give_up_s[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": ["0-99999999"]})", "seeds[0]"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "extra": 1})", "extra"},
+      {R"({"racers": ["drone"], "seeds": [1]})", "worlds"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = spec_file("bad", c.body);
+    try {
+      parse(path);
+      ADD_FAILURE() << "accepted: " << c.body;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << c.body << " -> " << e.what();
+      EXPECT_EQ(e.file(), path);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vehsim
