@@ -36,7 +36,7 @@ struct SweepRun {
 };
 
 /// Most runs one spec may expand to.
-constexpr std::size_t kMaxSweepRuns = 10'000'000;
+constexpr std::size_t kMaxSweepRuns = 1'000'000;
 
 /// Reads and checks a spec (racer names against `registry`).
 /// @throws InputError naming `path` and the field ("seeds[2]", "options.give_up_s[0]").
