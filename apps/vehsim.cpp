@@ -251,13 +251,7 @@ std::vector<RaceResult> race_all(const std::vector<RaceTask>& tasks, const Commo
 std::vector<std::string> terrain_files(const std::vector<std::string>& dirs) {
   std::vector<std::string> all;
   for (const std::string& dir : dirs) {
-    std::vector<std::string> files;
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-      if (e.path().extension() == ".json") files.push_back(e.path().string());
-    if (ec) throw InputError(dir, "--worlds", "cannot read directory (" + ec.message() + ")");
-    if (files.empty()) throw InputError(dir, "--worlds", "no .json terrains in this directory");
-    std::sort(files.begin(), files.end());
+    const std::vector<std::string> files = terrain_files_in(dir, dir, "--worlds");
     all.insert(all.end(), files.begin(), files.end());
   }
   return all;

@@ -267,6 +267,17 @@ static json parse_json_document(const std::string& text, const std::string& path
 
 void check_json_document(const std::string& text, const std::string& path) { parse_json_document(text, path); }
 
+std::vector<std::string> terrain_files_in(const std::string& dir, const std::string& file, const std::string& field) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".json") found.push_back(e.path().string());
+  if (ec) throw InputError(file, field, "cannot read directory '" + dir + "' (" + ec.message() + ")");
+  if (found.empty()) throw InputError(file, field, "no .json terrains in directory '" + dir + "'");
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
 World parse_course_terrain(const std::string& text, const std::string& path) {
   const json doc = parse_json_document(text, path);
   if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");

@@ -65,6 +65,10 @@ constexpr long long kMaxGridCells = 1LL << 24;
 /// unreadable file, a directory, or one over the limit.
 std::string read_input_file(const std::string& path);
 
+/// The course terrains of directory `dir`: its .json files (not its subdirectories'), sorted by
+/// name. @throws InputError(file, field, ...) when `dir` cannot be read or holds none.
+std::vector<std::string> terrain_files_in(const std::string& dir, const std::string& file, const std::string& field);
+
 /// Deepest nesting of arrays and objects a JSON input may have (vehsim's own formats need 4).
 constexpr int kMaxJsonDepth = 64;
 /// Refuses text that is not one JSON document, that nests deeper than kMaxJsonDepth, or that
