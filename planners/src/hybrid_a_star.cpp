@@ -344,12 +344,12 @@ struct HybridAStar::Search {
 
   /// Pushes the successor of node `id` by one primitive, unless it hits a wall or its bin
   /// already holds a node at least as cheap.
-  void expand(int id, const Node& cur, const GroundPoint& cur_ahead, int dir, int si) {
+  void expand(int id, const Node& cur, int dir, int si) {
     const LocalStep* prim = primitive(dir, si);
-    OrientedPose o{cur.pose, cur_ahead};
+    OrientedPose o{cur.pose, cur.ahead};
     bool ok = true;
     for (int m = 0; m < steps_per_primitive && ok; ++m) {
-      o = drive(cur.pose, cur_ahead, prim[m]);
+      o = drive(cur.pose, cur.ahead, prim[m]);
       ok = planner.pose_free(o.pose, o.ahead);
     }
     if (!ok) return;
@@ -402,7 +402,7 @@ struct HybridAStar::Search {
       }
       for (int dir : {1, -1}) {
         if (dir < 0 && !P.allow_reverse) continue;
-        for (int si = 0; si < kSteers; ++si) expand(id, cur, cur.ahead, dir, si);
+        for (int si = 0; si < kSteers; ++si) expand(id, cur, dir, si);
       }
     }
     return PlannerStatus::kNoSolution;  // every bin the car can reach was closed
