@@ -3,7 +3,6 @@
 #include "speed_law.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 
 namespace vehsim {
@@ -29,11 +28,10 @@ struct LineTimer::State {
   std::vector<Overwritten> journal;
   std::size_t journal_first = 0, journal_entry = 0;
   Path2 journal_points;
-  bool journal_valid = false;
-  bool journaling = false;
+  bool journal_valid = false;  // a move is open to undo(): its overwrites are being recorded
 
   void set(double& slot, double value) {
-    if (journaling) journal.push_back({&slot, slot});
+    if (journal_valid) journal.push_back({&slot, slot});
     slot = value;
   }
 
@@ -167,10 +165,7 @@ std::size_t LineTimer::move(std::size_t first, std::span<const GroundPoint> poin
   s.journal_valid = true;
   std::copy(points.begin(), points.end(), at);
   if (s.n() < 3) return 0;
-  s.journaling = true;
-  const std::size_t work = s.retime(first, first + points.size(), false);
-  s.journaling = false;
-  return work;
+  return s.retime(first, first + points.size(), false);
 }
 
 void LineTimer::undo() {
