@@ -188,25 +188,25 @@ class DroneRacer final : public Racer {
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
     const FlightSpace space{w, rollout_walls, p_.radius_m};
-    std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
-    bool collect = true;             // ...gathered until the reshaping starts
-    bool last_clear = false;         // whether the last line flown stayed clear
+    struct Flight {
+      bool better, clear;  // it became the plan's line; its rollout stayed clear and finished
+    };
     // Flies `line` in a rollout; keeps it when it is the fastest clear one yet.
-    auto fly = [&](Path2 line, double accel_fraction) {
+    auto fly = [&](const Path2& line, double accel_fraction) {
       TimedTrajectory traj = time_line(w, line, accel_fraction);
       const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
       const bool clear = r.clear && r.finished;
-      last_clear = clear;
-      if (clear && collect) clear_lines.push_back(line);
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
-      if (!better) return false;
-      plan.racing_line = std::move(line);
-      plan.trajectory = std::move(traj);
-      plan.predicted_time_s = r.time_s;
-      plan.rollout_clear = clear;
-      return true;
+      if (better) {
+        plan.racing_line = line;
+        plan.trajectory = std::move(traj);
+        plan.predicted_time_s = r.time_s;
+        plan.rollout_clear = clear;
+      }
+      return Flight{better, clear};
     };
+    std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
     auto attempt = [&](const LineAttempt& at) {
       const bool tight = at.smooth_margin_m >= 0;
       const WallClearance smooth_walls(w, p_.radius_m + (tight ? at.smooth_margin_m : margin_m * kSmoothShare));
@@ -216,31 +216,30 @@ class DroneRacer final : public Racer {
       lp.clearance_m = smooth_walls.radius_m();
       Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
                                     : resample(plan.path, kUnsmoothedSpacingM);
-      if (line.size() < 2) return false;
-      return fly(extend_through_goal(line, verify_walls, kRunThroughGoalM), at.accel_fraction);
+      if (line.size() < 2) return Flight{false, false};
+      line = extend_through_goal(line, verify_walls, kRunThroughGoalM);
+      const Flight f = fly(line, at.accel_fraction);
+      if (f.clear) clear_lines.push_back(std::move(line));
+      return f;
     };
     double best_stiffness = 0;
     for (const LineAttempt& at : kLines)
-      if (attempt(at) && plan.rollout_clear) best_stiffness = at.stiffness;
+      if (attempt(at).better && plan.rollout_clear) best_stiffness = at.stiffness;
     if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
-    {
-      // Each clear line, reshaped for time under the profile's own limits, at a few clearances
-      // (the reshaped line runs at the friction limit, so the tracking needs room); the rollout
-      // decides. Not only the fastest: a slower line may reshape into a faster one. Over a
-      // heightfield the reshaping times the line on the ground plane; the rollout flies it in 3D.
-      const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
-      const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
-      collect = false;
-      for (const Path2& base : clear_lines)
-        for (const double margin : kReshapeMarginsM) {
-          const WallClearance reshape_walls(w, p_.radius_m + margin);
-          Path2 ml = base;
-          for (const MinimumTimeParams& pass : kReshapePasses)
-            ml = minimum_time_line(ml, reshape_walls, goal, lim, pass);
-          fly(ml, kLines[0].accel_fraction);
-          if (last_clear) break;  // the tightest clearance whose line flies clear
-        }
-    }
+    // Each clear line, reshaped for time under the profile's own limits, at a few clearances (the
+    // reshaped line runs at the friction limit, so the tracking needs room); the rollout decides.
+    // Not only the fastest: a slower line may reshape into a faster one. Over a heightfield the
+    // reshaping times the line on the ground plane; the rollout flies it in 3D.
+    const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
+    const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
+    for (const Path2& base : clear_lines)
+      for (const double margin : kReshapeMarginsM) {
+        const WallClearance reshape_walls(w, p_.radius_m + margin);
+        Path2 line = base;
+        for (const MinimumTimeParams& pass : kReshapePasses)
+          line = minimum_time_line(line, reshape_walls, goal, lim, pass);
+        if (fly(line, kLines[0].accel_fraction).clear) break;  // the tightest clearance whose line flies clear
+      }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
   }
