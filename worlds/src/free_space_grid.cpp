@@ -6,7 +6,6 @@
 #include <limits>
 #include <memory>
 #include <queue>
-#include <tuple>
 #include <utility>
 
 namespace vehsim {
@@ -29,6 +28,10 @@ struct RasterShape {
   int cell_x(double x) const { return static_cast<int>(std::floor((x - x0_m) / res_m)); }
   int cell_z(double z) const { return static_cast<int>(std::floor((z - z0_m) / res_m)); }
 };
+
+/// Goal discs narrower than a cell may hold no cell centre: the cells whose centre is within
+/// max(radius, half a cell's diagonal) count as inside.
+double goal_cells_radius(double goal_radius_m, double cell_m) { return std::max(goal_radius_m, cell_m * M_SQRT1_2); }
 
 /// Writes whether the disc of `clearance` may sit at each cell centre of the block
 /// [ix0, ix1) x [iz0, iz1): inside the map by its radius, then every wall's inflated footprint
@@ -169,8 +172,7 @@ bool disc_reachable(const WallClearance& clearance, const Box2& region, double r
     f |= kSeen;
     return was;
   };
-  const double goal_r = std::max(goal_radius_m, resolution_m * M_SQRT1_2);  // as goal_cells_radius_m()
-  return best_first_reachable(r, free, seen, start_m, goal_m, goal_r);
+  return best_first_reachable(r, free, seen, start_m, goal_m, goal_cells_radius(goal_radius_m, resolution_m));
 }
 
 FreeSpaceGrid::FreeSpaceGrid(const World& world, const WallClearance& clearance, double resolution_m)
@@ -198,7 +200,7 @@ void FreeSpaceGrid::block(const std::function<bool(const GroundPoint&)>& blocked
 }
 
 double FreeSpaceGrid::goal_cells_radius_m(double goal_radius_m) const {
-  return std::max(goal_radius_m, res_m_ * M_SQRT1_2);
+  return goal_cells_radius(goal_radius_m, res_m_);
 }
 
 std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, double goal_radius_m) const {

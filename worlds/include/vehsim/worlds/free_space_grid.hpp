@@ -80,8 +80,8 @@ class FreeSpaceGrid {
 
 /// FreeSpaceGrid(world, clearance, resolution_m, region) with the cells `blocked` (may be empty)
 /// then marked occupied, asked reachable(start_m, goal_m, goal_radius_m): the same answer, but no
-/// raster is built. A best-first search towards the goal tests a cell's centre only when it
-/// reaches the cell, so an open map costs about the cells along the way, not the map's area.
+/// whole raster is built. A best-first search towards the goal rasterises a 64 x 64 tile of cells
+/// only when it enters it, so an open map costs about the tiles along the way, not the map's area.
 bool disc_reachable(const WallClearance& clearance, const Box2& region, double resolution_m,
                     const std::function<bool(const GroundPoint&)>& blocked, const GroundPoint& start_m,
                     const GroundPoint& goal_m, double goal_radius_m);
