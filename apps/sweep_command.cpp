@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -18,7 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
+#include <memory>
 
 #ifndef VEHSIM_VERSION
 #define VEHSIM_VERSION "unknown"
@@ -40,11 +39,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
   if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
     throw InputError("(command line)", "--shard", "expected K/N with 1 <= K <= N, got '" + text + "'");
   return {k, n};
-}
-
-std::string host_name() {
-  char buf[256] = {};
-  return gethostname(buf, sizeof buf - 1) == 0 ? buf : "unknown";
 }
 
 std::string utc_now() {
@@ -74,9 +68,18 @@ json coordinates(const SweepSpec& spec, const SweepRun& r) {
           {"options", options}};
 }
 
+/// What every results line says of where and when it ran, but the start time.
+json provenance() {
+  char host[256] = {};
+  return {{"vehsim_version", VEHSIM_VERSION},
+          {"git_commit", VEHSIM_GIT_COMMIT},
+          {"host", gethostname(host, sizeof host - 1) == 0 ? host : "unknown"}};
+}
+
 /// One results line: the race's summary (as `run --json` prints it), its coordinates, and where and
 /// when it ran. A world the racer refuses is a result too: `refused` holds the reason.
-json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const std::string& started) {
+json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const json& where,
+               const std::string& started) {
   json line;
   try {
     line = json::parse(summary_json(run_race(w, RacerRegistry::global().get(r.racer), sweep_race_options(r))));
@@ -84,21 +87,25 @@ json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const s
     line = {{"world", w.name}, {"finished", false}, {"refused", e.what()}};
   }
   line.update(coordinates(spec, r));
-  line["vehsim_version"] = VEHSIM_VERSION;
-  line["git_commit"] = VEHSIM_GIT_COMMIT;
-  line["host"] = host_name();
+  line.update(where);
   line["started_utc"] = started;
   return line;
 }
 
-/// The lines of an earlier, interrupted attempt at this shard: each whole line naming one of its
-/// runs with the same coordinates; anything else (a line cut off by a kill) is dropped.
-std::map<std::size_t, std::string> resumable_lines(const std::string& partial, const SweepSpec& spec,
-                                                   const std::map<std::size_t, SweepRun>& wanted) {
+/// A results file read back: the whole lines that name a run of this shard with its coordinates
+/// (by run), and how many lines it has in all; a line cut off by a kill, or of another sweep or
+/// shard, is not kept.
+struct ResultLines {
   std::map<std::size_t, std::string> kept;
-  std::ifstream in(partial);
-  std::string text;
-  while (std::getline(in, text)) {
+  std::size_t lines = 0;
+};
+
+ResultLines read_results(const std::string& path, const SweepSpec& spec,
+                         const std::map<std::size_t, SweepRun>& wanted) {
+  ResultLines out;
+  std::ifstream in(path);
+  for (std::string text; std::getline(in, text);) {
+    ++out.lines;
     const json j = json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) continue;
     const auto it = wanted.find(j["run"].get<std::size_t>());
@@ -106,17 +113,9 @@ std::map<std::size_t, std::string> resumable_lines(const std::string& partial, c
     const json c = coordinates(spec, it->second);
     bool same = true;
     for (auto f = c.begin(); f != c.end(); ++f) same = same && j.contains(f.key()) && j[f.key()] == *f;
-    if (same) kept[it->first] = text;
+    if (same) out.kept[it->first] = text;
   }
-  return kept;
-}
-
-/// Whether the results file holds this shard's runs and nothing else.
-bool holds_exactly(const std::string& path, const SweepSpec& spec, const std::map<std::size_t, SweepRun>& wanted) {
-  std::ifstream in(path);
-  std::size_t lines = 0;
-  for (std::string text; std::getline(in, text);) ++lines;
-  return lines == wanted.size() && resumable_lines(path, spec, wanted).size() == wanted.size();
+  return out;
 }
 
 void list_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
@@ -142,7 +141,8 @@ int cmd_sweep(const SweepArgs& a) {
   for (const SweepRun& r : runs) wanted[r.index] = r;
   if (std::filesystem::exists(a.out)) {
     // A finished shard: done if it holds exactly these runs, refused if anything else.
-    if (holds_exactly(a.out, spec, wanted)) {
+    const ResultLines finished = read_results(a.out, spec, wanted);
+    if (finished.lines == wanted.size() && finished.kept.size() == wanted.size()) {
       std::cerr << "vehsim: " << a.out << " already holds all " << wanted.size() << " runs of this shard\n";
       return 0;
     }
@@ -152,7 +152,7 @@ int cmd_sweep(const SweepArgs& a) {
   std::vector<World> worlds;
   for (const std::string& f : spec.world_files) worlds.push_back(load_world(f));
   const std::string partial = a.out + ".partial";
-  std::map<std::size_t, std::string> done = resumable_lines(partial, spec, wanted);
+  std::map<std::size_t, std::string> done = read_results(partial, spec, wanted).kept;
   {
     AtomicFile clean(partial);  // the kept lines only: a cut-off tail would spoil what follows
     for (const auto& [index, text] : done) clean.write(text + "\n");
@@ -162,8 +162,12 @@ int cmd_sweep(const SweepArgs& a) {
   for (const SweepRun& r : runs)
     if (!done.count(r.index)) todo.push_back(r);
   std::cerr << "vehsim: " << runs.size() << " runs in this shard, " << done.size() << " already done\n";
-  std::FILE* log = std::fopen(partial.c_str(), "a");
+  struct Close {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  const std::unique_ptr<std::FILE, Close> log(std::fopen(partial.c_str(), "a"));
   if (!log) throw InputError(partial, "file", "cannot append");
+  const json where = provenance();
   // Batches of `jobs` races; each batch's lines reach the file before the next starts.
   const std::size_t batch = static_cast<std::size_t>(std::max(1, a.jobs));
   for (std::size_t first = 0; first < todo.size(); first += batch) {
@@ -171,15 +175,14 @@ int cmd_sweep(const SweepArgs& a) {
     const std::string started = utc_now();
     const std::vector<std::string> lines = parallel_map<std::string>(count, a.jobs, [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
-      return race_line(spec, r, worlds[r.world], started).dump();
+      return race_line(spec, r, worlds[r.world], where, started).dump();
     });
     for (std::size_t k = 0; k < count; ++k) {
-      std::fputs((lines[k] + "\n").c_str(), log);
+      std::fputs((lines[k] + "\n").c_str(), log.get());
       done[todo[first + k].index] = lines[k];
     }
-    if (std::fflush(log) != 0) throw InputError(partial, "file", "cannot write");
+    if (std::fflush(log.get()) != 0) throw InputError(partial, "file", "cannot write");
   }
-  std::fclose(log);
   AtomicFile out(a.out);  // the shard whole, in run order, or nothing
   for (const auto& [index, text] : done) out.write(text + "\n");
   out.commit();

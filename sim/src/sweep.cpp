@@ -10,7 +10,6 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <set>
 
 namespace vehsim {
@@ -76,13 +75,8 @@ void expand_world_entry(const std::string& entry, const fs::path& spec_dir, cons
   }
   std::error_code ec;
   if (fs::is_directory(resolved, ec)) {
-    std::vector<std::string> found;
-    for (const auto& e : fs::directory_iterator(resolved, ec))
-      if (e.path().extension() == ".json") found.push_back(e.path().filename().string());
-    if (ec) throw InputError(path, field, "cannot read directory '" + entry + "' (" + ec.message() + ")");
-    if (found.empty()) throw InputError(path, field, "no .json terrains in directory '" + entry + "'");
-    std::sort(found.begin(), found.end());
-    for (const std::string& f : found) add(resolved / f, given / f);
+    for (const std::string& f : terrain_files_in(resolved.string(), path, field))
+      add(f, given / fs::path(f).filename());
     return;
   }
   if (!fs::is_regular_file(resolved, ec)) throw InputError(path, field, "no such file or directory '" + entry + "'");
@@ -202,10 +196,10 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, con
       throw InputError(path, field, "expected a path, got " + e.dump());
     expand_world_entry(e.get<std::string>(), spec_dir, path, field, &spec.worlds, &spec.world_files);
   }
+  std::set<std::string> files;
   for (std::size_t a = 0; a < spec.world_files.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (spec.world_files[a] == spec.world_files[b])
-        throw InputError(path, "worlds", "world '" + spec.worlds[a] + "' given twice");
+    if (!files.insert(spec.world_files[a]).second)
+      throw InputError(path, "worlds", "world '" + spec.worlds[a] + "' given twice");
   if (j.contains("racers") == j.contains("vehicles"))
     throw InputError(path, "racers", "give the racers as either \"racers\" or \"vehicles\"");
   const std::string racer_key = j.contains("racers") ? "racers" : "vehicles";
