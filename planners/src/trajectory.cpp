@@ -14,10 +14,8 @@
 namespace vehsim {
 
 namespace {
-constexpr double kTimeGainS = 1e-6;  // a move must save more than this
-}  // namespace
 
-namespace {
+constexpr double kTimeGainS = 1e-6;  // a reshaping move must save more than this
 
 /// resample(); with `from`, also the segment of `path` each new point lies on (k: between points
 /// k - 1 and k).
@@ -328,10 +326,6 @@ std::vector<double> fair_altitude(const Path2& curve, const std::vector<double>&
   }
   return {y.data(), y.data() + n};
 }
-
-}  // namespace vehsim
-
-namespace vehsim {
 
 namespace {
 
