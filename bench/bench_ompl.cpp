@@ -123,6 +123,20 @@ double entry_length(const std::vector<GroundPoint>& pts, const GoalDisc& goal) {
   return path_length_m(truncate_at_goal(pts, goal));
 }
 
+/// A lower bound on the length of a solution OMPL reports as it improves. RRTstar (and
+/// InformedRRTstar) leave out the start and the goal state, BITstar sends them all (goal first):
+/// the start is put back in front, and a path that does not reach the disc is counted to its
+/// boundary, the shortest its last leg can be.
+double intermediate_length(const std::vector<const ob::State*>& goal_first, const GroundPoint& start,
+                           const GoalDisc& goal) {
+  std::vector<GroundPoint> pts{start};
+  for (auto it = goal_first.rbegin(); it != goal_first.rend(); ++it) pts.push_back(point(*it));
+  const Path2 to_goal = truncate_at_goal(pts, goal);
+  const double length_m = path_length_m(to_goal);
+  if (to_goal.size() < pts.size() || goal.contains(pts.back())) return length_m;
+  return length_m + std::max(0.0, (pts.back() - goal.centre_m).norm() - goal.radius_m);
+}
+
 struct Outcome {
   double time_to_5pct_s = INFINITY;
   double length_m[4] = {INFINITY, INFINITY, INFINITY, INFINITY};  // after each of kBudgetsS
@@ -157,9 +171,9 @@ Outcome run_ompl(const Problem& pb, unsigned seed) {
     if (pass == 0)
       pdef->setIntermediateSolutionCallback(
           [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost&) {
-            std::vector<GroundPoint> pts;
-            for (auto it = states.rbegin(); it != states.rend(); ++it) pts.push_back(point(*it));
-            if (!std::isfinite(hit) && entry_length(pts, pb.goal) <= 1.05 * pb.shortest_m) hit = elapsed();
+            if (!std::isfinite(hit) &&
+                intermediate_length(states, pb.world.start_ground(), pb.goal) <= 1.05 * pb.shortest_m)
+              hit = elapsed();
           });
     auto planner = std::make_shared<PlannerT>(si);
     planner->setProblemDefinition(pdef);

@@ -451,21 +451,59 @@ bool pull(GroundPoint& q, const GroundPoint& target, Ok&& ok) {
   return false;
 }
 
-/// One pass of the elastic pull: each vertex toward the midpoint of its neighbours, as far as
-/// stays free, then the end onto the goal boundary nearest the previous vertex.
-void pull_pass(Path2& path, const WallClearance& cc, const GoalDisc& goal) {
-  for (std::size_t k = 1; k + 1 < path.size(); ++k) {
-    const GroundPoint mid = 0.5 * (path[k - 1] + path[k + 1]);
-    if ((mid - path[k]).squaredNorm() < kSettledM * kSettledM) continue;  // on a straight stretch already
-    pull(path[k], mid,
-         [&](const GroundPoint& q) { return cc.segment_free(path[k - 1], q) && cc.segment_free(q, path[k + 1]); });
+/// The elastic pull at one vertex spacing. A vertex's move depends only on itself and its two
+/// neighbours, so a vertex is retried only once one of the three has moved since its last try:
+/// the same path as retrying every vertex on every pass, without the tests that cannot change.
+class ElasticPull {
+ public:
+  ElasticPull(Path2& path, const WallClearance& cc, const GoalDisc& goal)
+      : path_(path), cc_(cc), goal_(goal), moved_at_(path.size(), 0), tried_at_(path.size(), -1) {}
+
+  /// One pass: each vertex toward the midpoint of its neighbours, as far as stays free, then the
+  /// end onto the goal boundary nearest the previous vertex. False when nothing could move.
+  bool pass() {
+    const long before = moves_;
+    for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+      if (!due(k)) continue;
+      const GroundPoint mid = 0.5 * (path_[k - 1] + path_[k + 1]);
+      if ((mid - path_[k]).squaredNorm() < kSettledM * kSettledM) continue;  // on a straight stretch already
+      if (pull(path_[k], mid, [&](const GroundPoint& q) {
+            return cc_.segment_free(path_[k - 1], q) && cc_.segment_free(q, path_[k + 1]);
+          }))
+        moved(k);
+    }
+    pull_end();
+    return moves_ != before;
   }
-  const GroundPoint prev = path[path.size() - 2];
-  const GroundPoint off = prev - goal.centre_m;
-  if (off.norm() > goal.radius_m)
-    pull(path.back(), goal.centre_m + off * (goal.radius_m / off.norm()),
-         [&](const GroundPoint& q) { return goal.contains(q) && cc.segment_free(prev, q); });
-}
+
+ private:
+  /// Whether vertex k or a neighbour moved since k was last tried; marks k as tried now.
+  bool due(std::size_t k) {
+    const long last = std::max({moved_at_[k - 1], moved_at_[k], k + 1 < path_.size() ? moved_at_[k + 1] : 0L});
+    if (last <= tried_at_[k]) return false;
+    tried_at_[k] = moves_;
+    return true;
+  }
+  void moved(std::size_t k) { moved_at_[k] = ++moves_; }
+
+  void pull_end() {
+    const std::size_t k = path_.size() - 1;
+    if (k == 0 || !due(k)) return;
+    const GroundPoint prev = path_[k - 1];
+    const GroundPoint off = prev - goal_.centre_m;
+    if (off.norm() > goal_.radius_m &&
+        pull(path_[k], goal_.centre_m + off * (goal_.radius_m / off.norm()),
+             [&](const GroundPoint& q) { return goal_.contains(q) && cc_.segment_free(prev, q); }))
+      moved(k);
+  }
+
+  Path2& path_;
+  const WallClearance& cc_;
+  const GoalDisc& goal_;
+  std::vector<long> moved_at_;  // the move count when each vertex last moved (0: never)
+  std::vector<long> tried_at_;  // the move count when each vertex was last tried (-1: never)
+  long moves_ = 0;
+};
 
 }  // namespace
 
@@ -476,7 +514,10 @@ Path2 shorten_path(const Path2& input, const WallClearance& cc, const GoalDisc& 
   for (const double spacing_m : kPullSpacingsM) {
     if (path.size() < 2) break;
     path = resample_polyline(path, spacing_m);
-    for (int pass = 0; pass < passes / kSpacings; ++pass) pull_pass(path, cc, goal);
+    ElasticPull elastic(path, cc, goal);
+    int pass = 0;
+    while (pass++ < passes / kSpacings && elastic.pass()) {
+    }
     path = greedy_shortcut(truncate_at_goal(path, goal), cc);
   }
   return path;
