@@ -62,7 +62,7 @@ json coordinates(const SweepSpec& spec, const SweepRun& r) {
       options[name] = value;
   }
   return {{"run", r.index},
-          {"world_file", spec.worlds[r.world]},
+          {"world_file", spec.worlds[r.world].name},
           {"racer", r.racer},
           {"seed", r.seed},
           {"options", options}};
@@ -118,6 +118,32 @@ ResultLines read_results(const std::string& path, const SweepSpec& spec,
   return out;
 }
 
+/// The sweep's worlds with each file loaded once (the queries of a set share their map): a run's
+/// world is its file's with the run's overrides put on a copy.
+class LoadedWorlds {
+ public:
+  /// Loads every file and tries every override: a bad file or query stops the sweep up front.
+  explicit LoadedWorlds(const SweepSpec& spec) : spec_(spec) {
+    for (const SweepWorld& w : spec.worlds) {
+      const std::pair<std::string, double> key{w.file, w.overrides.movingai_cell_size_m};
+      auto it = files_.find(key);
+      if (it == files_.end()) it = files_.emplace(key, load_world_file(w.file, key.second)).first;
+      file_of_.push_back(&it->second);
+      world(file_of_.size() - 1);
+    }
+  }
+  World world(std::size_t k) const {
+    World w = *file_of_[k];
+    apply_world_overrides(w, spec_.worlds[k].file, spec_.worlds[k].overrides);
+    return w;
+  }
+
+ private:
+  const SweepSpec& spec_;
+  std::map<std::pair<std::string, double>, World> files_;
+  std::vector<const World*> file_of_;
+};
+
 void list_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
   for (const SweepRun& r : runs) std::cout << coordinates(spec, r).dump() << "\n";
 }
@@ -148,9 +174,7 @@ int cmd_sweep(const SweepArgs& a) {
     }
     throw InputError(a.out, "--out", "exists and holds other runs than this sweep's shard");
   }
-  // Every world loads before the first race: a bad file stops the sweep up front.
-  std::vector<World> worlds;
-  for (const std::string& f : spec.world_files) worlds.push_back(load_world(f));
+  const LoadedWorlds worlds(spec);
   const std::string partial = a.out + ".partial";
   std::map<std::size_t, std::string> done = read_results(partial, spec, wanted).kept;
   {
@@ -175,7 +199,7 @@ int cmd_sweep(const SweepArgs& a) {
     const std::string started = utc_now();
     const std::vector<std::string> lines = parallel_map<std::string>(count, a.jobs, [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
-      return race_line(spec, r, worlds[r.world], where, started).dump();
+      return race_line(spec, r, worlds.world(r.world), where, started).dump();
     });
     for (std::size_t k = 0; k < count; ++k) {
       std::fputs((lines[k] + "\n").c_str(), log.get());

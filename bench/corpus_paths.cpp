@@ -18,7 +18,6 @@
 #include <fstream>
 #include <iostream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,19 +38,10 @@ struct Query {
 
 /// Scenario lines of `scen` within the length range, N of them drawn with `seed`.
 std::vector<Query> sample_queries(const fs::path& scen, std::size_t n, std::uint64_t seed) {
-  std::ifstream in(scen);
-  std::string line;
-  std::getline(in, line);  // "version 1"
   std::vector<Query> all;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    int bucket, w, h, sx, sy, gx, gy;
-    std::string map;
-    double optimal;
-    if (!(s >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> optimal)) continue;
-    if (optimal < kMinOptimalCells || optimal > kMaxOptimalCells) continue;
-    all.push_back({{(sx + 0.5) * kCellM, (sy + 0.5) * kCellM}, {(gx + 0.5) * kCellM, (gy + 0.5) * kCellM}, optimal});
-  }
+  for (const MovingAiScenario& q : load_movingai_scenarios(scen.string()))
+    if (q.optimal_length_cells >= kMinOptimalCells && q.optimal_length_cells <= kMaxOptimalCells)
+      all.push_back({q.start_m(kCellM), q.goal_m(kCellM), q.optimal_length_cells});
   std::mt19937_64 rng(seed);
   std::shuffle(all.begin(), all.end(), rng);
   if (all.size() > n) all.resize(n);

@@ -18,6 +18,12 @@ std::string spec_file(const std::string& name, const std::string& body) {
   test::write_file(dir / "maps", "a.json", terrain);
   test::write_file(dir / "maps", "b.json", terrain);
   test::write_file(dir / "more", "c.json", terrain);
+  // A 6 x 4 open map and six queries on it in buckets 0, 1, 1, 2, 2, 3 (file lines 2 to 7).
+  test::write_file(dir / "maps", "q.map", "type octile\nheight 4\nwidth 6\nmap\n......\n......\n......\n......\n");
+  std::string scen = "version 1\n";
+  for (int k = 0; k < 6; ++k)
+    scen += std::to_string((k + 1) / 2) + "\tq.map\t6\t4\t" + std::to_string(k % 6) + "\t0\t5\t3\t5.0\n";
+  test::write_file(dir / "maps", "q.map.scen", scen);
   return test::write_file(dir, "spec.json", body);
 }
 
@@ -30,7 +36,9 @@ TEST(Sweep, ExpandsWorldsRacersSeedsAndOptionsInItsDocumentedOrder) {
       spec_file("order", R"({"worlds": ["maps/*.json", "more"], "racers": ["drone", "car"], "seeds": [7, "1-2"],
                    "options": {"planner_iterations_after_solution": [500, 1000], "collision_penalty": [true, false]}})");
   const SweepSpec spec = parse(path);
-  EXPECT_EQ(spec.worlds, (std::vector<std::string>{"maps/a.json", "maps/b.json", "more/c.json"}));
+  std::vector<std::string> names;
+  for (const SweepWorld& w : spec.worlds) names.push_back(w.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"maps/a.json", "maps/b.json", "more/c.json"}));
   const std::vector<SweepRun> runs = expand_sweep(spec);
   ASSERT_EQ(runs.size(), 3u * 2 * 3 * 2 * 2);
   // Options sorted by name (collision_penalty, planner_...), the last fastest; then seeds, racers, worlds.
@@ -46,6 +54,23 @@ TEST(Sweep, ExpandsWorldsRacersSeedsAndOptionsInItsDocumentedOrder) {
   EXPECT_EQ(o.seed, 7u);
   EXPECT_FALSE(o.collision_penalty);
   EXPECT_EQ(o.planner_iterations_after_solution, 1000);
+}
+
+TEST(Sweep, MovingAiQueriesBecomeWorldsAfterTheFilesSpreadEvenlyOverTheirBuckets) {
+  const SweepSpec spec = parse(spec_file("movingai", R"({"worlds": ["more/c.json"], "racers": ["drone"], "seeds": [1],
+      "movingai": [{"map": "maps/q.map", "buckets": "1-2", "count": 2, "cell_size_m": 8, "goal_tolerance_m": 4}]})"));
+  ASSERT_EQ(spec.worlds.size(), 3u);
+  EXPECT_EQ(spec.worlds[0].name, "more/c.json");
+  EXPECT_FALSE(spec.worlds[0].overrides.start_m);
+  // Buckets 1-2 are file lines 3 to 6; two of the four, evenly: the first and the third.
+  EXPECT_EQ(spec.worlds[1].name, "maps/q.map#3");
+  EXPECT_EQ(spec.worlds[2].name, "maps/q.map#5");
+  const WorldOverrides& o = spec.worlds[2].overrides;
+  EXPECT_EQ(*o.start_m, GroundPoint(3 * 8 + 4, 4));  // x = 3 (the file's fourth query), y = 0, cell centre
+  EXPECT_EQ(*o.goal_m, GroundPoint(5 * 8 + 4, 3 * 8 + 4));
+  EXPECT_EQ(*o.goal_tolerance_m, 4);
+  EXPECT_EQ(o.movingai_cell_size_m, 8);
+  EXPECT_EQ(expand_sweep(spec).size(), 3u);
 }
 
 TEST(Sweep, ShardsSplitTheRunsRoundRobinWithoutOverlap) {
@@ -83,6 +108,23 @@ TEST(Sweep, BadSpecsAreRefusedNamingTheField) {
       {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": ["0-99999999"]})", "seeds[0]"},
       {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "extra": 1})", "extra"},
       {R"({"racers": ["drone"], "seeds": [1]})", "worlds"},
+      {R"({"movingai": [{"map": "maps/q.map"}], "racers": ["drone"], "seeds": [1]})", "movingai[0].cell_size_m"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": 8, "count": 7}], "racers": ["drone"], "seeds": [1]})",
+       "movingai[0].count"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": 8, "buckets": "2-1"}], "racers": ["drone"],
+           "seeds": [1]})",
+       "movingai[0].buckets"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": 8, "buckets": 9}], "racers": ["drone"], "seeds": [1]})",
+       "movingai[0].buckets"},
+      {R"({"movingai": [{"map": "maps/none.map", "cell_size_m": 8}], "racers": ["drone"], "seeds": [1]})",
+       "movingai[0].map"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": -8}], "racers": ["drone"], "seeds": [1]})",
+       "movingai[0].cell_size_m"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": 8, "size": 1}], "racers": ["drone"], "seeds": [1]})",
+       "movingai[0].size"},
+      {R"({"movingai": [{"map": "maps/q.map", "cell_size_m": 8}, {"map": "maps/q.map", "cell_size_m": 8}],
+           "racers": ["drone"], "seeds": [1]})",
+       "movingai"},
   };
   for (const Case& c : cases) {
     const std::string path = spec_file("bad", c.body);

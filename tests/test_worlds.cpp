@@ -205,6 +205,33 @@ TEST(MovingAi, ColumnsAreXRowsAreZ) {
   EXPECT_TRUE(found);
 }
 
+TEST(MovingAi, ScenarioFilesAreReadStrictlyNamingTheLine) {
+  const auto qs = parse_movingai_scenarios("version 1\n3\tm.map\t10\t8\t1\t2\t9\t7\t12.5\n\n", "s.scen");
+  ASSERT_EQ(qs.size(), 1u);
+  EXPECT_EQ(qs[0].line, 2u);
+  EXPECT_EQ(qs[0].bucket, 3);
+  EXPECT_EQ(qs[0].map, "m.map");
+  EXPECT_EQ(qs[0].start_m(2.0), GroundPoint(3, 5));
+  EXPECT_EQ(qs[0].goal_m(2.0), GroundPoint(19, 15));
+  EXPECT_EQ(qs[0].optimal_length_cells, 12.5);
+  const std::pair<std::string, std::string> bad[] = {
+      {"version 2\n", "line 1"},
+      {"version 1\n0 m.map 10 8 1 2 9 7\n", "line 2"},      // eight columns
+      {"version 1\n0 m.map 10 8 1 2 9 7 5 6\n", "line 2"},  // ten
+      {"version 1\n0 m.map 10 8 1 2 9 7 5\n0 m.map 10 8 -1 2 9 7 5\n", "line 3"},
+      {"version 1\n0 m.map 10 8 10 2 9 7 5\n", "line 2"},  // start off the map
+      {"version 1\n0 m.map 10 8 1 2 9 7 nan\n", "line 2"},
+  };
+  for (const auto& [text, field] : bad) {
+    try {
+      parse_movingai_scenarios(text, "s.scen");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << text << " -> " << e.what();
+    }
+  }
+}
+
 TEST(MovingAi, BadMaps) {
   const auto dir = test::scratch_dir("movingai_bad");
   auto err = [&](const std::string& text) {

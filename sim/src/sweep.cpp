@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 namespace vehsim {
@@ -53,12 +54,11 @@ std::string option_list() {
 
 /// The files one `worlds` entry names, each as the spec names it and as a path to open.
 void expand_world_entry(const std::string& entry, const fs::path& spec_dir, const std::string& path,
-                        const std::string& field, std::vector<std::string>* names, std::vector<std::string>* files) {
+                        const std::string& field, std::vector<SweepWorld>* worlds) {
   const fs::path given(entry);
   const fs::path resolved = given.is_absolute() ? given : spec_dir / given;
   auto add = [&](const fs::path& file, const fs::path& shown) {
-    names->push_back(shown.lexically_normal().string());
-    files->push_back(file.lexically_normal().string());
+    worlds->push_back({shown.lexically_normal().string(), file.lexically_normal().string(), {}});
   };
   if (entry.find_first_of("*?[") != std::string::npos) {
     glob_t g{};
@@ -89,6 +89,21 @@ bool parse_whole(std::string_view text, std::uint64_t* v) {
   return !text.empty() && ec == std::errc() && end == text.data() + text.size();
 }
 
+/// A whole number, or an inclusive range "A-B" with A <= B, into [lo, hi].
+void parse_range(const json& v, const std::string& path, const std::string& field, std::uint64_t* lo,
+                 std::uint64_t* hi) {
+  if (v.is_number_unsigned()) {
+    *lo = *hi = v.get<std::uint64_t>();
+    return;
+  }
+  if (!v.is_string()) throw InputError(path, field, "expected a whole number or a range \"A-B\", got " + v.dump());
+  const std::string t = v.get<std::string>();
+  const auto dash = t.find('-');
+  if (dash == std::string::npos || !parse_whole(std::string_view(t).substr(0, dash), lo) ||
+      !parse_whole(std::string_view(t).substr(dash + 1), hi) || *lo > *hi)
+    throw InputError(path, field, "expected a range \"A-B\" of whole numbers with A <= B, got " + v.dump());
+}
+
 std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& path) {
   if (!seeds.is_array() || seeds.empty()) throw InputError(path, "seeds", "expected a non-empty list");
   std::vector<std::uint64_t> out;
@@ -97,17 +112,7 @@ std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& pat
     const std::string field = "seeds[" + std::to_string(k) + "]";
     const json& s = seeds[k];
     std::uint64_t lo = 0, hi = 0;
-    if (s.is_number_unsigned()) {
-      lo = hi = s.get<std::uint64_t>();
-    } else if (s.is_string()) {
-      const std::string t = s.get<std::string>();
-      const auto dash = t.find('-');
-      if (dash == std::string::npos || !parse_whole(std::string_view(t).substr(0, dash), &lo) ||
-          !parse_whole(std::string_view(t).substr(dash + 1), &hi) || lo > hi)
-        throw InputError(path, field, "expected a range \"A-B\" of whole numbers with A <= B, got " + s.dump());
-    } else {
-      throw InputError(path, field, "expected a whole number or a range \"A-B\", got " + s.dump());
-    }
+    parse_range(s, path, field, &lo, &hi);
     if (hi - lo >= kMaxSweepRuns || out.size() + (hi - lo) >= kMaxSweepRuns)
       throw InputError(path, field, "more than " + std::to_string(kMaxSweepRuns) + " seeds");
     for (std::uint64_t v = lo;; ++v) {
@@ -117,6 +122,95 @@ std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& pat
     }
   }
   return out;
+}
+
+fs::path resolve(const std::string& entry, const fs::path& spec_dir) {
+  const fs::path given(entry);
+  return (given.is_absolute() ? given : spec_dir / given).lexically_normal();
+}
+
+/// A path field of a query set; `fallback` when left out (empty: required).
+std::string path_field(const json& set, const char* key, const std::string& fallback, const std::string& path,
+                       const std::string& field) {
+  if (!set.contains(key)) {
+    if (fallback.empty()) throw InputError(path, field + "." + key, "missing");
+    return fallback;
+  }
+  if (!set[key].is_string() || set[key].get<std::string>().empty())
+    throw InputError(path, field + "." + key, "expected a path, got " + set[key].dump());
+  return set[key].get<std::string>();
+}
+
+/// A positive number of metres; `fallback` when left out (NAN: required).
+double metres_field(const json& set, const char* key, double fallback, const std::string& path,
+                    const std::string& field) {
+  if (!set.contains(key)) {
+    if (std::isnan(fallback)) throw InputError(path, field + "." + key, "missing (MovingAI maps carry no scale)");
+    return fallback;
+  }
+  constexpr double kMaxMetres = 1e4;
+  const json& v = set[key];
+  if (!v.is_number() || !(v.get<double>() > 0) || v.get<double>() > kMaxMetres)
+    throw InputError(path, field + "." + key, "expected metres, more than 0 and at most 10000, got " + v.dump());
+  return v.get<double>();
+}
+
+/// The scenario lines a query set takes: those in its buckets, `count` of them spread evenly.
+std::vector<MovingAiScenario> pick_queries(const json& set, const std::string& scen_file, const std::string& map_file,
+                                           const std::string& path, const std::string& field) {
+  std::uint64_t lo = 0, hi = std::numeric_limits<std::uint64_t>::max();
+  if (set.contains("buckets")) parse_range(set["buckets"], path, field + ".buckets", &lo, &hi);
+  std::vector<MovingAiScenario> in_range;
+  const std::string map_name = fs::path(map_file).filename().string();
+  for (MovingAiScenario& q : load_movingai_scenarios(scen_file)) {
+    if (q.map != map_name)
+      throw InputError(scen_file, "line " + std::to_string(q.line),
+                       "names map '" + q.map + "', not '" + map_name + "' (" + field + ".map)");
+    if (static_cast<std::uint64_t>(q.bucket) >= lo && static_cast<std::uint64_t>(q.bucket) <= hi)
+      in_range.push_back(std::move(q));
+  }
+  std::size_t count = in_range.size();
+  if (set.contains("count")) {
+    const json& c = set["count"];
+    if (!c.is_number_unsigned() || c.get<std::uint64_t>() < 1)
+      throw InputError(path, field + ".count", "expected a whole number of at least 1, got " + c.dump());
+    if (c.get<std::uint64_t>() > in_range.size())
+      throw InputError(path, field + ".count",
+                       "asks for " + c.dump() + " queries, the buckets hold " + std::to_string(in_range.size()));
+    count = c.get<std::size_t>();
+  }
+  if (in_range.empty()) throw InputError(path, field + ".buckets", "no scenario line in these buckets");
+  std::vector<MovingAiScenario> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(in_range[i * in_range.size() / count]);
+  return out;
+}
+
+/// The queries of the `movingai` sets, each a world on its map.
+void parse_movingai(const json& sets, const fs::path& spec_dir, const std::string& path,
+                    std::vector<SweepWorld>* worlds) {
+  if (!sets.is_array() || sets.empty()) throw InputError(path, "movingai", "expected a non-empty list of query sets");
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::string field = "movingai[" + std::to_string(k) + "]";
+    const json& set = sets[k];
+    if (!set.is_object()) throw InputError(path, field, "expected an object, got " + set.dump());
+    static const std::set<std::string> known{"map", "scen", "buckets", "count", "cell_size_m", "goal_tolerance_m"};
+    for (auto it = set.begin(); it != set.end(); ++it)
+      if (!known.count(it.key())) throw InputError(path, field + "." + it.key(), "unknown key");
+    const std::string map = path_field(set, "map", "", path, field);
+    const std::string scen = path_field(set, "scen", map + ".scen", path, field);
+    const std::string map_file = resolve(map, spec_dir).string(), scen_file = resolve(scen, spec_dir).string();
+    std::error_code ec;
+    for (const auto& [key, file] : {std::pair{"map", map_file}, std::pair{"scen", scen_file}})
+      if (!fs::is_regular_file(file, ec)) throw InputError(path, field + "." + key, "no such file '" + file + "'");
+    WorldOverrides o;
+    o.movingai_cell_size_m = metres_field(set, "cell_size_m", NAN, path, field);
+    o.goal_tolerance_m = metres_field(set, "goal_tolerance_m", rules::kGoalToleranceM, path, field);
+    for (const MovingAiScenario& q : pick_queries(set, scen_file, map_file, path, field)) {
+      o.start_m = q.start_m(o.movingai_cell_size_m);
+      o.goal_m = q.goal_m(o.movingai_cell_size_m);
+      worlds->push_back({fs::path(map).lexically_normal().string() + "#" + std::to_string(q.line), map_file, o});
+    }
+  }
 }
 
 std::vector<std::string> parse_racers(const json& list, const std::string& key, const std::string& path,
@@ -181,25 +275,29 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, con
   const json j = json::parse(text);
   if (!j.is_object()) throw InputError(path, "(top level)", "expected a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {
-    static const std::set<std::string> known{"worlds", "racers", "vehicles", "seeds", "options"};
-    if (it.key() == "movingai") throw InputError(path, "movingai", "MovingAI query sets are not supported yet");
+    static const std::set<std::string> known{"worlds", "movingai", "racers", "vehicles", "seeds", "options"};
     if (!known.count(it.key())) throw InputError(path, it.key(), "unknown key");
   }
   SweepSpec spec;
-  if (!j.contains("worlds") || !j["worlds"].is_array() || j["worlds"].empty())
-    throw InputError(path, "worlds", "expected a non-empty list of files, directories or globs");
   const fs::path spec_dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
-  for (std::size_t k = 0; k < j["worlds"].size(); ++k) {
-    const std::string field = "worlds[" + std::to_string(k) + "]";
-    const json& e = j["worlds"][k];
-    if (!e.is_string() || e.get<std::string>().empty())
-      throw InputError(path, field, "expected a path, got " + e.dump());
-    expand_world_entry(e.get<std::string>(), spec_dir, path, field, &spec.worlds, &spec.world_files);
+  if (!j.contains("worlds") && !j.contains("movingai"))
+    throw InputError(path, "worlds", "missing (give worlds, movingai query sets or both)");
+  if (j.contains("worlds")) {
+    if (!j["worlds"].is_array() || j["worlds"].empty())
+      throw InputError(path, "worlds", "expected a non-empty list of files, directories or globs");
+    for (std::size_t k = 0; k < j["worlds"].size(); ++k) {
+      const std::string field = "worlds[" + std::to_string(k) + "]";
+      const json& e = j["worlds"][k];
+      if (!e.is_string() || e.get<std::string>().empty())
+        throw InputError(path, field, "expected a path, got " + e.dump());
+      expand_world_entry(e.get<std::string>(), spec_dir, path, field, &spec.worlds);
+    }
   }
-  std::set<std::string> files;
-  for (std::size_t a = 0; a < spec.world_files.size(); ++a)
-    if (!files.insert(spec.world_files[a]).second)
-      throw InputError(path, "worlds", "world '" + spec.worlds[a] + "' given twice");
+  if (j.contains("movingai")) parse_movingai(j["movingai"], spec_dir, path, &spec.worlds);
+  std::set<std::pair<std::string, std::string>> seen;  // a file, and a query's name on it
+  for (const SweepWorld& w : spec.worlds)
+    if (!seen.insert({w.file, w.overrides.start_m ? w.name : ""}).second)
+      throw InputError(path, w.overrides.start_m ? "movingai" : "worlds", "world '" + w.name + "' given twice");
   if (j.contains("racers") == j.contains("vehicles"))
     throw InputError(path, "racers", "give the racers as either \"racers\" or \"vehicles\"");
   const std::string racer_key = j.contains("racers") ? "racers" : "vehicles";

@@ -438,8 +438,18 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
 }
 
 World load_world(const std::string& path, const WorldOverrides& o) {
+  World w = load_world_file(path, o.movingai_cell_size_m);
+  apply_world_overrides(w, path, o);
+  return w;
+}
+
+World load_world_file(const std::string& path, double movingai_cell_size_m) {
+  return std::filesystem::path(path).extension() == ".map" ? load_movingai_map(path, movingai_cell_size_m)
+                                                           : load_course_terrain(path);
+}
+
+void apply_world_overrides(World& w, const std::string& path, const WorldOverrides& o) {
   const std::string ext = std::filesystem::path(path).extension().string();
-  World w = ext == ".map" ? load_movingai_map(path, o.movingai_cell_size_m) : load_course_terrain(path);
   if (o.start_m) {
     w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
     w.start_field = "--start";
@@ -461,7 +471,6 @@ World load_world(const std::string& path, const WorldOverrides& o) {
     w.start_m.y() = ground_height_m(w, w.start_ground());
     w.goal_m.y() = ground_height_m(w, w.goal_ground());
   }
-  return w;
 }
 
 }  // namespace vehsim

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vehsim/sim/racer.hpp"
+#include "vehsim/worlds/world.hpp"
 
 #include <cstdint>
 #include <string>
@@ -11,16 +12,29 @@
 
 namespace vehsim {
 
+/// One world of a sweep: a terrain or map file, or a query of a MovingAI scenario file on a map.
+struct SweepWorld {
+  std::string name;          ///< as the spec names the file; a query adds "#" and its scenario line
+  std::string file;          ///< the path to open
+  WorldOverrides overrides;  ///< a query's start, goal, goal tolerance and cell size
+};
+
 /// A sweep spec, read from JSON:
 ///   {"worlds": ["worlds/dd2438/*.json", "my_maps/"], "racers": ["drone", "car"],
-///    "seeds": [1, "3-5"], "options": {"planner_iterations_after_solution": [1000, 3000]}}
+///    "seeds": [1, "3-5"], "options": {"planner_iterations_after_solution": [1000, 3000]},
+///    "movingai": [{"map": "maps/room.map", "scen": "maps/room.map.scen", "buckets": "3-27",
+///                  "count": 20, "cell_size_m": 8, "goal_tolerance_m": 4}]}
 /// `worlds`: files, directories (their .json terrains, sorted) and globs (matches sorted), relative
-/// to the spec's directory unless absolute. `racers` (or `vehicles`): registered racer names.
-/// `seeds`: whole numbers and inclusive ranges "A-B". `options` (may be left out): a RaceOptions
-/// field by name and the list of its values; see sweep_option_names().
+/// to the spec's directory unless absolute. `movingai`: query sets, each the lines of a scenario
+/// file (default: the map's name + ".scen") whose bucket is in `buckets` (a whole number or "A-B";
+/// default all), `count` of them (default all) spread evenly over those lines in file order, on
+/// the map at `cell_size_m` metres per cell (required: the format has no scale), each a world
+/// named "<map>#<line>" after the `worlds`. At least one of `worlds` and `movingai`.
+/// `racers` (or `vehicles`): registered racer names. `seeds`: whole numbers and inclusive ranges
+/// "A-B". `options` (may be left out): a RaceOptions field by name and the list of its values; see
+/// sweep_option_names().
 struct SweepSpec {
-  std::vector<std::string> worlds;       ///< world files, expanded, as the spec names them
-  std::vector<std::string> world_files;  ///< the same, as paths to open
+  std::vector<SweepWorld> worlds;  ///< expanded, in the spec's order
   std::vector<std::string> racers;
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::vector<double>>> options;  ///< sorted by name

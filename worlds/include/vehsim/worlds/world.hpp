@@ -111,12 +111,41 @@ struct WorldOverrides {
 
 /// Loads a course terrain (.json) or a MovingAI map (.map). Throws InputError on bad input.
 World load_world(const std::string& path, const WorldOverrides& overrides = {});
+/// The world a file holds as it stands: a MovingAI map still without start and goal.
+World load_world_file(const std::string& path, double movingai_cell_size_m);
+/// Puts the overrides on a world loaded from `path` (load_world's second half).
+/// @throws InputError for a point off the map, a bad tolerance, a map left without start or goal.
+void apply_world_overrides(World& world, const std::string& path, const WorldOverrides& overrides);
 World load_course_terrain(const std::string& path);
 World load_movingai_map(const std::string& path, double cell_size_m);
 /// Parses course-terrain JSON text; `path` only labels errors.
 World parse_course_terrain(const std::string& text, const std::string& path);
 /// Parses MovingAI map text (octile format, `cell_size_m` metres per cell); `path` labels errors.
 World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m);
+
+/// One query of a MovingAI scenario file (".scen", version 1): a start and a goal cell on a map
+/// (x the column, y the row from the top, as in the map file) and the octile length of the
+/// shortest 8-connected path between them, in cells.
+struct MovingAiScenario {
+  std::size_t line = 0;  ///< 1-based line of the file
+  int bucket = 0;
+  std::string map;  ///< the map file as the line names it
+  int map_width = 0, map_height = 0;
+  int start_x = 0, start_y = 0, goal_x = 0, goal_y = 0;
+  double optimal_length_cells = 0;
+
+  /// The centre of a cell on the map loaded with `cell_size_m` metres per cell.
+  static GroundPoint cell_centre_m(int x, int y, double cell_size_m) {
+    return {(x + 0.5) * cell_size_m, (y + 0.5) * cell_size_m};
+  }
+  GroundPoint start_m(double cell_size_m) const { return cell_centre_m(start_x, start_y, cell_size_m); }
+  GroundPoint goal_m(double cell_size_m) const { return cell_centre_m(goal_x, goal_y, cell_size_m); }
+};
+
+/// Parses a scenario file's text; `path` labels errors.
+/// @throws InputError naming the line ("line 7") for anything but "version 1" and nine columns.
+std::vector<MovingAiScenario> parse_movingai_scenarios(const std::string& text, const std::string& path);
+std::vector<MovingAiScenario> load_movingai_scenarios(const std::string& path);
 
 /// Ground height under p (clamped to the map), on the heightfield's triangles.
 double ground_height_m(const World& world, const GroundPoint& p);
