@@ -81,10 +81,12 @@ json provenance() {
 json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const json& where,
                const std::string& started) {
   json line;
+  const Racer& racer = RacerRegistry::global().get(r.racer);
   try {
-    line = json::parse(summary_json(run_race(w, RacerRegistry::global().get(r.racer), sweep_race_options(r))));
+    line = json::parse(summary_json(run_race(w, racer, sweep_race_options(r))));
   } catch (const InputError& e) {
-    line = {{"world", w.name}, {"finished", false}, {"refused", e.what()}};
+    line = {
+        {"world", w.name}, {"vehicle", to_string(racer.vehicle().kind())}, {"finished", false}, {"refused", e.what()}};
   }
   line.update(coordinates(spec, r));
   line.update(where);

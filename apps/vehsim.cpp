@@ -1,6 +1,7 @@
 // vehsim: headless vehicle races on course terrains and grid maps.
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
+#include "db_command.hpp"
 #include "sweep_command.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
@@ -448,7 +449,10 @@ struct Cli {
   std::vector<std::string> racers_plugins;
   SweepArgs sweep;
   std::vector<std::string> sweep_plugins;
+  DbMergeArgs db_merge;
+  DbReportArgs db_report;
   CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
+  CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr;
 };
 
 void add_run_command(CLI::App& app, Cli& o) {
@@ -531,6 +535,8 @@ int dispatch(Cli& o) {
     return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_vehicle, o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins);
+  if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
+  if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {
     load_plugins(o.sweep_plugins);
     return cmd_sweep(o.sweep);
@@ -539,6 +545,21 @@ int dispatch(Cli& o) {
 }
 
 }  // namespace
+
+void add_db_command(CLI::App& app, Cli& o) {
+  CLI::App* db = app.add_subcommand("db", "The lap-time database (SQLite) of sweep results");
+  db->require_subcommand(1);
+  CLI::App* m = o.db_merge_cmd = db->add_subcommand("merge", "Merge sweep results into the database");
+  m->add_option("results", o.db_merge.results, "Results files of vehsim sweep (.jsonl)")->required();
+  m->add_option("--db", o.db_merge.db, "The database (created when missing)")->required();
+  m->add_option("--ompl-logs", o.db_merge.ompl_logs,
+                "Also write OMPL benchmark logs here (for ompl_benchmark_statistics and Planner Arena)");
+  CLI::App* r = o.db_report_cmd = db->add_subcommand("report", "Plots and a summary table of the database");
+  r->add_option("db", o.db_report.db, "The database")->required();
+  r->add_option("--png-dir", o.db_report.png_dir, "Write the plots and report.md here")->required();
+  r->add_option("--commit", o.db_report.commit, "The commit to report (default: the last merged)");
+  r->add_option("--baseline", o.db_report.baseline, "A commit to compare with (the regression view)");
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"vehsim: headless, deterministic drone and car races on Bullet physics"};
@@ -550,6 +571,7 @@ int main(int argc, char** argv) {
   add_render_command(app, o);
   add_racers_command(app, o);
   add_sweep_command(app, o);
+  add_db_command(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

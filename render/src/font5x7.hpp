@@ -58,6 +58,7 @@ inline const char* glyph(char c) {
     case '=': return "          #####     #####          ";
     case '+': return "       #    #  #####  #    #       ";
     case '*': return "       #  # # #  ###  # # #  #     ";
+    case '#': return " # #  # # ##### # # ##### # #  # # ";
     case '_': return "                              #####";
     default: return nullptr;
   }

@@ -1,0 +1,179 @@
+// `vehsim db report`: the lap-time database as plots (PNG) and a Markdown summary.
+#include "db_command.hpp"
+#include "lap_db.hpp"
+
+#include "vehsim/core/error.hpp"
+#include "vehsim/core/output_file.hpp"
+#include "vehsim/render/chart.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace vehsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The races of one world group (a file, or a MovingAI query set: its map) and one racer with
+/// one option set, at one commit.
+struct Group {
+  std::string world;  ///< the file; a query set's map
+  std::string racer;  ///< the racer, with its options when it has any
+  std::size_t worlds = 0, runs = 0, finished = 0, refused = 0;
+  long long collisions = 0;
+  std::vector<double> lap_s, planning_ms;
+};
+
+using GroupKey = std::pair<std::string, std::string>;
+
+std::string world_group(const std::string& world) { return world.substr(0, world.find('#')); }
+
+/// The racer and its option values, "drone planner_iterations=3000 give_up_s=60".
+std::string racer_label(const StoredRun& r) {
+  std::string label = r.racer;
+  const nlohmann::json options = nlohmann::json::parse(r.options, nullptr, false);
+  if (options.is_object())
+    for (auto it = options.begin(); it != options.end(); ++it) label += " " + it.key() + "=" + it->dump();
+  return label;
+}
+
+std::map<GroupKey, Group> groups_at(const std::vector<StoredRun>& runs, const std::string& commit) {
+  std::map<GroupKey, Group> out;
+  std::map<GroupKey, std::set<std::string>> worlds;
+  for (const StoredRun& r : runs) {
+    if (r.git_commit != commit) continue;
+    const GroupKey key{world_group(r.world), racer_label(r)};
+    Group& g = out[key];
+    g.world = key.first;
+    g.racer = key.second;
+    worlds[key].insert(r.world);
+    ++g.runs;
+    g.refused += r.refused;
+    g.collisions += r.collisions;
+    if (r.finished) {
+      ++g.finished;
+      g.lap_s.push_back(r.race_time_s);
+    }
+    if (!r.refused) g.planning_ms.push_back(r.planning_time_s * 1e3);
+  }
+  for (auto& [key, g] : out) g.worlds = worlds[key].size();
+  return out;
+}
+
+/// The commit asked for, or the last one merged; @throws InputError for one with no runs.
+std::string pick_commit(const std::vector<StoredRun>& runs, const std::string& wanted, const std::string& db,
+                        const char* field) {
+  std::set<std::string> commits;
+  for (const StoredRun& r : runs) commits.insert(r.git_commit);
+  if (wanted.empty())
+    return std::max_element(runs.begin(), runs.end(), [](auto& a, auto& b) { return a.id < b.id; })->git_commit;
+  if (commits.count(wanted)) return wanted;
+  std::string known;
+  for (const std::string& c : commits) known += (known.empty() ? "" : ", ") + c;
+  throw InputError(db, field, "no runs at commit '" + wanted + "'; the database has " + known);
+}
+
+std::string label(const Group& g) { return fs::path(g.world).stem().string(); }
+
+/// One chart row per group, the series by racer label.
+Chart chart_of(const std::map<GroupKey, Group>& groups, const std::string& title, const std::string& axis,
+               std::vector<double> (*values)(const Group&)) {
+  Chart c;
+  c.title = title;
+  c.axis = axis;
+  std::map<std::string, int> series;
+  for (const auto& [key, g] : groups)
+    if (!series.count(g.racer)) series.emplace(g.racer, static_cast<int>(series.size()));
+  c.series.resize(series.size());
+  for (const auto& [name, k] : series) c.series[static_cast<std::size_t>(k)] = name;
+  for (const auto& [key, g] : groups) {
+    if (c.rows.size() == kMaxChartRows) break;
+    c.rows.push_back({label(g), series[g.racer], values(g)});
+  }
+  return c;
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string markdown(const std::map<GroupKey, Group>& groups, const std::map<GroupKey, Group>* base,
+                     const std::string& commit, const std::string& baseline, const std::string& db) {
+  std::ostringstream md;
+  md << "# Lap times at commit " << commit << "\n\nFrom `" << db << "`";
+  if (base) md << ", compared with commit " << baseline;
+  md << ". Lap times over the finished races; a MovingAI query set is one row (its map).\n\n"
+     << "| world | racer | worlds | runs | finished | refused | collisions | lap time median s | lap time quartiles s "
+        "| planning median ms |"
+     << (base ? " baseline median s | change |\n" : "\n") << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+     << (base ? "---:|---:|\n" : "\n");
+  for (const auto& [key, g] : groups) {
+    const Quartiles q = quartiles(g.lap_s), p = quartiles(g.planning_ms);
+    md << "| " << g.world << " | " << g.racer << " | " << g.worlds << " | " << g.runs << " | " << g.finished << " | "
+       << g.refused << " | " << g.collisions << " | " << fixed(q.median, 2) << " | " << fixed(q.q1, 2) << "–"
+       << fixed(q.q3, 2) << " | " << fixed(p.median, 1) << " |";
+    if (base) {
+      const auto it = base->find(key);
+      const double b = it == base->end() ? NAN : quartiles(it->second.lap_s).median;
+      md << " " << fixed(b, 2) << " | " << (std::isfinite(b) ? fixed(100 * (q.median / b - 1), 1) + "%" : "–") << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
+int cmd_db_report(const DbReportArgs& a) {
+  const std::vector<StoredRun> runs = read_lap_db(a.db);
+  if (runs.empty()) throw InputError(a.db, "runs", "the database holds no runs");
+  const std::string commit = pick_commit(runs, a.commit, a.db, "--commit");
+  const std::map<GroupKey, Group> groups = groups_at(runs, commit);
+  std::map<GroupKey, Group> base;
+  if (!a.baseline.empty()) base = groups_at(runs, pick_commit(runs, a.baseline, a.db, "--baseline"));
+  // Everything is drawn before anything is written.
+  std::vector<std::pair<std::string, Image>> pngs;
+  pngs.emplace_back("laptimes.png", render_box_chart(chart_of(groups, "LAP TIMES AT " + commit, "LAP TIME S",
+                                                              [](const Group& g) { return g.lap_s; })));
+  pngs.emplace_back("finish_rate.png",
+                    render_bar_chart(chart_of(groups, "FINISHED AT " + commit, "FINISHED %", [](const Group& g) {
+                      return std::vector<double>{100.0 * g.finished / g.runs};
+                    })));
+  pngs.emplace_back("planning_time.png", render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
+                                                                   [](const Group& g) { return g.planning_ms; })));
+  if (!a.baseline.empty()) {
+    std::map<GroupKey, Group> change = groups;
+    for (auto& [key, g] : change) {
+      const auto it = base.find(key);
+      const double b = it == base.end() ? NAN : quartiles(it->second.lap_s).median;
+      g.lap_s = {100 * (quartiles(g.lap_s).median / b - 1)};
+    }
+    pngs.emplace_back("regression.png",
+                      render_bar_chart(chart_of(change, "MEDIAN LAP TIME, " + commit + " AGAINST " + a.baseline,
+                                                "CHANGE %", [](const Group& g) { return g.lap_s; })));
+  }
+  const std::string md = markdown(groups, a.baseline.empty() ? nullptr : &base, commit, a.baseline, a.db);
+  std::error_code ec;
+  fs::create_directories(a.png_dir, ec);
+  if (!fs::is_directory(a.png_dir, ec)) throw InputError(a.png_dir, "--png-dir", "cannot create the directory");
+  for (const auto& [name, img] : pngs) write_png(img, (fs::path(a.png_dir) / name).string());
+  AtomicFile out((fs::path(a.png_dir) / "report.md").string());
+  out.write(md);
+  out.commit();
+  std::cout << md;
+  return 0;
+}
+
+}  // namespace vehsim

@@ -1,0 +1,80 @@
+// The lap-time database: sweep results (JSON Lines, one race per line) merged into SQLite, read
+// back for reports, and written as OMPL benchmark logs for ompl_benchmark_statistics and Planner
+// Arena.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vehsim {
+
+/// The schema merge_results() creates (SQLite):
+///   runs(id INTEGER PRIMARY KEY, git_commit TEXT, world TEXT, vehicle TEXT, racer TEXT,
+///        seed INTEGER, options TEXT, finished INTEGER, refused TEXT, race_time_s REAL,
+///        collisions INTEGER, planning_time_s REAL, path_length_m REAL, trajectory_hash TEXT,
+///        vehsim_version TEXT, host TEXT, started_utc TEXT, sweep_run INTEGER, result TEXT)
+///     one row per race, unique on (git_commit, world, racer, seed, options); `world` is the
+///     results' world_file (a MovingAI query adds "#line"), `options` the option values as a JSON
+///     object with sorted keys ("{}" for none), `finished` 0 or 1, `refused` the racer's reason
+///     (NULL when it raced), `result` the whole results line;
+///   run_options(run_id INTEGER, name TEXT, value REAL): the same option values, one per row
+///     (true/false as 1/0), for SQL over them;
+///   meta(key TEXT PRIMARY KEY, value TEXT): "schema_version" = kLapDbSchemaVersion.
+constexpr int kLapDbSchemaVersion = 1;
+
+/// One line of a results file, checked.
+struct ResultRow {
+  std::size_t line = 0;  ///< 1-based, in its file
+  std::string text;      ///< the line as written
+  std::uint64_t run = 0, seed = 0;
+  std::string git_commit, world, vehicle, racer, options, refused, trajectory_hash, vehsim_version, host, started_utc;
+  std::vector<std::pair<std::string, double>> option_values;  ///< sorted by name; flags as 1/0
+  bool finished = false;
+  std::optional<double> race_time_s, planning_time_s, path_length_m;
+  std::optional<long long> collisions;
+};
+
+/// The lines of a results file (`vehsim sweep --out`).
+/// @throws InputError naming the file and "line N" for a line that is not a sweep result.
+std::vector<ResultRow> read_results_file(const std::string& path);
+
+struct MergeStats {
+  std::size_t lines = 0;  ///< read from the files
+  std::size_t added = 0;  ///< new rows
+  std::size_t known = 0;  ///< already in the database with the same outcome
+};
+
+/// Merges results files into the database at `db_path` (created with the schema when missing), in
+/// one transaction: a race already there (same commit, world, racer, seed and options) with the
+/// same outcome is left as it is, so merging a file again changes nothing.
+/// @throws InputError for a bad line, a database that is not a lap-time database, or a race whose
+/// outcome (finished, time, collisions, trajectory hash) differs from the stored one; the database
+/// is then as it was (a new one is removed).
+MergeStats merge_results(const std::vector<std::string>& results_files, const std::string& db_path);
+
+/// Writes OMPL benchmark logs (the format ompl_benchmark_statistics reads, one experiment per
+/// file) into `dir`: one per results file and world, "<file stem>.<k>.log" with k the world's
+/// place in the file. Experiment: the world; planners: the racer with one option set each (the
+/// options as common properties); per run: time REAL (planning), solved BOOLEAN (finished),
+/// race_time REAL, collisions INTEGER, solution_length REAL (path, m), seed INTEGER, refused
+/// BOOLEAN. Returns the files written. @throws InputError as read_results_file, or for `dir`.
+std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results_files, const std::string& dir);
+
+/// One race as the database holds it, for reports.
+struct StoredRun {
+  long long id = 0;  ///< in merge order
+  std::string git_commit, world, racer, options;
+  std::uint64_t seed = 0;
+  bool finished = false, refused = false;
+  double race_time_s = 0, planning_time_s = 0;
+  long long collisions = 0;
+};
+
+/// Every race in the database, ordered by commit, world, racer, options, seed.
+/// @throws InputError when `db_path` is not a lap-time database.
+std::vector<StoredRun> read_lap_db(const std::string& db_path);
+
+}  // namespace vehsim
