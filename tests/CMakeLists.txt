@@ -150,3 +150,9 @@ elseif(VEHSIM_TEST_FUZZ)
     set_tests_properties(fuzz.${name} PROPERTIES FIXTURES_REQUIRED fuzz_built LABELS fuzz TIMEOUT 300)
   endforeach()
 endif()
+
+# A sweep as a job array on a one-node Slurm cluster brought up for the test (root, slurm-wlm and
+# munge); skipped, with the reason, where one cannot start.
+add_test(NAME slurm.sweep_on_one_node COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/sweep_on_one_node.sh
+                                              $<TARGET_FILE:vehsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.sweep_on_one_node PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE LABELS slurm)
