@@ -177,6 +177,27 @@ TEST(CarRace, StartInAWallIsRefused) {
   EXPECT_THROW(run_race(w, *make_car_racer(), RaceOptions{}), InputError);
 }
 
+TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
+  // room-32-32-4 at 8 m cells, its scenario line 42: Hybrid A* finds ways out of the start room,
+  // and the car clips a door post on each of them at every speed scale in Bullet.
+  const std::filesystem::path map = std::filesystem::path(VEHSIM_TEST_CORPUS) / "movingai" / "room-32-32-4.map";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << "no corpus map " << map;
+  WorldOverrides o;
+  o.movingai_cell_size_m = 8;
+  o.start_m = GroundPoint(18.5 * 8, 17.5 * 8);
+  o.goal_m = GroundPoint(2.5 * 8, 10.5 * 8);
+  o.goal_tolerance_m = 4;
+  const World w = load_world(map.string(), o);
+  try {
+    const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
+    ADD_FAILURE() << "raced: finished " << r.finished << ", " << r.collisions << " collisions";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--goal");
+    EXPECT_NE(e.problem().find("touched a wall on every one of its 56 simulated drives"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CarRace, CorpusTerrainsFinishOrAreRefusedCleanly) {
   test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_car_racer(), RaceOptions{}); });
 }

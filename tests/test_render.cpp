@@ -1,5 +1,6 @@
 // Snapshots decoded and probed where the scene puts things.
 #include "test_util.hpp"
+#include "vehsim/render/chart.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/race.hpp"
 
@@ -124,6 +125,53 @@ TEST_F(RenderTerrainA, ObliqueViewRendersTheScene) {
     }
   EXPECT_GT(wall, 10000);
   EXPECT_GT(ground, 10000);
+}
+
+TEST(Chart, QuartilesInterpolateBetweenOrderStatistics) {
+  const Quartiles q = quartiles({4, 1, 3, 2});  // numpy.percentile(.., [25, 50, 75]): 1.75, 2.5, 3.25
+  EXPECT_DOUBLE_EQ(q.q1, 1.75);
+  EXPECT_DOUBLE_EQ(q.median, 2.5);
+  EXPECT_DOUBLE_EQ(q.q3, 3.25);
+  EXPECT_EQ(quartiles({7}).q1, 7);
+  EXPECT_TRUE(std::isnan(quartiles({}).median));
+  EXPECT_TRUE(std::isnan(quartiles({NAN}).median));
+}
+
+TEST(Chart, BoxesSitAtTheirValuesOneRowEachWithTheSeriesColour) {
+  Chart c;
+  c.title = "T";
+  c.axis = "S";
+  c.series = {"A", "B"};
+  c.rows = {{"ONE", 0, {10, 20, 30, 40, 50}}, {"ONE", 1, {60, 70, 80}}, {"TWO", 0, {}}};
+  const Image img = render_box_chart(c);
+  c.rows.push_back({"THREE", 1, {5}});
+  EXPECT_GT(render_box_chart(c).height, img.height) << "a row more, a taller chart";
+  // Along the middle of row 0, the series-0 colour spans the box (20 to 40) and not beyond the
+  // whiskers; row 1 has series 1's colour.
+  auto colour_run = [&](int row_y, const std::uint8_t* rgb) {
+    int first = -1, last = -1;
+    for (int x = 0; x < img.width; ++x)
+      if (std::equal(rgb, rgb + 3, img.pixel(x, row_y))) {
+        if (first < 0) first = x;
+        last = x;
+      }
+    return std::pair{first, last};
+  };
+  const std::uint8_t blue[3] = {31, 119, 180}, red[3] = {214, 39, 40};
+  int row0 = -1;  // the first line of blue below the legend's blue square (its 14 rows)
+  for (int y = 0, legend_rows = 0; y < img.height && row0 < 0; ++y)
+    if (colour_run(y, blue).first >= 0 && ++legend_rows > 20) row0 = y;
+  ASSERT_GT(row0, 0);
+  const auto [b0, b1] = colour_run(row0, blue);
+  const auto [r0, r1] = colour_run(row0 + 24, red);
+  ASSERT_GT(b0, 0);
+  ASSERT_GT(r0, 0);
+  // Box 20-40 and box 65-75 on one axis 0-80: their widths are in the ratio 2:1, the red one right of the blue.
+  EXPECT_NEAR(static_cast<double>(b1 - b0) / (r1 - r0), 2.0, 0.15);
+  EXPECT_GT(r0, b1);
+  EXPECT_THROW(render_box_chart(Chart{}), std::invalid_argument);
+  c.rows.assign(kMaxChartRows + 1, ChartRow{"X", 0, {1}});
+  EXPECT_THROW(render_bar_chart(c), std::invalid_argument);
 }
 
 TEST(Render, RejectsBadSizes) {

@@ -20,6 +20,8 @@ const char* to_string(PlannerStatus s) {
     case PlannerStatus::kInvalidGoal: return "goal region has no free state";
     case PlannerStatus::kBudgetSpent: return "planning budget spent without a solution";
     case PlannerStatus::kNoSolution: return "every reachable state explored without a solution";
+    case PlannerStatus::kNotDrivable:
+      return "no simulated run of the paths found reaches the goal without touching a wall";
   }
   return "unknown";
 }

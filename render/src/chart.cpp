@@ -183,57 +183,65 @@ Quartiles quartiles(std::vector<double> v) {
   return {at(0.25), at(0.5), at(0.75)};
 }
 
-Image render_box_chart(const Chart& chart) {
+namespace {
+
+/// The frame of `chart`, then each row drawn by `draw_row(canvas, layout, k)`, which returns false
+/// for a row with nothing to draw (labelled NONE).
+template <class DrawRow>
+Image draw_chart(const Chart& chart, DrawRow&& draw_row) {
   const auto [lo, hi] = value_range(chart);
   const Layout l(chart, lo, hi);
   Canvas cv(l.width(), l.height());
   l.draw(cv);
-  for (std::size_t k = 0; k < chart.rows.size(); ++k) {
-    const ChartRow& r = chart.rows[k];
-    const Quartiles q = quartiles(r.values);
-    if (std::isnan(q.median)) {
-      draw_none(cv, l, k);
-      continue;
-    }
-    const Rgb& c = kPalette[r.series % std::size(kPalette)];
-    const double iqr = q.q3 - q.q1;
-    double wlo = q.q1, whi = q.q3;
-    for (double v : r.values)
-      if (std::isfinite(v) && v >= q.q1 - 1.5 * iqr && v <= q.q3 + 1.5 * iqr)
-        wlo = std::min(wlo, v), whi = std::max(whi, v);
-    const int top = l.row_top(k) + 4, bottom = l.row_top(k) + kRowPx - 4, mid = (top + bottom) / 2;
-    cv.rect(l.column(wlo), mid, l.column(whi) + 1, mid + 1, kInk);
-    cv.rect(l.column(wlo), top + 3, l.column(wlo) + 1, bottom - 3, kInk);
-    cv.rect(l.column(whi), top + 3, l.column(whi) + 1, bottom - 3, kInk);
-    // The box at least kMinBoxPx wide, so a row of equal values shows.
-    const int b0 = std::min(l.column(q.q1), l.column(q.median) - kMinBoxPx / 2);
-    const int b1 = std::max(l.column(q.q3) + 1, l.column(q.median) + kMinBoxPx / 2 + 1);
-    cv.rect(b0, top, b1, bottom, c);
-    cv.frame(b0, top, b1, bottom, kInk);
-    cv.rect(l.column(q.median) - 1, top, l.column(q.median) + 2, bottom, kInk);
-    for (double v : r.values)
-      if (std::isfinite(v) && (v < wlo || v > whi)) cv.frame(l.column(v) - 2, mid - 2, l.column(v) + 3, mid + 3, c);
-  }
+  for (std::size_t k = 0; k < chart.rows.size(); ++k)
+    if (!draw_row(cv, l, k)) draw_none(cv, l, k);
   return cv.take();
 }
 
+/// One box and its whiskers and outliers in row k.
+void draw_box(Canvas& cv, const Layout& l, std::size_t k, const ChartRow& r, const Quartiles& q) {
+  const Rgb& c = kPalette[r.series % std::size(kPalette)];
+  const double iqr = q.q3 - q.q1;
+  double wlo = q.q1, whi = q.q3;
+  for (double v : r.values)
+    if (std::isfinite(v) && v >= q.q1 - 1.5 * iqr && v <= q.q3 + 1.5 * iqr)
+      wlo = std::min(wlo, v), whi = std::max(whi, v);
+  const int top = l.row_top(k) + 4, bottom = l.row_top(k) + kRowPx - 4, mid = (top + bottom) / 2;
+  cv.rect(l.column(wlo), mid, l.column(whi) + 1, mid + 1, kInk);
+  cv.rect(l.column(wlo), top + 3, l.column(wlo) + 1, bottom - 3, kInk);
+  cv.rect(l.column(whi), top + 3, l.column(whi) + 1, bottom - 3, kInk);
+  // The box at least kMinBoxPx wide, so a row of equal values shows.
+  const int b0 = std::min(l.column(q.q1), l.column(q.median) - kMinBoxPx / 2);
+  const int b1 = std::max(l.column(q.q3) + 1, l.column(q.median) + kMinBoxPx / 2 + 1);
+  cv.rect(b0, top, b1, bottom, c);
+  cv.frame(b0, top, b1, bottom, kInk);
+  cv.rect(l.column(q.median) - 1, top, l.column(q.median) + 2, bottom, kInk);
+  for (double v : r.values)
+    if (std::isfinite(v) && (v < wlo || v > whi)) cv.frame(l.column(v) - 2, mid - 2, l.column(v) + 3, mid + 3, c);
+}
+
+}  // namespace
+
+Image render_box_chart(const Chart& chart) {
+  return draw_chart(chart, [&](Canvas& cv, const Layout& l, std::size_t k) {
+    const Quartiles q = quartiles(chart.rows[k].values);
+    if (std::isnan(q.median)) return false;
+    draw_box(cv, l, k, chart.rows[k], q);
+    return true;
+  });
+}
+
 Image render_bar_chart(const Chart& chart) {
-  const auto [lo, hi] = value_range(chart);
-  const Layout l(chart, lo, hi);
-  Canvas cv(l.width(), l.height());
-  l.draw(cv);
-  for (std::size_t k = 0; k < chart.rows.size(); ++k) {
+  const double start = std::max(value_range(chart).first, 0.0);
+  return draw_chart(chart, [&](Canvas& cv, const Layout& l, std::size_t k) {
     const ChartRow& r = chart.rows[k];
-    if (r.values.empty() || !std::isfinite(r.values[0])) {
-      draw_none(cv, l, k);
-      continue;
-    }
+    if (r.values.empty() || !std::isfinite(r.values[0])) return false;
     const int top = l.row_top(k) + 4, bottom = l.row_top(k) + kRowPx - 4;
-    const int a = l.column(std::max(lo, 0.0)), b = l.column(r.values[0]);
+    const int a = l.column(start), b = l.column(r.values[0]);
     cv.rect(std::min(a, b), top, std::max(a, b) + 1, bottom, kPalette[r.series % std::size(kPalette)]);
     cv.text(std::max(a, b) + 6, top + 1, number_text(r.values[0]), kInk);
-  }
-  return cv.take();
+    return true;
+  });
 }
 
 }  // namespace vehsim

@@ -206,7 +206,13 @@ class CarRacer final : public Racer {
     for (std::size_t k = 1; k < routes.size(); ++k)
       if (!routes[pick].solved || (routes[k].solved && routes[k].best_s < routes[pick].best_s)) pick = k;
     auto best = std::make_unique<CarRacePlan>(std::move(routes[pick].plan));
-    if (!routes[pick].solved) best->failure = failure_reason(best->status);
+    if (!routes[pick].solved) {
+      best->failure = failure_reason(best->status);
+    } else if (!best->verified) {
+      // Every line at every speed touched a wall when driven: the race would, too.
+      best->status = PlannerStatus::kNotDrivable;
+      best->failure = undrivable_reason(routes);
+    }
     return best;
   }
 
@@ -220,6 +226,7 @@ class CarRacer final : public Racer {
     CarRacePlan plan;
     double best_s = std::numeric_limits<double>::infinity();
     bool solved = false;
+    int drives = 0;  ///< verifying drives made
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
@@ -270,6 +277,18 @@ class CarRacer final : public Racer {
     return why;
   }
 
+  /// Why the routes found cannot be raced: every drive of them touched a wall.
+  static std::string undrivable_reason(const std::vector<Route>& routes) {
+    int drives = 0;
+    for (const Route& r : routes) drives += r.drives;
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "the car touched a wall on every one of its %d simulated drives of the routes found (every line "
+                  "at every speed scale down to %.2f)",
+                  drives, kSpeedScales[std::size(kSpeedScales) - 1]);
+    return why;
+  }
+
   static void describe_search(const HybridAStarResult& search, CarRacePlan& plan) {
     plan.status = search.status;
     plan.path_length_m = search.length_m;
@@ -287,6 +306,7 @@ class CarRacer final : public Racer {
         std::min(so.give_up_s, kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS);
     CarTrackingController ctrl(&trial.reference, p_);
     const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
+    ++c.drives;
     const bool clean = r.finished && r.collisions == 0;
     if ((clean && r.race_time_s < c.best_s) || !c.solved) {
       if (clean) c.best_s = r.race_time_s;

@@ -208,6 +208,9 @@ void parse_movingai(const json& sets, const fs::path& spec_dir, const std::strin
     for (const MovingAiScenario& q : pick_queries(set, scen_file, map_file, path, field)) {
       o.start_m = q.start_m(o.movingai_cell_size_m);
       o.goal_m = q.goal_m(o.movingai_cell_size_m);
+      const std::string line = scen + " line " + std::to_string(q.line);
+      o.start_field = "start of " + line;
+      o.goal_field = "goal of " + line;
       worlds->push_back({fs::path(map).lexically_normal().string() + "#" + std::to_string(q.line), map_file, o});
     }
   }

@@ -452,11 +452,11 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
   const std::string ext = std::filesystem::path(path).extension().string();
   if (o.start_m) {
     w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
-    w.start_field = "--start";
+    w.start_field = o.start_field;
   }
   if (o.goal_m) {
     w.goal_m = {o.goal_m->x(), w.goal_m.y(), o.goal_m->y()};
-    w.goal_field = "--goal";
+    w.goal_field = o.goal_field;
   }
   if (ext == ".map" && (!o.start_m || !o.goal_m))
     throw InputError(path, o.start_m ? "--goal" : "--start", "a MovingAI map needs --start X,Z and --goal X,Z");

@@ -32,6 +32,7 @@ enum class PlannerStatus {
   kInvalidGoal,    ///< no free state in the goal region
   kBudgetSpent,    ///< termination reached without any solution
   kNoSolution,     ///< every state the search can reach was explored: none is in the goal region
+  kNotDrivable,    ///< paths were found, but no simulated run along them reaches the goal without touching a wall
 };
 
 const char* to_string(PlannerStatus s);

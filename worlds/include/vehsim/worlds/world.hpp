@@ -107,6 +107,8 @@ struct WorldOverrides {
   std::optional<GroundPoint> start_m, goal_m;
   std::optional<double> goal_tolerance_m;
   double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
+  /// What errors about the overridden start and goal call them.
+  std::string start_field = "--start", goal_field = "--goal";
 };
 
 /// Loads a course terrain (.json) or a MovingAI map (.map). Throws InputError on bad input.
