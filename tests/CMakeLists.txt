@@ -140,10 +140,12 @@ elseif(VEHSIM_TEST_FUZZ)
   set(fuzz_seeds_heightfield_png ${seeds}/heightfield_png ${PROJECT_SOURCE_DIR}/worlds/heightfield)
   set(fuzz_seeds_heightfield_text ${seeds}/heightfield_text ${PROJECT_SOURCE_DIR}/worlds/heightfield)
   set(fuzz_seeds_movingai_map ${seeds}/movingai_map ${VEHSIM_TEST_CORPUS}/movingai)
+  set(fuzz_seeds_movingai_scenarios ${seeds}/movingai_scenarios ${VEHSIM_TEST_CORPUS}/movingai)
   set(fuzz_seeds_trajectory_csv ${seeds}/trajectory_csv)
   set(fuzz_seeds_plan_json ${seeds}/plan_json)
   set(fuzz_seeds_baseline ${CMAKE_CURRENT_SOURCE_DIR}/regression)
-  foreach(name course_terrain heightfield_png heightfield_text movingai_map trajectory_csv plan_json baseline)
+  foreach(name course_terrain heightfield_png heightfield_text movingai_map movingai_scenarios trajectory_csv plan_json
+               baseline)
     add_test(NAME fuzz.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz}/bin/fuzz_${name}
                      ${VEHSIM_FUZZ_SECONDS} ${fuzz}/work/${name} ${regressions}/${name} ${fuzz_seeds_${name}})
