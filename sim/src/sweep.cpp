@@ -38,6 +38,9 @@ const SweepOption kOptions[] = {
     {"planner_time_s", OptionKind::kNumber, 0, 3600, [](RaceOptions& o, double v) { o.planner_time_s = v; }},
     {"give_up_s", OptionKind::kNumber, 1e-3, 1e6, [](RaceOptions& o, double v) { o.give_up_s = v; }},
     {"collision_penalty", OptionKind::kFlag, 0, 1, [](RaceOptions& o, double v) { o.collision_penalty = v != 0; }},
+    // The plan is the same on any number of threads: only the planning time changes.
+    {"planner_threads", OptionKind::kWhole, 0, 1024,
+     [](RaceOptions& o, double v) { o.planner_threads = static_cast<int>(v); }},
 };
 
 const SweepOption* find_option(const std::string& name) {
