@@ -99,6 +99,8 @@ Chart chart_of(const std::map<GroupKey, Group>& groups, const std::string& title
     if (c.rows.size() == kMaxChartRows) break;
     c.rows.push_back({label(g), series[g.racer], values(g)});
   }
+  if (groups.size() > kMaxChartRows)  // the table in report.md has them all
+    c.title += " (FIRST " + std::to_string(kMaxChartRows) + " OF " + std::to_string(groups.size()) + " ROWS)";
   return c;
 }
 

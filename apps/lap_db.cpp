@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 namespace vehsim {
@@ -23,6 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // ---- Reading results lines ----
+
+constexpr std::uint64_t kMaxCollisions = 1'000'000'000'000;  // far more than any race can count
 
 std::string text_field(const json& j, const char* key, const std::string& path, const std::string& field,
                        bool required = true) {
@@ -78,7 +81,11 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
   r.race_time_s = number_field(j, "race_time_s", path, field);
   r.planning_time_s = number_field(j, "planning_time_s", path, field);
   r.path_length_m = number_field(j, "path_length_m", path, field);
-  if (const auto c = number_field(j, "collisions", path, field)) r.collisions = static_cast<long long>(*c);
+  if (j.contains("collisions") && !j["collisions"].is_null()) {
+    if (!j["collisions"].is_number_unsigned() || j["collisions"].get<std::uint64_t>() > kMaxCollisions)
+      throw InputError(path, field, "\"collisions\" is not a whole number of at most 10^12");
+    r.collisions = j["collisions"].get<long long>();
+  }
   if (r.refused.empty() && (!r.race_time_s || !r.collisions))
     throw InputError(path, field, "a raced run without race_time_s or collisions");
   return r;
@@ -89,9 +96,14 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
 /// A database connection and the one transaction a merge makes.
 class Db {
  public:
-  Db(const std::string& path, bool create) : path_(path) {
+  /// `field` names the database in errors ("--db", or "database" for a positional argument).
+  Db(const std::string& path, bool create, std::string field) : path_(path), field_(std::move(field)) {
     const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
-    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) fail("cannot open");
+    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw InputError(path_, field_, "cannot open: " + why);
+    }
     sqlite3_busy_timeout(db_, kBusyTimeoutMs);
   }
   ~Db() {
@@ -114,14 +126,14 @@ class Db {
     in_transaction_ = false;
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(path_, "--db", what + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"));
+    throw InputError(path_, field_, what + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"));
   }
   sqlite3* handle() const { return db_; }
   const std::string& path() const { return path_; }
 
  private:
   static constexpr int kBusyTimeoutMs = 60'000;  // another merge into the same file may hold it
-  std::string path_;
+  std::string path_, field_;
   sqlite3* db_ = nullptr;
   bool in_transaction_ = false;
 };
@@ -201,10 +213,13 @@ CREATE TABLE IF NOT EXISTS run_options (
   PRIMARY KEY (run_id, name));
 )";
 
-/// Creates the schema in a new database, or checks an existing one is a lap-time database of
-/// this schema version.
-void prepare_schema(Db& db, bool fresh) {
-  if (fresh) {
+/// Creates the schema in an empty database (`create`; in the open transaction, so a merge that
+/// started beside another into a new file sees the other's schema), or checks an existing one is
+/// a lap-time database of this schema version.
+void prepare_schema(Db& db, bool create) {
+  Statement tables(db, "SELECT count(*) FROM sqlite_master");
+  tables.step();
+  if (create && tables.whole(0) == 0) {
     db.exec(kSchema);
     Statement(db, "INSERT INTO meta VALUES ('schema_version', ?)").bind(1, std::to_string(kLapDbSchemaVersion)).step();
     return;
@@ -213,15 +228,26 @@ void prepare_schema(Db& db, bool fresh) {
   has_meta.step();
   if (has_meta.whole(0) == 0) db.fail("not a vehsim lap-time database (no meta table)");
   Statement version(db, "SELECT value FROM meta WHERE key = 'schema_version'");
-  if (!version.step() || version.text(0) != std::to_string(kLapDbSchemaVersion))
+  if (!version.step()) db.fail("not a vehsim lap-time database (no schema_version)");
+  if (version.text(0) != std::to_string(kLapDbSchemaVersion))
     db.fail("schema version '" + version.text(0) + "', this vehsim writes " + std::to_string(kLapDbSchemaVersion));
 }
 
 /// The outcome a stored race must share with a merged one: what the race did, not when or where.
+bool same_outcome(const ResultRow& a, const ResultRow& b) {
+  return a.finished == b.finished && a.race_time_s == b.race_time_s && a.collisions == b.collisions &&
+         a.trajectory_hash == b.trajectory_hash;
+}
+
 std::string outcome(const ResultRow& r) {
   std::ostringstream s;
-  s << "finished " << r.finished << ", race_time_s " << (r.race_time_s ? std::to_string(*r.race_time_s) : "none")
-    << ", collisions " << (r.collisions ? std::to_string(*r.collisions) : "none") << ", trajectory_hash '"
+  s.precision(17);
+  s << "finished " << r.finished << ", race_time_s ";
+  if (r.race_time_s)
+    s << *r.race_time_s;
+  else
+    s << "none";
+  s << ", collisions " << (r.collisions ? std::to_string(*r.collisions) : "none") << ", trajectory_hash '"
     << r.trajectory_hash << "'";
   return s.str();
 }
@@ -254,10 +280,11 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
   if (!stored.is_null(1)) old.race_time_s = stored.number(1);
   if (!stored.is_null(2)) old.collisions = stored.whole(2);
   old.trajectory_hash = stored.text(3);
-  if (outcome(old) != outcome(r))
+  if (!same_outcome(old, r))
     throw InputError(file, "line " + std::to_string(r.line),
                      "the same race at commit " + r.git_commit + " is in " + db.path() + " with another outcome (" +
-                         outcome(old) + " there, " + outcome(r) + " here): a nondeterministic or uncommitted build");
+                         outcome(old) + " there, " + outcome(r) +
+                         " here): a nondeterministic or uncommitted build, or another world under the same name");
   return false;
 }
 
@@ -279,12 +306,12 @@ MergeStats merge_results(const std::vector<std::string>& results_files, const st
   std::vector<std::vector<ResultRow>> files;
   for (const std::string& f : results_files) files.push_back(read_results_file(f));  // all checked first
   std::error_code ec;
-  const bool fresh = !fs::exists(db_path, ec);
+  const bool created = !fs::exists(db_path, ec);
   MergeStats stats;
   try {
-    Db db(db_path, fresh);
+    Db db(db_path, true, "--db");
     db.begin();
-    prepare_schema(db, fresh);
+    prepare_schema(db, true);
     Statement insert(db,
                      "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
                      "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
@@ -301,7 +328,8 @@ MergeStats merge_results(const std::vector<std::string>& results_files, const st
       }
     db.commit();
   } catch (...) {
-    if (fresh) fs::remove(db_path, ec);
+    // A file this merge created and nothing committed to (another merge may have, meanwhile).
+    if (created && fs::exists(db_path, ec) && fs::file_size(db_path, ec) == 0) fs::remove(db_path, ec);
     throw;
   }
   return stats;
@@ -384,7 +412,12 @@ std::string experiment_log(const std::string& file, const std::string& world,
 
 std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results_files, const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> logs;  // file, text: all made before any is written
+  std::set<std::string> stems;
   for (const std::string& f : results_files) {
+    if (!stems.insert(fs::path(f).stem().string()).second)
+      throw InputError(f, "--ompl-logs",
+                       "another results file has the name " + fs::path(f).stem().string() +
+                           ": their logs would overwrite each other");
     const std::vector<ResultRow> rows = read_results_file(f);
     std::vector<std::pair<std::string, std::vector<const ResultRow*>>> worlds;
     for (const ResultRow& r : rows) {
@@ -400,13 +433,23 @@ std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "--ompl-logs", "cannot create the directory");
   std::vector<std::string> written;
-  for (const auto& [path, text] : logs) {
-    AtomicFile out(path);
-    out.write(text);
-    out.commit();
-    written.push_back(path);
+  try {
+    for (const auto& [path, text] : logs) {
+      AtomicFile out(path);
+      out.write(text);
+      out.commit();
+      written.push_back(path);
+    }
+  } catch (...) {
+    remove_files(written);
+    throw;
   }
   return written;
+}
+
+void remove_files(const std::vector<std::string>& paths) {
+  std::error_code ec;
+  for (const std::string& p : paths) fs::remove(p, ec);
 }
 
 // ---- Reading the database ----
@@ -414,7 +457,7 @@ std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results
 std::vector<StoredRun> read_lap_db(const std::string& db_path) {
   std::error_code ec;
   if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "database", "no such file");
-  Db db(db_path, false);
+  Db db(db_path, false, "database");
   prepare_schema(db, false);
   Statement q(db,
               "SELECT id, git_commit, world, racer, options, seed, finished, refused IS NOT NULL, race_time_s, "

@@ -17,7 +17,7 @@ namespace vehsim {
 ///        collisions INTEGER, planning_time_s REAL, path_length_m REAL, trajectory_hash TEXT,
 ///        vehsim_version TEXT, host TEXT, started_utc TEXT, sweep_run INTEGER, result TEXT)
 ///     one row per race, unique on (git_commit, world, racer, seed, options); `world` is the
-///     results' world_file (a MovingAI query adds "#line"), `options` the option values as a JSON
+///     results' world_file (a MovingAI query adds "#<scenario file>:<line>"), `options` the option values as a JSON
 ///     object with sorted keys ("{}" for none), `finished` 0 or 1, `refused` the racer's reason
 ///     (NULL when it raced), `result` the whole results line;
 ///   run_options(run_id INTEGER, name TEXT, value REAL): the same option values, one per row
@@ -60,8 +60,11 @@ MergeStats merge_results(const std::vector<std::string>& results_files, const st
 /// place in the file. Experiment: the world; planners: the racer with one option set each (the
 /// options as common properties); per run: time REAL (planning), solved BOOLEAN (finished),
 /// race_time REAL, collisions INTEGER, solution_length REAL (path, m), seed INTEGER, refused
-/// BOOLEAN. Returns the files written. @throws InputError as read_results_file, or for `dir`.
+/// BOOLEAN. Returns the files written; on an error none is left. @throws InputError as
+/// read_results_file, for `dir`, or for two results files of the same name.
 std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results_files, const std::string& dir);
+/// Removes the files (the logs of a merge that failed after them).
+void remove_files(const std::vector<std::string>& paths);
 
 /// One race as the database holds it, for reports.
 struct StoredRun {

@@ -131,17 +131,31 @@ class LoadedWorlds {
       auto it = files_.find(key);
       if (it == files_.end()) it = files_.emplace(key, load_world_file(w.file, key.second)).first;
       file_of_.push_back(&it->second);
-      world(file_of_.size() - 1);
+      check_map_size(w, it->second);
+      World scratch;
+      world(file_of_.size() - 1, scratch);
     }
   }
-  World world(std::size_t k) const {
-    World w = *file_of_[k];
-    apply_world_overrides(w, spec_.worlds[k].file, spec_.worlds[k].overrides);
-    return w;
+  /// The world of run k: the file's own when the run puts nothing on it, else `scratch` with
+  /// the run's overrides.
+  const World& world(std::size_t k, World& scratch) const {
+    const SweepWorld& w = spec_.worlds[k];
+    if (!w.overrides.start_m && !w.overrides.goal_m && !w.overrides.goal_tolerance_m) return *file_of_[k];
+    scratch = *file_of_[k];
+    apply_world_overrides(scratch, w.file, w.overrides);
+    return scratch;
   }
 
  private:
   const SweepSpec& spec_;
+  /// A query's line states its map's size: a scenario of another map is refused.
+  static void check_map_size(const SweepWorld& w, const World& map) {
+    if (w.scenario_line == 0 || (map.grid.x_n == w.map_width && map.grid.z_n == w.map_height)) return;
+    throw InputError(w.scenario_file, "line " + std::to_string(w.scenario_line),
+                     "for a " + std::to_string(w.map_width) + " x " + std::to_string(w.map_height) + " map, " + w.file +
+                         " is " + std::to_string(map.grid.x_n) + " x " + std::to_string(map.grid.z_n));
+  }
+
   std::map<std::pair<std::string, double>, World> files_;
   std::vector<const World*> file_of_;
 };
@@ -201,7 +215,8 @@ int cmd_sweep(const SweepArgs& a) {
     const std::string started = utc_now();
     const std::vector<std::string> lines = parallel_map<std::string>(count, a.jobs, [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
-      return race_line(spec, r, worlds.world(r.world), where, started).dump();
+      World scratch;
+      return race_line(spec, r, worlds.world(r.world, scratch), where, started).dump();
     });
     for (std::size_t k = 0; k < count; ++k) {
       std::fputs((lines[k] + "\n").c_str(), log.get());

@@ -63,8 +63,10 @@ TEST(Sweep, MovingAiQueriesBecomeWorldsAfterTheFilesSpreadEvenlyOverTheirBuckets
   EXPECT_EQ(spec.worlds[0].name, "more/c.json");
   EXPECT_FALSE(spec.worlds[0].overrides.start_m);
   // Buckets 1-2 are file lines 3 to 6; two of the four, evenly: the first and the third.
-  EXPECT_EQ(spec.worlds[1].name, "maps/q.map#3");
-  EXPECT_EQ(spec.worlds[2].name, "maps/q.map#5");
+  EXPECT_EQ(spec.worlds[1].name, "maps/q.map#q.map.scen:3");
+  EXPECT_EQ(spec.worlds[2].name, "maps/q.map#q.map.scen:5");
+  EXPECT_EQ(spec.worlds[2].scenario_line, 5u);
+  EXPECT_EQ(spec.worlds[2].map_width, 6);
   const WorldOverrides& o = spec.worlds[2].overrides;
   EXPECT_EQ(*o.start_m, GroundPoint(3 * 8 + 4, 4));  // x = 3 (the file's fourth query), y = 0, cell centre
   EXPECT_EQ(*o.goal_m, GroundPoint(5 * 8 + 4, 3 * 8 + 4));

@@ -26,6 +26,7 @@ constexpr int kPadPx = 16;
 constexpr std::size_t kMaxLabelChars = 36;  // longer labels keep their end
 constexpr int kTicks = 6;                   // about this many ticks on the value axis
 constexpr int kMinBoxPx = 7;                // narrowest box drawn
+constexpr int kMaxTicks = 4 * kTicks;       // whatever the rounding of the range
 
 int text_width(const std::string& s) { return static_cast<int>(s.size()) * (font::kWidth + 1) * kText; }
 
@@ -115,7 +116,9 @@ class Layout {
       cv.rect(lx, ly + 4, lx + 14, ly + 18, kPalette[s % std::size(kPalette)]);
       cv.text(lx + 20, ly + 4, chart_.series[s], kInk);
     }
-    for (double v = lo_; v <= hi_ + step_ * 1e-9; v += step_) {
+    const int ticks = std::min(kMaxTicks, static_cast<int>(std::llround((hi_ - lo_) / step_)));
+    for (int i = 0; i <= ticks; ++i) {
+      const double v = lo_ + i * step_;
       const int x = column(v);
       cv.rect(x, y0_, x + 1, y1_, kGrid);
       const std::string t = number_text(v);

@@ -61,7 +61,10 @@ void expand_world_entry(const std::string& entry, const fs::path& spec_dir, cons
   const fs::path given(entry);
   const fs::path resolved = given.is_absolute() ? given : spec_dir / given;
   auto add = [&](const fs::path& file, const fs::path& shown) {
-    worlds->push_back({shown.lexically_normal().string(), file.lexically_normal().string(), {}});
+    SweepWorld w;
+    w.name = shown.lexically_normal().string();
+    w.file = file.lexically_normal().string();
+    worlds->push_back(std::move(w));
   };
   if (entry.find_first_of("*?[") != std::string::npos) {
     glob_t g{};
@@ -214,7 +217,9 @@ void parse_movingai(const json& sets, const fs::path& spec_dir, const std::strin
       const std::string line = scen + " line " + std::to_string(q.line);
       o.start_field = "start of " + line;
       o.goal_field = "goal of " + line;
-      worlds->push_back({fs::path(map).lexically_normal().string() + "#" + std::to_string(q.line), map_file, o});
+      const std::string name = fs::path(map).lexically_normal().string() + "#" +
+                               fs::path(scen_file).filename().string() + ":" + std::to_string(q.line);
+      worlds->push_back({name, map_file, o, scen_file, q.line, q.map_width, q.map_height});
     }
   }
 }
@@ -300,9 +305,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, con
     }
   }
   if (j.contains("movingai")) parse_movingai(j["movingai"], spec_dir, path, &spec.worlds);
-  std::set<std::pair<std::string, std::string>> seen;  // a file, and a query's name on it
+  std::set<std::string> seen;
   for (const SweepWorld& w : spec.worlds)
-    if (!seen.insert({w.file, w.overrides.start_m ? w.name : ""}).second)
+    if (!seen.insert(w.overrides.start_m ? w.name : w.file).second)
       throw InputError(path, w.overrides.start_m ? "movingai" : "worlds", "world '" + w.name + "' given twice");
   if (j.contains("racers") == j.contains("vehicles"))
     throw InputError(path, "racers", "give the racers as either \"racers\" or \"vehicles\"");

@@ -16,7 +16,7 @@ set -uo pipefail
 VEHSIM_BIN=$(realpath "${1:?usage: $0 VEHSIM_BIN SOURCE_DIR}")
 SOURCE_DIR=$(realpath "${2:?usage: $0 VEHSIM_BIN SOURCE_DIR}")
 UP_TIMEOUT=${UP_TIMEOUT:-60}
-JOB_TIMEOUT=${JOB_TIMEOUT:-600}
+JOB_TIMEOUT=${JOB_TIMEOUT:-300}
 STEP="init"
 T=""
 MUNGED_PID="" CTLD_PID="" SLURMD_PID=""
@@ -85,8 +85,8 @@ teardown() {
         if [[ "${KEEP_TMP:-0}" == 1 ]]; then log "keeping $T"; else rm -rf -- "$T"; fi
     fi
     if [[ -n "$left" ]]; then
-        printf 'FAIL step=teardown: processes still running:%s\n' "$left" >&2
-        exit 77
+        printf 'FAIL step=teardown: processes it started still run:%s\n' "$left" >&2
+        exit 1  # a daemon left behind is a failure, never a skip
     fi
     log "teardown complete, no slurm/munge processes of ours remain"
     exit "$rc"
@@ -126,6 +126,8 @@ for c in munged munge unmunge mungekey slurmctld slurmd sbatch squeue sinfo scan
     command -v "$c" >/dev/null || fail "missing command '$c' (apt-get install slurm-wlm munge)"
 done
 id munge >/dev/null 2>&1 || fail "no 'munge' user (munge package not installed?)"
+# The test stops what it started; it does not share a machine with a Slurm already running.
+pgrep -x slurmctld >/dev/null || pgrep -x slurmd >/dev/null && fail "a Slurm daemon already runs on this machine"
 STEPD_BEFORE=$(stepd_pids)
 
 # All path components of the munge socket must be world-executable, hence 0755.

@@ -47,8 +47,10 @@ MovingAiScenario parse_query(const std::string& text, std::size_t line, const st
 std::vector<MovingAiScenario> parse_movingai_scenarios(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line) || (line.rfind("version 1", 0) != 0))
-    throw InputError(path, "line 1", "expected 'version 1'");
+  // "version 1" (some files say "version 1.0"), trailing blanks allowed.
+  if (!std::getline(in, line)) throw InputError(path, "line 1", "expected 'version 1'");
+  line.erase(line.find_last_not_of(" \t\r") + 1);
+  if (line != "version 1" && line != "version 1.0") throw InputError(path, "line 1", "expected 'version 1'");
   std::vector<MovingAiScenario> out;
   for (std::size_t n = 2; std::getline(in, line); ++n) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank

@@ -26,14 +26,15 @@ struct Chart {
   int width_px = 1200;
 };
 
-/// Most rows a chart draws (a 4096-pixel-high image at the row height).
+/// Most rows a chart draws (24 pixels each: the image stays within 4 500 pixels).
 constexpr std::size_t kMaxChartRows = 180;
 
 /// Box plots: per row the quartiles as a box, the median as a bar, whiskers to the most extreme
 /// values within 1.5 interquartile ranges, points beyond them. Rows without values are labelled
 /// "NONE". @throws std::invalid_argument for more than kMaxChartRows rows or no rows.
 Image render_box_chart(const Chart& chart);
-/// Bars from the axis start to each row's first value, the value written beside it.
+/// Bars from 0 (or the axis start, when the axis starts above 0) to each row's first value, the
+/// value written beside it.
 Image render_bar_chart(const Chart& chart);
 
 /// The quartiles the box plots draw (linear interpolation between order statistics, as numpy's

@@ -14,9 +14,13 @@ namespace vehsim {
 
 /// One world of a sweep: a terrain or map file, or a query of a MovingAI scenario file on a map.
 struct SweepWorld {
-  std::string name;          ///< as the spec names the file; a query adds "#" and its scenario line
+  std::string name;          ///< as the spec names the file; a query adds "#<scenario file>:<line>"
   std::string file;          ///< the path to open
   WorldOverrides overrides;  ///< a query's start, goal, goal tolerance and cell size
+  /// A query's scenario file and line, and the map size the line states (checked on loading).
+  std::string scenario_file;
+  std::size_t scenario_line = 0;
+  int map_width = 0, map_height = 0;
 };
 
 /// A sweep spec, read from JSON:
@@ -29,7 +33,8 @@ struct SweepWorld {
 /// file (default: the map's name + ".scen") whose bucket is in `buckets` (a whole number or "A-B";
 /// default all), `count` of them (default all) spread evenly over those lines in file order, on
 /// the map at `cell_size_m` metres per cell (required: the format has no scale), each a world
-/// named "<map>#<line>" after the `worlds`. At least one of `worlds` and `movingai`.
+/// named "<map>#<scenario file name>:<line>" after the `worlds`. At least one of `worlds` and
+/// `movingai`.
 /// `racers` (or `vehicles`): registered racer names. `seeds`: whole numbers and inclusive ranges
 /// "A-B". `options` (may be left out): a RaceOptions field by name and the list of its values; see
 /// sweep_option_names().
