@@ -361,3 +361,16 @@ TEST(Cli, SweepRefusesABadSpecInOneLine) {
   EXPECT_FALSE(std::filesystem::exists(dir / "r.jsonl"));
   EXPECT_EQ(run_vehsim("sweep " + spec + " --shard 3/2 --list").status, 2);
 }
+
+TEST(Cli, SweepRefusesAQueryWhoseScenarioStatesAnotherMapSize) {
+  const auto dir = vehsim::test::scratch_dir("cli_sweep_map_size");
+  vehsim::test::write_file(dir, "q.map", "type octile\nheight 4\nwidth 6\nmap\n......\n......\n......\n......\n");
+  vehsim::test::write_file(dir, "q.map.scen", "version 1\n1\tq.map\t32\t32\t1\t1\t4\t2\t3.5\n");
+  const std::string spec = vehsim::test::write_file(
+      dir, "spec.json", R"({"movingai": [{"map": "q.map", "cell_size_m": 8}], "racers": ["drone"], "seeds": [1]})");
+  const CliRun r = run_vehsim("sweep " + spec + " --out " + (dir / "r.jsonl").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("q.map.scen: field 'line 2': for a 32 x 32 map"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.jsonl"));
+}
