@@ -5,6 +5,7 @@
 #include "sweep_command.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
+#include "vehsim/core/parse_number.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
@@ -17,7 +18,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -128,8 +128,7 @@ CLI::Validator seed_check() {
   return CLI::Validator(
       [](std::string& text) {
         std::uint64_t v = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+        if (!parse_number_exact(text, &v))
           return "expected a whole number from 0 to 18446744073709551615, got '" + text + "'";
         return std::string();
       },

@@ -1,13 +1,13 @@
 #include "vehsim/sim/sweep.hpp"
 
 #include "vehsim/core/error.hpp"
+#include "vehsim/core/parse_number.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <glob.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -89,12 +89,6 @@ void expand_world_entry(const std::string& entry, const fs::path& spec_dir, cons
   add(resolved, given);
 }
 
-/// A whole number from the start of `text` to its end (no sign, no spaces).
-bool parse_whole(std::string_view text, std::uint64_t* v) {
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *v);
-  return !text.empty() && ec == std::errc() && end == text.data() + text.size();
-}
-
 /// A whole number, or an inclusive range "A-B" with A <= B, into [lo, hi].
 void parse_range(const json& v, const std::string& path, const std::string& field, std::uint64_t* lo,
                  std::uint64_t* hi) {
@@ -105,8 +99,8 @@ void parse_range(const json& v, const std::string& path, const std::string& fiel
   if (!v.is_string()) throw InputError(path, field, "expected a whole number or a range \"A-B\", got " + v.dump());
   const std::string t = v.get<std::string>();
   const auto dash = t.find('-');
-  if (dash == std::string::npos || !parse_whole(std::string_view(t).substr(0, dash), lo) ||
-      !parse_whole(std::string_view(t).substr(dash + 1), hi) || *lo > *hi)
+  if (dash == std::string::npos || !parse_number_exact(std::string_view(t).substr(0, dash), lo) ||
+      !parse_number_exact(std::string_view(t).substr(dash + 1), hi) || *lo > *hi)
     throw InputError(path, field, "expected a range \"A-B\" of whole numbers with A <= B, got " + v.dump());
 }
 

@@ -1,22 +1,13 @@
 #include "vehsim/worlds/world.hpp"
 
-#include <charconv>
+#include "vehsim/core/parse_number.hpp"
+
 #include <cmath>
 #include <sstream>
 
 namespace vehsim {
 
 namespace {
-
-bool parse_int(const std::string& t, int* v) {
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), *v);
-  return ec == std::errc() && end == t.data() + t.size();
-}
-
-bool parse_number(const std::string& t, double* v) {
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), *v);
-  return ec == std::errc() && end == t.data() + t.size() && std::isfinite(*v);
-}
 
 /// One query line's nine columns, checked; `field` names the line in errors.
 MovingAiScenario parse_query(const std::string& text, std::size_t line, const std::string& path) {
@@ -32,10 +23,11 @@ MovingAiScenario parse_query(const std::string& text, std::size_t line, const st
   int* whole[] = {&s.bucket, &s.map_width, &s.map_height, &s.start_x, &s.start_y, &s.goal_x, &s.goal_y};
   const int at[] = {0, 2, 3, 4, 5, 6, 7};
   for (int k = 0; k < 7; ++k)
-    if (!parse_int(col[at[k]], whole[k]) || *whole[k] < 0)
+    if (!parse_number_exact(col[at[k]], whole[k]) || *whole[k] < 0)
       throw InputError(path, field,
                        "column " + std::to_string(at[k] + 1) + ": expected a whole number, got '" + col[at[k]] + "'");
-  if (!parse_number(col[8], &s.optimal_length_cells) || s.optimal_length_cells < 0)
+  if (!parse_number_exact(col[8], &s.optimal_length_cells) || !std::isfinite(s.optimal_length_cells) ||
+      s.optimal_length_cells < 0)
     throw InputError(path, field, "column 9: expected a length, got '" + col[8] + "'");
   if (s.start_x >= s.map_width || s.goal_x >= s.map_width || s.start_y >= s.map_height || s.goal_y >= s.map_height)
     throw InputError(path, field, "start or goal outside the " + col[2] + " x " + col[3] + " map");

@@ -1,11 +1,11 @@
 #include "vehsim/worlds/world.hpp"
 
 #include "heightfield_io.hpp"
+#include "vehsim/core/parse_number.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -372,8 +372,7 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
       int& dim = key == "height" ? height : width;
       if (dim >= 0) throw InputError(path, key, "given twice");
       long long v = 0;
-      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
-      if (!one_value || ec != std::errc() || end != value.data() + value.size() || v <= 0 || v > 100000)
+      if (!one_value || !parse_number_exact(value, &v) || v <= 0 || v > 100000)
         throw InputError(path, key, "expected a positive integer up to 100000, got '" + line.substr(0, 40) + "'");
       dim = static_cast<int>(v);
     } else if (key == "map" && value.empty()) {
