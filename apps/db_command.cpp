@@ -7,12 +7,14 @@
 namespace vehsim {
 
 int cmd_db_merge(const DbMergeArgs& a) {
+  std::vector<ResultsFile> results;
+  for (const std::string& path : a.results) results.push_back(read_results_file(path));  // all checked first
   // The logs first: a merge that fails after them takes them back, so nothing is left changed.
   const std::vector<std::string> logs =
-      a.ompl_logs.empty() ? std::vector<std::string>{} : write_ompl_logs(a.results, a.ompl_logs);
+      a.ompl_logs.empty() ? std::vector<std::string>{} : write_ompl_logs(results, a.ompl_logs);
   MergeStats s;
   try {
-    s = merge_results(a.results, a.db);
+    s = merge_results(results, a.db);
   } catch (...) {
     remove_files(logs);
     throw;

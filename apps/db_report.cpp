@@ -6,8 +6,6 @@
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/render/chart.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,21 +35,12 @@ using GroupKey = std::pair<std::string, std::string>;
 
 std::string world_group(const std::string& world) { return world.substr(0, world.find('#')); }
 
-/// The racer and its option values, "drone planner_iterations=3000 give_up_s=60".
-std::string racer_label(const StoredRun& r) {
-  std::string label = r.racer;
-  const nlohmann::json options = nlohmann::json::parse(r.options, nullptr, false);
-  if (options.is_object())
-    for (auto it = options.begin(); it != options.end(); ++it) label += " " + it.key() + "=" + it->dump();
-  return label;
-}
-
 std::map<GroupKey, Group> groups_at(const std::vector<StoredRun>& runs, const std::string& commit) {
   std::map<GroupKey, Group> out;
   std::map<GroupKey, std::set<std::string>> worlds;
   for (const StoredRun& r : runs) {
     if (r.git_commit != commit) continue;
-    const GroupKey key{world_group(r.world), racer_label(r)};
+    const GroupKey key{world_group(r.world), racer_label(r.racer, r.options)};
     Group& g = out[key];
     g.world = key.first;
     g.racer = key.second;

@@ -10,11 +10,10 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <memory>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace vehsim {
 
@@ -290,21 +289,27 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
 
 }  // namespace
 
-std::vector<ResultRow> read_results_file(const std::string& path) {
+ResultsFile read_results_file(const std::string& path) {
   std::istringstream in(read_input_file(path));
-  std::vector<ResultRow> rows;
+  ResultsFile file{path, {}};
   std::size_t n = 0;
   for (std::string line; std::getline(in, line);) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    rows.push_back(parse_row(line, n, path));
+    file.rows.push_back(parse_row(line, n, path));
   }
-  return rows;
+  return file;
 }
 
-MergeStats merge_results(const std::vector<std::string>& results_files, const std::string& db_path) {
-  std::vector<std::vector<ResultRow>> files;
-  for (const std::string& f : results_files) files.push_back(read_results_file(f));  // all checked first
+std::string racer_label(const std::string& racer, const std::string& options) {
+  std::string label = racer;
+  const json values = json::parse(options, nullptr, false);
+  if (values.is_object())
+    for (auto it = values.begin(); it != values.end(); ++it) label += " " + it.key() + "=" + it->dump();
+  return label;
+}
+
+MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path) {
   std::error_code ec;
   const bool created = !fs::exists(db_path, ec);
   MergeStats stats;
@@ -321,10 +326,10 @@ MergeStats merge_results(const std::vector<std::string>& results_files, const st
     Statement stored(db,
                      "SELECT finished, race_time_s, collisions, trajectory_hash FROM runs WHERE git_commit = ? AND "
                      "world = ? AND racer = ? AND seed = ? AND options = ?");
-    for (std::size_t f = 0; f < files.size(); ++f)
-      for (const ResultRow& r : files[f]) {
+    for (const ResultsFile& f : results)
+      for (const ResultRow& r : f.rows) {
         ++stats.lines;
-        (merge_row(db, insert, add_option, stored, r, results_files[f]) ? stats.added : stats.known) += 1;
+        (merge_row(db, insert, add_option, stored, r, f.path) ? stats.added : stats.known) += 1;
       }
     db.commit();
   } catch (...) {
@@ -352,29 +357,33 @@ std::string log_number(const std::optional<double>& v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, *v).ptr);
 }
 
-/// The planners of one world's runs: a racer with one option set, in order of first appearance.
-struct LogPlanner {
-  std::string racer, options;
-  std::vector<std::pair<std::string, double>> option_values;
-  std::vector<const ResultRow*> runs;
-};
+using Runs = std::vector<const ResultRow*>;
 
-std::string planner_name(const LogPlanner& p) {
-  std::string name = p.racer;
-  for (const auto& [k, v] : p.option_values) name += " " + k + "=" + log_number(v);
-  return name;
+/// The runs grouped by `key_of(run)`, the groups in the order their first runs come.
+template <class KeyOf>
+std::vector<Runs> group_in_order(const Runs& runs, KeyOf&& key_of) {
+  std::vector<Runs> groups;
+  std::map<std::invoke_result_t<KeyOf, const ResultRow&>, std::size_t> index;
+  for (const ResultRow* r : runs) {
+    const auto [it, added] = index.emplace(key_of(*r), groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(r);
+  }
+  return groups;
 }
 
-void write_planner(std::ostream& out, const LogPlanner& p) {
-  out << planner_name(p) << "\n" << p.option_values.size() << " common properties\n";
-  for (const auto& [k, v] : p.option_values) out << k << " = " << log_number(v) << "\n";
+/// One planner of a log: the runs of one racer with one option set.
+void write_planner(std::ostream& out, const Runs& runs) {
+  const ResultRow& first = *runs.front();
+  out << racer_label(first.racer, first.options) << "\n" << first.option_values.size() << " common properties\n";
+  for (const auto& [k, v] : first.option_values) out << k << " = " << log_number(v) << "\n";
   static const char* const kProperties[] = {"time REAL",          "solved BOOLEAN",       "race_time REAL",
                                             "collisions INTEGER", "solution_length REAL", "seed INTEGER",
                                             "refused BOOLEAN"};
   out << std::size(kProperties) << " properties for each run\n";
   for (const char* prop : kProperties) out << prop << "\n";
-  out << p.runs.size() << " runs\n";
-  for (const ResultRow* r : p.runs) {
+  out << runs.size() << " runs\n";
+  for (const ResultRow* r : runs) {
     out << log_number(r->planning_time_s) << "; " << (r->finished ? 1 : 0) << "; " << log_number(r->race_time_s) << "; "
         << (r->collisions ? std::to_string(*r->collisions) : "") << "; " << log_number(r->path_length_m) << "; "
         << r->seed << "; " << (r->refused.empty() ? 0 : 1) << "; \n";
@@ -383,17 +392,12 @@ void write_planner(std::ostream& out, const LogPlanner& p) {
 }
 
 /// One experiment: the runs of one world in one results file.
-std::string experiment_log(const std::string& file, const std::string& world,
-                           const std::vector<const ResultRow*>& runs) {
-  std::vector<LogPlanner> planners;
+std::string experiment_log(const std::string& file, const std::string& world, const Runs& runs) {
+  const std::vector<Runs> planners = group_in_order(runs, [](const ResultRow& r) {
+    return std::pair{r.racer, r.options};
+  });
   double total_s = 0;
-  for (const ResultRow* r : runs) {
-    auto it = std::find_if(planners.begin(), planners.end(),
-                           [&](const LogPlanner& p) { return p.racer == r->racer && p.options == r->options; });
-    if (it == planners.end()) it = planners.insert(planners.end(), {r->racer, r->options, r->option_values, {}});
-    it->runs.push_back(r);
-    total_s += r->planning_time_s.value_or(0);  // the measured work: planning
-  }
+  for (const ResultRow* r : runs) total_s += r->planning_time_s.value_or(0);  // the measured work: planning
   std::ostringstream out;
   out << "vehsim version " << one_token(runs.front()->vehsim_version) << "\n";
   out << "Experiment " << one_token(world) << "\n";
@@ -404,30 +408,26 @@ std::string experiment_log(const std::string& file, const std::string& world,
   out << "0 is the random seed\n0 seconds per run\n0 MB per run\n";
   out << log_number(total_s) << " seconds spent to collect the data\n";
   out << planners.size() << " planners\n";
-  for (const LogPlanner& p : planners) write_planner(out, p);
+  for (const Runs& p : planners) write_planner(out, p);
   return out.str();
 }
 
 }  // namespace
 
-std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results_files, const std::string& dir) {
+std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results, const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> logs;  // file, text: all made before any is written
   std::set<std::string> stems;
-  for (const std::string& f : results_files) {
-    if (!stems.insert(fs::path(f).stem().string()).second)
-      throw InputError(f, "--ompl-logs",
-                       "another results file has the name " + fs::path(f).stem().string() +
-                           ": their logs would overwrite each other");
-    const std::vector<ResultRow> rows = read_results_file(f);
-    std::vector<std::pair<std::string, std::vector<const ResultRow*>>> worlds;
-    for (const ResultRow& r : rows) {
-      auto it = std::find_if(worlds.begin(), worlds.end(), [&](const auto& w) { return w.first == r.world; });
-      if (it == worlds.end()) it = worlds.insert(worlds.end(), {r.world, {}});
-      it->second.push_back(&r);
-    }
+  for (const ResultsFile& f : results) {
+    const std::string stem = fs::path(f.path).stem().string();
+    if (!stems.insert(stem).second)
+      throw InputError(f.path, "--ompl-logs",
+                       "another results file has the name " + stem + ": their logs would overwrite each other");
+    Runs rows;
+    for (const ResultRow& r : f.rows) rows.push_back(&r);
+    const std::vector<Runs> worlds = group_in_order(rows, [](const ResultRow& r) { return r.world; });
     for (std::size_t k = 0; k < worlds.size(); ++k)
-      logs.emplace_back((fs::path(dir) / (fs::path(f).stem().string() + "." + std::to_string(k) + ".log")).string(),
-                        experiment_log(f, worlds[k].first, worlds[k].second));
+      logs.emplace_back((fs::path(dir) / (stem + "." + std::to_string(k) + ".log")).string(),
+                        experiment_log(f.path, worlds[k].front()->world, worlds[k]));
   }
   std::error_code ec;
   fs::create_directories(dir, ec);

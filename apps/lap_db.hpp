@@ -37,9 +37,18 @@ struct ResultRow {
   std::optional<long long> collisions;
 };
 
-/// The lines of a results file (`vehsim sweep --out`).
+/// A results file (`vehsim sweep --out`) read and checked.
+struct ResultsFile {
+  std::string path;
+  std::vector<ResultRow> rows;
+};
+
 /// @throws InputError naming the file and "line N" for a line that is not a sweep result.
-std::vector<ResultRow> read_results_file(const std::string& path);
+ResultsFile read_results_file(const std::string& path);
+
+/// A racer with its option values, as reports and OMPL logs name it:
+/// "drone planner_iterations=3000 collision_penalty=false" (`options`: the JSON object text).
+std::string racer_label(const std::string& racer, const std::string& options);
 
 struct MergeStats {
   std::size_t lines = 0;  ///< read from the files
@@ -53,16 +62,16 @@ struct MergeStats {
 /// @throws InputError for a bad line, a database that is not a lap-time database, or a race whose
 /// outcome (finished, time, collisions, trajectory hash) differs from the stored one; the database
 /// is then as it was (a new one is removed).
-MergeStats merge_results(const std::vector<std::string>& results_files, const std::string& db_path);
+MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path);
 
 /// Writes OMPL benchmark logs (the format ompl_benchmark_statistics reads, one experiment per
 /// file) into `dir`: one per results file and world, "<file stem>.<k>.log" with k the world's
 /// place in the file. Experiment: the world; planners: the racer with one option set each (the
 /// options as common properties); per run: time REAL (planning), solved BOOLEAN (finished),
 /// race_time REAL, collisions INTEGER, solution_length REAL (path, m), seed INTEGER, refused
-/// BOOLEAN. Returns the files written; on an error none is left. @throws InputError as
-/// read_results_file, for `dir`, or for two results files of the same name.
-std::vector<std::string> write_ompl_logs(const std::vector<std::string>& results_files, const std::string& dir);
+/// BOOLEAN. Returns the files written; on an error none is left. @throws InputError for `dir`,
+/// or for two results files of the same name.
+std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results, const std::string& dir);
 /// Removes the files (the logs of a merge that failed after them).
 void remove_files(const std::vector<std::string>& paths);
 
