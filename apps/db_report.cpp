@@ -73,9 +73,17 @@ std::string pick_commit(const std::vector<StoredRun>& runs, const std::string& w
 
 std::string label(const Group& g) { return fs::path(g.world).stem().string(); }
 
-/// One chart row per group, the series by racer label.
+/// The group's median lap time at the baseline (NaN without one), and the change against it in %.
+double baseline_median_s(const std::map<GroupKey, Group>& base, const GroupKey& key) {
+  const auto it = base.find(key);
+  return it == base.end() ? NAN : quartiles(it->second.lap_s).median;
+}
+double change_pct(const Group& g, double baseline_s) { return 100 * (quartiles(g.lap_s).median / baseline_s - 1); }
+
+/// One chart row per group, its values `values(key, group)`, the series by racer label.
+template <class Values>
 Chart chart_of(const std::map<GroupKey, Group>& groups, const std::string& title, const std::string& axis,
-               std::vector<double> (*values)(const Group&)) {
+               Values&& values) {
   Chart c;
   c.title = title;
   c.axis = axis;
@@ -86,7 +94,7 @@ Chart chart_of(const std::map<GroupKey, Group>& groups, const std::string& title
   for (const auto& [name, k] : series) c.series[static_cast<std::size_t>(k)] = name;
   for (const auto& [key, g] : groups) {
     if (c.rows.size() == kMaxChartRows) break;
-    c.rows.push_back({label(g), series[g.racer], values(g)});
+    c.rows.push_back({label(g), series[g.racer], values(key, g)});
   }
   if (groups.size() > kMaxChartRows)  // the table in report.md has them all
     c.title += " (FIRST " + std::to_string(kMaxChartRows) + " OF " + std::to_string(groups.size()) + " ROWS)";
@@ -116,9 +124,8 @@ std::string markdown(const std::map<GroupKey, Group>& groups, const std::map<Gro
        << g.refused << " | " << g.collisions << " | " << fixed(q.median, 2) << " | " << fixed(q.q1, 2) << "–"
        << fixed(q.q3, 2) << " | " << fixed(p.median, 1) << " |";
     if (base) {
-      const auto it = base->find(key);
-      const double b = it == base->end() ? NAN : quartiles(it->second.lap_s).median;
-      md << " " << fixed(b, 2) << " | " << (std::isfinite(b) ? fixed(100 * (q.median / b - 1), 1) + "%" : "–") << " |";
+      const double b = baseline_median_s(*base, key);
+      md << " " << fixed(b, 2) << " | " << (std::isfinite(b) ? fixed(change_pct(g, b), 1) + "%" : "–") << " |";
     }
     md << "\n";
   }
@@ -136,24 +143,23 @@ int cmd_db_report(const DbReportArgs& a) {
   if (!a.baseline.empty()) base = groups_at(runs, pick_commit(runs, a.baseline, a.db, "--baseline"));
   // Everything is drawn before anything is written.
   std::vector<std::pair<std::string, Image>> pngs;
-  pngs.emplace_back("laptimes.png", render_box_chart(chart_of(groups, "LAP TIMES AT " + commit, "LAP TIME S",
-                                                              [](const Group& g) { return g.lap_s; })));
-  pngs.emplace_back("finish_rate.png",
-                    render_bar_chart(chart_of(groups, "FINISHED AT " + commit, "FINISHED %", [](const Group& g) {
-                      return std::vector<double>{100.0 * g.finished / g.runs};
-                    })));
-  pngs.emplace_back("planning_time.png", render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
-                                                                   [](const Group& g) { return g.planning_ms; })));
+  pngs.emplace_back("laptimes.png",
+                    render_box_chart(chart_of(groups, "LAP TIMES AT " + commit, "LAP TIME S",
+                                              [](const GroupKey&, const Group& g) { return g.lap_s; })));
+  pngs.emplace_back(
+      "finish_rate.png",
+      render_bar_chart(chart_of(groups, "FINISHED AT " + commit, "FINISHED %", [](const GroupKey&, const Group& g) {
+        return std::vector<double>{100.0 * g.finished / g.runs};
+      })));
+  pngs.emplace_back("planning_time.png",
+                    render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
+                                              [](const GroupKey&, const Group& g) { return g.planning_ms; })));
   if (!a.baseline.empty()) {
-    std::map<GroupKey, Group> change = groups;
-    for (auto& [key, g] : change) {
-      const auto it = base.find(key);
-      const double b = it == base.end() ? NAN : quartiles(it->second.lap_s).median;
-      g.lap_s = {100 * (quartiles(g.lap_s).median / b - 1)};
-    }
-    pngs.emplace_back("regression.png",
-                      render_bar_chart(chart_of(change, "MEDIAN LAP TIME, " + commit + " AGAINST " + a.baseline,
-                                                "CHANGE %", [](const Group& g) { return g.lap_s; })));
+    pngs.emplace_back("regression.png", render_bar_chart(chart_of(
+                                            groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + a.baseline, "CHANGE %",
+                                            [&](const GroupKey& key, const Group& g) {
+                                              return std::vector<double>{change_pct(g, baseline_median_s(base, key))};
+                                            })));
   }
   const std::string md = markdown(groups, a.baseline.empty() ? nullptr : &base, commit, a.baseline, a.db);
   std::error_code ec;
