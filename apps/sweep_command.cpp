@@ -121,7 +121,7 @@ ResultLines read_results(const std::string& path, const SweepSpec& spec,
 }
 
 /// The sweep's worlds with each file loaded once (the queries of a set share their map): a run's
-/// world is its file's with the run's overrides put on a copy.
+/// world is its file's, or a copy with the run's overrides on it.
 class LoadedWorlds {
  public:
   /// Loads every file and tries every override: a bad file or query stops the sweep up front.

@@ -55,11 +55,16 @@ std::string option_list() {
   return s;
 }
 
+fs::path resolve(const std::string& entry, const fs::path& spec_dir) {
+  const fs::path given(entry);
+  return (given.is_absolute() ? given : spec_dir / given).lexically_normal();
+}
+
 /// The files one `worlds` entry names, each as the spec names it and as a path to open.
 void expand_world_entry(const std::string& entry, const fs::path& spec_dir, const std::string& path,
                         const std::string& field, std::vector<SweepWorld>* worlds) {
   const fs::path given(entry);
-  const fs::path resolved = given.is_absolute() ? given : spec_dir / given;
+  const fs::path resolved = resolve(entry, spec_dir);
   auto add = [&](const fs::path& file, const fs::path& shown) {
     SweepWorld w;
     w.name = shown.lexically_normal().string();
@@ -122,11 +127,6 @@ std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& pat
     }
   }
   return out;
-}
-
-fs::path resolve(const std::string& entry, const fs::path& spec_dir) {
-  const fs::path given(entry);
-  return (given.is_absolute() ? given : spec_dir / given).lexically_normal();
 }
 
 /// A path field of a query set; `fallback` when left out (empty: required).
