@@ -18,7 +18,9 @@ table=$(build/bin/vehsim_corpus_paths --per-map 40 --car-per-map 10 "$@")
   echo "seed; 8 m cells, 4 m goal tolerance, the drone's sphere (2.7 m). *path* is the drone's planned"
   echo "path (RRT*, seed 1) to the goal region; *reference* a Theta* path on a 1 m raster of the"
   echo "sphere's free space, every piece checked exactly (collision-free, so it can only overestimate"
-  echo "the shortest). *plan ms* is the whole drone plan on one core (search, racing line, timing)."
+  echo "the shortest). *path search ms* is the search that gives *path* (raster guide and RRT*), on"
+  echo "one core; *whole plan ms* the whole drone plan before the release (the search, then the racing"
+  echo "line: smoothing, reshaping for time, timing and its verifying rollouts)."
   echo "The car then races the first 10 of each map's queries whole (plan, verifying drives, Bullet):"
   echo "finished (collisions counted), or refused with a one-line reason (printed on stderr)."
   echo

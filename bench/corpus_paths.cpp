@@ -8,6 +8,7 @@
 // --car-per-map of the same queries (finished, refused, collisions, race and plan times).
 #include "reference_path.hpp"
 
+#include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 
@@ -58,7 +59,7 @@ double quantile(std::vector<double> v, double q) {
 struct MapRow {
   std::string map;
   int queries = 0, refused = 0;
-  std::vector<double> ratio, plan_ms, reference_ms;
+  std::vector<double> ratio, search_ms, plan_ms, reference_ms;
 };
 
 World query_world(const fs::path& map, const Query& q) {
@@ -88,6 +89,7 @@ MapRow race_map(const fs::path& map, const std::vector<Query>& queries) {
     try {
       const auto plan = make_race_plan(w, drone, opt);
       row.plan_ms.push_back(plan->planning_time_s * 1e3);
+      row.search_ms.push_back(static_cast<const DroneRacePlan&>(*plan).search_time_s * 1e3);
       if (!ref.found || ref.length_m <= 0) {  // left out of the ratios, and said
         std::cerr << row.map << ": no reference path for a query the drone planned\n";
         continue;
@@ -148,14 +150,17 @@ std::string car_table(const std::vector<CarRow>& rows) {
 
 std::string drone_table(const std::vector<MapRow>& rows) {
   std::string out =
-      "| map | queries | refused | path / reference: median | p95 | worst | plan ms: median | p95 | worst | "
-      "reference ms (median) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "| map | queries | refused | path / reference: median | p95 | worst | path search ms: median | p95 | worst | "
+      "whole plan ms: median | p95 | worst | reference ms (median) |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char line[400];
   for (const MapRow& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %d | %d | %.3f | %.3f | %.3f | %.0f | %.0f | %.0f | %.0f |\n",
+    std::snprintf(line, sizeof line,
+                  "| %s | %d | %d | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.0f | %.0f | %.0f | %.0f |\n",
                   r.map.c_str(), r.queries, r.refused, quantile(r.ratio, 0.5), quantile(r.ratio, 0.95),
-                  quantile(r.ratio, 1.0), quantile(r.plan_ms, 0.5), quantile(r.plan_ms, 0.95), quantile(r.plan_ms, 1.0),
-                  quantile(r.reference_ms, 0.5));
+                  quantile(r.ratio, 1.0), quantile(r.search_ms, 0.5), quantile(r.search_ms, 0.95),
+                  quantile(r.search_ms, 1.0), quantile(r.plan_ms, 0.5), quantile(r.plan_ms, 0.95),
+                  quantile(r.plan_ms, 1.0), quantile(r.reference_ms, 0.5));
     out += line;
   }
   return out;

@@ -121,6 +121,7 @@ class DroneRacer final : public Racer {
     // A passage narrower than the drone plus the planning margin is retried with a thin margin.
     for (const double margin_m : {kPlanMarginM, kThinPlanMarginM}) {
       const PlannedPath path = search(w, opt, margin_m);
+      plan->search_time_s += path.solve_time_s;
       plan->status = path.status;
       if (path.status != PlannerStatus::kExactSolution) continue;
       plan->path = path.points();

@@ -32,6 +32,9 @@ struct CarRacePlan : RacePlan {
 struct DroneRacePlan : RacePlan {
   double predicted_time_s = 0;  ///< race time of the rollout
   bool rollout_clear = false;   ///< the rollout finished and kept its clearance
+  /// Wall clock of the path searches (raster guide and RRT*), a part of planning_time_s; the
+  /// rest is the racing line: smoothing, reshaping for time, timing and rollouts.
+  double search_time_s = 0;
 };
 
 }  // namespace vehsim
