@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <regex>
 
 using namespace vehsim;
 
@@ -193,7 +194,7 @@ TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
     ADD_FAILURE() << "raced: finished " << r.finished << ", " << r.collisions << " collisions";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "--goal");
-    EXPECT_NE(e.problem().find("touched a wall on every one of its 56 simulated drives"), std::string::npos)
+    EXPECT_TRUE(std::regex_search(e.problem(), std::regex("touched a wall on every one of its [0-9]+ simulated drives")))
         << e.what();
   }
 }

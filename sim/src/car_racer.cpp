@@ -5,6 +5,7 @@
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/worlds/clearance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -122,6 +123,7 @@ struct Stretch {
   Path2 line;
   int direction;
   bool stop_at_end;
+  bool operator==(const Stretch&) const = default;
 };
 
 /// The route's stretches under one line choice; they do not depend on the speed scale.
@@ -244,8 +246,14 @@ class CarRacer final : public Racer {
       if (!c.solved) c.plan = trial;
       return;
     }
-    std::vector<std::vector<Stretch>> lines;  // one set per line choice, reused at every scale
-    for (const LineChoice& choice : kLineChoices) lines.push_back(build_stretches(search, planner, w, choice));
+    // One set of stretches per line choice, reused at every scale. A choice whose smoothing
+    // failed falls back to the search's own path, which another choice may have given already:
+    // the same line drives the same way, so it is driven once.
+    std::vector<std::vector<Stretch>> lines;
+    for (const LineChoice& choice : kLineChoices) {
+      std::vector<Stretch> stretches = build_stretches(search, planner, w, choice);
+      if (std::find(lines.begin(), lines.end(), stretches) == lines.end()) lines.push_back(std::move(stretches));
+    }
     for (double scale : kSpeedScales) {
       bool clean_at_scale = false;
       for (const auto& stretches : lines) {
