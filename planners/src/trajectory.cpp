@@ -15,7 +15,8 @@ namespace vehsim {
 
 namespace {
 
-constexpr double kTimeGainS = 1e-6;  // a reshaping move must save more than this
+constexpr double kTimeGainS = 1e-6;              // a reshaping move must save more than this
+constexpr double kCoarseChordPerClearance = 1.5;  // coarse fairing: longest chord per clearance
 
 /// resample(); with `from`, also the segment of `path` each new point lies on (k: between points
 /// k - 1 and k).
@@ -118,10 +119,13 @@ class FairingSystem {
 
 }  // namespace
 
-Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
-                         const RacingLineParams& prm) {
-  Path2 p = resample(path, prm.spacing_m);
-  if (p.size() < 4) return p;
+namespace {
+
+/// `iterations` fairing steps of the evenly spaced curve `p` (ends pinned): a soft push out of
+/// the band near the walls, one implicit smoothing step, a hard projection back to the
+/// clearance; every fifth step the curve is resampled at `spacing_m`. Empty if the fairing
+/// system cannot be factorised.
+Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, double spacing_m, int iterations) {
   std::optional<FairingSystem> sys;
   const GroundPoint first = p.front(), last = p.back();
   // dist: this iteration's distance to the walls per point (a lower bound after a push); lower: a
@@ -130,7 +134,7 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
   std::vector<double> dist, lower(p.size(), -std::numeric_limits<double>::infinity());
   std::vector<std::size_t> from;
   const double band = prm.clearance_m + prm.influence_m, cap = band + prm.max_step_m;
-  for (int it = 0; it < prm.iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const int n = static_cast<int>(p.size());
     if (!sys || sys->size() != n) {
       sys.emplace(n, prm.stiffness);
@@ -168,7 +172,7 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
     p.back() = last;
     // Keep spacing even, or the energy would let points bunch up at corners.
     if (it % 5 == 4) {
-      Path2 even = resample_from(p, prm.spacing_m, &from);
+      Path2 even = resample_from(p, spacing_m, &from);
       std::vector<double> carried(even.size());
       for (std::size_t k = 0; k < even.size(); ++k) {
         const std::size_t j = from[k];
@@ -179,6 +183,26 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
       lower = std::move(carried);
     }
   }
+  return p;
+}
+
+}  // namespace
+
+Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
+                         const RacingLineParams& prm) {
+  Path2 p = path;
+  // A chord of the coarse curve between two points at the clearance passes a wall corner at no
+  // less than sqrt(1 - (h / 2r)^2) = 0.66 of the clearance for h = 1.5 r: it cannot cross a wall.
+  const double coarse_m = std::min(prm.coarse_spacing_m, kCoarseChordPerClearance * prm.clearance_m);
+  if (coarse_m > prm.spacing_m && prm.coarse_iterations > 0) {
+    p = resample(p, coarse_m);
+    if (p.size() >= 4) p = fair(std::move(p), walls, prm, coarse_m, prm.coarse_iterations);
+    if (p.size() < 2) return {};
+  }
+  p = resample(p, prm.spacing_m);
+  if (p.size() < 4) return p;
+  p = fair(std::move(p), walls, prm, prm.spacing_m, prm.iterations);
+  if (p.empty()) return {};
   // The ends were given: a segment at an end that is itself closer to a wall than `verify`
   // allows is the caller's to vouch for.
   const bool first_free = verify.point_free(p.front()), last_free = verify.point_free(p.back());

@@ -31,11 +31,17 @@ struct RacingLineParams {
   /// instead of clinging to the clearance boundary. Hard projection only below clearance_m.
   double influence_m = 1.0;
   double repulsion = 0.3;
+  /// Coarse to fine: the curve is first faired this many times at `coarse_spacing_m` (at most
+  /// 1.5 clearance_m, so that no chord can cross a wall), then `iterations` times at spacing_m.
+  /// Fairing moves a bend of the curve by about the same share per step whatever its length in
+  /// points, so the long bends settle far sooner at the coarse spacing. 0: fine only.
+  int coarse_iterations = 0;
+  double coarse_spacing_m = 4.0;
 };
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
-/// second differences), projecting points back to `clearance_m` after every step. The ends stay
-/// put. Returns an empty path if the result is not free for `verify` (segments at an end that is
+/// second differences), projecting points back to `clearance_m` after every step, coarse to fine
+/// when params.coarse_iterations > 0. The ends stay put. Returns an empty path if the result is not free for `verify` (segments at an end that is
 /// itself too close to a wall are not checked: the caller chose that end).
 Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
                          const RacingLineParams& params = {});
