@@ -41,8 +41,9 @@ struct RacingLineParams {
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
 /// second differences), projecting points back to `clearance_m` after every step, coarse to fine
-/// when params.coarse_iterations > 0. The ends stay put. Returns an empty path if the result is not free for `verify` (segments at an end that is
-/// itself too close to a wall are not checked: the caller chose that end).
+/// when params.coarse_iterations > 0. The ends stay put. Returns an empty path if the result is
+/// not free for `verify` (segments at an end that is itself too close to a wall are not checked:
+/// the caller chose that end).
 Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const WallClearance& verify,
                          const RacingLineParams& params = {});
 
