@@ -15,7 +15,7 @@ namespace vehsim {
 
 namespace {
 
-constexpr double kTimeGainS = 1e-6;              // a reshaping move must save more than this
+constexpr double kTimeGainS = 1e-6;               // a reshaping move must save more than this
 constexpr double kCoarseChordPerClearance = 1.5;  // coarse fairing: longest chord per clearance
 
 /// resample(); with `from`, also the segment of `path` each new point lies on (k: between points
