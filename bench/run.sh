@@ -22,6 +22,10 @@ out=bench/RESULTS.md
   echo
   build/bin/vehsim_car_bound
   echo
+  echo "## Car: its own reference (limits measured in Bullet, a quasi-steady-state lap of them along its racing line)"
+  echo
+  build/bin/vehsim_car_reference | sed 's/^## /### /'
+  echo
   echo "## Google Benchmark"
   echo
   echo '```'

@@ -1,0 +1,388 @@
+// The car's own reference on each course terrain: the course car's limits measured in Bullet,
+// and the time a quasi-steady-state (QSS) lap of those limits needs along the racing line our car
+// racer chose (the classic QSS method of racing-line studies: at each point the speed the grip
+// allows in the curve, full drive out of it, full braking into it, the two sharing the grip as an
+// ellipse).
+//
+// Measured on a flat world without walls, from the release:
+// - drive acceleration by speed: a full-throttle run, the drop included;
+// - braking deceleration by speed: the footbrake from kBrakeFromMps, at the firmest level that
+//   keeps the car upright and straight (a full footbrake at speed pitches the course car over);
+// - lateral acceleration by speed: skidpads, circles of fixed radii driven by the racer's own
+//   tracking controller at a slowly rising speed until the car leaves the circle; the centripetal
+//   acceleration v^2 / r of the circle it held, downforce and the turning circle included.
+// The QSS time assumes the car holds the line exactly and moves between the limits at once: an
+// estimate of the least time on that line, not a bound (a better line may be faster).
+//   vehsim_car_reference   (prints Markdown tables)
+#include "vehsim/controllers/car.hpp"
+#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/sim/racer.hpp"
+#include "vehsim/sim/simulation.hpp"
+#include "vehsim/worlds/race_checks.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace vehsim;
+
+constexpr double kWorldHalfM = 3000.0;  // flat and wall-free, larger than any manoeuvre here
+constexpr double kBinMps = 1.0;         // speed bins of the measured tables
+constexpr double kMovingMps = 0.5;      // the release has ended once the car moves this fast
+constexpr double kThrottleRunS = 40.0;  // the full-throttle run: long enough to near the top speed
+constexpr double kBrakeFromMps = 50.0;  // braking is measured down from here
+constexpr double kBrakeRunS = 40.0;
+constexpr double kWindowS = 0.5;  // accelerations are measured over this much time
+constexpr int kBrakeLevels = 20;  // footbrake levels tried, 1/20 to 20/20
+// Skidpads: radii, the speed ramp along the circle, and how far off the circle counts as leaving it.
+constexpr double kSkidpadRadiiM[] = {8, 10, 13, 17, 22, 30, 40, 55, 75, 100, 140, 200};
+constexpr double kSkidpadStartMps = 3.0;
+constexpr double kSkidpadRampMps2 = 0.2;    // speed gained per second of the ramp: quasi-steady
+constexpr double kSkidpadSettleS = 6.0;     // the approach onto the circle is not measured
+constexpr double kSkidpadLeftShare = 0.05;  // off the circle by this share of its radius...
+constexpr double kSkidpadLeftMinM = 0.5;    // ...or this much, whichever is more: it has left
+constexpr double kSkidpadPointSpacingM = 0.5;
+constexpr double kLineSpacingM = 0.5;    // the racing line is resampled at this spacing
+constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far either side
+constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+
+/// A flat world without walls, the car released at its centre heading +z.
+World open_world() {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                R"({"x_low": %g, "x_high": %g, "x_N": 1, "z_low": %g, "z_high": %g, "z_N": 1,
+                    "start_pos": {"x": 0, "y": 0, "z": 0}, "goal_pos": {"x": %g, "y": 0, "z": %g},
+                    "traversability": [[0.0]]})",
+                -kWorldHalfM, kWorldHalfM, -kWorldHalfM, kWorldHalfM, kWorldHalfM - 20, kWorldHalfM - 20);
+  return parse_course_terrain(text, "open.json");
+}
+
+/// A table by speed bin, made from samples: each bin's median (drive, braking: robust to the
+/// single steps where the wheels catch or lock) or greatest (lateral).
+struct BySpeed {
+  std::vector<std::vector<double>> samples;
+  std::vector<double> value;
+  void add(double speed_mps, double v) {
+    const auto k = static_cast<std::size_t>(std::max(0.0, speed_mps) / kBinMps);
+    if (k >= samples.size()) samples.resize(k + 1);
+    samples[k].push_back(v);
+  }
+  void finish(bool peak) {
+    value.assign(samples.size(), 0.0);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      std::vector<double>& s = samples[k];
+      if (s.empty()) continue;
+      std::sort(s.begin(), s.end());
+      value[k] = peak ? s.back() : s[s.size() / 2];
+    }
+    fill_gaps();
+  }
+  /// A bin without samples: linear between its measured neighbours, the nearest beyond the ends.
+  void fill_gaps() {
+    int last = -1;
+    for (int k = 0; k < static_cast<int>(value.size()); ++k) {
+      if (samples[k].empty()) continue;
+      if (last < 0)
+        for (int j = 0; j < k; ++j) value[j] = value[k];
+      else
+        for (int j = last + 1; j < k; ++j) value[j] = value[last] + (value[k] - value[last]) * (j - last) / (k - last);
+      last = k;
+    }
+    for (int j = last + 1; last >= 0 && j < static_cast<int>(value.size()); ++j) value[j] = value[last];
+  }
+  /// Linear between bin centres; the end bins beyond the table.
+  double at(double speed_mps) const {
+    if (value.empty()) return 0;
+    const double x = std::max(0.0, speed_mps / kBinMps - 0.5);
+    const auto k = std::min(static_cast<std::size_t>(x), value.size() - 1);
+    if (k + 1 >= value.size()) return value.back();
+    return value[k] + (x - k) * (value[k + 1] - value[k]);
+  }
+};
+
+/// One skidpad's outcome: the fastest speed before the car left the circle, the radius it held
+/// then, and whether it left at all (a car that reaches the top of the ramp has not shown a limit).
+struct Skidpad {
+  double radius_m = 0, held_m = 0, speed_mps = 0;
+  bool left = false;
+};
+
+/// What the measurements found.
+struct Limits {
+  BySpeed drive_mps2, brake_mps2, lateral_mps2;
+  double release_s = 0;  ///< from the release until the car moves
+  double top_mps = 0;
+  double brake_level = 0;  ///< the footbrake that measured the braking
+  std::vector<Skidpad> skidpads;
+};
+
+double ground_speed(const Observation& o) { return std::hypot(o.velocity_mps.x(), o.velocity_mps.z()); }
+
+/// Full throttle up to kBrakeFromMps, then the footbrake at `brake` (0 to 1) down to
+/// kBrakeEndMps (below it the footbrake turns into reverse); whether the car stayed upright and
+/// straight meanwhile, and when the braking began and ended.
+class StraightRun final : public Controller {
+ public:
+  explicit StraightRun(double brake) : brake_(brake) {}
+  Command command(const Observation& o) override {
+    const double v = ground_speed(o);
+    if (begin_s_ < 0 && v >= kBrakeFromMps) {
+      begin_s_ = o.time_s;
+      y0_ = o.position_m.y();
+      heading0_ = o.heading_rad;
+    }
+    if (begin_s_ >= 0 && end_s_ < 0 && v < kBrakeEndMps) end_s_ = o.time_s;
+    if (end_s_ >= 0) return CarCommand{0.0, 0.0, 0.0, 1.0};
+    if (begin_s_ >= 0 && (std::abs(o.position_m.y() - y0_) > kUprightM ||
+                          std::abs(std::remainder(o.heading_rad - heading0_, 2 * M_PI)) > kStraightRad ||
+                          std::abs(o.forward_speed_mps - v) > kSlideMps))
+      upset_ = true;
+    return begin_s_ >= 0 ? CarCommand{0.0, 0.0, -brake_, 0.0} : CarCommand{0.0, 1.0, 0.0, 0.0};
+  }
+  bool upset() const { return upset_; }
+  double begin_s() const { return begin_s_; }
+  double end_s() const { return end_s_; }
+
+ private:
+  static constexpr double kUprightM = 0.3, kStraightRad = 0.05, kSlideMps = 1.0;  // what counts as upset
+  static constexpr double kBrakeEndMps = 3.0;
+  double brake_;
+  double begin_s_ = -1, end_s_ = -1, y0_ = 0, heading0_ = 0;
+  bool upset_ = false;
+};
+
+/// Mean acceleration over each window of kWindowS of the run between `from_s` and `to_s`, by the
+/// window's mean speed (drive) or deceleration (braking, `sign` -1).
+void add_windowed(const RaceResult& run, double from_s, double to_s, double sign, BySpeed& table) {
+  const auto speed = [](const StepRecord& s) { return std::hypot(s.v_mps.x(), s.v_mps.z()); };
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const StepRecord& a = run.steps[i];
+    if (a.t_s < from_s || a.t_s + kWindowS > to_s) continue;
+    j = std::max(j, i);
+    while (j + 1 < run.steps.size() && run.steps[j].t_s < a.t_s + kWindowS) ++j;
+    const StepRecord& b = run.steps[j];
+    if (b.t_s <= a.t_s) continue;
+    table.add(0.5 * (speed(a) + speed(b)), sign * (speed(b) - speed(a)) / (b.t_s - a.t_s));
+  }
+}
+
+/// Full throttle, wheels straight, every step.
+class FullThrottle final : public Controller {
+ public:
+  Command command(const Observation&) override { return CarCommand{0.0, 1.0, 0.0, 0.0}; }
+};
+
+/// A full-throttle run gives the drive table, the release time and the top speed; the firmest
+/// footbrake from kBrakeFromMps that keeps the car upright and straight gives the braking table.
+void measure_straight(const Vehicle& car, const World& w, Limits& l) {
+  SimulationOptions so;
+  so.collision_penalty = false;
+  so.give_up_s = kThrottleRunS;
+  so.stop_at_first_collision = true;  // the map's edge ends a run; none should reach it
+  FullThrottle throttle;
+  const RaceResult run = drive(w, car, throttle, nullptr, so);
+  for (const StepRecord& s : run.steps) {
+    const double v = std::hypot(s.v_mps.x(), s.v_mps.z());
+    if (v > kMovingMps && l.release_s == 0) l.release_s = s.t_s;
+    l.top_mps = std::max(l.top_mps, v);
+  }
+  add_windowed(run, l.release_s, kThrottleRunS, 1.0, l.drive_mps2);
+  so.give_up_s = kBrakeRunS;
+  for (int level = kBrakeLevels; level >= 1; --level) {
+    StraightRun straight(static_cast<double>(level) / kBrakeLevels);
+    const RaceResult braking = drive(w, car, straight, nullptr, so);
+    if (straight.upset() || straight.end_s() < 0) continue;
+    add_windowed(braking, straight.begin_s(), straight.end_s(), -1.0, l.brake_mps2);
+    l.brake_level = static_cast<double>(level) / kBrakeLevels;
+    return;
+  }
+}
+
+/// A circle of `radius_m` from the start (the origin, heading +z) turning left, many laps long,
+/// its speed rising by kSkidpadRampMps2 per second from kSkidpadStartMps (v^2 = v0^2 + 2 a s).
+std::vector<CarReference> skidpad_reference(double radius_m, double top_mps) {
+  std::vector<CarReference> ref;
+  const double length_m = (top_mps * top_mps - kSkidpadStartMps * kSkidpadStartMps) / (2 * kSkidpadRampMps2);
+  for (double s = 0; s <= length_m; s += kSkidpadPointSpacingM) {
+    const double th = s / radius_m;
+    const double v = std::sqrt(kSkidpadStartMps * kSkidpadStartMps + 2 * kSkidpadRampMps2 * s);
+    ref.push_back(
+        {{-radius_m + radius_m * std::cos(th), radius_m * std::sin(th), M_PI / 2 + th}, 1, v, kSkidpadRampMps2, 0.0});
+  }
+  return ref;
+}
+
+/// Drives one skidpad.
+Skidpad drive_skidpad(const Vehicle& car, const CarParams& params, const World& w, double radius_m, double top_mps) {
+  const std::vector<CarReference> ref = skidpad_reference(radius_m, top_mps);
+  CarTrackingController ctrl(&ref, params);
+  SimulationOptions so;
+  so.collision_penalty = false;
+  so.give_up_s = (top_mps - kSkidpadStartMps) / kSkidpadRampMps2;
+  Simulation sim(w, car, so);
+  const GroundPoint centre(-radius_m, 0.0);
+  const double left_m = std::max(kSkidpadLeftMinM, kSkidpadLeftShare * radius_m);
+  Skidpad pad{radius_m, radius_m, 0.0, false};
+  while (!sim.done()) {
+    const Observation& o = sim.observation();
+    const double r = (GroundPoint(o.position_m.x(), o.position_m.z()) - centre).norm();
+    if (o.time_s > kSkidpadSettleS) {
+      if (std::abs(r - radius_m) > left_m) {
+        pad.left = true;
+        break;
+      }
+      const double v = ground_speed(o);
+      if (v > pad.speed_mps) pad.held_m = r, pad.speed_mps = v;
+    }
+    sim.step(ctrl.command(o));
+  }
+  return pad;
+}
+
+Limits measure_limits(const Vehicle& car, const CarParams& params) {
+  const World w = open_world();
+  Limits l;
+  measure_straight(car, w, l);
+  for (double r : kSkidpadRadiiM) {
+    const Skidpad pad = drive_skidpad(car, params, w, r, l.top_mps);
+    l.skidpads.push_back(pad);
+    if (pad.left) l.lateral_mps2.add(pad.speed_mps, pad.speed_mps * pad.speed_mps / pad.held_m);
+  }
+  l.drive_mps2.finish(false);
+  l.brake_mps2.finish(false);
+  l.lateral_mps2.finish(true);
+  return l;
+}
+
+/// The grip left for driving or braking with `lateral` of the lateral limit in use (ellipse).
+double share_left(double lateral_mps2, double limit_mps2) {
+  const double r = limit_mps2 > 0 ? lateral_mps2 / limit_mps2 : 1.0;
+  return std::sqrt(std::max(0.0, 1.0 - r * r));
+}
+
+/// The fastest speed the lateral limit allows on a curvature (the table is by speed, so the
+/// greatest v with v^2 * curvature <= lateral(v)).
+double corner_speed(const Limits& l, double curvature) {
+  if (curvature < 1e-9) return l.top_mps;
+  double best = 0;
+  for (double v = 0.25; v <= l.top_mps; v += 0.25)
+    if (v * v * curvature <= l.lateral_mps2.at(v)) best = v;
+  return best;
+}
+
+/// Curvature at each point of `p` from the circle through it and the points kCurvatureBaseM
+/// either side.
+std::vector<double> circle_curvature(const std::vector<GroundPoint>& p) {
+  const std::size_t n = p.size();
+  const auto base = static_cast<std::size_t>(kCurvatureBaseM / kLineSpacingM);
+  std::vector<double> k(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i >= base ? i - base : 0, b = std::min(n - 1, i + base);
+    const double la = (p[i] - p[a]).norm(), lb = (p[b] - p[i]).norm(), lc = (p[b] - p[a]).norm();
+    const double cross = std::abs((p[i] - p[a]).x() * (p[b] - p[a]).y() - (p[i] - p[a]).y() * (p[b] - p[a]).x());
+    k[i] = la * lb * lc > 1e-12 ? 2 * cross / (la * lb * lc) : 0;
+  }
+  return k;
+}
+
+/// QSS time along the body centre's line, from rest (after the release) to its end; the car
+/// stops where the reference changes direction.
+double qss_time_s(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
+  const std::size_t n = p.size();
+  const std::vector<double> curvature = circle_curvature(p);
+  std::vector<double> ds(n, 0), vmax(n), v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) ds[i] = (p[i] - p[i - 1]).norm();
+    vmax[i] = cusp[i] ? 0 : corner_speed(l, curvature[i]);
+    v[i] = vmax[i];
+  }
+  v[0] = 0;
+  auto grip = [&](std::size_t i, double speed, const BySpeed& along) {
+    const double lateral = speed * speed * curvature[i];
+    return along.at(speed) * share_left(lateral, l.lateral_mps2.at(speed));
+  };
+  for (std::size_t i = 1; i < n; ++i)
+    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * grip(i - 1, v[i - 1], l.drive_mps2) * ds[i]));
+  for (std::size_t i = n - 1; i-- > 0;)
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * grip(i + 1, v[i + 1], l.brake_mps2) * ds[i + 1]));
+  double t = l.release_s;
+  for (std::size_t i = 1; i < n; ++i) t += 2 * ds[i] / std::max(v[i] + v[i - 1], 1e-3);
+  return t;
+}
+
+/// The plan's reference as body-centre points every kLineSpacingM, with its cusps, up to where
+/// the centre enters the goal disc.
+void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, std::vector<GroundPoint>& pts,
+                 std::vector<bool>& cusp) {
+  const double goal_r = goal_radius_in_plane_m(w, w.goal_m.y());
+  for (std::size_t k = 0; k < plan.reference.size(); ++k) {
+    const CarReference& r = plan.reference[k];
+    const GroundPoint c(r.pose.x_m + car.shape().rear_axle_to_centre_m * std::cos(r.pose.heading_rad),
+                        r.pose.z_m + car.shape().rear_axle_to_centre_m * std::sin(r.pose.heading_rad));
+    const bool turn = k > 0 && plan.reference[k - 1].direction != r.direction;
+    if (pts.empty()) {
+      pts.push_back(c);
+      cusp.push_back(false);
+    } else {
+      const GroundPoint a = pts.back();
+      const int steps = std::max(1, static_cast<int>(std::ceil((c - a).norm() / kLineSpacingM)));
+      for (int s = 1; s <= steps; ++s) {
+        pts.push_back(a + (c - a) * (static_cast<double>(s) / steps));
+        cusp.push_back(turn && s == steps);
+      }
+    }
+    if ((c - w.goal_ground()).norm() <= goal_r) return;
+  }
+}
+
+void print_limits(const Limits& l) {
+  std::printf(
+      "## The course car's limits, measured in Bullet\n\nRelease to moving: %.2f s; top speed reached %.1f m/s; "
+      "braking with the footbrake at %.2f, the firmest that keeps the car upright and straight from %.0f m/s.\n\n",
+      l.release_s, l.top_mps, l.brake_level, kBrakeFromMps);
+  std::printf("| speed m/s | drive m/s² | braking m/s² | lateral m/s² |\n|---:|---:|---:|---:|\n");
+  for (double v : kReportSpeedsMps)
+    std::printf("| %.0f | %.2f | %.2f | %.2f |\n", v, l.drive_mps2.at(v), l.brake_mps2.at(v), l.lateral_mps2.at(v));
+  std::printf(
+      "\nSkidpads (the circle's radius; the radius held and the speed at the limit, where the car left the "
+      "circle; v²/r):\n\n");
+  std::printf("| radius m | held m | speed m/s | lateral m/s² |\n|---:|---:|---:|---:|\n");
+  for (const Skidpad& pad : l.skidpads) {
+    if (pad.left)
+      std::printf("| %.0f | %.1f | %.1f | %.2f |\n", pad.radius_m, pad.held_m, pad.speed_mps,
+                  pad.speed_mps * pad.speed_mps / pad.held_m);
+    else
+      std::printf("| %.0f | %.1f | %.1f (top of the ramp: no limit) | - |\n", pad.radius_m, pad.held_m, pad.speed_mps);
+  }
+}
+
+}  // namespace
+
+int main() {
+  const CarParams params;
+  const auto car = make_car_racer(params);
+  const Limits l = measure_limits(car->vehicle(), params);
+  print_limits(l);
+  std::printf(
+      "\n## QSS reference along the racing line our car chose\n\n| terrain | race s | QSS on its line s | race / "
+      "QSS | speed scale driven |\n|---|---:|---:|---:|---:|\n");
+  for (const char* letter : {"A", "B", "C", "D", "E"}) {
+    const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
+    const std::unique_ptr<RacePlan> plan = make_race_plan(w, *car, RaceOptions{});
+    const auto& cp = static_cast<const CarRacePlan&>(*plan);
+    const RaceResult race = race_plan(w, *car, *plan, RaceOptions{});
+    std::vector<GroundPoint> pts;
+    std::vector<bool> cusp;
+    centre_line(cp, params, w, pts, cusp);
+    const double qss = qss_time_s(l, pts, cusp);
+    std::printf("| %s | %.2f | %.2f | %.3f | %.2f |\n", letter, race.race_time_s, qss, race.race_time_s / qss,
+                cp.speed_scale);
+  }
+  return 0;
+}
