@@ -79,8 +79,8 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 
 /// The car's lines are faired coarse to fine: the long bends of a course settle at 4 m spacing
 /// (300 iterations there cost about 75 at 1 m). Against fairing at 1 m only, this made every
-/// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the median
-/// race over the MovingAI corpus 3% shorter.
+/// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the sum of
+/// the per-map median races over the MovingAI corpus 3% shorter.
 RacingLineParams car_line_fairing() {
   RacingLineParams p;
   p.coarse_iterations = 300;
