@@ -164,6 +164,31 @@ TEST(RacingLine, StaysClearAndIsNoSlowerThanThePath) {
   EXPECT_LT(time_parameterize(line, lim).duration_s(), time_parameterize(resample(c.path.path, 1.0), lim).duration_s());
 }
 
+/// Squared curvature integrated along a line (1/m): the energy the fairing lowers.
+double bending_energy(const Path2& line) {
+  const std::vector<double> k = curvature(line);
+  double e = 0;
+  for (std::size_t i = 1; i < line.size(); ++i)
+    e += 0.5 * (k[i] * k[i] + k[i - 1] * k[i - 1]) * (line[i] - line[i - 1]).norm();
+  return e;
+}
+
+TEST(RacingLine, CoarseToFineFairingStaysClearKeepsTheEndsAndBendsLessThanFineAlone) {
+  const RacingLineCase c("A");
+  ASSERT_EQ(c.path.status, PlannerStatus::kExactSolution);
+  const WallClearance smooth_walls(c.f.world, 2.9);
+  RacingLineParams prm;
+  prm.clearance_m = 2.9;
+  prm.coarse_iterations = 300;
+  const Path2 line = smooth_racing_line(c.path.path, smooth_walls, c.verify, prm);
+  ASSERT_GT(line.size(), 10u);
+  expect_free(line, c.verify);
+  EXPECT_EQ(line.front(), c.path.path.front());
+  EXPECT_EQ(line.back(), c.path.path.back());
+  for (std::size_t k = 1; k < line.size(); ++k) EXPECT_NEAR((line[k] - line[k - 1]).norm(), 1.0, 0.01);
+  EXPECT_LT(bending_energy(line), bending_energy(c.line)) << "the same 300 iterations at 1 m, after 300 at 4 m";
+}
+
 TEST(MinimumTimeLine, ReachesTheGoalSoonerStaysClearAndIsDeterministic) {
   const RacingLineCase c("D");
   ASSERT_EQ(c.path.status, PlannerStatus::kExactSolution);
