@@ -194,8 +194,8 @@ TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
     ADD_FAILURE() << "raced: finished " << r.finished << ", " << r.collisions << " collisions";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "--goal");
-    EXPECT_TRUE(
-        std::regex_search(e.problem(), std::regex("touched a wall on every one of its [0-9]+ simulated drives")))
+    EXPECT_TRUE(std::regex_search(
+        e.problem(), std::regex("touched a wall or the ground on every one of its [0-9]+ simulated drives")))
         << e.what();
   }
 }

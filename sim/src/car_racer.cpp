@@ -223,7 +223,7 @@ class CarRacer final : public Racer {
     if (!routes[pick].solved) {
       best->failure = failure_reason(best->status);
     } else if (!best->verified) {
-      // Every line at every speed touched a wall when driven: the race would, too.
+      // Every line at every speed touched a wall (or the ground) when driven: the race would, too.
       best->status = PlannerStatus::kNotDrivable;
       best->failure = undrivable_reason(routes);
     }
@@ -297,15 +297,16 @@ class CarRacer final : public Racer {
     return why;
   }
 
-  /// Why the routes found cannot be raced: every drive of them touched a wall.
+  /// Why the routes found cannot be raced: every drive of them touched a wall or the ground.
   static std::string undrivable_reason(const std::vector<Route>& routes) {
     int drives = 0;
     for (const Route& r : routes) drives += r.drives;
     char why[200];
-    std::snprintf(why, sizeof why,
-                  "the car touched a wall on every one of its %d simulated drives of the routes found (every line "
-                  "at every speed scale down to %.2f)",
-                  drives, kSpeedScales[std::size(kSpeedScales) - 1]);
+    std::snprintf(
+        why, sizeof why,
+        "the car touched a wall or the ground on every one of its %d simulated drives of the routes found (every line "
+        "at every speed scale down to %.2f)",
+        drives, kSpeedScales[std::size(kSpeedScales) - 1]);
     return why;
   }
 
