@@ -28,7 +28,7 @@ constexpr int kTicks = 6;                   // about this many ticks on the valu
 constexpr int kMinBoxPx = 7;                // narrowest box drawn
 constexpr int kMaxTicks = 4 * kTicks;       // whatever the rounding of the range
 
-int text_width(const std::string& s) { return static_cast<int>(s.size()) * (font::kWidth + 1) * kText; }
+int text_width(const std::string& s) { return font::text_width(s, kText); }
 
 /// An RGB canvas with rectangles and text.
 class Canvas {
@@ -53,14 +53,7 @@ class Canvas {
   }
   /// Text with its top-left corner at (x, y).
   void text(int x, int y, const std::string& s, const Rgb& c) {
-    for (char ch : s) {
-      const char* g = font::glyph(ch);
-      for (int row = 0; row < font::kHeight; ++row)
-        for (int col = 0; col < font::kWidth; ++col)
-          if (font::set(g, col, row))
-            rect(x + col * kText, y + row * kText, x + (col + 1) * kText, y + (row + 1) * kText, c);
-      x += (font::kWidth + 1) * kText;
-    }
+    font::for_each_pixel(s, x, y, kText, [&](int x0, int y0) { rect(x0, y0, x0 + kText, y0 + kText, c); });
   }
   Image take() { return std::move(img_); }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cctype>
+#include <string>
 
 namespace vehsim::font {
 
@@ -72,6 +73,25 @@ inline bool set(const char* g, int col, int row) {
   for (int i = 0; i <= k; ++i)
     if (g[i] == '\0') return false;
   return g[k] == '#';
+}
+
+/// Width of `s` laid out with `px` units per font pixel: each character and a blank column after it.
+template <class T>
+T text_width(const std::string& s, T px) {
+  return static_cast<T>(s.size()) * (kWidth + 1) * px;
+}
+
+/// Lays out `s` from its top-left corner (x, y), `px` units per font pixel and a blank column
+/// between characters, and calls `pixel(x0, y0)` with the top-left corner of every set pixel.
+template <class T, class Pixel>
+void for_each_pixel(const std::string& s, T x, T y, T px, Pixel&& pixel) {
+  for (char c : s) {
+    const char* g = glyph(c);
+    for (int row = 0; row < kHeight; ++row)
+      for (int col = 0; col < kWidth; ++col)
+        if (set(g, col, row)) pixel(x + col * px, y + row * px);
+    x += (kWidth + 1) * px;
+  }
 }
 
 }  // namespace vehsim::font

@@ -231,22 +231,15 @@ class Canvas {
   /// Text with its top-left corner at (x, y), `px` pixels per font pixel.
   void text(double x, double y, const std::string& s, double px) const {
     glBegin(GL_QUADS);
-    for (char c : s) {
-      const char* g = font::glyph(c);
-      for (int row = 0; row < font::kHeight; ++row)
-        for (int col = 0; col < font::kWidth; ++col)
-          if (font::set(g, col, row)) {
-            const double x0 = x + col * px, y0 = y + row * px;
-            glVertex2d(x0, y0);
-            glVertex2d(x0 + px, y0);
-            glVertex2d(x0 + px, y0 + px);
-            glVertex2d(x0, y0 + px);
-          }
-      x += (font::kWidth + 1) * px;
-    }
+    font::for_each_pixel(s, x, y, px, [px](double x0, double y0) {
+      glVertex2d(x0, y0);
+      glVertex2d(x0 + px, y0);
+      glVertex2d(x0 + px, y0 + px);
+      glVertex2d(x0, y0 + px);
+    });
     glEnd();
   }
-  static double text_width(const std::string& s, double px) { return s.size() * (font::kWidth + 1) * px; }
+  static double text_width(const std::string& s, double px) { return font::text_width(s, px); }
 
  private:
   int w_, h_;
