@@ -320,9 +320,10 @@ struct HybridAStar::Search {
     tail.clear();
     for (std::size_t k = 1; k < poses.size(); ++k) {
       if (!P.allow_reverse && dirs[k] < 0) return false;
-      if (!planner.pose_free(poses[k])) return false;
+      const GroundPoint ahead = ahead_of(poses[k].heading_rad);  // once for both tests
+      if (!planner.pose_free(poses[k], ahead)) return false;
       tail.push_back({poses[k], dirs[k]});
-      if (goal.contains(planner.centre_of(poses[k]))) return true;
+      if (goal.contains(planner.centre_of(poses[k], ahead))) return true;
     }
     return false;
   }
