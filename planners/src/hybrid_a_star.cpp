@@ -12,6 +12,7 @@
 #include <mutex>
 #include <queue>
 #include <unordered_map>
+#include <utility>
 
 namespace vehsim {
 
@@ -315,17 +316,19 @@ struct HybridAStar::Search {
     const double toward = std::atan2(goal.centre_m.y() - p.z_m, goal.centre_m.x() - p.x_m);
     const ReedsSheppPath rs =
         reeds_shepp_shortest(p, {goal.centre_m.x(), goal.centre_m.y(), toward}, planner.car_.min_turn_radius_m());
-    std::vector<int> dirs;
-    const std::vector<Pose2> poses = reeds_shepp_sample(p, rs, kSubstepM, &dirs);
     tail.clear();
-    for (std::size_t k = 1; k < poses.size(); ++k) {
-      if (!P.allow_reverse && dirs[k] < 0) return false;
-      const GroundPoint ahead = ahead_of(poses[k].heading_rad);  // once for both tests
-      if (!planner.pose_free(poses[k], ahead)) return false;
-      tail.push_back({poses[k], dirs[k]});
-      if (goal.contains(planner.centre_of(poses[k], ahead))) return true;
-    }
-    return false;
+    bool first = true, reached = false;
+    // Sampled only as far as the first pose that fails.
+    reeds_shepp_visit(p, rs, kSubstepM, [&](const Pose2& q, int dir) {
+      if (std::exchange(first, false)) return true;  // p itself
+      if (!P.allow_reverse && dir < 0) return false;
+      const GroundPoint ahead = ahead_of(q.heading_rad);  // once for both tests
+      if (!planner.pose_free(q, ahead)) return false;
+      tail.push_back({q, dir});
+      reached = goal.contains(planner.centre_of(q, ahead));
+      return !reached;
+    });
+    return reached;
   }
 
   /// Cost of one primitive from `cur` to `q`: length, reverse and steering penalties, cusps,

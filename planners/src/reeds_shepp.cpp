@@ -279,10 +279,9 @@ Pose2 reeds_shepp_pose_at(const Pose2& from, const ReedsSheppPath& path, double 
   return p;
 }
 
-std::vector<Pose2> reeds_shepp_sample(const Pose2& from, const ReedsSheppPath& path, double step_m,
-                                      std::vector<int>* directions) {
-  std::vector<Pose2> out{from};
-  if (directions) directions->assign(1, path.lengths[0] < 0 ? -1 : 1);
+void reeds_shepp_visit(const Pose2& from, const ReedsSheppPath& path, double step_m,
+                       const std::function<bool(const Pose2&, int)>& visit) {
+  if (!visit(from, path.lengths[0] < 0 ? -1 : 1)) return;
   Pose2 seg_start = from;
   for (int k = 0; k < 5; ++k) {
     const double l = path.lengths[k];
@@ -292,11 +291,21 @@ std::vector<Pose2> reeds_shepp_sample(const Pose2& from, const ReedsSheppPath& p
     for (int m = 1; m <= n; ++m) {
       Pose2 q = advance(seg_start, path.types[k], l * m / n, path.radius_m);
       q.heading_rad = wrap_angle(q.heading_rad);
-      out.push_back(q);
-      if (directions) directions->push_back(l < 0 ? -1 : 1);
+      if (!visit(q, l < 0 ? -1 : 1)) return;
     }
     seg_start = advance(seg_start, path.types[k], l, path.radius_m);
   }
+}
+
+std::vector<Pose2> reeds_shepp_sample(const Pose2& from, const ReedsSheppPath& path, double step_m,
+                                      std::vector<int>* directions) {
+  std::vector<Pose2> out;
+  if (directions) directions->clear();
+  reeds_shepp_visit(from, path, step_m, [&](const Pose2& q, int dir) {
+    out.push_back(q);
+    if (directions) directions->push_back(dir);
+    return true;
+  });
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "vehsim/core/geometry.hpp"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace vehsim {
@@ -34,5 +35,9 @@ Pose2 reeds_shepp_pose_at(const Pose2& from, const ReedsSheppPath& path, double 
 /// `directions[k]` tells whether pose k is reached driving forward (+1) or backward (-1).
 std::vector<Pose2> reeds_shepp_sample(const Pose2& from, const ReedsSheppPath& path, double step_m,
                                       std::vector<int>* directions = nullptr);
+/// The same poses, handed to `visit(pose, direction)` one by one until it returns false (a
+/// collision test need not sample the rest of the path).
+void reeds_shepp_visit(const Pose2& from, const ReedsSheppPath& path, double step_m,
+                       const std::function<bool(const Pose2&, int)>& visit);
 
 }  // namespace vehsim
