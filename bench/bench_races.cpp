@@ -174,10 +174,13 @@ void BM_BareBulletSphere(benchmark::State& state) {
 
 BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReachabilityProof)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarPlan)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+// The bare sphere right before the two simulations, so that the ratios to it compare steps
+// taken within a few seconds of each other (this machine's speed drifts over minutes).
+BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Snapshot)
     ->Args({0, 0})
@@ -186,6 +189,5 @@ BENCHMARK(BM_Snapshot)
     ->Args({5, 0})
     ->Args({5, 1})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
