@@ -140,7 +140,7 @@ class LoadedWorlds {
   /// the run's overrides.
   const World& world(std::size_t k, World& scratch) const {
     const SweepWorld& w = spec_.worlds[k];
-    if (!w.overrides.start_m && !w.overrides.goal_m && !w.overrides.goal_tolerance_m) return *file_of_[k];
+    if (!w.overrides.changes_world()) return *file_of_[k];
     scratch = *file_of_[k];
     apply_world_overrides(scratch, w.file, w.overrides);
     return scratch;
@@ -150,7 +150,7 @@ class LoadedWorlds {
   const SweepSpec& spec_;
   /// A query's line states its map's size: a scenario of another map is refused.
   static void check_map_size(const SweepWorld& w, const World& map) {
-    if (w.scenario_line == 0 || (map.grid.x_n == w.map_width && map.grid.z_n == w.map_height)) return;
+    if (!w.is_query() || (map.grid.x_n == w.map_width && map.grid.z_n == w.map_height)) return;
     throw InputError(w.scenario_file, "line " + std::to_string(w.scenario_line),
                      "for a " + std::to_string(w.map_width) + " x " + std::to_string(w.map_height) + " map, " + w.file +
                          " is " + std::to_string(map.grid.x_n) + " x " + std::to_string(map.grid.z_n));

@@ -301,8 +301,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, con
   if (j.contains("movingai")) parse_movingai(j["movingai"], spec_dir, path, &spec.worlds);
   std::set<std::string> seen;
   for (const SweepWorld& w : spec.worlds)
-    if (!seen.insert(w.overrides.start_m ? w.name : w.file).second)
-      throw InputError(path, w.overrides.start_m ? "movingai" : "worlds", "world '" + w.name + "' given twice");
+    if (!seen.insert(w.is_query() ? w.name : w.file).second)
+      throw InputError(path, w.is_query() ? "movingai" : "worlds", "world '" + w.name + "' given twice");
   if (j.contains("racers") == j.contains("vehicles"))
     throw InputError(path, "racers", "give the racers as either \"racers\" or \"vehicles\"");
   const std::string racer_key = j.contains("racers") ? "racers" : "vehicles";

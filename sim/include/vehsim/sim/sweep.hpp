@@ -19,8 +19,9 @@ struct SweepWorld {
   WorldOverrides overrides;  ///< a query's start, goal, goal tolerance and cell size
   /// A query's scenario file and line, and the map size the line states (checked on loading).
   std::string scenario_file;
-  std::size_t scenario_line = 0;
+  std::size_t scenario_line = 0;  ///< 0 for a terrain or map file given in `worlds`
   int map_width = 0, map_height = 0;
+  bool is_query() const { return scenario_line != 0; }
 };
 
 /// A sweep spec, read from JSON:

@@ -109,6 +109,8 @@ struct WorldOverrides {
   double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
   /// What errors about the overridden start and goal call them.
   std::string start_field = "--start", goal_field = "--goal";
+  /// Whether apply_world_overrides would move anything (the cell size is read at loading).
+  bool changes_world() const { return start_m || goal_m || goal_tolerance_m; }
 };
 
 /// Loads a course terrain (.json) or a MovingAI map (.map). Throws InputError on bad input.
