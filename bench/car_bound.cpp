@@ -5,6 +5,8 @@
 // counted, so every real race on that terrain is slower; the table sets the car's race time
 // beside it.
 //   vehsim_car_bound   (prints a Markdown table)
+#include "open_ground.hpp"
+
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
@@ -23,21 +25,10 @@ using namespace vehsim;
 constexpr double kStraightLengthM = 1500.0;  // longer than any course terrain's shortest car path
 constexpr double kStraightHalfWidthM = 20.0;
 
-/// Full throttle, wheels straight, every step.
-class FullThrottle final : public Controller {
- public:
-  Command command(const Observation&) override { return CarCommand{0.0, 1.0, 0.0, 0.0}; }
-};
-
 /// A flat world without walls, the start at one end (the car faces +z) and the goal at the other.
 World straight_world() {
-  char text[512];
-  std::snprintf(text, sizeof text,
-                R"({"x_low": %g, "x_high": %g, "x_N": 1, "z_low": 0, "z_high": %g, "z_N": 1,
-                    "start_pos": {"x": 0, "y": 0, "z": 10}, "goal_pos": {"x": 0, "y": 0, "z": %g},
-                    "traversability": [[0.0]]})",
-                -kStraightHalfWidthM, kStraightHalfWidthM, kStraightLengthM, kStraightLengthM - 10);
-  return parse_course_terrain(text, "straight.json");
+  return bench::open_ground(-kStraightHalfWidthM, kStraightHalfWidthM, 0, kStraightLengthM, {0, 10},
+                            {0, kStraightLengthM - 10});
 }
 
 /// Time at which the run has covered `distance_m` in the ground plane (interpolated between
@@ -59,7 +50,7 @@ double time_to_cover(const RaceResult& run, double distance_m) {
 int main() {
   const auto car = make_car_racer();
   const World straight = straight_world();
-  FullThrottle throttle;
+  bench::FullThrottle throttle;
   SimulationOptions so;
   so.collision_penalty = false;
   const RaceResult run = drive(straight, car->vehicle(), throttle, nullptr, so);

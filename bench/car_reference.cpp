@@ -14,6 +14,8 @@
 // The QSS time assumes the car holds the line exactly and moves between the limits at once: an
 // estimate of the least time on that line, not a bound (a better line may be faster).
 //   vehsim_car_reference   (prints Markdown tables)
+#include "open_ground.hpp"
+
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
@@ -53,13 +55,8 @@ constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
 
 /// A flat world without walls, the car released at its centre heading +z.
 World open_world() {
-  char text[512];
-  std::snprintf(text, sizeof text,
-                R"({"x_low": %g, "x_high": %g, "x_N": 1, "z_low": %g, "z_high": %g, "z_N": 1,
-                    "start_pos": {"x": 0, "y": 0, "z": 0}, "goal_pos": {"x": %g, "y": 0, "z": %g},
-                    "traversability": [[0.0]]})",
-                -kWorldHalfM, kWorldHalfM, -kWorldHalfM, kWorldHalfM, kWorldHalfM - 20, kWorldHalfM - 20);
-  return parse_course_terrain(text, "open.json");
+  return bench::open_ground(-kWorldHalfM, kWorldHalfM, -kWorldHalfM, kWorldHalfM, {0, 0},
+                            {kWorldHalfM - 20, kWorldHalfM - 20});
 }
 
 /// A table by speed bin, made from samples: each bin's median (drive, braking: robust to the
@@ -172,12 +169,6 @@ void add_windowed(const RaceResult& run, double from_s, double to_s, double sign
   }
 }
 
-/// Full throttle, wheels straight, every step.
-class FullThrottle final : public Controller {
- public:
-  Command command(const Observation&) override { return CarCommand{0.0, 1.0, 0.0, 0.0}; }
-};
-
 /// A full-throttle run gives the drive table, the release time and the top speed; the firmest
 /// footbrake from kBrakeFromMps that keeps the car upright and straight gives the braking table.
 void measure_straight(const Vehicle& car, const World& w, Limits& l) {
@@ -185,7 +176,7 @@ void measure_straight(const Vehicle& car, const World& w, Limits& l) {
   so.collision_penalty = false;
   so.give_up_s = kThrottleRunS;
   so.stop_at_first_collision = true;  // the map's edge ends a run; none should reach it
-  FullThrottle throttle;
+  bench::FullThrottle throttle;
   const RaceResult run = drive(w, car, throttle, nullptr, so);
   for (const StepRecord& s : run.steps) {
     const double v = std::hypot(s.v_mps.x(), s.v_mps.z());
