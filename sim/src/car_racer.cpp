@@ -81,13 +81,7 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 /// (300 iterations there cost about 75 at 1 m). Against fairing at 1 m only, this made every
 /// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the sum of
 /// the per-map median races over the MovingAI corpus 3% shorter.
-RacingLineParams car_line_fairing() {
-  RacingLineParams p;
-  p.coarse_iterations = 300;
-  p.coarse_spacing_m = 4.0;
-  return p;
-}
-const RacingLineParams kCarLineFairing = car_line_fairing();
+constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
 /// the footprint check afterwards catches corners this cuts too tightly.
