@@ -4,8 +4,6 @@
 #include "vehsim/planners/line_timer.hpp"
 
 #include <Eigen/Geometry>
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -75,46 +73,65 @@ GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clear
 namespace {
 
 /// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned.
+/// A is pentadiagonal and positive definite, so it is factorised as L diag(d) L^T with L unit
+/// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (Eigen's sparse LDL^T,
+/// with its fill-reducing ordering, and LAPACK's banded dpbtrs took several times longer on
+/// these matrices: a fairing step is one solve of a few hundred points.)
 class FairingSystem {
  public:
   static constexpr double kPin = 1e9;
-  FairingSystem(int n, double mu, bool pin_last = true) : n_(n), mu_(mu), pin_last_(pin_last) {
-    std::vector<Eigen::Triplet<double>> tr;
-    for (int i = 1; i + 1 < n; ++i) {
-      const int idx[3] = {i - 1, i, i + 1};
-      const double w[3] = {1, -2, 1};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) tr.emplace_back(idx[a], idx[b], w[a] * w[b]);
+  FairingSystem(int n, double mu, bool pin_last = true)
+      : n_(n), mu_(mu), pin_last_(pin_last), d_(n), l1_(n, 0.0), l2_(n, 0.0) {
+    // The bands of A: diagonal a0, first and second sub-diagonals a1 (row i, column i - 1) and
+    // a2 (row i, column i - 2).
+    std::vector<double> a0(n, 0.0), a1(n, 0.0), a2(n, 0.0);
+    for (int i = 1; i + 1 < n; ++i) {  // (D^T D) from the stencil (1, -2, 1) of row i of D
+      a0[i - 1] += 1, a0[i] += 4, a0[i + 1] += 1;
+      a1[i] += -2, a1[i + 1] += -2;
+      a2[i + 1] += 1;
     }
-    for (int i = 0; i < n; ++i) tr.emplace_back(i, i, weight(i));
-    Eigen::SparseMatrix<double> A(n, n);
-    A.setFromTriplets(tr.begin(), tr.end());
-    solver_.compute(A);
+    for (int i = 0; i < n; ++i) a0[i] += weight(i);
+    for (int i = 0; i < n; ++i) {
+      // Row i of L diag(d) L^T = A: l2 from column i - 2, l1 from column i - 1, then d.
+      if (i >= 2) l2_[i] = a2[i] / d_[i - 2];
+      if (i >= 1) l1_[i] = (a1[i] - (i >= 2 ? l2_[i] * d_[i - 2] * l1_[i - 1] : 0.0)) / d_[i - 1];
+      d_[i] = a0[i] - (i >= 1 ? l1_[i] * l1_[i] * d_[i - 1] : 0.0) - (i >= 2 ? l2_[i] * l2_[i] * d_[i - 2] : 0.0);
+      if (!(d_[i] > 0)) ok_ = false;
+    }
   }
-  bool ok() const { return solver_.info() == Eigen::Success; }
+  bool ok() const { return ok_; }
   int size() const { return n_; }
   double weight(int i) const { return (i == 0 || (pin_last_ && i == n_ - 1)) ? kPin : mu_; }
   /// One implicit step of one coordinate: argmin |D y|^2 + mu |y - y_now|^2 with the ends held.
   Eigen::VectorXd smooth(const Eigen::VectorXd& y) const {
     Eigen::VectorXd b(n_);
     for (int i = 0; i < n_; ++i) b[i] = weight(i) * y[i];
-    return solver_.solve(b);
+    solve(b.data(), 1);
+    return b;
   }
   /// The same step for both ground coordinates of a path, solved together.
   Path2 step(const Path2& p) const {
-    Eigen::MatrixX2d b(n_, 2);
-    for (int i = 0; i < n_; ++i) b.row(i) << weight(i) * p[i].x(), weight(i) * p[i].y();
-    const Eigen::MatrixX2d y = solver_.solve(b);
     Path2 out(n_);
-    for (int i = 0; i < n_; ++i) out[i] = {y(i, 0), y(i, 1)};
+    for (int i = 0; i < n_; ++i) out[i] = weight(i) * p[i];
+    solve(out.data()->data(), 2);
     return out;
   }
 
  private:
+  /// Solves A x = b in place for `columns` interleaved right-hand sides (b[columns * i + c]).
+  void solve(double* b, int columns) const {
+    for (int c = 0; c < columns; ++c) {
+      auto x = [&](int i) -> double& { return b[columns * i + c]; };
+      for (int i = 1; i < n_; ++i) x(i) -= l1_[i] * x(i - 1) + (i >= 2 ? l2_[i] * x(i - 2) : 0.0);
+      for (int i = 0; i < n_; ++i) x(i) /= d_[i];
+      for (int i = n_ - 2; i >= 0; --i) x(i) -= l1_[i + 1] * x(i + 1) + (i + 2 < n_ ? l2_[i + 2] * x(i + 2) : 0.0);
+    }
+  }
   int n_;
   double mu_;
   bool pin_last_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
+  std::vector<double> d_, l1_, l2_;  // the factor: diag(d), and L's two sub-diagonals by row
+  bool ok_ = true;
 };
 
 }  // namespace
