@@ -81,7 +81,7 @@ class FairingSystem {
  public:
   static constexpr double kPin = 1e9;
   FairingSystem(int n, double mu, bool pin_last = true)
-      : n_(n), mu_(mu), pin_last_(pin_last), d_(n), l1_(n, 0.0), l2_(n, 0.0) {
+      : n_(n), mu_(mu), pin_last_(pin_last), d_(n), inv_d_(n), l1_(n, 0.0), l2_(n, 0.0) {
     // The bands of A: diagonal a0, first and second sub-diagonals a1 (row i, column i - 1) and
     // a2 (row i, column i - 2).
     std::vector<double> a0(n, 0.0), a1(n, 0.0), a2(n, 0.0);
@@ -97,6 +97,7 @@ class FairingSystem {
       if (i >= 1) l1_[i] = (a1[i] - (i >= 2 ? l2_[i] * d_[i - 2] * l1_[i - 1] : 0.0)) / d_[i - 1];
       d_[i] = a0[i] - (i >= 1 ? l1_[i] * l1_[i] * d_[i - 1] : 0.0) - (i >= 2 ? l2_[i] * l2_[i] * d_[i - 2] : 0.0);
       if (!(d_[i] > 0)) ok_ = false;
+      inv_d_[i] = 1 / d_[i];
     }
   }
   bool ok() const { return ok_; }
@@ -106,31 +107,36 @@ class FairingSystem {
   Eigen::VectorXd smooth(const Eigen::VectorXd& y) const {
     Eigen::VectorXd b(n_);
     for (int i = 0; i < n_; ++i) b[i] = weight(i) * y[i];
-    solve(b.data(), 1);
+    solve<1>(b.data());
     return b;
   }
   /// The same step for both ground coordinates of a path, solved together.
   Path2 step(const Path2& p) const {
     Path2 out(n_);
     for (int i = 0; i < n_; ++i) out[i] = weight(i) * p[i];
-    solve(out.data()->data(), 2);
+    solve<2>(out.data()->data());
     return out;
   }
 
  private:
-  /// Solves A x = b in place for `columns` interleaved right-hand sides (b[columns * i + c]).
-  void solve(double* b, int columns) const {
-    for (int c = 0; c < columns; ++c) {
-      auto x = [&](int i) -> double& { return b[columns * i + c]; };
-      for (int i = 1; i < n_; ++i) x(i) -= l1_[i] * x(i - 1) + (i >= 2 ? l2_[i] * x(i - 2) : 0.0);
-      for (int i = 0; i < n_; ++i) x(i) /= d_[i];
-      for (int i = n_ - 2; i >= 0; --i) x(i) -= l1_[i + 1] * x(i + 1) + (i + 2 < n_ ? l2_[i + 2] * x(i + 2) : 0.0);
-    }
+  /// Solves A x = b in place for C interleaved right-hand sides (b[C * i + c]), all C in the same
+  /// sweeps (each sweep is a chain of dependent steps; the columns fill its latency).
+  template <int C>
+  void solve(double* b) const {
+    auto x = [&](int i, int c) -> double& { return b[C * i + c]; };
+    for (int c = 0; c < C && n_ > 1; ++c) x(1, c) -= l1_[1] * x(0, c);
+    for (int i = 2; i < n_; ++i)
+      for (int c = 0; c < C; ++c) x(i, c) -= l1_[i] * x(i - 1, c) + l2_[i] * x(i - 2, c);
+    for (int i = 0; i < n_; ++i)
+      for (int c = 0; c < C; ++c) x(i, c) *= inv_d_[i];
+    for (int c = 0; c < C && n_ > 1; ++c) x(n_ - 2, c) -= l1_[n_ - 1] * x(n_ - 1, c);
+    for (int i = n_ - 3; i >= 0; --i)
+      for (int c = 0; c < C; ++c) x(i, c) -= l1_[i + 1] * x(i + 1, c) + l2_[i + 2] * x(i + 2, c);
   }
   int n_;
   double mu_;
   bool pin_last_;
-  std::vector<double> d_, l1_, l2_;  // the factor: diag(d), and L's two sub-diagonals by row
+  std::vector<double> d_, inv_d_, l1_, l2_;  // the factor: diag(d) (and 1 / d), L's two sub-diagonals by row
   bool ok_ = true;
 };
 
