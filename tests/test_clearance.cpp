@@ -71,6 +71,8 @@ TEST(WallClearance, AgreesWithBruteForce) {
       for (const Box2& box : w.walls) best = std::min(best, std::sqrt(distance_sq(a, box)));
       best = std::max(best, 0.0);
       ASSERT_NEAR(cc.distance(a, 1e9), best, 1e-9);
+      // Capped as the fairing asks (the clearance, a band and a step): the nearer of the two.
+      ASSERT_NEAR(cc.distance(a, 4.5), std::min(best, 4.5), 1e-9);
     }
     EXPECT_GT(free_count, 1000);  // the sample was not trivially all blocked
   }

@@ -9,8 +9,8 @@
 namespace vehsim {
 
 double distance_sq(const GroundPoint& p, const Box2& b) {
-  const double ex = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
-  const double ez = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
+  const double ex = std::max(std::max(b.min_m.x() - p.x(), p.x() - b.max_m.x()), 0.0);
+  const double ez = std::max(std::max(b.min_m.y() - p.y(), p.y() - b.max_m.y()), 0.0);
   return ex * ex + ez * ez;
 }
 
@@ -61,6 +61,7 @@ WallClearance::WallClearance(const World& world, double radius_m, double bucket_
   const TerrainGrid& g = world.grid;
   bounds_ = {{g.x_low_m, g.z_low_m}, {g.x_high_m, g.z_high_m}};
   bucket_m_ = raster_cell_m(bounds_, bucket_size_m, kMaxBucketsPerSide);
+  inv_bucket_m_ = 1 / bucket_m_;
   nbx_ = std::max(1, static_cast<int>(std::ceil((g.x_high_m - g.x_low_m) / bucket_m_)));
   nbz_ = std::max(1, static_cast<int>(std::ceil((g.z_high_m - g.z_low_m) / bucket_m_)));
   stamp_.assign(boxes_.size(), 0);
@@ -178,14 +179,24 @@ bool WallClearance::rectangle_free(const GroundPoint& c, const GroundPoint& u, d
 double WallClearance::distance(const GroundPoint& p, double cap_m, GroundPoint* away) const {
   double best_sq = cap_m * cap_m;
   const Box2* nearest = nullptr;
-  for_buckets_near_segment(p, p, cap_m, [&](const Box2& box) {
-    const double d_sq = distance_sq(p, box);
-    if (d_sq < best_sq) {
-      best_sq = d_sq;
-      nearest = &box;
+  // The buckets under the square of half side cap_m around p. A wall in two of them is measured
+  // twice, which leaves the minimum as it is: no visit marks, unlike the other queries.
+  auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>((v - o) * inv_bucket_m_), 0, n - 1);
+  };
+  const int i0 = cell(p.x() - cap_m, bounds_.min_m.x(), nbx_), i1 = cell(p.x() + cap_m, bounds_.min_m.x(), nbx_);
+  const int j0 = cell(p.y() - cap_m, bounds_.min_m.y(), nbz_), j1 = cell(p.y() + cap_m, bounds_.min_m.y(), nbz_);
+  for (int i = i0; i <= i1; ++i) {
+    const std::size_t row = static_cast<std::size_t>(i) * nbz_;
+    for (std::size_t n = bucket_start_[row + j0]; n < bucket_start_[row + j1 + 1]; ++n) {
+      const Box2& box = boxes_[bucket_boxes_[n]];
+      const double d_sq = distance_sq(p, box);
+      if (d_sq < best_sq) {
+        best_sq = d_sq;
+        nearest = &box;
+      }
     }
-    return true;
-  });
+  }
   double best = std::sqrt(best_sq);
   GroundPoint dir = GroundPoint::Zero();
   if (nearest) {

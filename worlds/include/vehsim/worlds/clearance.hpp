@@ -54,7 +54,7 @@ class WallClearance {
   std::vector<Box2> boxes_;  // the walls
   Box2 bounds_;
   double radius_m_;
-  double bucket_m_;
+  double bucket_m_, inv_bucket_m_;
   int nbx_ = 0, nbz_ = 0;
   // Box indices whose inflated rectangle meets bucket b: bucket_boxes_[bucket_start_[b] .. [b + 1]).
   std::vector<std::size_t> bucket_start_;
