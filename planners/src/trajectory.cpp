@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace vehsim {
 
@@ -15,6 +16,9 @@ namespace {
 
 constexpr double kTimeGainS = 1e-6;               // a reshaping move must save more than this
 constexpr double kCoarseChordPerClearance = 1.5;  // coarse fairing: longest chord per clearance
+// Fairing's distance queries reach this far beyond the band and a step, so that a point that
+// turns out farther is not asked again until it may have come within the band.
+constexpr double kQueryReachM = 2.0;
 
 /// resample(); with `from`, also the segment of `path` each new point lies on (k: between points
 /// k - 1 and k).
@@ -57,14 +61,25 @@ std::vector<double> curvature(const Path2& p) {
 
 namespace {
 
+/// A point's distance to the nearest wall (capped) and the unit direction away from it; unknown
+/// when not measured at the point as it stands.
+struct Measured {
+  double distance_m = std::numeric_limits<double>::quiet_NaN();
+  GroundPoint away = GroundPoint::Zero();
+  bool known() const { return !std::isnan(distance_m); }
+};
+
 /// Pushes p out of walls to `clearance_m`, a few times in case one push lands near another wall.
-GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clearance_m) {
+/// `at`: what the last query measured, if it measured the point returned (queries capped at cap_m).
+GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clearance_m, double cap_m, Measured& at) {
   for (int k = 0; k < 4; ++k) {
     GroundPoint away;
-    const double d = walls.distance(p, clearance_m + 1.0, &away);
-    if (d >= clearance_m || away.isZero()) break;
+    const double d = walls.distance(p, cap_m, &away);
+    at = {d, away};
+    if (d >= clearance_m || away.isZero()) return p;
     p += (clearance_m - d + 1e-6) * away;
   }
+  at = {};
   return p;
 }
 
@@ -153,10 +168,11 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
   const GroundPoint first = p.front(), last = p.back();
   // dist: this iteration's distance to the walls per point (a lower bound after a push); lower: a
   // lower bound carried between iterations (distance is 1-Lipschitz), so that a point surely
-  // beyond the query's cap is not queried: the query would answer the cap.
+  // beyond the band is not queried; measured: what a projection measured at the point it left.
   std::vector<double> dist, lower(p.size(), -std::numeric_limits<double>::infinity());
+  std::vector<Measured> measured(p.size());
   std::vector<std::size_t> from;
-  const double band = prm.clearance_m + prm.influence_m, cap = band + prm.max_step_m;
+  const double band = prm.clearance_m + prm.influence_m, cap = band + prm.max_step_m + kQueryReachM;
   for (int it = 0; it < iterations; ++it) {
     const int n = static_cast<int>(p.size());
     if (!sys || sys->size() != n) {
@@ -166,16 +182,20 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
     // One distance query per point serves both the soft push and, after the smoothing step,
     // the test whether the point can have come closer than the hard clearance.
     dist.resize(n);
+    measured.resize(n);
     for (int i = 1; i + 1 < n; ++i) {
-      if (lower[i] >= cap) {
-        dist[i] = cap;
-        continue;
+      Measured at = std::exchange(measured[i], {});
+      if (!at.known()) {
+        if (lower[i] >= band) {  // no push; and after a step it stays beyond the hard clearance
+          dist[i] = lower[i];
+          continue;
+        }
+        at.distance_m = walls.distance(p[i], cap, &at.away);
       }
-      GroundPoint away;
-      dist[i] = walls.distance(p[i], cap, &away);
+      dist[i] = at.distance_m;
       if (prm.repulsion > 0 && dist[i] < band) {
         const double push = prm.repulsion * (band - dist[i]);
-        p[i] += push * away;
+        p[i] += push * at.away;
         dist[i] -= push;  // stays a lower bound: a move of `push` changes distance by at most that
       }
     }
@@ -187,8 +207,8 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
       p[i] += step;
       lower[i] = dist[i] - std::min(len, prm.max_step_m);
       if (lower[i] < prm.clearance_m) {
-        p[i] = project_free(p[i], walls, prm.clearance_m);
-        lower[i] = -std::numeric_limits<double>::infinity();
+        p[i] = project_free(p[i], walls, prm.clearance_m, cap, measured[i]);
+        lower[i] = measured[i].known() ? measured[i].distance_m : -std::numeric_limits<double>::infinity();
       }
     }
     p.front() = first;
@@ -204,6 +224,7 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
       }
       p = std::move(even);
       lower = std::move(carried);
+      measured.assign(p.size(), {});
     }
   }
   return p;
