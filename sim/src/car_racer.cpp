@@ -313,12 +313,14 @@ class CarRacer final : public Racer {
   }
 
   /// Drives `trial` until its first wall contact; keeps it when it is the fastest clean run yet
-  /// (or the first solved route at all). Returns whether it drove clean.
+  /// (or the first solved route at all). Returns whether it drove clean. A drive still on the
+  /// course at the fastest clean time yet is stopped there: it can no longer be kept, and the
+  /// scale it is driven at has a clean drive already (the ladder stops at the first such scale).
   bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Route& c) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
-    so.give_up_s =
-        std::min(so.give_up_s, kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS);
+    so.give_up_s = std::min(
+        {so.give_up_s, c.best_s, kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS});
     CarTrackingController ctrl(&trial.reference, p_);
     const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
     ++c.drives;
