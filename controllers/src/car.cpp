@@ -22,11 +22,16 @@ Command CarTrackingController::command(const Observation& o) {
   return track(car_.rear_axle_pose(o.position_m, o.heading_rad), o.forward_speed_mps, o.dt_s);
 }
 
-std::size_t CarTrackingController::segment_end() const {
+void CarTrackingController::index_reference() {
   const std::vector<CarReference>& ref = *path_;
-  std::size_t seg_end = index_;
-  while (seg_end + 1 < ref.size() && ref[seg_end + 1].direction == ref[index_].direction) ++seg_end;
-  return seg_end;
+  run_end_.resize(ref.size());
+  step_m_.resize(ref.size() - 1);
+  for (std::size_t k = ref.size(); k-- > 0;) {
+    const bool run_goes_on = k + 1 < ref.size() && ref[k + 1].direction == ref[k].direction;
+    run_end_[k] = run_goes_on ? run_end_[k + 1] : k;
+    if (k + 1 < ref.size())
+      step_m_[k] = std::hypot(ref[k + 1].pose.x_m - ref[k].pose.x_m, ref[k + 1].pose.z_m - ref[k].pose.z_m);
+  }
 }
 
 /// Progress: nearest point ahead within a short window, never past a cusp.
@@ -65,10 +70,7 @@ double CarTrackingController::pursuit_steering(const Pose2& p, double v, std::si
                                prm_.lookahead_max_m);
   std::size_t t = index_;
   double along = 0;
-  while (t < seg_end && along < ld) {
-    along += std::hypot(ref[t + 1].pose.x_m - ref[t].pose.x_m, ref[t + 1].pose.z_m - ref[t].pose.z_m);
-    ++t;
-  }
+  while (t < seg_end && along < ld) along += step_m_[t++];
   double dx = ref[t].pose.x_m - p.x_m, dz = ref[t].pose.z_m - p.z_m;
   double l = std::hypot(dx, dz);
   if (l < kSegmentEndM && t + 1 < ref.size()) {  // at the end of a segment: keep the path's heading
@@ -109,6 +111,7 @@ CarCommand CarTrackingController::track(const Pose2& p, double v, double dt) {
   const std::vector<CarReference>& ref = *path_;
   CarCommand cmd;
   if (ref.empty()) return cmd;
+  if (run_end_.size() != ref.size()) index_reference();
   const std::size_t seg_end = segment_end();
   update_progress(p, seg_end);
   if (seg_end + 1 < ref.size() && std::abs(v) < prm_.cusp_stop_mps &&

@@ -35,8 +35,9 @@ struct CarTrackingParams {
 /// steering, delta = atan(2 L sin(alpha) / max(l, 1 m)) toward the point ld ahead on the
 /// reference; a PID on the speed error with feed-forward of the planned acceleration plus the
 /// gravity along the ground (g sin(atan(grade))) for throttle and brakes.
-/// Stops at every cusp before driving on in the other direction. The reference is not owned and
-/// must outlive the controller. One controller per race; not thread-safe.
+/// Stops at every cusp before driving on in the other direction. The reference is not owned, must
+/// outlive the controller and must not change once driven (the controller keeps its segment
+/// lengths and cusps). One controller per race; not thread-safe.
 class CarTrackingController final : public Controller {
  public:
   CarTrackingController(const std::vector<CarReference>* path, const CarParams& car, CarTrackingParams params = {});
@@ -48,7 +49,8 @@ class CarTrackingController final : public Controller {
   std::size_t progress() const { return index_; }
 
  private:
-  std::size_t segment_end() const;
+  void index_reference();
+  std::size_t segment_end() const { return run_end_[index_]; }
   void update_progress(const Pose2& p, std::size_t seg_end);
   double pursuit_steering(const Pose2& p, double v_mps, std::size_t seg_end) const;
   void speed_pedals(double v_mps, std::size_t seg_end, double dt_s, CarCommand& cmd);
@@ -58,6 +60,8 @@ class CarTrackingController final : public Controller {
   CarTrackingParams prm_;
   Pid speed_pid_;
   std::size_t index_ = 0;
+  std::vector<std::size_t> run_end_;  ///< per reference point: the last point of its drive direction
+  std::vector<double> step_m_;        ///< per reference point but the last: the distance to the next
 };
 
 }  // namespace vehsim
