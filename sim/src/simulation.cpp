@@ -17,23 +17,31 @@ namespace {
 
 constexpr double kClimbHysteresisM = 0.1;  // rises smaller than this are not counted as climbing
 
-/// FNV-1a 64-bit hash of every recorded number, as 16 hex digits.
-std::string hash_steps(const std::vector<StepRecord>& steps) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](double v) {
-    unsigned char b[sizeof v];
-    std::memcpy(b, &v, sizeof v);
-    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
-  };
-  for (const StepRecord& s : steps) {
+/// FNV-1a 64-bit hash of every recorded number, fed one step at a time as the race records it
+/// (the multiplications of a step overlap the physics of the next, instead of running in one
+/// chain at the end).
+class StepHash {
+ public:
+  void add(const StepRecord& s) {
     mix(s.t_s);
     for (int k = 0; k < 3; ++k) mix(s.p_m[k]), mix(s.v_mps[k]), mix(s.a_mps2[k]);
     mix(s.collisions);
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
+  /// As 16 hex digits.
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  void mix(double v) {
+    unsigned char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) h_ = (h_ ^ c) * 1099511628211ull;
+  }
+  std::uint64_t h_ = 1469598103934665603ull;
+};
 
 }  // namespace
 
@@ -52,6 +60,7 @@ struct Simulation::Impl {
   std::vector<std::unique_ptr<StepMetric>> metrics;
   std::set<const btCollisionObject*> touching;
   RaceResult result;
+  StepHash hash;  // of result.steps, as they are recorded
   Observation obs;
   long max_steps;
   double climb_anchor_m;  // the lowest altitude since the last counted rise, or its highest while rising
@@ -73,6 +82,7 @@ struct Simulation::Impl {
     if (p && !p->trajectory.empty())
       result.steps.reserve(static_cast<std::size_t>(p->trajectory.duration_s() / rules::kStepS) + 2);
     result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0, ground_under(obs.position_m)});
+    hash.add(result.steps.back());
     result.min_ground_clearance_m = body->ground_clearance_m(world);
     climb_anchor_m = obs.position_m.y();
     done = max_steps <= 0;
@@ -103,6 +113,7 @@ struct Simulation::Impl {
     rec.collisions = result.collisions;
     rec.ground_y_m = ground_under(rec.p_m);
     result.steps.push_back(rec);
+    hash.add(rec);
     update_ground_figures(rec.p_m.y());
     result.max_speed_mps = std::max(result.max_speed_mps, rec.v_mps.norm());
     result.max_accel_mps2 = std::max(result.max_accel_mps2, rec.a_mps2.norm());
@@ -152,7 +163,7 @@ struct Simulation::Impl {
   RaceResult finish(RaceResult r) const {
     if (!r.finished) r.race_time_s = options.give_up_s;
     for (const auto& m : metrics) r.metrics.push_back({m->name(), m->value()});
-    r.trajectory_hash = hash_steps(r.steps);
+    r.trajectory_hash = hash.hex();
     return r;
   }
 };
