@@ -101,7 +101,7 @@ std::vector<Box2> merge_wall_cells(const TerrainGrid& g) {
 double ground_height_m(const World& w, const GroundPoint& p) {
   const HeightField& hf = w.ground;
   const TerrainGrid& g = w.grid;
-  if (hf.x_nodes < 2 || hf.z_nodes < 2) return 0.0;
+  if (!w.has_heightfield || hf.x_nodes < 2 || hf.z_nodes < 2) return 0.0;  // flat: y = 0 (finish_world)
   const double fx = std::clamp((p.x() - g.x_low_m) / (g.x_high_m - g.x_low_m), 0.0, 1.0) * (hf.x_nodes - 1);
   const double fz = std::clamp((p.y() - g.z_low_m) / (g.z_high_m - g.z_low_m), 0.0, 1.0) * (hf.z_nodes - 1);
   const int i = std::min(static_cast<int>(fx), hf.x_nodes - 2), j = std::min(static_cast<int>(fz), hf.z_nodes - 2);
