@@ -16,6 +16,10 @@ namespace {
 
 constexpr double kTimeGainS = 1e-6;               // a reshaping move must save more than this
 constexpr double kCoarseChordPerClearance = 1.5;  // coarse fairing: longest chord per clearance
+// Over a crest the profile plans this share of the speed at which the wheels stay down: a car's
+// tracker braking into a crest overshoots its reference by a few percent (the course car by up to
+// 6% on the limits world, with the profile's gentle 8 m/s^2 braking).
+constexpr double kCrestSpeedShare = 0.95;
 // Fairing's distance queries reach this far beyond the band and a step, so that a point that
 // turns out farther is not asked again until it may have come within the band.
 constexpr double kQueryReachM = 2.0;
@@ -266,8 +270,9 @@ struct GroundTerms {
     for (std::size_t i = 0; i < g.grade.size(); ++i) {
       const double cos_th = 1 / std::sqrt(1 + g.grade[i] * g.grade[i]);
       const double k = g.vertical_curvature_per_m[i];
-      // Over a crest the wheels stay down while v^2 |k| <= g cos(theta).
-      cap_mps.push_back(k < 0 ? std::sqrt(rules::kGravityMps2 * cos_th / -k) : std::numeric_limits<double>::infinity());
+      // Over a crest the wheels stay down while v^2 |k| <= g cos(theta); planned a little below.
+      cap_mps.push_back(k < 0 ? kCrestSpeedShare * std::sqrt(rules::kGravityMps2 * cos_th / -k)
+                              : std::numeric_limits<double>::infinity());
       along_mps2.push_back(-rules::kGravityMps2 * g.grade[i] * cos_th);
     }
   }

@@ -17,10 +17,17 @@ namespace {
 
 constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
-// accelerations well beyond mu g (tests/test_car.cpp measures it), pulls about 6 m/s^2 from
-// rest and brakes harder than it accelerates. The profile asks for that much; the planner then
-// drives the plan in the simulator and scales the speeds down until no wall is touched.
-constexpr MotionLimits kForwardLimits{40.0, 18.0, 6.5, 11.0};
+// accelerations well beyond mu g: on skidpads driven by its own tracker, 30-39 m/s^2 above
+// 20 m/s with the downforce (bench/car_reference.cpp; tests/test_car.cpp). It pulls about
+// 6 m/s^2 from rest. The profile asks for that grip in the bends and brakes gently (8 m/s^2,
+// well inside what the footbrake gives): the tracker follows an early, long braking far better
+// than a late, hard one. The planner then drives the plan in the simulator and scales the speeds
+// down until no wall is touched. Against (18, 11) m/s^2 this made every course terrain faster
+// (A-E 107.74 -> 91.52 s), the hills of terrainA_hills and wm_hills too, and every MovingAI map's
+// median car race 1-13% shorter, with the same races finished and refused; (34-42, 7-8) did
+// about as well, harder braking far worse. On the limits world it is 5% slower (15.86 -> 16.74 s):
+// at full speed the chassis touches the foot of the ramp, and the clean drive is at 0.9.
+constexpr MotionLimits kForwardLimits{40.0, 38.0, 6.5, 8.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
 // The speed profile reads the ground along the line over +-5 m: grades and crests on the scale of

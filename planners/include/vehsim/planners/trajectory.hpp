@@ -57,7 +57,8 @@ std::vector<double> curvature(const Path2& path);
 /// traction, backward pass for braking). The end speed is free unless `v_end_mps` is given.
 /// With `ground` (the ground along `curve`, per point) gravity along the path is added to the
 /// tangential limits (less traction and more braking uphill, the reverse downhill) and speeds
-/// over a crest are capped at v^2 = g cos(grade) / |vertical curvature| so the wheels stay down.
+/// over a crest are capped at 0.95 of sqrt(g cos(grade) / |vertical curvature|), the speed at which
+/// the wheels stay down.
 TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits, double v_start_mps = 0.0,
                                   std::optional<double> v_end_mps = std::nullopt,
                                   const GroundProfile* ground = nullptr);
