@@ -4,13 +4,18 @@ target_link_libraries(vehsim PRIVATE vehsim_sim vehsim_race_snapshot CLI11::CLI1
                                      SQLite::SQLite3)
 target_compile_definitions(vehsim PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438"
                                           VEHSIM_HEIGHTFIELD_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/heightfield")
-# The sweep results name the build: the project version and the commit configured from.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE VEHSIM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VEHSIM_GIT_COMMIT)
-  set(VEHSIM_GIT_COMMIT unknown)
-endif()
-target_compile_definitions(vehsim PRIVATE VEHSIM_VERSION="${PROJECT_VERSION}" VEHSIM_GIT_COMMIT="${VEHSIM_GIT_COMMIT}")
+# The sweep results name the build: the project version and the commit it was built from (the
+# header is regenerated at every build, rewritten only when HEAD moved).
+set(VEHSIM_GIT_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/vehsim_git_commit.hpp)
+add_custom_target(
+  vehsim_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${VEHSIM_GIT_COMMIT_HEADER} -P
+          ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${VEHSIM_GIT_COMMIT_HEADER}
+  COMMENT "Naming the build's git commit")
+add_dependencies(vehsim vehsim_git_commit)
+target_include_directories(vehsim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(vehsim PRIVATE VEHSIM_VERSION="${PROJECT_VERSION}")
 install(TARGETS vehsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 find_package(Threads REQUIRED)
 target_link_libraries(vehsim PRIVATE Threads::Threads)

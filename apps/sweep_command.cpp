@@ -22,9 +22,7 @@
 #ifndef VEHSIM_VERSION
 #define VEHSIM_VERSION "unknown"
 #endif
-#ifndef VEHSIM_GIT_COMMIT
-#define VEHSIM_GIT_COMMIT "unknown"
-#endif
+#include "vehsim_git_commit.hpp"  // VEHSIM_GIT_COMMIT, generated at build time (cmake/git_commit.cmake)
 
 namespace vehsim {
 
