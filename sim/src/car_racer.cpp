@@ -24,7 +24,7 @@ constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // than a late, hard one. The planner then drives the plan in the simulator and scales the speeds
 // down until no wall is touched. Against (18, 11) m/s^2 this made every course terrain faster
 // (A-E 107.74 -> 91.52 s), the hills of terrainA_hills and wm_hills too, and every MovingAI map's
-// median car race 1-13% shorter, with the same races finished and refused; (34-42, 7-8) did
+// median car race 1-17% shorter, with the same races finished and refused; (34-42, 7-8) did
 // about as well, harder braking far worse. On the limits world it is 5% slower (15.86 -> 16.74 s):
 // at full speed the chassis touches the foot of the ramp, and the clean drive is at 0.9.
 constexpr MotionLimits kForwardLimits{40.0, 38.0, 6.5, 8.0};
