@@ -226,20 +226,35 @@ std::vector<double> FreeSpaceGrid::distance_to_goal(const GroundPoint& goal_m, d
         push(0.0, index(ix, iz));
       }
   const double diag = std::sqrt(2.0) * res_m_;
+  auto relax = [&](double nd, std::size_t j) {
+    if (nd < dist[j]) {
+      dist[j] = nd;
+      push(nd, j);
+    }
+  };
+  // The raster's steps, in for_each_raster_step's order, as index offsets (x moves by nz cells, z by
+  // one): off the raster's border no step needs a bounds test.
+  std::ptrdiff_t along_x[8], along_z[8];
+  for (int m = 0; m < 8; ++m)
+    along_x[m] = static_cast<std::ptrdiff_t>(kRasterStepDx[m]) * nz_, along_z[m] = kRasterStepDz[m];
   for (; current < buckets.size(); ++current) {
     for (std::size_t q = 0; q < buckets[current].size(); ++q) {
       const double d = buckets[current][q].first;  // named, not bound: the lambda captures it (clang 14)
       const int k = buckets[current][q].second;
       if (d > dist[k]) continue;
       const int ix = k / nz_, iz = k % nz_;
-      for_each_step(ix, iz, [&](int jx, int jz) {
-        const double nd = d + (jx != ix && jz != iz ? diag : res_m_);
-        const std::size_t j = index(jx, jz);
-        if (nd < dist[j]) {
-          dist[j] = nd;
-          push(nd, j);
-        }
-      });
+      if (ix == 0 || iz == 0 || ix == nx_ - 1 || iz == nz_ - 1) {
+        for_each_step(ix, iz,
+                      [&](int jx, int jz) { relax(d + (jx != ix && jz != iz ? diag : res_m_), index(jx, jz)); });
+        continue;
+      }
+      for (int m = 0; m < 8; ++m) {
+        const std::size_t j = k + along_x[m] + along_z[m];
+        if (!free_[j]) continue;
+        // A diagonal step needs both cells it passes between free (no corner cutting).
+        if (m >= 4 && (!free_[k + along_x[m]] || !free_[k + along_z[m]])) continue;
+        relax(d + (m >= 4 ? diag : res_m_), j);
+      }
     }
     std::vector<Item>().swap(buckets[current]);
   }

@@ -11,12 +11,16 @@
 
 namespace vehsim {
 
+/// The 8-neighbour steps of a raster, the orthogonal ones first (steps 4-7 are diagonal).
+inline constexpr int kRasterStepDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kRasterStepDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+
 /// The moves of every search over a raster of disc positions: to each free 8-neighbour of cell
 /// (ix, iz) inside nx x nz cells that a disc reaches without cutting a corner (a diagonal step
-/// needs both orthogonal neighbours free), the orthogonal ones first.
+/// needs both orthogonal neighbours free), in the order of kRasterStepDx/Dz.
 template <class Free, class Step>
 void for_each_raster_step(int ix, int iz, int nx, int nz, Free&& free, Step&& step) {
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const auto& kDx = kRasterStepDx;
+  const auto& kDz = kRasterStepDz;
   for (int m = 0; m < 8; ++m) {
     const int jx = ix + kDx[m], jz = iz + kDz[m];
     if (jx < 0 || jz < 0 || jx >= nx || jz >= nz || !free(jx, jz)) continue;
