@@ -93,9 +93,10 @@ namespace {
 
 /// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned.
 /// A is pentadiagonal and positive definite, so it is factorised as L diag(d) L^T with L unit
-/// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (Eigen's sparse LDL^T,
-/// with its fill-reducing ordering, and LAPACK's banded dpbtrs took several times longer on
-/// these matrices: a fairing step is one solve of a few hundred points.)
+/// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (With Eigen's sparse
+/// LDL^T, or LAPACK's banded dpbtrs in its place, whole car plans took 10-15% longer: a fairing
+/// step is one solve of a few hundred points, where their orderings, permutations and per-column
+/// calls cost more than the arithmetic.)
 class FairingSystem {
  public:
   static constexpr double kPin = 1e9;
