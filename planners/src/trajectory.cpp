@@ -17,8 +17,8 @@ namespace {
 constexpr double kTimeGainS = 1e-6;               // a reshaping move must save more than this
 constexpr double kCoarseChordPerClearance = 1.5;  // coarse fairing: longest chord per clearance
 // Over a crest the profile plans this share of the speed at which the wheels stay down: a car's
-// tracker braking into a crest overshoots its reference by a few percent (the course car by up to
-// 6% on the limits world, with the profile's gentle 8 m/s^2 braking).
+// tracker braking into a crest overshoots its reference (planned at the full wheels-down speed,
+// the course car, braking gently at 8 m/s^2, went over the limits world's crest 6% above it).
 constexpr double kCrestSpeedShare = 0.95;
 // Fairing's distance queries reach this far beyond the band and a step, so that a point that
 // turns out farther is not asked again until it may have come within the band.
