@@ -76,14 +76,12 @@ WallClearance::WallClearance(const World& world, double radius_m, double bucket_
 
 template <class Each>
 void WallClearance::for_bucket_ranges(const TerrainGrid& g, Each&& each) const {
-  auto lo = [&](double v, double o) {
-    return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, 1 << 30);
-  };
   for (int k = 0; k < static_cast<int>(boxes_.size()); ++k) {
     const Box2& b = boxes_[k];
-    const int i0 = lo(b.min_m.x() - radius_m_, g.x_low_m), j0 = lo(b.min_m.y() - radius_m_, g.z_low_m);
-    const int i1 = std::min(nbx_ - 1, lo(b.max_m.x() + radius_m_, g.x_low_m));
-    const int j1 = std::min(nbz_ - 1, lo(b.max_m.y() + radius_m_, g.z_low_m));
+    const int i0 = bucket_along(b.min_m.x() - radius_m_, g.x_low_m, nbx_);
+    const int j0 = bucket_along(b.min_m.y() - radius_m_, g.z_low_m, nbz_);
+    const int i1 = bucket_along(b.max_m.x() + radius_m_, g.x_low_m, nbx_);
+    const int j1 = bucket_along(b.max_m.y() + radius_m_, g.z_low_m, nbz_);
     for (int i = i0; i <= i1; ++i)
       for (int j = j0; j <= j1; ++j) each(static_cast<std::size_t>(i) * nbz_ + j, k);
   }
@@ -92,13 +90,10 @@ void WallClearance::for_bucket_ranges(const TerrainGrid& g, Each&& each) const {
 template <class Visit>
 void WallClearance::for_buckets_near_segment(const GroundPoint& a, const GroundPoint& b, double pad_m,
                                              Visit&& visit) const {
-  auto cell = [&](double v, double o, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - o) / bucket_m_)), 0, n - 1);
-  };
-  const int i0 = cell(std::min(a.x(), b.x()) - pad_m, bounds_.min_m.x(), nbx_);
-  const int i1 = cell(std::max(a.x(), b.x()) + pad_m, bounds_.min_m.x(), nbx_);
-  const int j0 = cell(std::min(a.y(), b.y()) - pad_m, bounds_.min_m.y(), nbz_);
-  const int j1 = cell(std::max(a.y(), b.y()) + pad_m, bounds_.min_m.y(), nbz_);
+  const int i0 = bucket_along(std::min(a.x(), b.x()) - pad_m, bounds_.min_m.x(), nbx_);
+  const int i1 = bucket_along(std::max(a.x(), b.x()) + pad_m, bounds_.min_m.x(), nbx_);
+  const int j0 = bucket_along(std::min(a.y(), b.y()) - pad_m, bounds_.min_m.y(), nbz_);
+  const int j1 = bucket_along(std::max(a.y(), b.y()) + pad_m, bounds_.min_m.y(), nbz_);
   if (++stamp_now_ == 0) {  // wrapped: clear marks
     std::fill(stamp_.begin(), stamp_.end(), 0);
     stamp_now_ = 1;
@@ -181,11 +176,10 @@ double WallClearance::distance(const GroundPoint& p, double cap_m, GroundPoint* 
   const Box2* nearest = nullptr;
   // The buckets under the square of half side cap_m around p. A wall in two of them is measured
   // twice, which leaves the minimum as it is: no visit marks, unlike the other queries.
-  auto cell = [&](double v, double o, int n) {
-    return std::clamp(static_cast<int>((v - o) * inv_bucket_m_), 0, n - 1);
-  };
-  const int i0 = cell(p.x() - cap_m, bounds_.min_m.x(), nbx_), i1 = cell(p.x() + cap_m, bounds_.min_m.x(), nbx_);
-  const int j0 = cell(p.y() - cap_m, bounds_.min_m.y(), nbz_), j1 = cell(p.y() + cap_m, bounds_.min_m.y(), nbz_);
+  const int i0 = bucket_along(p.x() - cap_m, bounds_.min_m.x(), nbx_);
+  const int i1 = bucket_along(p.x() + cap_m, bounds_.min_m.x(), nbx_);
+  const int j0 = bucket_along(p.y() - cap_m, bounds_.min_m.y(), nbz_);
+  const int j1 = bucket_along(p.y() + cap_m, bounds_.min_m.y(), nbz_);
   for (int i = i0; i <= i1; ++i) {
     const std::size_t row = static_cast<std::size_t>(i) * nbz_;
     for (std::size_t n = bucket_start_[row + j0]; n < bucket_start_[row + j1 + 1]; ++n) {

@@ -4,6 +4,7 @@
 
 #include "vehsim/worlds/world.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -46,6 +47,11 @@ class WallClearance {
   void for_each_wall_near(const Box2& area, const std::function<void(const Box2&)>& visit) const;
 
  private:
+  /// The bucket holding coordinate v along an axis of n buckets from origin_m, clamped to the
+  /// grid. (Truncation is the floor here: anything below the first bucket clamps to it.)
+  int bucket_along(double v, double origin_m, int n) const {
+    return std::clamp(static_cast<int>((v - origin_m) * inv_bucket_m_), 0, n - 1);
+  }
   template <class Each>
   void for_bucket_ranges(const TerrainGrid& grid, Each&& each) const;
   template <class Visit>
