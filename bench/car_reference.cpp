@@ -118,7 +118,9 @@ struct Limits {
   std::vector<Skidpad> skidpads;
 };
 
-double ground_speed(const Observation& o) { return std::hypot(o.velocity_mps.x(), o.velocity_mps.z()); }
+double ground_speed(const Eigen::Vector3d& v_mps) { return std::hypot(v_mps.x(), v_mps.z()); }
+double ground_speed(const Observation& o) { return ground_speed(o.velocity_mps); }
+double ground_speed(const StepRecord& s) { return ground_speed(s.v_mps); }
 
 /// Full throttle up to kBrakeFromMps, then the footbrake at `brake` (0 to 1) down to
 /// kBrakeEndMps (below it the footbrake turns into reverse); whether the car stayed upright and
@@ -156,7 +158,6 @@ class StraightRun final : public Controller {
 /// Mean acceleration over each window of kWindowS of the run between `from_s` and `to_s`, by the
 /// window's mean speed (drive) or deceleration (braking, `sign` -1).
 void add_windowed(const RaceResult& run, double from_s, double to_s, double sign, BySpeed& table) {
-  const auto speed = [](const StepRecord& s) { return std::hypot(s.v_mps.x(), s.v_mps.z()); };
   std::size_t j = 0;
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const StepRecord& a = run.steps[i];
@@ -165,7 +166,7 @@ void add_windowed(const RaceResult& run, double from_s, double to_s, double sign
     while (j + 1 < run.steps.size() && run.steps[j].t_s < a.t_s + kWindowS) ++j;
     const StepRecord& b = run.steps[j];
     if (b.t_s <= a.t_s) continue;
-    table.add(0.5 * (speed(a) + speed(b)), sign * (speed(b) - speed(a)) / (b.t_s - a.t_s));
+    table.add(0.5 * (ground_speed(a) + ground_speed(b)), sign * (ground_speed(b) - ground_speed(a)) / (b.t_s - a.t_s));
   }
 }
 
@@ -179,7 +180,7 @@ void measure_straight(const Vehicle& car, const World& w, Limits& l) {
   bench::FullThrottle throttle;
   const RaceResult run = drive(w, car, throttle, nullptr, so);
   for (const StepRecord& s : run.steps) {
-    const double v = std::hypot(s.v_mps.x(), s.v_mps.z());
+    const double v = ground_speed(s);
     if (v > kMovingMps && l.release_s == 0) l.release_s = s.t_s;
     l.top_mps = std::max(l.top_mps, v);
   }

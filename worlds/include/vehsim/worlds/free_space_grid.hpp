@@ -19,12 +19,10 @@ inline constexpr int kRasterStepDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kRasterStep
 /// needs both orthogonal neighbours free), in the order of kRasterStepDx/Dz.
 template <class Free, class Step>
 void for_each_raster_step(int ix, int iz, int nx, int nz, Free&& free, Step&& step) {
-  const auto& kDx = kRasterStepDx;
-  const auto& kDz = kRasterStepDz;
   for (int m = 0; m < 8; ++m) {
-    const int jx = ix + kDx[m], jz = iz + kDz[m];
+    const int jx = ix + kRasterStepDx[m], jz = iz + kRasterStepDz[m];
     if (jx < 0 || jz < 0 || jx >= nx || jz >= nz || !free(jx, jz)) continue;
-    if (m >= 4 && (!free(ix + kDx[m], iz) || !free(ix, iz + kDz[m]))) continue;
+    if (m >= 4 && (!free(jx, iz) || !free(ix, jz))) continue;
     step(jx, jz);
   }
 }
