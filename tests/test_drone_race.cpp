@@ -64,7 +64,7 @@ TEST(BulletDrone, WallContactIsCountedAndPenalised) {
 
 class DroneRaceOnTerrain : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(DroneRaceOnTerrain, BeatsTheCourseWithoutCollisionsWithinLimits) {
+TEST_P(DroneRaceOnTerrain, BeatsTheAchievableTimeWithoutCollisionsWithinLimits) {
   const World w = load_world(test::world_path(GetParam()));
   const auto ref = course_reference(w.name);
   ASSERT_TRUE(ref);
@@ -76,14 +76,16 @@ TEST_P(DroneRaceOnTerrain, BeatsTheCourseWithoutCollisionsWithinLimits) {
     EXPECT_EQ(r.collisions, 0);
     EXPECT_LT(r.race_time_s, ref->best_drone_s) << w.name << " seed " << seed;
     EXPECT_GE(r.race_time_s, ref->drone_lower_bound_s) << "faster than physics allows";
-    EXPECT_LE(r.race_time_s, 1.10 * ref->drone_achievable_s) << w.name << " seed " << seed;
+    // At or below the best time known to satisfy the course's exact model.
+    EXPECT_LE(r.race_time_s, ref->drone_achievable_s + 1e-9) << w.name << " seed " << seed;
     // The recorded motion obeys the course's limits at every step.
     for (const StepRecord& s : r.steps) {
       ASSERT_LE(s.v_mps.norm(), 15.0 + 1e-9) << "t " << s.t_s;
       ASSERT_LE(s.a_mps2.norm(), 15.0 + 1e-9) << "t " << s.t_s;
       ASSERT_EQ(s.p_m.y(), w.start_m.y() + 3.0);
     }
-    EXPECT_NEAR(r.max_speed_mps, 15.0, 1e-6);
+    // At the limit: the whole steps of the fastest flight leave it a hair below 15 m/s.
+    EXPECT_GT(r.max_speed_mps, 0.99 * 15.0);
     // The finish is the 3D tolerance, crossed on the last step and not before.
     ASSERT_GE(r.steps.size(), 2u);
     EXPECT_LT((r.steps.back().p_m - w.goal_m).norm(), w.goal_tolerance_m);

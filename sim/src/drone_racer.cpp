@@ -1,5 +1,6 @@
 // The built-in drone racer: RRT* path, racing line, speed profile, exact-model rollouts.
 #include "vehsim/controllers/drone.hpp"
+#include "vehsim/planners/exact_flight.hpp"
 #include "vehsim/planners/planner.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
@@ -18,6 +19,7 @@ constexpr double kSmoothShare = 2.0 / 3;     // racing line is smoothed at this 
 constexpr double kVerifyShare = 1.0 / 3;     // and must keep this share
 constexpr double kRolloutMarginM = 0.02;     // simulated flight must keep this
 constexpr double kGoalInsetM = 0.05;         // plan a hair inside the finish circle
+constexpr double kFinishInsetM = 1e-4;       // the exact-model flight ends this far inside it
 constexpr double kRunThroughGoalM = 6.0;     // the line goes on past the goal entry, so the finish is crossed at speed
 constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
 // Over a heightfield the sphere's bottom keeps this much above the highest ground within its
@@ -87,9 +89,11 @@ struct FlightSpace {
 
 /// Flies `traj` with the course's exact drone model, as the race will in Bullet: on the ground
 /// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield.
+/// With `flight`, records the steps flown (flat worlds).
 Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const FlightSpace& space,
-                double altitude_m, double give_up_s) {
+                double altitude_m, double give_up_s, DroneFlight* flight = nullptr) {
   Rollout r;
+  if (flight) *flight = DroneFlight{rules::kStepS, {world.start_ground()}, {{0, 0}}, {}};
   DroneTrackingController ctrl(&traj, drone.max_accel_mps2);
   DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}, altitude_m, 0};
   const double dt = rules::kStepS;
@@ -100,6 +104,11 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
                              ? step_course_drone_3d(s, a, drone.max_accel_mps2, drone.max_speed_mps, dt)
                              : step_course_drone(s, a.accel_mps2, drone.max_accel_mps2, drone.max_speed_mps, dt);
     if (!space.clear(s, n)) r.clear = false;
+    if (flight) {
+      flight->a_mps2.push_back((n.v_mps - s.v_mps) / dt);  // what the model's clips left of the command
+      flight->v_mps.push_back(n.v_mps);
+      flight->p_m.push_back(n.p_m);
+    }
     s = n;
     const double dy = s.y_m - world.goal_m.y();
     if ((s.p_m - world.goal_ground()).squaredNorm() + dy * dy < tol_sq) {
@@ -248,6 +257,28 @@ class DroneRacer final : public Racer {
       }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
+    if (!w.has_heightfield && plan.rollout_clear) fly_minimum_time(w, opt, goal, space, plan);
+  }
+
+  /// The fastest clear flight, optimised step by step under the exact model; kept when its
+  /// rollout is clear and faster.
+  void fly_minimum_time(const World& w, const RaceOptions& opt, const GoalDisc& goal, const FlightSpace& space,
+                        DroneRacePlan& plan) const {
+    DroneFlight flown;
+    rollout(w, p_, plan.trajectory, space, altitude_m(w), opt.give_up_s, &flown);
+    ExactFlightParams prm;
+    prm.max_speed_mps = p_.max_speed_mps;
+    prm.max_accel_mps2 = p_.max_accel_mps2;
+    // The finish by the 3D rule, from the release altitude (the race's, on a flat world).
+    const GoalDisc finish{goal.centre_m, goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
+    const DroneFlight fast = minimum_time_flight(flown, space.walls, finish, prm);
+    if (fast.steps() >= flown.steps()) return;
+    TimedTrajectory traj = fast.trajectory();
+    const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
+    if (!r.clear || !r.finished || r.time_s >= plan.predicted_time_s) return;
+    plan.racing_line = fast.p_m;
+    plan.trajectory = std::move(traj);
+    plan.predicted_time_s = r.time_s;
   }
 
   DroneParams p_;

@@ -1,0 +1,52 @@
+// Minimum-time flight of the course's drone model, optimised step by step (flat worlds).
+#pragma once
+
+#include "vehsim/core/planning.hpp"
+#include "vehsim/core/trajectory.hpp"
+#include "vehsim/worlds/clearance.hpp"
+
+#include <vector>
+
+namespace vehsim {
+
+/// One flight of the course's discrete drone model: at step k the acceleration a[k] is held for
+/// `step_s`, then v[k+1] = v[k] + a[k] step_s and p[k+1] = p[k] + v[k+1] step_s (the model's
+/// semi-implicit update, exact while |v| stays within the speed limit). p and v have one more
+/// entry than a: p[0], v[0] is the release.
+struct DroneFlight {
+  double step_s = 0.02;
+  std::vector<GroundPoint> p_m, v_mps, a_mps2;
+  long steps() const { return static_cast<long>(a_mps2.size()); }
+  /// As a trajectory whose knots are the steps: a tracking controller that samples it at the
+  /// step times reads back the states and, as feed-forward, the accelerations exactly.
+  TimedTrajectory trajectory() const;
+};
+
+struct ExactFlightParams {
+  double max_speed_mps = 15.0;
+  double max_accel_mps2 = 15.0;
+  /// Convex rounds at most: each linearises the walls at the last flight (a half-plane tangent
+  /// to each nearby wall, inflated by the walls' radius) and solves again, at the fewest steps
+  /// the last round's time allows.
+  int rounds = 6;
+  /// Walls within this distance beyond the radius of a step's position get a half-plane.
+  double wall_search_m = 4.0;
+};
+
+/// Shortens `guess`, a flight that reaches `goal` clear of `walls` (a WallClearance for the
+/// drone's radius plus margin), toward the minimum time under the course's exact model:
+/// |a| <= max_accel, |v| <= max_speed at every step, every step's position at least
+/// walls.radius_m() from every wall and inside the map, the last inside `goal`.
+///
+/// Sequential convex programming. Each round fixes the step count N and a corridor of
+/// half-planes around the last flight, and minimises the step length h (a time scale, which
+/// keeps the problem convex) by a primal-dual interior-point method whose Newton systems are
+/// solved by a Riccati recursion over the steps, O(N) each. A round whose h is at most the
+/// model's step is a flight at that step; the next round takes the fewest steps its time
+/// allows. Deterministic: the same guess gives the same flight, bit for bit.
+/// @return the flight with the fewest steps that was checked feasible (limits, walls by
+///   WallClearance::segment_free between steps, goal), or `guess` itself.
+DroneFlight minimum_time_flight(const DroneFlight& guess, const WallClearance& walls, const GoalDisc& goal,
+                                const ExactFlightParams& params = {});
+
+}  // namespace vehsim

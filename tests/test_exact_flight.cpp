@@ -1,0 +1,111 @@
+// The drone's minimum-time flight under the course's exact model.
+#include "test_util.hpp"
+#include "vehsim/core/rules.hpp"
+#include "vehsim/planners/exact_flight.hpp"
+#include "vehsim/planners/rrt_star.hpp"
+#include "vehsim/planners/trajectory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vehsim;
+
+namespace {
+
+constexpr double kStepS = 0.02;
+constexpr double kLimit = 15.0;        // m/s and m/s^2
+constexpr double kWallRadiusM = 2.72;  // the drone's 2.7 m and the rollout's margin
+
+/// A flight at kStepS that follows `traj`'s velocity at each step until it is inside `goal`.
+DroneFlight follow(const TimedTrajectory& traj, const GroundPoint& start, const GoalDisc& goal) {
+  DroneFlight f{kStepS, {start}, {{0, 0}}, {}};
+  for (long k = 1; k < 100000 && !goal.contains(f.p_m.back()); ++k) {
+    const GroundPoint v = traj.sample(k * kStepS).v_mps;
+    f.a_mps2.push_back((v - f.v_mps.back()) / kStepS);
+    f.v_mps.push_back(v);
+    f.p_m.push_back(f.p_m.back() + kStepS * v);
+  }
+  return f;
+}
+
+/// Every step within the limits, the model's update, clear of the walls, the last in the goal.
+void expect_exact_and_clear(const DroneFlight& f, const WallClearance& walls, const GoalDisc& goal) {
+  ASSERT_EQ(f.p_m.size(), f.a_mps2.size() + 1);
+  EXPECT_EQ(f.step_s, kStepS);
+  for (long k = 0; k < f.steps(); ++k) {
+    EXPECT_LE(f.a_mps2[k].norm(), kLimit) << "step " << k;
+    EXPECT_LE(f.v_mps[k + 1].norm(), kLimit) << "step " << k;
+    EXPECT_LT((f.v_mps[k + 1] - f.v_mps[k] - kStepS * f.a_mps2[k]).norm(), 1e-9) << "step " << k;
+    EXPECT_LT((f.p_m[k + 1] - f.p_m[k] - kStepS * f.v_mps[k + 1]).norm(), 1e-9) << "step " << k;
+    EXPECT_TRUE(walls.segment_free(f.p_m[k], f.p_m[k + 1])) << "step " << k;
+  }
+  EXPECT_TRUE(goal.contains(f.p_m.back()));
+}
+
+World open_world() {
+  return parse_course_terrain(R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2,
+      "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 50, "y": 0, "z": 50},
+      "goal_pos": {"x": 50, "y": 0, "z": 350}})",
+                              "open.json");
+}
+
+}  // namespace
+
+TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
+  const World w = open_world();
+  const WallClearance walls(w, kWallRadiusM);
+  const GoalDisc goal{w.goal_ground(), 10.0};
+  // The guess accelerates at a third of the limit.
+  const TimedTrajectory slow = time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0});
+  const DroneFlight guess = follow(slow, w.start_ground(), goal);
+  const DroneFlight fast = minimum_time_flight(guess, walls, goal);
+  expect_exact_and_clear(fast, walls, goal);
+  // Full acceleration to full speed, then full speed: no flight of the model gets there sooner.
+  long fewest = 0;
+  for (double v = 0, z = 0; z < 300 - 10; ++fewest) {
+    v = std::min(kLimit, v + kLimit * kStepS);
+    z += v * kStepS;
+  }
+  EXPECT_LT(fast.steps(), guess.steps());
+  EXPECT_GE(fast.steps(), fewest);
+  EXPECT_LE(fast.steps(), fewest + 1);
+}
+
+TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministically) {
+  const World w = load_world(test::world_path("C"));
+  const WallClearance plan_walls(w, 3.0);
+  DiscPlanningProblem problem;
+  problem.clearance = &plan_walls;
+  problem.start_m = w.start_ground();
+  problem.goal = {w.goal_ground(), 9.49};
+  problem.sample_bounds = plan_walls.bounds();
+  const PlannerResult path = InformedRrtStar(RrtStarParams{}).solve(problem, {20000, 0.0, 1000});
+  ASSERT_EQ(path.status, PlannerStatus::kExactSolution);
+  // The guess: the path at 12 m/s and 10 m/s^2, corners and all.
+  const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
+  const GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};  // the finish from 3 m up
+  const DroneFlight guess = follow(slow, w.start_ground(), goal);
+  const WallClearance walls(w, kWallRadiusM);
+  const DroneFlight fast = minimum_time_flight(guess, walls, goal);
+  expect_exact_and_clear(fast, walls, goal);
+  // The course's best verified achievable time on C is 5.52 s (276 steps).
+  EXPECT_LE(fast.steps(), 276) << "guess " << guess.steps() << " steps";
+  const DroneFlight again = minimum_time_flight(guess, walls, goal);
+  ASSERT_EQ(again.steps(), fast.steps());
+  for (long k = 0; k <= fast.steps(); ++k) EXPECT_EQ(again.p_m[k], fast.p_m[k]) << "step " << k;
+}
+
+TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
+  const World w = open_world();
+  const GoalDisc goal{w.goal_ground(), 10.0};
+  const DroneFlight f =
+      follow(time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0}), w.start_ground(), goal);
+  const TimedTrajectory traj = f.trajectory();
+  for (long k = 0; k < f.steps(); ++k) {
+    const TrajectorySample s = traj.sample(rules::time_after(k));
+    EXPECT_EQ(s.p_m, f.p_m[k]);
+    EXPECT_EQ(s.v_mps, f.v_mps[k]);
+    EXPECT_EQ(s.a_mps2, f.a_mps2[k]);
+  }
+}
