@@ -131,7 +131,7 @@ TEST(Cli, RaceWithoutVehicleRacesBothOnEveryShippedWorld) {
   int cars = 0, hills = 0;
   for (const auto& e : j) {
     cars += e["vehicle"] == "car";
-    hills += e["climb_m"].get<double>() > 2.0;
+    hills += e["climb_m"].get<double>() > 0.5;  // raced in 3D over the hills
     EXPECT_TRUE(e["finished"].get<bool>()) << e.dump();
     EXPECT_EQ(e["collisions"], 0) << e.dump();
   }

@@ -19,7 +19,10 @@ constexpr double kWallRadiusM = 2.72;  // the drone's 2.7 m and the rollout's ma
 
 /// A flight at kStepS that follows `traj`'s velocity at each step until it is inside `goal`.
 DroneFlight follow(const TimedTrajectory& traj, const GroundPoint& start, const GoalDisc& goal) {
-  DroneFlight f{kStepS, {start}, {{0, 0}}, {}};
+  DroneFlight f;
+  f.step_s = kStepS;
+  f.p_m = {start};
+  f.v_mps = {{0, 0}};
   for (long k = 1; k < 100000 && !goal.contains(f.p_m.back()); ++k) {
     const GroundPoint v = traj.sample(k * kStepS).v_mps;
     f.a_mps2.push_back((v - f.v_mps.back()) / kStepS);
@@ -108,4 +111,52 @@ TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
     EXPECT_EQ(s.v_mps, f.v_mps[k]);
     EXPECT_EQ(s.a_mps2, f.a_mps2[k]);
   }
+}
+
+TEST(ExactFlight, InThreeDItKeepsTheFloorAndTheThreeDLimitsAndEntersTheGoalBall) {
+  const World w = open_world();
+  const WallClearance walls(w, kWallRadiusM);
+  constexpr double kAltitudeM = 3.0;  // the release; the goal ball is centred on the ground
+  const FlightGoal goal{w.goal_ground(), 0.0, 10.0};
+  // A floor at the release altitude, rising by 2 m past the half-way line.
+  const FlightFloor floor = [](const GroundPoint& p, double reach_m) {
+    return p.y() + reach_m >= 200 ? kAltitudeM + 2.0 : kAltitudeM;
+  };
+  // The guess: level at the release altitude, then up to 5 m well before the rise.
+  DroneFlight guess;
+  guess.step_s = kStepS;
+  guess.p_m = {w.start_ground()};
+  guess.v_mps = {{0, 0}};
+  guess.y_m = {kAltitudeM};
+  guess.vy_mps = {0.0};
+  for (long k = 1; k < 100000; ++k) {
+    const GroundPoint v(0.0, std::min(10.0, 5.0 * k * kStepS));
+    const double vy = guess.p_m.back().y() > 120 && guess.y_m.back() < kAltitudeM + 2.0 ? 1.0 : 0.0;
+    guess.a_mps2.push_back((v - guess.v_mps.back()) / kStepS);
+    guess.ay_mps2.push_back((vy - guess.vy_mps.back()) / kStepS);
+    guess.v_mps.push_back(v);
+    guess.vy_mps.push_back(vy);
+    guess.p_m.push_back(guess.p_m.back() + kStepS * v);
+    guess.y_m.push_back(guess.y_m.back() + kStepS * vy);
+    if (goal.contains(guess.p_m.back(), guess.y_m.back())) break;
+  }
+  ASSERT_GE(guess.y_m.back(), kAltitudeM + 2.0 - 1e-9);
+  const DroneFlight fast = minimum_time_flight_3d(guess, walls, floor, goal);
+  ASSERT_TRUE(fast.vertical());
+  EXPECT_LT(fast.steps(), guess.steps());
+  EXPECT_TRUE(goal.contains(fast.p_m.back(), fast.y_m.back()));
+  for (long k = 0; k < fast.steps(); ++k) {
+    EXPECT_LE(std::hypot(fast.a_mps2[k].x(), fast.ay_mps2[k], fast.a_mps2[k].y()), kLimit) << "step " << k;
+    EXPECT_LE(std::hypot(fast.v_mps[k + 1].x(), fast.vy_mps[k + 1], fast.v_mps[k + 1].y()), kLimit) << "step " << k;
+    EXPECT_LT(std::abs(fast.y_m[k + 1] - fast.y_m[k] - kStepS * fast.vy_mps[k + 1]), 1e-9) << "step " << k;
+    EXPECT_GE(fast.y_m[k + 1], floor(fast.p_m[k + 1], 0.0) - 1e-6) << "step " << k;
+  }
+  // No faster than a straight level run at the limits to where the ball meets the release altitude.
+  long fewest = 0;
+  for (double v = 0, z = 0; z < 300 - std::sqrt(100.0 - kAltitudeM * kAltitudeM); ++fewest) {
+    v = std::min(kLimit, v + kLimit * kStepS);
+    z += v * kStepS;
+  }
+  EXPECT_GE(fast.steps(), fewest);
+  EXPECT_LE(fast.steps(), fewest + 3);
 }

@@ -26,6 +26,10 @@ constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
 // radius plus kGroundDiscMarginM (tracking error, the line between points).
 constexpr double kGroundMarginM = 1.0;
 constexpr double kGroundDiscMarginM = 0.5;
+// The exact-model flight is flown as planned, so its margins over the ground are a step's travel
+// (0.3 m at 15 m/s) beside and 0.1 m below.
+constexpr double kExactGroundDiscMarginM = 0.3;
+constexpr double kExactGroundMarginM = 0.1;
 
 // Lines smoothed this close to the walls (beyond the radius; verified at half of it, above the
 // rollout's margin) cut corners tighter than the planner's margin allows; the rollout decides.
@@ -79,21 +83,40 @@ struct FlightSpace {
   const World& world;
   const WallClearance& walls;  ///< sphere radius plus the rollout margin
   double radius_m;             ///< the sphere's
-  /// Clear of walls between two centres, and of the ground at the second one.
+  /// Clear of walls between two centres, and of the ground (its triangles, as Bullet's) at the
+  /// second one.
   bool clear(const DroneState& from, const DroneState& to) const {
     if (!walls.segment_free(from.p_m, to.p_m)) return false;
     if (!world.has_heightfield) return true;
-    return to.y_m - radius_m - max_ground_in_disc_m(world, to.p_m, radius_m) > kRolloutMarginM;
+    // Above the highest ground within the radius: clear (the cheap test, true for most steps).
+    if (to.y_m - radius_m - max_ground_in_disc_m(world, to.p_m, radius_m) > kRolloutMarginM) return true;
+    const double reach_m = radius_m + kRolloutMarginM;
+    return ground_distance_m(world, {to.p_m.x(), to.y_m, to.p_m.y()}, reach_m) > reach_m;
   }
 };
 
 /// Flies `traj` with the course's exact drone model, as the race will in Bullet: on the ground
 /// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield.
-/// With `flight`, records the steps flown (flat worlds).
+/// Appends the step from s to n to `flight`: its acceleration is what the model's clips left of
+/// the command.
+void record_step(const DroneState& s, const DroneState& n, double dt, bool vertical, DroneFlight& flight) {
+  flight.a_mps2.push_back((n.v_mps - s.v_mps) / dt);
+  flight.v_mps.push_back(n.v_mps);
+  flight.p_m.push_back(n.p_m);
+  if (!vertical) return;
+  flight.ay_mps2.push_back((n.vy_mps - s.vy_mps) / dt);
+  flight.vy_mps.push_back(n.vy_mps);
+  flight.y_m.push_back(n.y_m);
+}
+
+/// With `flight`, records the steps flown (in 3D over a heightfield).
 Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const FlightSpace& space,
                 double altitude_m, double give_up_s, DroneFlight* flight = nullptr) {
   Rollout r;
-  if (flight) *flight = DroneFlight{rules::kStepS, {world.start_ground()}, {{0, 0}}, {}};
+  if (flight) {
+    *flight = DroneFlight{rules::kStepS, {world.start_ground()}, {{0, 0}}, {}, {}, {}, {}};
+    if (world.has_heightfield) flight->y_m = {altitude_m}, flight->vy_mps = {0.0};
+  }
   DroneTrackingController ctrl(&traj, drone.max_accel_mps2);
   DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}, altitude_m, 0};
   const double dt = rules::kStepS;
@@ -104,11 +127,7 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
                              ? step_course_drone_3d(s, a, drone.max_accel_mps2, drone.max_speed_mps, dt)
                              : step_course_drone(s, a.accel_mps2, drone.max_accel_mps2, drone.max_speed_mps, dt);
     if (!space.clear(s, n)) r.clear = false;
-    if (flight) {
-      flight->a_mps2.push_back((n.v_mps - s.v_mps) / dt);  // what the model's clips left of the command
-      flight->v_mps.push_back(n.v_mps);
-      flight->p_m.push_back(n.p_m);
-    }
+    if (flight) record_step(s, n, dt, world.has_heightfield, *flight);
     s = n;
     const double dy = s.y_m - world.goal_m.y();
     if ((s.p_m - world.goal_ground()).squaredNorm() + dy * dy < tol_sq) {
@@ -257,11 +276,11 @@ class DroneRacer final : public Racer {
       }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
-    if (!w.has_heightfield && plan.rollout_clear) fly_minimum_time(w, opt, goal, space, plan);
+    if (plan.rollout_clear) fly_minimum_time(w, opt, goal, space, plan);
   }
 
-  /// The fastest clear flight, optimised step by step under the exact model; kept when its
-  /// rollout is clear and faster.
+  /// The fastest clear flight, optimised step by step under the exact model (in 3D over a
+  /// heightfield); kept when its rollout is clear and faster.
   void fly_minimum_time(const World& w, const RaceOptions& opt, const GoalDisc& goal, const FlightSpace& space,
                         DroneRacePlan& plan) const {
     DroneFlight flown;
@@ -269,9 +288,21 @@ class DroneRacer final : public Racer {
     ExactFlightParams prm;
     prm.max_speed_mps = p_.max_speed_mps;
     prm.max_accel_mps2 = p_.max_accel_mps2;
-    // The finish by the 3D rule, from the release altitude (the race's, on a flat world).
-    const GoalDisc finish{goal.centre_m, goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
-    const DroneFlight fast = minimum_time_flight(flown, space.walls, finish, prm);
+    DroneFlight fast;
+    if (w.has_heightfield) {
+      // The sphere's bottom keeps kExactGroundMarginM above the highest ground within its radius
+      // plus a step's travel.
+      const FlightFloor floor = [&](const GroundPoint& p, double reach_m) {
+        return max_ground_in_disc_m(w, p, p_.radius_m + kExactGroundDiscMarginM + reach_m) + p_.radius_m +
+               kExactGroundMarginM;
+      };
+      const FlightGoal finish{w.goal_ground(), w.goal_m.y(), w.goal_tolerance_m - kFinishInsetM};
+      fast = minimum_time_flight_3d(flown, space.walls, floor, finish, prm);
+    } else {
+      // The finish by the 3D rule, from the release altitude.
+      const GoalDisc finish{goal.centre_m, goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
+      fast = minimum_time_flight(flown, space.walls, finish, prm);
+    }
     if (fast.steps() >= flown.steps()) return;
     TimedTrajectory traj = fast.trajectory();
     const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);

@@ -5,6 +5,7 @@
 #include "vehsim/core/trajectory.hpp"
 #include "vehsim/worlds/clearance.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace vehsim {
@@ -12,11 +13,14 @@ namespace vehsim {
 /// One flight of the course's discrete drone model: at step k the acceleration a[k] is held for
 /// `step_s`, then v[k+1] = v[k] + a[k] step_s and p[k+1] = p[k] + v[k+1] step_s (the model's
 /// semi-implicit update, exact while |v| stays within the speed limit). p and v have one more
-/// entry than a: p[0], v[0] is the release.
+/// entry than a: p[0], v[0] is the release. On the ground plane, or in 3D with the vertical
+/// channel (y up) beside it.
 struct DroneFlight {
   double step_s = 0.02;
   std::vector<GroundPoint> p_m, v_mps, a_mps2;
+  std::vector<double> y_m, vy_mps, ay_mps2;  ///< the vertical channel: empty on the ground plane
   long steps() const { return static_cast<long>(a_mps2.size()); }
+  bool vertical() const { return !y_m.empty(); }
   /// As a trajectory whose knots are the steps: a tracking controller that samples it at the
   /// step times reads back the states and, as feed-forward, the accelerations exactly.
   TimedTrajectory trajectory() const;
@@ -33,6 +37,21 @@ struct ExactFlightParams {
   double wall_search_m = 4.0;
 };
 
+/// Where a 3D flight ends: the ball of `radius_m` about (centre_m, y_m), entered strictly.
+struct FlightGoal {
+  GroundPoint centre_m{0, 0};
+  double y_m = 0;
+  double radius_m = 10;
+  bool contains(const GroundPoint& p, double y) const {
+    const double dy = y - y_m;
+    return (p - centre_m).squaredNorm() + dy * dy < radius_m * radius_m;
+  }
+};
+
+/// The lowest altitude (m) the drone's centre may have above any ground point within `reach_m`
+/// of `p`: its floor over a heightfield.
+using FlightFloor = std::function<double(const GroundPoint& p, double reach_m)>;
+
 /// Shortens `guess`, a flight that reaches `goal` clear of `walls` (a WallClearance for the
 /// drone's radius plus margin), toward the minimum time under the course's exact model:
 /// |a| <= max_accel, |v| <= max_speed at every step, every step's position at least
@@ -48,5 +67,14 @@ struct ExactFlightParams {
 ///   WallClearance::segment_free between steps, goal), or `guess` itself.
 DroneFlight minimum_time_flight(const DroneFlight& guess, const WallClearance& walls, const GoalDisc& goal,
                                 const ExactFlightParams& params = {});
+
+/// The same in 3D over a heightfield: `guess` is vertical(), the limits bound the 3D vectors and
+/// the last step is inside `goal`. The walls stand in the ground plane as before. Each round
+/// keeps every step within 1 m (on the ground plane) of the last round's and above the floor
+/// anywhere there; while the last round's flight climbs from the release to its floor, at no
+/// lower altitude than it had. The ground is not checked again: the caller flies the result
+/// over it.
+DroneFlight minimum_time_flight_3d(const DroneFlight& guess, const WallClearance& walls, const FlightFloor& floor,
+                                   const FlightGoal& goal, const ExactFlightParams& params = {});
 
 }  // namespace vehsim
