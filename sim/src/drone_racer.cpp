@@ -145,7 +145,7 @@ class DroneRacer final : public Racer {
   explicit DroneRacer(const DroneParams& p) : p_(p), vehicle_(make_drone_vehicle(p)) {}
   std::string name() const override { return "drone"; }
   std::string description() const override {
-    return "course drone: informed RRT*, racing line and speed profile at the limits, PD tracking";
+    return "course drone: informed RRT*, racing line, minimum-time flight under the exact model, PD tracking";
   }
   const Vehicle& vehicle() const override { return *vehicle_; }
 
