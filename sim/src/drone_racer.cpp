@@ -1,4 +1,5 @@
-// The built-in drone racer: RRT* path, racing line, speed profile, exact-model rollouts.
+// The built-in drone racer: RRT* path, racing line, speed profile, exact-model rollouts, then the
+// minimum-time flight under the exact model.
 #include "vehsim/controllers/drone.hpp"
 #include "vehsim/planners/exact_flight.hpp"
 #include "vehsim/planners/planner.hpp"
@@ -95,8 +96,6 @@ struct FlightSpace {
   }
 };
 
-/// Flies `traj` with the course's exact drone model, as the race will in Bullet: on the ground
-/// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield.
 /// Appends the step from s to n to `flight`: its acceleration is what the model's clips left of
 /// the command.
 void record_step(const DroneState& s, const DroneState& n, double dt, bool vertical, DroneFlight& flight) {
@@ -109,7 +108,9 @@ void record_step(const DroneState& s, const DroneState& n, double dt, bool verti
   flight.y_m.push_back(n.y_m);
 }
 
-/// With `flight`, records the steps flown (in 3D over a heightfield).
+/// Flies `traj` with the course's exact drone model, as the race will in Bullet: on the ground
+/// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield. With
+/// `flight`, records the steps flown.
 Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const FlightSpace& space,
                 double altitude_m, double give_up_s, DroneFlight* flight = nullptr) {
   Rollout r;
