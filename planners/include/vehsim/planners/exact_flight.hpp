@@ -1,4 +1,6 @@
-// Minimum-time flight of the course's drone model, optimised step by step (flat worlds).
+// Minimum-time flight of the course's drone model, optimised step by step: on the ground plane,
+// and in 3D over a heightfield. Free functions without shared state: safe to call from several
+// threads at once.
 #pragma once
 
 #include "vehsim/core/planning.hpp"
