@@ -46,13 +46,14 @@ GroundPoint ground_of(const Vec<D>& p) {
   else
     return {p[0], p[2]};
 }
-/// A ground-plane direction as a solver vector (no vertical part).
+
+/// A solver vector from a flight's ground-plane vector and, in 3D, its vertical part.
 template <int D>
-Vec<D> from_ground(const GroundPoint& g) {
+Vec<D> vec_of(const GroundPoint& g, double y) {
   if constexpr (D == 2)
     return g;
   else
-    return {g.x(), 0.0, g.y()};
+    return {g.x(), y, g.y()};
 }
 
 template <int D>
@@ -380,7 +381,7 @@ std::vector<std::vector<HalfSpace<D>>> corridor(const std::vector<Vec<D>>& p_m, 
   std::vector<std::vector<HalfSpace<D>>> planes(p_m.size() - 1);
   bool climbing = true;
   for (std::size_t k = 1; k < p_m.size(); ++k) {
-    auto add = [&](const GroundPoint& n, double at) { planes[k - 1].push_back({from_ground<D>(n), at}); };
+    auto add = [&](const GroundPoint& n, double at) { planes[k - 1].push_back({vec_of<D>(n, 0.0), at}); };
     const GroundPoint p = ground_of<D>(p_m[k]);
     const GroundPoint pad(search_m, search_m);
     walls.for_each_wall_near(Box2{p - pad, p + pad}, [&](const Box2& b) {
@@ -417,15 +418,6 @@ Iterate<D> tightened(Iterate<D> x, double amax, double vmax) {
     x.theta = std::max(x.theta, x.v[k + 1].squaredNorm() / (vmax * vmax));
   }
   return x;
-}
-
-/// A solver vector from a flight's ground-plane vector and, in 3D, its vertical part.
-template <int D>
-Vec<D> vec_of(const GroundPoint& g, double y) {
-  if constexpr (D == 2)
-    return g;
-  else
-    return {g.x(), y, g.y()};
 }
 
 /// `f` in the solver's variables at base step h0, its time scale raised where needed so that it
@@ -491,6 +483,11 @@ DroneFlight resampled(const DroneFlight& f, long steps) {
   return out;
 }
 
+/// Is the last step of `f` inside `goal` (at the goal's own altitude on the ground plane)?
+bool ends_in(const DroneFlight& f, const FlightGoal& goal) {
+  return goal.contains(f.p_m.back(), f.vertical() ? f.y_m.back() : goal.y_m);
+}
+
 /// Does `f`, at step h0, keep the limits and the walls' radius, and end inside the goal? (The
 /// ground is the caller's to check: the floor was relaxed where the guess was below it.)
 bool feasible(const DroneFlight& f, const WallClearance& walls, const FlightGoal& goal, const ExactFlightParams& prm) {
@@ -503,13 +500,13 @@ bool feasible(const DroneFlight& f, const WallClearance& walls, const FlightGoal
     if (norm3(f.v_mps, f.vy_mps, k + 1) > prm.max_speed_mps) return false;
     if (!walls.segment_free(f.p_m[k], f.p_m[k + 1])) return false;
   }
-  return goal.contains(f.p_m.back(), vertical ? f.y_m.back() : goal.y_m);
+  return ends_in(f, goal);
 }
 
 template <int D>
 DroneFlight minimum_time(const DroneFlight& guess, const WallClearance& walls, const FlightFloor* floor,
                          const FlightGoal& goal, const ExactFlightParams& prm) {
-  if (guess.steps() < 2 || !goal.contains(guess.p_m.back(), D == 3 ? guess.y_m.back() : goal.y_m)) return guess;
+  if (guess.steps() < 2 || !ends_in(guess, goal)) return guess;
   const double h0 = guess.step_s;
   const double amax = prm.max_accel_mps2 * (1 - kLimitInsetShare);
   const double vmax = prm.max_speed_mps * (1 - kLimitInsetShare);

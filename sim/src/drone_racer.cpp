@@ -115,13 +115,16 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
                 double altitude_m, double give_up_s, DroneFlight* flight = nullptr) {
   Rollout r;
   if (flight) {
-    *flight = DroneFlight{rules::kStepS, {world.start_ground()}, {{0, 0}}, {}, {}, {}, {}};
+    *flight = DroneFlight{};
+    flight->step_s = rules::kStepS;
+    flight->p_m = {world.start_ground()};
+    flight->v_mps = {{0, 0}};
     if (world.has_heightfield) flight->y_m = {altitude_m}, flight->vy_mps = {0.0};
   }
   DroneTrackingController ctrl(&traj, drone.max_accel_mps2);
   DroneState s{{world.start_m.x(), world.start_m.z()}, {0, 0}, altitude_m, 0};
   const double dt = rules::kStepS;
-  const double tol_sq = world.goal_tolerance_m * world.goal_tolerance_m;
+  const FlightGoal finish{world.goal_ground(), world.goal_m.y(), world.goal_tolerance_m};  // the 3D rule
   for (long k = 1; k * dt <= give_up_s + 1e-9; ++k) {
     const DroneCommand a = ctrl.accel(rules::time_after(k - 1), s, dt);
     const DroneState n = world.has_heightfield
@@ -130,8 +133,7 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
     if (!space.clear(s, n)) r.clear = false;
     if (flight) record_step(s, n, dt, world.has_heightfield, *flight);
     s = n;
-    const double dy = s.y_m - world.goal_m.y();
-    if ((s.p_m - world.goal_ground()).squaredNorm() + dy * dy < tol_sq) {
+    if (finish.contains(s.p_m, s.y_m)) {
       r.finished = true;
       r.time_s = rules::time_after(k);
       return r;
@@ -226,10 +228,12 @@ class DroneRacer final : public Racer {
     struct Flight {
       bool better, clear;  // it became the plan's line; its rollout stayed clear and finished
     };
+    DroneFlight best_flight;  // the plan's trajectory as flown: the minimum-time flight's guess
     // Flies `line` in a rollout; keeps it when it is the fastest clear one yet.
     auto fly = [&](const Path2& line, double accel_fraction) {
       TimedTrajectory traj = time_line(w, line, accel_fraction);
-      const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
+      DroneFlight flown;
+      const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s, &flown);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
@@ -238,6 +242,7 @@ class DroneRacer final : public Racer {
         plan.trajectory = std::move(traj);
         plan.predicted_time_s = r.time_s;
         plan.rollout_clear = clear;
+        best_flight = std::move(flown);
       }
       return Flight{better, clear};
     };
@@ -277,15 +282,13 @@ class DroneRacer final : public Racer {
       }
     for (const LineAttempt& at : kFallbacks)
       if (!plan.rollout_clear) attempt(at);
-    if (plan.rollout_clear) fly_minimum_time(w, opt, goal, space, plan);
+    if (plan.rollout_clear) fly_minimum_time(w, opt, best_flight, space, plan);
   }
 
-  /// The fastest clear flight, optimised step by step under the exact model (in 3D over a
-  /// heightfield); kept when its rollout is clear and faster.
-  void fly_minimum_time(const World& w, const RaceOptions& opt, const GoalDisc& goal, const FlightSpace& space,
+  /// `flown`, the plan's fastest clear flight, optimised step by step under the exact model (in
+  /// 3D over a heightfield); kept when its rollout is clear and faster.
+  void fly_minimum_time(const World& w, const RaceOptions& opt, const DroneFlight& flown, const FlightSpace& space,
                         DroneRacePlan& plan) const {
-    DroneFlight flown;
-    rollout(w, p_, plan.trajectory, space, altitude_m(w), opt.give_up_s, &flown);
     ExactFlightParams prm;
     prm.max_speed_mps = p_.max_speed_mps;
     prm.max_accel_mps2 = p_.max_accel_mps2;
@@ -301,7 +304,7 @@ class DroneRacer final : public Racer {
       fast = minimum_time_flight_3d(flown, space.walls, floor, finish, prm);
     } else {
       // The finish by the 3D rule, from the release altitude.
-      const GoalDisc finish{goal.centre_m, goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
+      const GoalDisc finish{w.goal_ground(), goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
       fast = minimum_time_flight(flown, space.walls, finish, prm);
     }
     if (fast.steps() >= flown.steps()) return;
