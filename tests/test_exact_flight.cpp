@@ -46,6 +46,17 @@ void expect_exact_and_clear(const DroneFlight& f, const WallClearance& walls, co
   EXPECT_TRUE(goal.contains(f.p_m.back()));
 }
 
+/// Steps of the model to cover `distance_m` in a straight line from rest, at full acceleration
+/// to full speed: no flight of the model covers it in fewer.
+long fewest_steps(double distance_m) {
+  long steps = 0;
+  for (double v = 0, z = 0; z < distance_m; ++steps) {
+    v = std::min(kLimit, v + kLimit * kStepS);
+    z += v * kStepS;
+  }
+  return steps;
+}
+
 World open_world() {
   return parse_course_terrain(R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2,
       "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 50, "y": 0, "z": 50},
@@ -65,11 +76,7 @@ TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
   const DroneFlight fast = minimum_time_flight(guess, walls, goal);
   expect_exact_and_clear(fast, walls, goal);
   // Full acceleration to full speed, then full speed: no flight of the model gets there sooner.
-  long fewest = 0;
-  for (double v = 0, z = 0; z < 300 - 10; ++fewest) {
-    v = std::min(kLimit, v + kLimit * kStepS);
-    z += v * kStepS;
-  }
+  const long fewest = fewest_steps(300 - 10);
   EXPECT_LT(fast.steps(), guess.steps());
   EXPECT_GE(fast.steps(), fewest);
   EXPECT_LE(fast.steps(), fewest + 1);
@@ -152,11 +159,7 @@ TEST(ExactFlight, InThreeDItKeepsTheFloorAndTheThreeDLimitsAndEntersTheGoalBall)
     EXPECT_GE(fast.y_m[k + 1], floor(fast.p_m[k + 1], 0.0) - 1e-6) << "step " << k;
   }
   // No faster than a straight level run at the limits to where the ball meets the release altitude.
-  long fewest = 0;
-  for (double v = 0, z = 0; z < 300 - std::sqrt(100.0 - kAltitudeM * kAltitudeM); ++fewest) {
-    v = std::min(kLimit, v + kLimit * kStepS);
-    z += v * kStepS;
-  }
+  const long fewest = fewest_steps(300 - std::sqrt(100.0 - kAltitudeM * kAltitudeM));
   EXPECT_GE(fast.steps(), fewest);
   EXPECT_LE(fast.steps(), fewest + 3);
 }
