@@ -17,13 +17,16 @@
 #include "open_ground.hpp"
 
 #include "vehsim/controllers/car.hpp"
+#include "vehsim/planners/min_time_drive.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
+#include "vehsim/worlds/clearance.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -52,6 +55,10 @@ constexpr double kSkidpadPointSpacingM = 0.5;
 constexpr double kLineSpacingM = 0.5;    // the racing line is resampled at this spacing
 constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far either side
 constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+constexpr double kReferenceStepS = 0.0125;
+constexpr double kGuessStepS =
+    0.02;  // the QSS lap as the first guess, at this step  // the minimum-time drive's steps: 0.8 m at top speed
+constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
 
 /// A flat world without walls, the car released at its centre heading +z.
 World open_world() {
@@ -283,9 +290,9 @@ std::vector<double> circle_curvature(const std::vector<GroundPoint>& p) {
   return k;
 }
 
-/// QSS time along the body centre's line, from rest (after the release) to its end; the car
+/// QSS speeds along the body centre's line, from rest (after the release) to its end; the car
 /// stops where the reference changes direction.
-double qss_time_s(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
+std::vector<double> qss_speeds(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
   const std::size_t n = p.size();
   const std::vector<double> curvature = circle_curvature(p);
   std::vector<double> ds(n, 0), vmax(n), v(n);
@@ -303,9 +310,42 @@ double qss_time_s(const Limits& l, const std::vector<GroundPoint>& p, const std:
     v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * grip(i - 1, v[i - 1], l.drive_mps2) * ds[i]));
   for (std::size_t i = n - 1; i-- > 0;)
     v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * grip(i + 1, v[i + 1], l.brake_mps2) * ds[i + 1]));
-  double t = l.release_s;
-  for (std::size_t i = 1; i < n; ++i) t += 2 * ds[i] / std::max(v[i] + v[i - 1], 1e-3);
+  return v;
+}
+
+/// The time of each point along the line at the speeds v, from 0.
+std::vector<double> times_along(const std::vector<GroundPoint>& p, const std::vector<double>& v) {
+  std::vector<double> t(p.size(), 0.0);
+  for (std::size_t i = 1; i < p.size(); ++i)
+    t[i] = t[i - 1] + 2 * (p[i] - p[i - 1]).norm() / std::max(v[i] + v[i - 1], 1e-3);
   return t;
+}
+
+/// QSS time along the body centre's line, the release included.
+double qss_time_s(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
+  return l.release_s + times_along(p, qss_speeds(l, p, cusp)).back();
+}
+
+/// The QSS lap of the line as a motion at kGuessStepS: positions at equal times along it.
+PointMassMotion qss_motion(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
+  const std::vector<double> t = times_along(p, qss_speeds(l, p, cusp));
+  PointMassMotion m;
+  m.step_s = kGuessStepS;
+  m.p_m = {p.front()};
+  m.v_mps = {GroundPoint(0, 0)};
+  std::size_t i = 1;
+  for (double tj = kGuessStepS; i < p.size(); tj += kGuessStepS) {
+    while (i + 1 < p.size() && t[i] < tj) ++i;
+    const double u = std::clamp((tj - t[i - 1]) / std::max(t[i] - t[i - 1], 1e-12), 0.0, 1.0);
+    // The last step, past the line's end, goes on at the last velocity.
+    const GroundPoint q = tj > t.back() && m.v_mps.size() > 1 ? GroundPoint(m.p_m.back() + kGuessStepS * m.v_mps.back())
+                                                              : GroundPoint(p[i - 1] + u * (p[i] - p[i - 1]));
+    m.v_mps.push_back((q - m.p_m.back()) / kGuessStepS);
+    m.a_mps2.push_back((m.v_mps.back() - m.v_mps[m.v_mps.size() - 2]) / kGuessStepS);
+    m.p_m.push_back(q);
+    if (tj >= t.back()) break;
+  }
+  return m;
 }
 
 /// The plan's reference as body-centre points every kLineSpacingM, with its cusps, up to where
@@ -331,6 +371,33 @@ void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, 
     }
     if ((c - w.goal_ground()).norm() <= goal_r) return;
   }
+}
+
+/// The measured limits as a grip envelope for the body centre: the tables at their bins'
+/// centres, the top speed reached, and the turning circle of the body centre at full lock.
+GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
+  GripEnvelope g;
+  for (double v = 0.5 * kBinMps; v <= l.top_mps; v += kBinMps) {
+    g.speed_mps.push_back(v);
+    g.drive_mps2.push_back(std::max(l.drive_mps2.at(v), kLeastTabledMps2));
+    g.brake_mps2.push_back(std::max(l.brake_mps2.at(v), kLeastTabledMps2));
+    g.lateral_mps2.push_back(std::max(l.lateral_mps2.at(v), kLeastTabledMps2));
+  }
+  g.max_speed_mps = l.top_mps;
+  g.min_turn_radius_m = std::hypot(car.min_turn_radius_m(), car.shape().rear_axle_to_centre_m);
+  return g;
+}
+
+/// The minimum-time drive of the car's envelope along the route of its racing line (the QSS lap
+/// of that line is the first guess): a point mass kept half the body's width from the walls,
+/// from rest after the release.
+MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
+                                    const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
+  const WallClearance walls(w, car.half_width_m());
+  const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.goal_m.y())};
+  MinTimeDriveParams prm;
+  prm.max_step_s = kReferenceStepS;
+  return minimum_time_drive(qss_motion(l, p, cusp), walls, goal, grip, prm);
 }
 
 void print_limits(const Limits& l) {
@@ -362,8 +429,10 @@ int main() {
   const Limits l = measure_limits(car->vehicle(), params);
   print_limits(l);
   std::printf(
-      "\n## QSS reference along the racing line our car chose\n\n| terrain | race s | QSS on its line s | race / "
-      "QSS | speed scale driven |\n|---|---:|---:|---:|---:|\n");
+      "\n## The car's references: QSS along its racing line, minimum time along its route\n\n| terrain | race s | "
+      "QSS on its line s | race / QSS | minimum time s | race / minimum time | rounds | worst envelope use | clear "
+      "| solve ms | speed scale driven |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
+  const GripEnvelope grip = envelope_of(l, params);
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
     const std::unique_ptr<RacePlan> plan = make_race_plan(w, *car, RaceOptions{});
@@ -373,7 +442,13 @@ int main() {
     std::vector<bool> cusp;
     centre_line(cp, params, w, pts, cusp);
     const double qss = qss_time_s(l, pts, cusp);
-    std::printf("| %s | %.2f | %.2f | %.3f | %.2f |\n", letter, race.race_time_s, qss, race.race_time_s / qss,
+    const auto t0 = std::chrono::steady_clock::now();
+    const MinTimeDrive best = minimum_time_reference(w, l, pts, cusp, grip, params);
+    const double solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double best_s = l.release_s + best.time_s;
+    std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %d%s | %.3f | %s | %.0f | %.2f |\n", letter,
+                race.race_time_s, qss, race.race_time_s / qss, best_s, race.race_time_s / best_s, best.rounds,
+                best.converged ? "" : " (not settled)", best.worst_use, best.clear ? "yes" : "no", solve_ms,
                 cp.speed_scale);
   }
   return 0;

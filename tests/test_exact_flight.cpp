@@ -18,8 +18,8 @@ constexpr double kLimit = 15.0;        // m/s and m/s^2
 constexpr double kWallRadiusM = 2.72;  // the drone's 2.7 m and the rollout's margin
 
 /// A flight at kStepS that follows `traj`'s velocity at each step until it is inside `goal`.
-DroneFlight follow(const TimedTrajectory& traj, const GroundPoint& start, const GoalDisc& goal) {
-  DroneFlight f;
+PointMassMotion follow(const TimedTrajectory& traj, const GroundPoint& start, const GoalDisc& goal) {
+  PointMassMotion f;
   f.step_s = kStepS;
   f.p_m = {start};
   f.v_mps = {{0, 0}};
@@ -33,7 +33,7 @@ DroneFlight follow(const TimedTrajectory& traj, const GroundPoint& start, const 
 }
 
 /// Every step within the limits, the model's update, clear of the walls, the last in the goal.
-void expect_exact_and_clear(const DroneFlight& f, const WallClearance& walls, const GoalDisc& goal) {
+void expect_exact_and_clear(const PointMassMotion& f, const WallClearance& walls, const GoalDisc& goal) {
   ASSERT_EQ(f.p_m.size(), f.a_mps2.size() + 1);
   EXPECT_EQ(f.step_s, kStepS);
   for (long k = 0; k < f.steps(); ++k) {
@@ -72,8 +72,8 @@ TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
   const GoalDisc goal{w.goal_ground(), 10.0};
   // The guess accelerates at a third of the limit.
   const TimedTrajectory slow = time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0});
-  const DroneFlight guess = follow(slow, w.start_ground(), goal);
-  const DroneFlight fast = minimum_time_flight(guess, walls, goal);
+  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
+  const PointMassMotion fast = minimum_time_flight(guess, walls, goal);
   expect_exact_and_clear(fast, walls, goal);
   // Full acceleration to full speed, then full speed: no flight of the model gets there sooner.
   const long fewest = fewest_steps(300 - 10);
@@ -95,13 +95,13 @@ TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministic
   // The guess: the path at 12 m/s and 10 m/s^2, corners and all.
   const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
   const GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};  // the finish from 3 m up
-  const DroneFlight guess = follow(slow, w.start_ground(), goal);
+  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
   const WallClearance walls(w, kWallRadiusM);
-  const DroneFlight fast = minimum_time_flight(guess, walls, goal);
+  const PointMassMotion fast = minimum_time_flight(guess, walls, goal);
   expect_exact_and_clear(fast, walls, goal);
   // The course's best verified achievable time on C is 5.52 s (276 steps).
   EXPECT_LE(fast.steps(), 276) << "guess " << guess.steps() << " steps";
-  const DroneFlight again = minimum_time_flight(guess, walls, goal);
+  const PointMassMotion again = minimum_time_flight(guess, walls, goal);
   ASSERT_EQ(again.steps(), fast.steps());
   for (long k = 0; k <= fast.steps(); ++k) EXPECT_EQ(again.p_m[k], fast.p_m[k]) << "step " << k;
 }
@@ -109,7 +109,7 @@ TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministic
 TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
   const World w = open_world();
   const GoalDisc goal{w.goal_ground(), 10.0};
-  const DroneFlight f =
+  const PointMassMotion f =
       follow(time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0}), w.start_ground(), goal);
   const TimedTrajectory traj = f.trajectory();
   for (long k = 0; k < f.steps(); ++k) {
@@ -130,7 +130,7 @@ TEST(ExactFlight, InThreeDItKeepsTheFloorAndTheThreeDLimitsAndEntersTheGoalBall)
     return p.y() + reach_m >= 200 ? kAltitudeM + 2.0 : kAltitudeM;
   };
   // The guess: level at the release altitude, then up to 5 m well before the rise.
-  DroneFlight guess;
+  PointMassMotion guess;
   guess.step_s = kStepS;
   guess.p_m = {w.start_ground()};
   guess.v_mps = {{0, 0}};
@@ -148,7 +148,7 @@ TEST(ExactFlight, InThreeDItKeepsTheFloorAndTheThreeDLimitsAndEntersTheGoalBall)
     if (goal.contains(guess.p_m.back(), guess.y_m.back())) break;
   }
   ASSERT_GE(guess.y_m.back(), kAltitudeM + 2.0 - 1e-9);
-  const DroneFlight fast = minimum_time_flight_3d(guess, walls, floor, goal);
+  const PointMassMotion fast = minimum_time_flight_3d(guess, walls, floor, goal);
   ASSERT_TRUE(fast.vertical());
   EXPECT_LT(fast.steps(), guess.steps());
   EXPECT_TRUE(goal.contains(fast.p_m.back(), fast.y_m.back()));

@@ -98,7 +98,7 @@ struct FlightSpace {
 
 /// Appends the step from s to n to `flight`: its acceleration is what the model's clips left of
 /// the command.
-void record_step(const DroneState& s, const DroneState& n, double dt, bool vertical, DroneFlight& flight) {
+void record_step(const DroneState& s, const DroneState& n, double dt, bool vertical, PointMassMotion& flight) {
   flight.a_mps2.push_back((n.v_mps - s.v_mps) / dt);
   flight.v_mps.push_back(n.v_mps);
   flight.p_m.push_back(n.p_m);
@@ -112,10 +112,10 @@ void record_step(const DroneState& s, const DroneState& n, double dt, bool verti
 /// plane at `altitude_m` on flat worlds, in 3D from the release height over a heightfield. With
 /// `flight`, records the steps flown.
 Rollout rollout(const World& world, const DroneParams& drone, const TimedTrajectory& traj, const FlightSpace& space,
-                double altitude_m, double give_up_s, DroneFlight* flight = nullptr) {
+                double altitude_m, double give_up_s, PointMassMotion* flight = nullptr) {
   Rollout r;
   if (flight) {
-    *flight = DroneFlight{};
+    *flight = PointMassMotion{};
     flight->step_s = rules::kStepS;
     flight->p_m = {world.start_ground()};
     flight->v_mps = {{0, 0}};
@@ -228,11 +228,11 @@ class DroneRacer final : public Racer {
     struct Flight {
       bool better, clear;  // it became the plan's line; its rollout stayed clear and finished
     };
-    DroneFlight best_flight;  // the plan's trajectory as flown: the minimum-time flight's guess
+    PointMassMotion best_flight;  // the plan's trajectory as flown: the minimum-time flight's guess
     // Flies `line` in a rollout; keeps it when it is the fastest clear one yet.
     auto fly = [&](const Path2& line, double accel_fraction) {
       TimedTrajectory traj = time_line(w, line, accel_fraction);
-      DroneFlight flown;
+      PointMassMotion flown;
       const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s, &flown);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
@@ -287,12 +287,12 @@ class DroneRacer final : public Racer {
 
   /// `flown`, the plan's fastest clear flight, optimised step by step under the exact model (in
   /// 3D over a heightfield); kept when its rollout is clear and faster.
-  void fly_minimum_time(const World& w, const RaceOptions& opt, const DroneFlight& flown, const FlightSpace& space,
+  void fly_minimum_time(const World& w, const RaceOptions& opt, const PointMassMotion& flown, const FlightSpace& space,
                         DroneRacePlan& plan) const {
     ExactFlightParams prm;
     prm.max_speed_mps = p_.max_speed_mps;
     prm.max_accel_mps2 = p_.max_accel_mps2;
-    DroneFlight fast;
+    PointMassMotion fast;
     if (w.has_heightfield) {
       // The sphere's bottom keeps kExactGroundMarginM above the highest ground within its radius
       // plus a step's travel.

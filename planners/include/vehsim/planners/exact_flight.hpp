@@ -12,12 +12,12 @@
 
 namespace vehsim {
 
-/// One flight of the course's discrete drone model: at step k the acceleration a[k] is held for
-/// `step_s`, then v[k+1] = v[k] + a[k] step_s and p[k+1] = p[k] + v[k+1] step_s (the model's
-/// semi-implicit update, exact while |v| stays within the speed limit). p and v have one more
-/// entry than a: p[0], v[0] is the release. On the ground plane, or in 3D with the vertical
-/// channel (y up) beside it.
-struct DroneFlight {
+/// A point mass's motion in steps of equal length (a flight of the course's discrete drone model,
+/// or the car's reference drive): at step k the acceleration a[k] is held for `step_s`, then v[k+1] = v[k] + a[k]
+/// step_s and p[k+1] = p[k] + v[k+1] step_s (the model's semi-implicit update, exact while |v| stays within the speed
+/// limit). p and v have one more entry than a: p[0], v[0] is the release. On the ground plane, or in 3D with the
+/// vertical channel (y up) beside it.
+struct PointMassMotion {
   double step_s = 0.02;
   std::vector<GroundPoint> p_m, v_mps, a_mps2;
   std::vector<double> y_m, vy_mps, ay_mps2;  ///< the vertical channel: empty on the ground plane
@@ -67,8 +67,8 @@ using FlightFloor = std::function<double(const GroundPoint& p, double reach_m)>;
 /// allows. Deterministic: the same guess gives the same flight, bit for bit.
 /// @return the flight with the fewest steps that was checked feasible (limits, walls by
 ///   WallClearance::segment_free between steps, goal), or `guess` itself.
-DroneFlight minimum_time_flight(const DroneFlight& guess, const WallClearance& walls, const GoalDisc& goal,
-                                const ExactFlightParams& params = {});
+PointMassMotion minimum_time_flight(const PointMassMotion& guess, const WallClearance& walls, const GoalDisc& goal,
+                                    const ExactFlightParams& params = {});
 
 /// The same in 3D over a heightfield: `guess` is vertical(), the limits bound the 3D vectors and
 /// the last step is inside `goal`. The walls stand in the ground plane as before. Each round
@@ -76,7 +76,8 @@ DroneFlight minimum_time_flight(const DroneFlight& guess, const WallClearance& w
 /// anywhere there; while the last round's flight climbs from the release to its floor, at no
 /// lower altitude than it had. The ground is not checked again: the caller flies the result
 /// over it.
-DroneFlight minimum_time_flight_3d(const DroneFlight& guess, const WallClearance& walls, const FlightFloor& floor,
-                                   const FlightGoal& goal, const ExactFlightParams& params = {});
+PointMassMotion minimum_time_flight_3d(const PointMassMotion& guess, const WallClearance& walls,
+                                       const FlightFloor& floor, const FlightGoal& goal,
+                                       const ExactFlightParams& params = {});
 
 }  // namespace vehsim
