@@ -18,6 +18,7 @@
 
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/planners/min_time_drive.hpp"
+#include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
@@ -55,9 +56,10 @@ constexpr double kSkidpadPointSpacingM = 0.5;
 constexpr double kLineSpacingM = 0.5;    // the racing line is resampled at this spacing
 constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far either side
 constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
-constexpr double kReferenceStepS = 0.0125;
-constexpr double kGuessStepS =
-    0.02;  // the QSS lap as the first guess, at this step  // the minimum-time drive's steps: 0.8 m at top speed
+constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
+constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
+// The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
+constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
 
 /// A flat world without walls, the car released at its centre heading +z.
@@ -389,11 +391,11 @@ GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
 }
 
 /// The minimum-time drive of the car's envelope along the route of its racing line (the QSS lap
-/// of that line is the first guess): a point mass kept half the body's width from the walls,
-/// from rest after the release.
+/// of that line is the first guess): a point mass kept from the walls by the disc that covers
+/// the body at any heading (half its diagonal), from rest after the release.
 MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
                                     const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
-  const WallClearance walls(w, car.half_width_m());
+  const WallClearance walls(w, std::hypot(car.shape().length_m, car.shape().width_m) / 2);
   const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.goal_m.y())};
   MinTimeDriveParams prm;
   prm.max_step_s = kReferenceStepS;
@@ -423,15 +425,48 @@ void print_limits(const Limits& l) {
 
 }  // namespace
 
+/// The tightest turn along `p` against the body centre's turning circle: the largest curvature
+/// times its radius (above 1, no car of this lock follows it).
+double tightest_turn(const std::vector<GroundPoint>& p, const GripEnvelope& grip) {
+  double worst = 0;
+  for (double k : circle_curvature(p)) worst = std::max(worst, k * grip.min_turn_radius_m);
+  return worst;
+}
+
+/// The body-centre path driven in Bullet as the car racer drives its own lines (its speed
+/// profile and tracker), at the first of kPathScales that finishes without touching a wall;
+/// NAN (and scale 0) if none does.
+double drive_path(const World& w, const std::vector<GroundPoint>& centre, const Vehicle& car, const CarParams& params,
+                  double& scale) {
+  const double d = params.shape().rear_axle_to_centre_m;
+  Path2 rear;
+  for (std::size_t i = 0; i < centre.size(); ++i) rear.push_back(centre[i] - d * path_tangent(centre, i).normalized());
+  SimulationOptions so;
+  so.stop_at_first_collision = true;
+  for (double s : kPathScales) {
+    const std::vector<CarReference> ref = car_racer_reference(w, rear, s);
+    CarTrackingController ctrl(&ref, params);
+    const RaceResult r = drive(w, car, ctrl, nullptr, so);
+    if (r.finished && r.collisions == 0) {
+      scale = s;
+      return r.race_time_s;
+    }
+  }
+  scale = 0;
+  return NAN;
+}
+
 int main() {
   const CarParams params;
   const auto car = make_car_racer(params);
   const Limits l = measure_limits(car->vehicle(), params);
   print_limits(l);
   std::printf(
-      "\n## The car's references: QSS along its racing line, minimum time along its route\n\n| terrain | race s | "
-      "QSS on its line s | race / QSS | minimum time s | race / minimum time | rounds | worst envelope use | clear "
-      "| solve ms | speed scale driven |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|\n");
+      "\n## The car's references: QSS laps along its racing line and along the minimum-time path\n\n| terrain | race "
+      "s | QSS on its line s | race / QSS | achievable s (QSS on the minimum-time path) | race / achievable | "
+      "tightest turn / lock | the path driven s (at speed scale) | minimum-time drive s | rounds | worst envelope use "
+      "| "
+      "drive ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const GripEnvelope grip = envelope_of(l, params);
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");
@@ -444,12 +479,16 @@ int main() {
     const double qss = qss_time_s(l, pts, cusp);
     const auto t0 = std::chrono::steady_clock::now();
     const MinTimeDrive best = minimum_time_reference(w, l, pts, cusp, grip, params);
-    const double solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const double best_s = l.release_s + best.time_s;
-    std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %d%s | %.3f | %s | %.0f | %.2f |\n", letter,
-                race.race_time_s, qss, race.race_time_s / qss, best_s, race.race_time_s / best_s, best.rounds,
-                best.converged ? "" : " (not settled)", best.worst_use, best.clear ? "yes" : "no", solve_ms,
-                cp.speed_scale);
+    const double drive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // The minimum-time drive's path, timed exactly at the envelope's limits.
+    const std::vector<GroundPoint> path = resample(best.motion.p_m, kLineSpacingM);
+    const double path_qss = qss_time_s(l, path, std::vector<bool>(path.size(), false));
+    double scale = 0;
+    const double driven = drive_path(w, path, car->vehicle(), params, scale);
+    std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f (%.2f) | %.2f | %d%s | %.3f%s | %.0f |\n",
+                letter, race.race_time_s, qss, race.race_time_s / qss, path_qss, race.race_time_s / path_qss,
+                tightest_turn(path, grip), driven, scale, l.release_s + best.time_s, best.rounds,
+                best.converged ? "" : " (not settled)", best.worst_use, best.clear ? "" : " (cuts a wall)", drive_ms);
   }
   return 0;
 }

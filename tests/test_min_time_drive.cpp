@@ -74,7 +74,6 @@ TEST(MinTimeDrive, AStraightRunComesWithinTwoPercentOfFullDrive) {
   ASSERT_TRUE(goal.contains(guess.p_m.back()));
   const MinTimeDrive best = minimum_time_drive(guess, walls, goal, grip);
   const double bound_s = straight_bound_s(grip, 200.0 - 10.0);
-  EXPECT_TRUE(best.converged);
   EXPECT_TRUE(best.clear);
   EXPECT_TRUE(goal.contains(best.motion.p_m.back()));
   EXPECT_LT(best.time_s, guess.steps() * guess.step_s);

@@ -64,12 +64,14 @@ struct AccelBound {
   double c;
 };
 
-/// A bound joining a step's acceleration and the velocity it starts from, linear in both:
-/// m_a . a[k] + m_v . v[k] <= c (the solver's variables; c in their units).
+/// A bound joining a step's acceleration, the velocity it starts from and the time scale,
+/// linear in all three: m_a . a[k] + m_v . v[k] + m_theta theta <= c (the solver's variables;
+/// c in their units).
 template <int D>
 struct StepBound {
   Vec<D> m_a, m_v;
-  double c;
+  double m_theta = 0;
+  double c = 0;
 };
 
 /// A bound on the direction of a step's velocity (a trust region: it keeps within a wedge about
@@ -101,7 +103,8 @@ void integrate(Iterate<D>& x, double h) {
 /// g(x) + w = 0, w, lambda > 0. Each Newton system is a linear-quadratic control problem over
 /// the steps, state z = (v, p, theta), control a, solved by a Riccati recursion in O(N).
 /// Constraints are scaled to be dimensionless: (|a|^2 / theta - A^2 theta) / A^2,
-/// (|v|^2 - V^2 theta) / V^2, (m . a - c theta) / A, m . v / V, (m_a . a + m_v . v - c) / A,
+/// (|v|^2 - V^2 theta) / V^2, (m . a - c theta) / A, m . v / V,
+/// (m_a . a + m_v . v + m_theta theta - c) / A,
 /// c - n . p (metres),
 /// (|p - goal|^2 - R^2) / R^2.
 template <int D>
@@ -267,7 +270,7 @@ class ConvexFlight {
   /// Calls each(step, row, local, is_accel) for every curved constraint of step k (k = 0 .. N-1:
   /// the acceleration a[k], then the speed at z[k + 1]) and, last, the goal;
   /// each_plane(step, row, g, n) for each half-space on p[k + 1] (its gradient is -n there); and
-  /// each_joint(step, row, g, m_a, m_v) for each bound on a[k] and v[k] (gradients m_a, m_v).
+  /// each_joint(step, row, g, g_a, g_z) for each bound on a[k] and z[k] (gradients g_a, g_z).
   template <class Each, class EachPlane, class EachJoint>
   void for_each_constraint(const Iterate<D>& x, Each&& each, EachPlane&& each_plane, EachJoint&& each_joint) const {
     const double joint_scale = 1 / std::sqrt(a2_);
@@ -277,9 +280,13 @@ class ConvexFlight {
       each(k, r++, speed(x, k + 1), false);
       for (const AccelBound<D>& b : grip_[k]) each(k, r++, bound(x, k, b), true);
       for (const VelocityBound<D>& b : wedge_[k]) each(k, r++, wedge(x, k + 1, b), false);
-      for (const StepBound<D>& b : joint_[k])
-        each_joint(k, r++, (b.m_a.dot(x.a[k]) + b.m_v.dot(x.v[k]) - b.c) * joint_scale, b.m_a * joint_scale,
-                   b.m_v * joint_scale);
+      for (const StepBound<D>& b : joint_[k]) {
+        VecS g_z = VecS::Zero();
+        g_z.template head<D>() = b.m_v * joint_scale;
+        g_z(T) = b.m_theta * joint_scale;
+        each_joint(k, r++, (b.m_a.dot(x.a[k]) + b.m_v.dot(x.v[k]) + b.m_theta * x.theta - b.c) * joint_scale,
+                   VecD(b.m_a * joint_scale), g_z);
+      }
       for (const HalfSpace<D>& hp : planes_[k]) each_plane(k, r++, hp.c - hp.n.dot(x.p[k + 1]), hp.n);
     }
     each(planes_.size() - 1, m_ - 1, goal(x), false);
@@ -289,7 +296,7 @@ class ConvexFlight {
     for_each_constraint(
         x, [&](std::size_t, std::size_t r, const Local& c, bool) { g[r] = c.g; },
         [&](std::size_t, std::size_t r, double value, const VecD&) { g[r] = value; },
-        [&](std::size_t, std::size_t r, double value, const VecD&, const VecD&) { g[r] = value; });
+        [&](std::size_t, std::size_t r, double value, const VecD&, const VecS&) { g[r] = value; });
   }
 
   /// The Newton system's curvature per step and its Riccati factorisation, into f.
@@ -315,11 +322,11 @@ class ConvexFlight {
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           M[k + 1].template block<D, D>(D, D) += lam[r] / w[r] * nrm * nrm.transpose();
         },
-        [&](std::size_t k, std::size_t r, double, const VecD& ga, const VecD& gv) {
+        [&](std::size_t k, std::size_t r, double, const VecD& ga, const VecS& gz) {
           const double q = lam[r] / w[r];
           L[k].template topLeftCorner<D, D>() += q * ga * ga.transpose();
-          J[k].template leftCols<D>() += q * ga * gv.transpose();
-          M[k].template topLeftCorner<D, D>() += q * gv * gv.transpose();
+          J[k] += q * ga * gz.transpose();
+          M[k] += q * gz * gz.transpose();
         });
     f.quu_inv.resize(n);
     f.quz.resize(n);
@@ -364,9 +371,9 @@ class ConvexFlight {
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           gz[k + 1].template segment<D>(D) -= weight(r) * nrm;
         },
-        [&](std::size_t k, std::size_t r, double, const VecD& g_a, const VecD& g_v) {
+        [&](std::size_t k, std::size_t r, double, const VecD& g_a, const VecS& g_z) {
           ga[k].template head<D>() += weight(r) * g_a;
-          gz[k].template head<D>() += weight(r) * g_v;
+          gz[k] += weight(r) * g_z;
         });
     VecS s = gz[n];
     std::vector<VecD>& kappa = d.kappa;
@@ -402,8 +409,8 @@ class ConvexFlight {
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           update(r, -nrm.dot(dz[k + 1].template segment<D>(D)));
         },
-        [&](std::size_t k, std::size_t r, double, const VecD& g_a, const VecD& g_v) {
-          update(r, g_a.dot(d.da[k]) + g_v.dot(dz[k].template head<D>()));
+        [&](std::size_t k, std::size_t r, double, const VecD& g_a, const VecS& g_z) {
+          update(r, g_a.dot(d.da[k]) + g_z.dot(dz[k]));
         });
   }
 
@@ -426,7 +433,7 @@ class ConvexFlight {
   std::vector<std::vector<HalfSpace<D>>> planes_;     // step k's state z[k + 1] at [k]
   std::vector<std::vector<AccelBound<D>>> grip_;      // step k's acceleration a[k] at [k]
   std::vector<std::vector<VelocityBound<D>>> wedge_;  // step k's velocity v[k + 1] at [k]
-  std::vector<std::vector<StepBound<D>>> joint_;      // step k's a[k] and v[k] at [k]
+  std::vector<std::vector<StepBound<D>>> joint_;      // step k's a[k] and z[k] at [k]
   std::vector<std::size_t> row_;                      // first constraint of step k
   std::size_t m_ = 0;
   MatS A_;

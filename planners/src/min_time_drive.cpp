@@ -33,15 +33,6 @@ constexpr double kConeSlackShare = 0.05;
 // The top speed is asked this much inside, so the result keeps it after rounding.
 constexpr double kSpeedInsetShare = 1e-6;
 
-/// Linear between the tabled speeds, the end's value beyond.
-double table_at(const std::vector<double>& speed, const std::vector<double>& value, double v) {
-  if (v <= speed.front()) return value.front();
-  if (v >= speed.back()) return value.back();
-  const auto hi = static_cast<std::size_t>(std::upper_bound(speed.begin(), speed.end(), v) - speed.begin());
-  const double u = (v - speed[hi - 1]) / (speed[hi] - speed[hi - 1]);
-  return value[hi - 1] + u * (value[hi] - value[hi - 1]);
-}
-
 /// The direction of travel of each step k (that of v[k + 1], which the direction wedges hold)
 /// and its mean speed, in the motion's own units. Until the motion first moves its direction is
 /// `first_dir` (the way the vehicle faces at rest: it cannot turn on the spot); later a step
@@ -61,54 +52,102 @@ void directions(const Iterate<2>& x, const GroundPoint& first_dir, std::vector<G
   }
 }
 
+/// A table's value and slope at v: linear between the tabled speeds, flat beyond.
+struct Tabled {
+  double value, slope;
+};
+Tabled tabled(const std::vector<double>& speed, const std::vector<double>& value, double v) {
+  if (v <= speed.front()) return {value.front(), 0.0};
+  if (v >= speed.back()) return {value.back(), 0.0};
+  const auto hi = static_cast<std::size_t>(std::upper_bound(speed.begin(), speed.end(), v) - speed.begin());
+  const double slope = (value[hi] - value[hi - 1]) / (speed[hi] - speed[hi - 1]);
+  return {value[hi - 1] + (v - speed[hi - 1]) * slope, slope};
+}
+
 /// The ellipse's tangent lines at each step: for angles phi across each half, with semi-axes
-/// A (drive ahead, braking behind) along the direction t and L across it,
-///   cos(phi) L (t . a) + sin(phi) A (n . a) <= A L theta   (ahead; -t behind),
-/// normalised so that m is a unit vector.
-std::vector<std::vector<AccelBound<2>>> grip_bounds(const std::vector<GroundPoint>& dir,
-                                                    const std::vector<double>& speed, const GripEnvelope& grip,
-                                                    int facets) {
-  std::vector<std::vector<AccelBound<2>>> out(dir.size());
+/// A(s) (drive ahead, braking behind) along the direction t and L(s) across it, at the step's
+/// mean speed s,
+///   g = cos(phi) L(s) (t . a) + sin(phi) A(s) (n . a) - A(s) L(s) theta <= 0   (-t behind).
+/// The limits' change with speed is kept to first order about the last round (speed s0, a0,
+/// theta0): s = t . (v[k] + h0 a[k] / 2) / sqrt(theta0) in the solver's variables, and
+///   g ~ g(s0 | a, theta) + dg/ds(a0, theta0) (s - s0),
+/// so that a round's solution draws no more of the grip than its own speeds give, up to the
+/// change of speed squared. Each bound is scaled to the units of an acceleration.
+std::vector<std::vector<StepBound<2>>> grip_bounds(const Iterate<2>& x, double h0, const std::vector<GroundPoint>& dir,
+                                                   const std::vector<double>& speed, const GripEnvelope& grip,
+                                                   int facets) {
+  std::vector<std::vector<StepBound<2>>> out(dir.size());
+  const double root = std::sqrt(x.theta);
   for (std::size_t k = 0; k < dir.size(); ++k) {
     const GroundPoint t = dir[k], n(-t.y(), t.x());
+    const double s0 = speed[k];
+    // The direction follows w = v[k + 1] only where it moves (else it is held: directions()).
+    const double w0_norm = x.v[k + 1].norm() / root > kMovingMps ? x.v[k + 1].norm() : 0.0;
     // The grip alone: the turning circle is a bound of its own (turn_bounds).
-    const double lat = std::max(table_at(grip.speed_mps, grip.lateral_mps2, speed[k]), kLeastLateralMps2);
+    Tabled lat = tabled(grip.speed_mps, grip.lateral_mps2, s0);
+    if (lat.value < kLeastLateralMps2) lat = {kLeastLateralMps2, 0.0};
     for (int half = 0; half < 2; ++half) {
-      const double along = half == 0 ? grip.drive_at(speed[k]) : grip.brake_at(speed[k]);
-      const GroundPoint ahead = half == 0 ? t : GroundPoint(-t);
+      const Tabled along =
+          half == 0 ? tabled(grip.speed_mps, grip.drive_mps2, s0) : tabled(grip.speed_mps, grip.brake_mps2, s0);
+      const double side = half == 0 ? 1.0 : -1.0;
+      const GroundPoint ahead = side * t;
       // The lines at +-90 deg are the lateral limit itself: the first half adds them.
       const int first = half == 0 ? 0 : 1, last = half == 0 ? facets : facets - 1;
       for (int j = first; j <= last; ++j) {
-        const double phi = -M_PI / 2 + M_PI * j / facets;
-        const GroundPoint m = std::cos(phi) * lat * ahead + std::sin(phi) * along * n;
-        const double norm = m.norm();
-        out[k].push_back({m / norm, along * lat / norm});
+        const double phi = -M_PI / 2 + M_PI * j / facets, c = std::cos(phi), sn = std::sin(phi);
+        const GroundPoint m = c * lat.value * ahead + sn * along.value * n;
+        const double dg_ds = c * lat.slope * ahead.dot(x.a[k]) + sn * along.slope * n.dot(x.a[k]) -
+                             (along.slope * lat.value + along.value * lat.slope) * x.theta;
+        // The direction's change with w = v[k + 1] (dt/dw = n n^T / |w|, dn/dw = -t n^T / |w|).
+        const GroundPoint d_w =
+            w0_norm > 0 ? GroundPoint((c * lat.value * side * n.dot(x.a[k]) - sn * along.value * side * t.dot(x.a[k])) /
+                                      w0_norm * n)
+                        : GroundPoint(0, 0);
+        const double scale = 1 / m.norm();
+        StepBound<2> b;
+        b.m_a = (m + dg_ds * 0.5 * h0 / root * t + h0 * d_w) * scale;
+        b.m_v = (dg_ds / root * t + d_w) * scale;
+        b.m_theta = -along.value * lat.value * scale;
+        b.c = (dg_ds * s0 + d_w.dot(x.v[k + 1])) * scale;
+        out[k].push_back(b);
       }
     }
   }
   return out;
 }
 
-/// The turning circle at each moving step: the lateral acceleration across the last round's
-/// direction t no more than |v|^2 / R, with |v|^2 taken as |u| (t . v[k]) about the last
-/// velocity u = |u| t (exact at u, never forcing a least speed; theta cancels, as both sides
-/// scale alike):
-///   +-n . a[k] <= u . v[k] / R.
+/// The turning circle at each moving step: the lateral acceleration across the step's direction
+/// of travel, that of w = v[k + 1] = v[k] + h0 a[k], no more than |w|^2 / R. To first order
+/// about the last round (a0, w0 = |w0| t0, n0 across), with |w|^2 taken as w0 . w (exact at w0,
+/// never forcing a least speed; theta cancels, as both sides scale alike):
+///   +-(n0 . a - (t0 . a0) (n0 . w) / |w0|) - w0 . w / R <= 0.
 /// A step the last round turned tighter than that may turn no tighter than it did (so the
 /// problem stays feasible; the turn then tightens no further).
-std::vector<std::vector<StepBound<2>>> turn_bounds(const Iterate<2>& x, double radius_m) {
+std::vector<std::vector<StepBound<2>>> turn_bounds(const Iterate<2>& x, double h0, double radius_m) {
   std::vector<std::vector<StepBound<2>>> out(x.a.size());
   if (radius_m <= 0) return out;
   const double v_scale = 1 / std::sqrt(x.theta);
   for (std::size_t k = 0; k < out.size(); ++k) {
-    const GroundPoint u = x.v[k];
-    if (u.norm() * v_scale <= kMovingMps) continue;
-    const GroundPoint t = u.normalized(), n(-t.y(), t.x());
+    const GroundPoint w0 = x.v[k + 1];
+    const double speed = w0.norm();
+    if (speed * v_scale <= kMovingMps) continue;
+    const GroundPoint t = w0 / speed, n(-t.y(), t.x());
     for (double side : {1.0, -1.0}) {
-      const double now = side * n.dot(x.a[k]) - u.squaredNorm() / radius_m;
-      out[k].push_back({side * n, -u / radius_m, std::max(0.0, now)});
+      const GroundPoint d_w = -side * t.dot(x.a[k]) / speed * n - w0 / radius_m;
+      const double now = side * n.dot(x.a[k]) - w0.squaredNorm() / radius_m;
+      out[k].push_back({side * n + h0 * d_w, d_w, 0.0, std::max(0.0, now)});
     }
   }
+  return out;
+}
+
+/// The grip's and the turning circle's bounds of each step.
+std::vector<std::vector<StepBound<2>>> joint_bounds(const Iterate<2>& x, double h0, const std::vector<GroundPoint>& dir,
+                                                    const std::vector<double>& speed, const GripEnvelope& grip,
+                                                    const MinTimeDriveParams& prm) {
+  std::vector<std::vector<StepBound<2>>> out = grip_bounds(x, h0, dir, speed, grip, prm.ellipse_facets);
+  const std::vector<std::vector<StepBound<2>>> turn = turn_bounds(x, h0, grip.min_turn_radius_m);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].insert(out[k].end(), turn[k].begin(), turn[k].end());
   return out;
 }
 
@@ -176,10 +215,10 @@ double chord_sag_m(double step_s, const GripEnvelope& grip, double radius_m) {
 
 }  // namespace
 
-double GripEnvelope::drive_at(double v) const { return table_at(speed_mps, drive_mps2, v); }
-double GripEnvelope::brake_at(double v) const { return table_at(speed_mps, brake_mps2, v); }
+double GripEnvelope::drive_at(double v) const { return tabled(speed_mps, drive_mps2, v).value; }
+double GripEnvelope::brake_at(double v) const { return tabled(speed_mps, brake_mps2, v).value; }
 double GripEnvelope::lateral_at(double v) const {
-  const double grip = table_at(speed_mps, lateral_mps2, v);
+  const double grip = tabled(speed_mps, lateral_mps2, v).value;
   return min_turn_radius_m > 0 ? std::min(grip, v * v / min_turn_radius_m) : grip;
 }
 
@@ -189,7 +228,7 @@ double GripEnvelope::use(const GroundPoint& v, const GroundPoint& a) const {
   const GroundPoint t = v / s;
   const double along = t.dot(a), across = std::abs(t.x() * a.y() - t.y() * a.x());
   const double along_limit = along >= 0 ? drive_at(s) : brake_at(s);
-  const double grip = std::max(table_at(speed_mps, lateral_mps2, s), kLeastLateralMps2);
+  const double grip = std::max(tabled(speed_mps, lateral_mps2, s).value, kLeastLateralMps2);
   const double ellipse = std::hypot(along / along_limit, across / grip);
   return min_turn_radius_m > 0 ? std::max(ellipse, across * min_turn_radius_m / (s * s)) : ellipse;
 }
@@ -228,13 +267,14 @@ MinTimeDrive minimum_time_drive(const PointMassMotion& guess, const WallClearanc
     std::vector<double> speed;
     directions(x, first_dir, dir, speed);
     const ConvexFlight<2> problem(h0, amax, vmax, goal.centre_m, goal.radius_m - kGoalInsetM,
-                                  corridor<2>(x.p, walls, nullptr, prm.wall_search_m, sag_m),
-                                  grip_bounds(dir, speed, grip, prm.ellipse_facets),
-                                  direction_wedges(dir, prm.wedge_rad), turn_bounds(x, grip.min_turn_radius_m));
+                                  corridor<2>(x.p, walls, nullptr, prm.wall_search_m, sag_m), {},
+                                  direction_wedges(dir, prm.wedge_rad), joint_bounds(x, h0, dir, speed, grip, prm));
     Iterate<2> next = x;
-    const bool solved = problem.solve(next);
+    // A round whose solve fails, or whose motion cuts a wall between its corridor's half-planes,
+    // stops the rounds at the last round before it (its corridor would be drawn about a motion
+    // through the wall).
+    if (!problem.solve(next) || !clear_between_steps(flight_of(next, h0), walls)) break;
     ++out.rounds;
-    if (!solved) break;
     x = std::move(next);
     if (std::abs(x.theta - last_theta) <= prm.settled_share * last_theta) {
       out.converged = true;

@@ -353,4 +353,10 @@ class CarRacer final : public Racer {
 
 std::shared_ptr<const Racer> make_car_racer(const CarParams& params) { return std::make_shared<CarRacer>(params); }
 
+std::vector<CarReference> car_racer_reference(const World& w, const Path2& rear_line, double speed_scale) {
+  std::vector<CarReference> out;
+  append_segment(w, rear_line, 1, kForwardLimits, false, speed_scale, out);
+  return out;
+}
+
 }  // namespace vehsim

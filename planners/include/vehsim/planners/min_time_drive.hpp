@@ -53,21 +53,21 @@ struct MinTimeDriveParams {
   double wall_search_m = 4.0;
   /// Each half of the grip ellipse is bounded by this many tangent lines plus one (at most
   /// 1 / cos(90 deg / facets) of the ellipse's reach outside it: 0.9% at 12).
-  int ellipse_facets = 12;
+  int ellipse_facets = 24;
 };
 
-/// What minimum_time_drive found: the motion, and how far it is from a motion of the envelope.
+/// What minimum_time_drive found: the last round's motion (before any round whose solve failed
+/// or whose motion cut a wall), and how far it is from a motion of the envelope.
 struct MinTimeDrive {
   PointMassMotion motion;  ///< on the ground plane, steps of equal length
   double time_s = 0;       ///< its duration: steps() * step_s
   int rounds = 0;          ///< convex rounds solved
   bool converged = false;  ///< the time settled (to settled_share) within the rounds
   /// The largest use() of any step moving at 1 m/s or more, at its own speed: above 1 by the
-  /// rounds' linearisation (the envelope's lines are drawn at the last round's direction and
-  /// speed) and the facets' overreach. And whether every step is clear of the walls between
-  /// steps.
+  /// rounds' linearisation (the envelope's lines are drawn about the last round's direction and
+  /// speed, to first order) and the facets' overreach.
   double worst_use = 0;
-  bool clear = false;
+  bool clear = false;  ///< every step clear of the walls, and every chord between steps
 };
 
 /// Shortens `guess`, a motion from rest at p[0] that ends in `goal`, toward the minimum time
@@ -81,9 +81,9 @@ struct MinTimeDrive {
 /// and the grip ellipse as tangent lines about each step's last direction, with its limits at
 /// the last speed. Deterministic.
 ///
-/// Not yet a reference of the envelope: the limits are taken at the last round's speeds and
-/// directions, and the rounds are not held to a fixed point of them, so a result may draw more of
-/// the envelope than its own speeds allow (MinTimeDrive::worst_use says how much).
+/// Not yet a reference of the envelope by itself: the rounds are not held to a fixed point of
+/// the linearisation, so a result may draw more of the envelope than its own speeds allow
+/// (MinTimeDrive::worst_use says how much). Its path, re-timed at the envelope's limits, is.
 /// @throws std::invalid_argument when `grip` is invalid (GripEnvelope::validate) or `guess` has
 ///   fewer than two steps.
 MinTimeDrive minimum_time_drive(const PointMassMotion& guess, const WallClearance& walls, const GoalDisc& goal,

@@ -20,6 +20,11 @@ std::shared_ptr<const Racer> make_drone_racer(const DroneParams& params = {});
 /// pursuit and speed PID.
 std::shared_ptr<const Racer> make_car_racer(const CarParams& params = {});
 
+/// The car racer's reference along one forward line of the rear axle, from rest, as it drives
+/// its own lines: its speed profile (with the grade and crests over a heightfield) at
+/// `speed_scale` of its speeds. For driving a line of one's own the way the racer would.
+std::vector<CarReference> car_racer_reference(const World& w, const Path2& rear_line, double speed_scale = 1.0);
+
 /// The car racer's plan: the RacePlan plus the speed-profiled reference its controller follows.
 struct CarRacePlan : RacePlan {
   std::vector<CarReference> reference;
