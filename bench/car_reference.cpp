@@ -1,8 +1,14 @@
-// The car's own reference on each course terrain: the course car's limits measured in Bullet,
-// and the time a quasi-steady-state (QSS) lap of those limits needs along the racing line our car
-// racer chose (the classic QSS method of racing-line studies: at each point the speed the grip
-// allows in the curve, full drive out of it, full braking into it, the two sharing the grip as an
-// ellipse).
+// The car's own references on each course terrain, from the course car's limits measured in
+// Bullet:
+// - QSS on its line: the time a quasi-steady-state (QSS) lap of those limits needs along the
+//   racing line our car racer chose (the classic method of racing-line studies: at each point the
+//   speed the grip allows in the curve, full drive out of it, full braking into it, the two
+//   sharing the grip as an ellipse);
+// - achievable: the QSS lap along the minimum-time path of the same route, the path of a point
+//   mass within those limits (the g-g-v envelope and the turning circle) kept from the walls by
+//   the disc that covers the body at any heading (minimum_time_drive, from the QSS lap on the
+//   racer's line). The QSS lap is exact for a point mass on a fixed path, so the column is a time
+//   of the envelope; the path is also driven in Bullet as the car racer drives its own lines.
 //
 // Measured on a flat world without walls, from the release:
 // - drive acceleration by speed: a full-throttle run, the drop included;
@@ -11,8 +17,9 @@
 // - lateral acceleration by speed: skidpads, circles of fixed radii driven by the racer's own
 //   tracking controller at a slowly rising speed until the car leaves the circle; the centripetal
 //   acceleration v^2 / r of the circle it held, downforce and the turning circle included.
-// The QSS time assumes the car holds the line exactly and moves between the limits at once: an
-// estimate of the least time on that line, not a bound (a better line may be faster).
+// Both QSS times assume the car holds the path exactly and moves between the limits at once:
+// estimates of the least time of this car, not bounds (the skidpads' steady state understates
+// the grip it holds in short bends, and another route may be faster).
 //   vehsim_car_reference   (prints Markdown tables)
 #include "open_ground.hpp"
 
@@ -58,6 +65,9 @@ constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far eithe
 constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
 constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
 constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
+// Rounds of the minimum-time drive: on D the path's QSS lap falls from 14.18 s after 30 rounds
+// to 13.52 after 60 (A settles after 31; B, C and E move by 0.01 s or less).
+constexpr int kReferenceRounds = 60;
 // The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
 constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
@@ -399,6 +409,7 @@ MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::
   const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.goal_m.y())};
   MinTimeDriveParams prm;
   prm.max_step_s = kReferenceStepS;
+  prm.rounds = kReferenceRounds;
   return minimum_time_drive(qss_motion(l, p, cusp), walls, goal, grip, prm);
 }
 

@@ -22,7 +22,7 @@ out=bench/RESULTS.md
   echo
   build/bin/vehsim_car_bound
   echo
-  echo "## Car: its own reference (limits measured in Bullet, a quasi-steady-state lap of them along its racing line)"
+  echo "## Car: its own references (limits measured in Bullet; quasi-steady-state laps of them along its racing line and along the minimum-time path of its route)"
   echo
   build/bin/vehsim_car_reference | sed 's/^## /### /'
   echo

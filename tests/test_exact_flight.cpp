@@ -56,18 +56,10 @@ long fewest_steps(double distance_m) {
   }
   return steps;
 }
-
-World open_world() {
-  return parse_course_terrain(R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2,
-      "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 50, "y": 0, "z": 50},
-      "goal_pos": {"x": 50, "y": 0, "z": 350}})",
-                              "open.json");
-}
-
 }  // namespace
 
 TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
-  const World w = open_world();
+  const World w = test::open_square(350);
   const WallClearance walls(w, kWallRadiusM);
   const GoalDisc goal{w.goal_ground(), 10.0};
   // The guess accelerates at a third of the limit.
@@ -107,7 +99,7 @@ TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministic
 }
 
 TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
-  const World w = open_world();
+  const World w = test::open_square(350);
   const GoalDisc goal{w.goal_ground(), 10.0};
   const PointMassMotion f =
       follow(time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0}), w.start_ground(), goal);
@@ -121,7 +113,7 @@ TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
 }
 
 TEST(ExactFlight, InThreeDItKeepsTheFloorAndTheThreeDLimitsAndEntersTheGoalBall) {
-  const World w = open_world();
+  const World w = test::open_square(350);
   const WallClearance walls(w, kWallRadiusM);
   constexpr double kAltitudeM = 3.0;  // the release; the goal ball is centred on the ground
   const FlightGoal goal{w.goal_ground(), 0.0, 10.0};

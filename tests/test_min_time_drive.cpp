@@ -51,21 +51,13 @@ PointMassMotion slow_straight(const GroundPoint& from, long steps) {
   }
   return m;
 }
-
-World open_world() {
-  return parse_course_terrain(R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2,
-      "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 50, "y": 0, "z": 50},
-      "goal_pos": {"x": 50, "y": 0, "z": 250}})",
-                              "open.json");
-}
-
 }  // namespace
 
 // The envelope's limits are drawn at the last round's speeds, so where the drive falls steeply
 // with speed the result may draw a little more of it than the speed it reaches allows: it is
 // within 2% of full drive here, on either side.
 TEST(MinTimeDrive, AStraightRunComesWithinTwoPercentOfFullDrive) {
-  const World w = open_world();
+  const World w = test::open_square(250);
   const WallClearance walls(w, 1.0);
   const GoalDisc goal{w.goal_ground(), 10.0};
   const GripEnvelope grip = car_like();
@@ -83,7 +75,7 @@ TEST(MinTimeDrive, AStraightRunComesWithinTwoPercentOfFullDrive) {
 }
 
 TEST(MinTimeDrive, TheSameGuessGivesTheSameMotionBitForBit) {
-  const World w = open_world();
+  const World w = test::open_square(250);
   const WallClearance walls(w, 1.0);
   const GoalDisc goal{w.goal_ground(), 10.0};
   const PointMassMotion guess = slow_straight(w.start_ground(), 700);

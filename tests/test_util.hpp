@@ -38,6 +38,15 @@ inline std::string write_file(const std::filesystem::path& dir, const std::strin
   return p.string();
 }
 
+/// A 400 m open square without walls, the start at (50, 50) and the goal at (50, goal_z_m).
+inline World open_square(double goal_z_m) {
+  const std::string text = R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2,
+      "traversability": [[0, 0], [0, 0]], "start_pos": {"x": 50, "y": 0, "z": 50},
+      "goal_pos": {"x": 50, "y": 0, "z": )" +
+                           std::to_string(goal_z_m) + "}}";
+  return parse_course_terrain(text, "open.json");
+}
+
 /// A finished shell command: exit status (-1 when killed), stdout and stderr.
 struct CommandRun {
   int status = -1;
