@@ -7,7 +7,8 @@
 // v / sqrt(theta) and accelerations a / theta, where a[k], v[k], p[k] follow the model's update
 // at h0 from the release. Then
 //   minimise theta  subject to  |a[k]| <= A theta,  |v[k]|^2 <= V^2 theta,
-//   m . a[k] <= c theta  for each acceleration half-space of step k (a grip envelope),
+//   m . v[k] <= 0  for each velocity wedge of step k (a trust region on its direction),
+//   m_a . a[k] + m_v . v[k] + m_theta theta <= c  for each bound joining them (a grip envelope),
 //   n . p[k] >= c  for each half-space of step k's corridor,  |p[N] - goal| <= R,
 // every constraint convex (the first a second-order cone), so minimising theta minimises the time
 // N h. On the ground plane p is (x, z); in 3D it is (x, y, z), the walls' half-spaces vertical,
@@ -56,14 +57,6 @@ struct HalfSpace {
   double c;  ///< n . p >= c
 };
 
-/// A bound on a step's acceleration, in the solver's variables: m . a <= c theta (that is,
-/// m . (a / theta) <= c for the motion's own acceleration), m a unit vector, c in m/s^2.
-template <int D>
-struct AccelBound {
-  Vec<D> m;
-  double c;
-};
-
 /// A bound joining a step's acceleration, the velocity it starts from and the time scale,
 /// linear in all three: m_a . a[k] + m_v . v[k] + m_theta theta <= c (the solver's variables;
 /// c in their units).
@@ -103,7 +96,7 @@ void integrate(Iterate<D>& x, double h) {
 /// g(x) + w = 0, w, lambda > 0. Each Newton system is a linear-quadratic control problem over
 /// the steps, state z = (v, p, theta), control a, solved by a Riccati recursion in O(N).
 /// Constraints are scaled to be dimensionless: (|a|^2 / theta - A^2 theta) / A^2,
-/// (|v|^2 - V^2 theta) / V^2, (m . a - c theta) / A, m . v / V,
+/// (|v|^2 - V^2 theta) / V^2, m . v / V,
 /// (m_a . a + m_v . v + m_theta theta - c) / A,
 /// c - n . p (metres),
 /// (|p - goal|^2 - R^2) / R^2.
@@ -121,25 +114,22 @@ class ConvexFlight {
 
  public:
   ConvexFlight(double h0, double max_accel, double max_speed, VecD goal, double goal_radius_m,
-               std::vector<std::vector<HalfSpace<D>>> planes, std::vector<std::vector<AccelBound<D>>> grip = {},
-               std::vector<std::vector<VelocityBound<D>>> wedge = {}, std::vector<std::vector<StepBound<D>>> joint = {})
+               std::vector<std::vector<HalfSpace<D>>> planes, std::vector<std::vector<VelocityBound<D>>> wedge = {},
+               std::vector<std::vector<StepBound<D>>> joint = {})
       : h_(h0),
         a2_(max_accel * max_accel),
         v2_(max_speed * max_speed),
         goal_(goal),
         r2_(goal_radius_m * goal_radius_m),
         planes_(std::move(planes)),
-        grip_(std::move(grip)),
         wedge_(std::move(wedge)),
         joint_(std::move(joint)) {
     const std::size_t n = planes_.size();
-    grip_.resize(n);
     wedge_.resize(n);
     joint_.resize(n);
     row_.resize(n + 1);
     std::size_t r = 0;
-    for (std::size_t k = 0; k < n; ++k)
-      row_[k] = r, r += 2 + planes_[k].size() + grip_[k].size() + wedge_[k].size() + joint_[k].size();
+    for (std::size_t k = 0; k < n; ++k) row_[k] = r, r += 2 + planes_[k].size() + wedge_[k].size() + joint_[k].size();
     row_[n] = r;
     m_ = r + 1;
     A_.setIdentity();
@@ -246,13 +236,6 @@ class ConvexFlight {
     c.hess.template block<D, D>(0, 0) = 2 / v2_ * MatD::Identity();
     return c;
   }
-  Local bound(const Iterate<D>& x, std::size_t k, const AccelBound<D>& b) const {
-    const double scale = 1 / std::sqrt(a2_);
-    Local c{(b.m.dot(x.a[k]) - b.c * x.theta) * scale, VecS::Zero(), MatS::Zero()};
-    c.grad.template head<D>() = b.m * scale;
-    c.grad(D) = -b.c * scale;
-    return c;
-  }
   Local wedge(const Iterate<D>& x, std::size_t k, const VelocityBound<D>& b) const {
     const double scale = 1 / std::sqrt(v2_);
     Local c{b.m.dot(x.v[k]) * scale, VecS::Zero(), MatS::Zero()};
@@ -278,7 +261,6 @@ class ConvexFlight {
       std::size_t r = row_[k];
       each(k, r++, accel(x, k), true);
       each(k, r++, speed(x, k + 1), false);
-      for (const AccelBound<D>& b : grip_[k]) each(k, r++, bound(x, k, b), true);
       for (const VelocityBound<D>& b : wedge_[k]) each(k, r++, wedge(x, k + 1, b), false);
       for (const StepBound<D>& b : joint_[k]) {
         VecS g_z = VecS::Zero();
@@ -431,7 +413,6 @@ class ConvexFlight {
   VecD goal_;
   double r2_;
   std::vector<std::vector<HalfSpace<D>>> planes_;     // step k's state z[k + 1] at [k]
-  std::vector<std::vector<AccelBound<D>>> grip_;      // step k's acceleration a[k] at [k]
   std::vector<std::vector<VelocityBound<D>>> wedge_;  // step k's velocity v[k + 1] at [k]
   std::vector<std::vector<StepBound<D>>> joint_;      // step k's a[k] and z[k] at [k]
   std::vector<std::size_t> row_;                      // first constraint of step k

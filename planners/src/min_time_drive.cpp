@@ -1,6 +1,7 @@
 // Minimum-time drive of a point mass within a grip envelope: sequential convex programming over
-// the problems of convex_motion.hpp, with the envelope's ellipse as tangent lines about each
-// step's direction of travel at its speed in the last round.
+// the problems of convex_motion.hpp, with the envelope's ellipse as tangent lines and the turning
+// circle, both linearised to first order about each step's direction of travel and speed in the
+// last round, and the direction held within a wedge of it.
 #include "vehsim/planners/min_time_drive.hpp"
 
 #include "convex_motion.hpp"
@@ -17,8 +18,8 @@ using namespace convex_motion;
 
 // The drive ends this far inside the goal.
 constexpr double kGoalInsetM = 1e-3;
-// Below this speed a step takes its direction from the next step that moves (at the release,
-// the route's first direction).
+// Below this speed a step has no direction of its own: it keeps the last one (from the release,
+// the way the vehicle faces).
 constexpr double kMovingMps = 0.1;
 // The guess's velocities are averaged over this long.
 constexpr double kGuessSmoothingS = 0.4;
@@ -267,7 +268,7 @@ MinTimeDrive minimum_time_drive(const PointMassMotion& guess, const WallClearanc
     std::vector<double> speed;
     directions(x, first_dir, dir, speed);
     const ConvexFlight<2> problem(h0, amax, vmax, goal.centre_m, goal.radius_m - kGoalInsetM,
-                                  corridor<2>(x.p, walls, nullptr, prm.wall_search_m, sag_m), {},
+                                  corridor<2>(x.p, walls, nullptr, prm.wall_search_m, sag_m),
                                   direction_wedges(dir, prm.wedge_rad), joint_bounds(x, h0, dir, speed, grip, prm));
     Iterate<2> next = x;
     // A round whose solve fails, or whose motion cuts a wall between its corridor's half-planes,

@@ -78,8 +78,8 @@ struct MinTimeDrive {
 ///
 /// Sequential convex programming on the problems of the drone's minimum-time flight: a fixed
 /// number of steps, a time scale, a corridor of half-planes tangent to the walls near each step,
-/// and the grip ellipse as tangent lines about each step's last direction, with its limits at
-/// the last speed. Deterministic.
+/// the grip ellipse as tangent lines and the turning circle, both to first order about each
+/// step's last direction and speed, and each direction within a wedge of the last. Deterministic.
 ///
 /// Not yet a reference of the envelope by itself: the rounds are not held to a fixed point of
 /// the linearisation, so a result may draw more of the envelope than its own speeds allow
