@@ -25,5 +25,5 @@ target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT
 # The car's own reference: its limits measured in Bullet (straight runs, skidpads) and a
 # quasi-steady-state lap of them along the racing line the car racer chose.
 add_executable(vehsim_car_reference car_reference.cpp)
-target_link_libraries(vehsim_car_reference PRIVATE vehsim_sim)
+target_link_libraries(vehsim_car_reference PRIVATE vehsim_sim vehsim_render)
 target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")

@@ -20,12 +20,15 @@
 // Both QSS times assume the car holds the path exactly and moves between the limits at once:
 // estimates of the least time of this car, not bounds (the skidpads' steady state understates
 // the grip it holds in short bends, and another route may be faster).
-//   vehsim_car_reference   (prints Markdown tables)
+//   vehsim_car_reference [PNG_DIR]   (prints Markdown tables; with PNG_DIR, also a top view of each
+//                                     terrain's minimum-time path, coloured by its speed, over the
+//                                     racer's line, as PNG_DIR/terrainX_car_reference.png)
 #include "open_ground.hpp"
 
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/planners/min_time_drive.hpp"
 #include "vehsim/planners/trajectory.hpp"
+#include "vehsim/render/snapshot.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
@@ -37,6 +40,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -70,6 +74,7 @@ constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, a
 constexpr int kReferenceRounds = 60;
 // The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
 constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
+constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
 
 /// A flat world without walls, the car released at its centre heading +z.
@@ -467,7 +472,32 @@ double drive_path(const World& w, const std::vector<GroundPoint>& centre, const 
   return NAN;
 }
 
-int main() {
+/// A top view of the minimum-time drive (coloured by speed, the car's outline every 2 s) over
+/// the racer's body-centre line (the planned path of the picture).
+void write_reference_png(const World& w, const char* letter, const std::vector<GroundPoint>& racer_line,
+                         const MinTimeDrive& best, double release_s, const std::string& dir) {
+  SnapshotScene scene;
+  scene.world = &w;
+  scene.vehicle = VehicleKind::kCar;
+  scene.title = std::string("terrain ") + letter + ": minimum-time path by speed, racing line in blue";
+  scene.planned_path = racer_line;
+  scene.pose_every_s = kPosePeriodS;
+  const PointMassMotion& m = best.motion;
+  for (std::size_t k = 0; k < m.p_m.size(); ++k) {
+    const GroundPoint& v = m.v_mps[std::max<std::size_t>(k, 1)];
+    scene.driven.push_back(
+        {release_s + m.step_s * static_cast<double>(k), m.p_m[k], m.v_mps[k].norm(), std::atan2(v.y(), v.x())});
+  }
+  write_png(render_snapshot(scene, SnapshotOptions{}), dir + "/terrain" + letter + "_car_reference.png");
+}
+
+int main(int argc, char** argv) {
+  const std::string png_dir = argc > 1 ? argv[1] : "";
+  if (argc > 2 || (!png_dir.empty() && !std::filesystem::is_directory(png_dir))) {
+    std::fprintf(stderr, "vehsim_car_reference: %s\nusage: vehsim_car_reference [PNG_DIR]\n",
+                 argc > 2 ? "one argument at most" : (png_dir + ": not a directory").c_str());
+    return 2;
+  }
   const CarParams params;
   const auto car = make_car_racer(params);
   const Limits l = measure_limits(car->vehicle(), params);
@@ -496,6 +526,7 @@ int main() {
     const double path_qss = qss_time_s(l, path, std::vector<bool>(path.size(), false));
     double scale = 0;
     const double driven = drive_path(w, path, car->vehicle(), params, scale);
+    if (!png_dir.empty()) write_reference_png(w, letter, pts, best, l.release_s, png_dir);
     std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f (%.2f) | %.2f | %d%s | %.3f%s | %.0f |\n",
                 letter, race.race_time_s, qss, race.race_time_s / qss, path_qss, race.race_time_s / path_qss,
                 tightest_turn(path, grip), driven, scale, l.release_s + best.time_s, best.rounds,
