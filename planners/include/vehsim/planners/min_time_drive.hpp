@@ -51,8 +51,10 @@ struct MinTimeDriveParams {
   double wedge_rad = 0.05;
   /// Walls within this distance beyond the radius of a step's position get a half-plane.
   double wall_search_m = 4.0;
-  /// Each half of the grip ellipse is bounded by this many tangent lines plus one (at most
-  /// 1 / cos(90 deg / facets) of the ellipse's reach outside it: 0.9% at 12).
+  /// Each half of the grip ellipse is bounded by this many tangent lines plus one, the two
+  /// halves sharing the lines across (the polygon reaches at most 1 / cos(90 deg / facets) of
+  /// the ellipse: 0.2% at 24; at 12 a weave across the direction cost nothing at full drive and
+  /// the rounds oscillated).
   int ellipse_facets = 24;
 };
 
