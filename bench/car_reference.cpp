@@ -410,7 +410,7 @@ GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
 /// the body at any heading (half its diagonal), from rest after the release.
 MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
                                     const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
-  const WallClearance walls(w, std::hypot(car.shape().length_m, car.shape().width_m) / 2);
+  const WallClearance walls(w, car.shape().cover_radius_m());
   const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, w.goal_m.y())};
   MinTimeDriveParams prm;
   prm.max_step_s = kReferenceStepS;
@@ -439,8 +439,6 @@ void print_limits(const Limits& l) {
   }
 }
 
-}  // namespace
-
 /// The tightest turn along `p` against the body centre's turning circle: the largest curvature
 /// times its radius (above 1, no car of this lock follows it).
 double tightest_turn(const std::vector<GroundPoint>& p, const GripEnvelope& grip) {
@@ -454,9 +452,7 @@ double tightest_turn(const std::vector<GroundPoint>& p, const GripEnvelope& grip
 /// NAN (and scale 0) if none does.
 double drive_path(const World& w, const std::vector<GroundPoint>& centre, const Vehicle& car, const CarParams& params,
                   double& scale) {
-  const double d = params.shape().rear_axle_to_centre_m;
-  Path2 rear;
-  for (std::size_t i = 0; i < centre.size(); ++i) rear.push_back(centre[i] - d * path_tangent(centre, i).normalized());
+  const Path2 rear = shifted_along_tangent(centre, -params.shape().rear_axle_to_centre_m);
   SimulationOptions so;
   so.stop_at_first_collision = true;
   for (double s : kPathScales) {
@@ -491,6 +487,8 @@ void write_reference_png(const World& w, const char* letter, const std::vector<G
   write_png(render_snapshot(scene, SnapshotOptions{}), dir + "/terrain" + letter + "_car_reference.png");
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
   const std::string png_dir = argc > 1 ? argv[1] : "";
   if (argc > 2 || (!png_dir.empty() && !std::filesystem::is_directory(png_dir))) {
@@ -505,9 +503,8 @@ int main(int argc, char** argv) {
   std::printf(
       "\n## The car's references: QSS laps along its racing line and along the minimum-time path\n\n| terrain | race "
       "s | QSS on its line s | race / QSS | achievable s (QSS on the minimum-time path) | race / achievable | "
-      "tightest turn / lock | the path driven s (at speed scale) | minimum-time drive s | rounds | worst envelope use "
-      "| "
-      "drive ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "tightest turn / lock | the path driven s (at speed scale) | minimum-time drive s | rounds | "
+      "worst envelope use | drive ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const GripEnvelope grip = envelope_of(l, params);
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");

@@ -4,6 +4,14 @@
 
 namespace vehsim {
 
+Path2 shifted_along_tangent(const Path2& path, double distance_m) {
+  Path2 out;
+  out.reserve(path.size());
+  for (std::size_t i = 0; i < path.size(); ++i)
+    out.push_back(path[i] + distance_m * path_tangent(path, i).normalized());
+  return out;
+}
+
 double path_length_m(const Path2& path) {
   double len = 0;
   for (std::size_t k = 1; k < path.size(); ++k) len += (path[k] - path[k - 1]).norm();

@@ -34,6 +34,10 @@ constexpr double kConeSlackShare = 0.05;
 // The top speed is asked this much inside, so the result keeps it after rounding.
 constexpr double kSpeedInsetShare = 1e-6;
 
+/// Does step k's end velocity v[k + 1] move (in the motion's own units)? Only then has it a
+/// direction of its own.
+bool moves(const Iterate<2>& x, std::size_t k) { return x.v[k + 1].norm() / std::sqrt(x.theta) > kMovingMps; }
+
 /// The direction of travel of each step k (that of v[k + 1], which the direction wedges hold)
 /// and its mean speed, in the motion's own units. Until the motion first moves its direction is
 /// `first_dir` (the way the vehicle faces at rest: it cannot turn on the spot); later a step
@@ -44,12 +48,12 @@ void directions(const Iterate<2>& x, const GroundPoint& first_dir, std::vector<G
   const double v_scale = 1 / std::sqrt(x.theta);
   dir.assign(n, first_dir);
   speed.assign(n, 0.0);
-  bool moved = false;
   for (std::size_t k = 0; k < n; ++k) {
-    const GroundPoint end = x.v[k + 1] * v_scale;
     speed[k] = 0.5 * (x.v[k] + x.v[k + 1]).norm() * v_scale;
-    moved = moved || end.norm() > kMovingMps;
-    if (moved) dir[k] = end.norm() > kMovingMps ? GroundPoint(end.normalized()) : dir[k - 1];
+    if (moves(x, k))
+      dir[k] = (x.v[k + 1] * v_scale).normalized();
+    else if (k > 0)
+      dir[k] = dir[k - 1];
   }
 }
 
@@ -63,6 +67,13 @@ Tabled tabled(const std::vector<double>& speed, const std::vector<double>& value
   const auto hi = static_cast<std::size_t>(std::upper_bound(speed.begin(), speed.end(), v) - speed.begin());
   const double slope = (value[hi] - value[hi - 1]) / (speed[hi] - speed[hi - 1]);
   return {value[hi - 1] + (v - speed[hi - 1]) * slope, slope};
+}
+
+/// The lateral grip alone at speed v (the turning circle is a bound of its own), at least
+/// kLeastLateralMps2.
+Tabled lateral_grip(const GripEnvelope& grip, double v) {
+  const Tabled lat = tabled(grip.speed_mps, grip.lateral_mps2, v);
+  return lat.value < kLeastLateralMps2 ? Tabled{kLeastLateralMps2, 0.0} : lat;
 }
 
 /// The ellipse's tangent lines at each step: for angles phi across each half, with semi-axes
@@ -83,10 +94,8 @@ std::vector<std::vector<StepBound<2>>> grip_bounds(const Iterate<2>& x, double h
     const GroundPoint t = dir[k], n(-t.y(), t.x());
     const double s0 = speed[k];
     // The direction follows w = v[k + 1] only where it moves (else it is held: directions()).
-    const double w0_norm = x.v[k + 1].norm() / root > kMovingMps ? x.v[k + 1].norm() : 0.0;
-    // The grip alone: the turning circle is a bound of its own (turn_bounds).
-    Tabled lat = tabled(grip.speed_mps, grip.lateral_mps2, s0);
-    if (lat.value < kLeastLateralMps2) lat = {kLeastLateralMps2, 0.0};
+    const double w0_norm = moves(x, k) ? x.v[k + 1].norm() : 0.0;
+    const Tabled lat = lateral_grip(grip, s0);
     for (int half = 0; half < 2; ++half) {
       const Tabled along =
           half == 0 ? tabled(grip.speed_mps, grip.drive_mps2, s0) : tabled(grip.speed_mps, grip.brake_mps2, s0);
@@ -127,11 +136,10 @@ std::vector<std::vector<StepBound<2>>> grip_bounds(const Iterate<2>& x, double h
 std::vector<std::vector<StepBound<2>>> turn_bounds(const Iterate<2>& x, double h0, double radius_m) {
   std::vector<std::vector<StepBound<2>>> out(x.a.size());
   if (radius_m <= 0) return out;
-  const double v_scale = 1 / std::sqrt(x.theta);
   for (std::size_t k = 0; k < out.size(); ++k) {
+    if (!moves(x, k)) continue;
     const GroundPoint w0 = x.v[k + 1];
     const double speed = w0.norm();
-    if (speed * v_scale <= kMovingMps) continue;
     const GroundPoint t = w0 / speed, n(-t.y(), t.x());
     for (double side : {1.0, -1.0}) {
       const GroundPoint d_w = -side * t.dot(x.a[k]) / speed * n - w0 / radius_m;
@@ -229,7 +237,7 @@ double GripEnvelope::use(const GroundPoint& v, const GroundPoint& a) const {
   const GroundPoint t = v / s;
   const double along = t.dot(a), across = std::abs(t.x() * a.y() - t.y() * a.x());
   const double along_limit = along >= 0 ? drive_at(s) : brake_at(s);
-  const double grip = std::max(tabled(speed_mps, lateral_mps2, s).value, kLeastLateralMps2);
+  const double grip = lateral_grip(*this, s).value;
   const double ellipse = std::hypot(along / along_limit, across / grip);
   return min_turn_radius_m > 0 ? std::max(ellipse, across * min_turn_radius_m / (s * s)) : ellipse;
 }

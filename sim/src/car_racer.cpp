@@ -104,23 +104,14 @@ Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w,
 /// the body's diagonal) keeps the whole footprint clear, then maps it back to the rear axle.
 Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m) {
   const CarShape& car = planner.car();
-  const double cover_m = std::hypot(car.length_m / 2, car.width_m / 2);
+  const double cover_m = car.cover_radius_m();
   const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
-  Path2 centre;
-  for (std::size_t i = 0; i < rear.size(); ++i) {
-    const GroundPoint d = path_tangent(rear, i).normalized();
-    centre.push_back(rear[i] + car.rear_axle_to_centre_m * d);
-  }
   RacingLineParams lp = kCarLineFairing;
   lp.clearance_m = cover_m + margin_m;
-  const Path2 smooth = smooth_racing_line(centre, smooth_walls, verify_walls, lp);
+  const Path2 smooth =
+      smooth_racing_line(shifted_along_tangent(rear, car.rear_axle_to_centre_m), smooth_walls, verify_walls, lp);
   if (smooth.size() < 2) return {};
-  Path2 out;
-  for (std::size_t i = 0; i < smooth.size(); ++i) {
-    const GroundPoint d = path_tangent(smooth, i).normalized();
-    out.push_back(smooth[i] - car.rear_axle_to_centre_m * d);
-  }
-  return out;
+  return shifted_along_tangent(smooth, -car.rear_axle_to_centre_m);
 }
 
 enum class Smoothing { kNone, kRearAxle, kBodyCentre };

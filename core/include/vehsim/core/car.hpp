@@ -25,6 +25,9 @@ struct CarShape {
   /// Steepest ground it may be planned over, rise over run (CarParams::max_grade).
   double max_grade = std::numeric_limits<double>::infinity();
   double min_turn_radius_m() const { return wheelbase_m / std::tan(max_steer_rad); }
+  /// Radius of the disc about the body centre that covers the body at any heading: half its
+  /// diagonal.
+  double cover_radius_m() const { return std::hypot(length_m / 2, width_m / 2); }
 };
 
 struct CarParams {

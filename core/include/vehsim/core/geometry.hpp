@@ -40,6 +40,10 @@ inline GroundPoint path_tangent(const Path2& path, std::size_t k) {
   return path[std::min(k + 1, path.size() - 1)] - path[k == 0 ? 0 : k - 1];
 }
 
+/// Each vertex of `path` moved `distance_m` along the path's unit tangent there (backward when
+/// negative): e.g. a car's rear-axle path to its body centre's and back.
+Path2 shifted_along_tangent(const Path2& path, double distance_m);
+
 /// Angle wrapped to [-pi, pi).
 double wrap_angle(double a_rad);
 
