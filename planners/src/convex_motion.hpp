@@ -511,6 +511,13 @@ PointMassMotion flight_of(const Iterate<D>& x, double h0) {
   return f;
 }
 
+/// Is every step of `f`, and every chord between two, clear of `walls` (on the ground plane)?
+inline bool clear_between_steps(const PointMassMotion& f, const WallClearance& walls) {
+  for (long k = 0; k < f.steps(); ++k)
+    if (!walls.segment_free(f.p_m[k], f.p_m[k + 1])) return false;
+  return true;
+}
+
 /// `f` flown in `steps` steps of equal length and the same total time: the velocity at each new
 /// step is `f`'s, interpolated linearly in time (so within its speed and, step to step, its
 /// acceleration limits: both norms are convex), and positions follow by the model's update.

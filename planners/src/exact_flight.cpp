@@ -39,9 +39,8 @@ bool feasible(const PointMassMotion& f, const WallClearance& walls, const Flight
   for (long k = 0; k < f.steps(); ++k) {
     if (norm3(f.a_mps2, f.ay_mps2, k) > prm.max_accel_mps2) return false;
     if (norm3(f.v_mps, f.vy_mps, k + 1) > prm.max_speed_mps) return false;
-    if (!walls.segment_free(f.p_m[k], f.p_m[k + 1])) return false;
   }
-  return ends_in(f, goal);
+  return clear_between_steps(f, walls) && ends_in(f, goal);
 }
 
 template <int D>

@@ -190,12 +190,6 @@ double worst_use(const PointMassMotion& f, const GripEnvelope& grip) {
   return worst;
 }
 
-bool clear_between_steps(const PointMassMotion& f, const WallClearance& walls) {
-  for (long k = 0; k < f.steps(); ++k)
-    if (!walls.segment_free(f.p_m[k], f.p_m[k + 1])) return false;
-  return true;
-}
-
 /// The guess as a motion at rest at its start, its velocities averaged over kGuessSmoothingS
 /// (the accelerations of the route, not of its sampling), in the fewest steps of at most
 /// max_step_s.
