@@ -7,8 +7,10 @@
 // - achievable: the QSS lap along the minimum-time path of the same route, the path of a point
 //   mass within those limits (the g-g-v envelope and the turning circle) kept from the walls by
 //   the disc that covers the body at any heading (minimum_time_drive, from the QSS lap on the
-//   racer's line). The QSS lap is exact for a point mass on a fixed path, so the column is a time
-//   of the envelope; the path is also driven in Bullet as the car racer drives its own lines.
+//   racer's line faired clear of that disc). The QSS lap is exact for a point mass on a fixed
+//   path, so the column is a time of the envelope; the path is also driven in Bullet with the car
+//   racer's speed profile and tracker, at falling speed scales (without the racer's slow-downs
+//   where a drive touched a wall).
 //
 // Measured on a flat world without walls, from the release:
 // - drive acceleration by speed: a full-throttle run, the drop included;
@@ -69,6 +71,7 @@ constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far eithe
 constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
 constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
 constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
+constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this often at 4 m spacing
 // Rounds of the minimum-time drive: on D the path's QSS lap falls from 14.18 s after 30 rounds
 // to 13.52 after 60 (A settles after 31; B, C and E move by 0.01 s or less).
 constexpr int kReferenceRounds = 60;
@@ -390,6 +393,25 @@ void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, 
   }
 }
 
+/// The first guess's line kept from the walls by the disc that covers the body: the racer's line
+/// is clear for the car's footprint, whose body centre comes nearer a wall than the disc's radius
+/// where the car runs along it, and a minimum-time drive from a guess inside the disc cuts a wall
+/// in its first rounds (on A, from 1.5 m). A line without cusps is faired at the disc's radius,
+/// coarse to fine, as the car racer fairs its body-centre lines; where that fails (E), or the
+/// line has cusps, it stays as it is.
+void clear_of_cover_disc(const World& w, const CarParams& car, std::vector<GroundPoint>& pts, std::vector<bool>& cusp) {
+  if (std::find(cusp.begin(), cusp.end(), true) != cusp.end()) return;
+  const WallClearance walls(w, car.shape().cover_radius_m());
+  RacingLineParams lp;
+  lp.spacing_m = kLineSpacingM;
+  lp.clearance_m = walls.radius_m();
+  lp.coarse_iterations = kGuessCoarseFairings;
+  Path2 faired = smooth_racing_line(pts, walls, walls, lp);
+  if (faired.size() < 2) return;
+  pts = std::move(faired);
+  cusp.assign(pts.size(), false);
+}
+
 /// The measured limits as a grip envelope for the body centre: the tables at their bins'
 /// centres, the top speed reached, and the turning circle of the body centre at full lock.
 GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
@@ -406,7 +428,7 @@ GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
 }
 
 /// The minimum-time drive of the car's envelope along the route of its racing line (the QSS lap
-/// of that line is the first guess): a point mass kept from the walls by the disc that covers
+/// of that line, clear_of_cover_disc, is the first guess): a point mass kept from the walls by the disc that covers
 /// the body at any heading (half its diagonal), from rest after the release.
 MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
                                     const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
@@ -515,8 +537,11 @@ int main(int argc, char** argv) {
     std::vector<bool> cusp;
     centre_line(cp, params, w, pts, cusp);
     const double qss = qss_time_s(l, pts, cusp);
+    std::vector<GroundPoint> guess = pts;
+    std::vector<bool> guess_cusp = cusp;
+    clear_of_cover_disc(w, params, guess, guess_cusp);
     const auto t0 = std::chrono::steady_clock::now();
-    const MinTimeDrive best = minimum_time_reference(w, l, pts, cusp, grip, params);
+    const MinTimeDrive best = minimum_time_reference(w, l, guess, guess_cusp, grip, params);
     const double drive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     // The minimum-time drive's path, timed exactly at the envelope's limits.
     const std::vector<GroundPoint> path = resample(best.motion.p_m, kLineSpacingM);

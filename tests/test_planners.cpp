@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
+#include <span>
 
 using namespace vehsim;
 
@@ -107,6 +109,27 @@ TEST(Trajectory, StraightLineFromRestMatchesClosedForm) {
     const TrajectorySample mid = t.sample(expected / 2);
     EXPECT_LE(mid.v_mps.norm(), lim.max_speed_mps + 1e-9);
   }
+}
+
+TEST(Trajectory, SpeedCapsHoldAtTheirPointsAndAreBrakedIntoWithinTheLimits) {
+  const MotionLimits lim{30.0, 10.0, 5.0, 8.0};
+  const Path2 line = resample({{0, 0}, {400, 0}}, 0.5);
+  const TimedTrajectory free = time_parameterize(line, lim);
+  std::vector<double> cap(line.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 400; i <= 420; ++i) cap[i] = 10.0;  // 200 m to 210 m along
+  const TimedTrajectory capped = time_parameterize(line, lim, 0.0, std::nullopt, nullptr, cap);
+  const auto& k = capped.knots();
+  for (std::size_t i = 400; i <= 420; ++i) EXPECT_LE(k[i].v_mps.norm(), 10.0 + 1e-9) << i;
+  EXPECT_GT(free.knots()[410].v_mps.norm(), 20.0);  // the cap binds: free, it is at full speed
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    EXPECT_LE(k[i].v_mps.norm(), free.knots()[i].v_mps.norm() + 1e-9) << i;
+    EXPECT_GE(k[i].a_mps2.x(), -lim.max_brake_decel_mps2 - 1e-9) << i;  // braked into, not dropped
+    EXPECT_LE(k[i].a_mps2.x(), lim.max_drive_accel_mps2 + 1e-9) << i;
+  }
+  EXPECT_GT(capped.duration_s(), free.duration_s());
+  // Past the end of the caps nothing is capped.
+  const TimedTrajectory short_caps = time_parameterize(line, lim, 0.0, std::nullopt, nullptr, std::span(cap).first(10));
+  EXPECT_EQ(short_caps.duration_s(), free.duration_s());
 }
 
 TEST(Trajectory, CircleSpeedIsTheFrictionLimit) {

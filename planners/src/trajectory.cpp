@@ -284,12 +284,13 @@ struct GroundTerms {
 /// traction and a backward pass for braking; with `ground`, its crest caps and gravity too.
 std::vector<double> speed_profile(const std::vector<double>& ds, const std::vector<double>& kappa,
                                   const MotionLimits& lim, double v_start, std::optional<double> v_end,
-                                  const GroundTerms* ground = nullptr) {
+                                  const GroundTerms* ground = nullptr, std::span<const double> cap_mps = {}) {
   const std::size_t n = kappa.size();
   std::vector<double> v(n);
   for (std::size_t i = 0; i < n; ++i) {
     v[i] = speed_law::curvature_cap_mps(kappa[i], lim);
     if (ground) v[i] = std::min(v[i], ground->cap_mps[i]);
+    if (i < cap_mps.size()) v[i] = std::min(v[i], cap_mps[i]);
   }
   v[0] = std::min(v[0], v_start);
   for (std::size_t i = 0; i + 1 < n; ++i)
@@ -318,7 +319,7 @@ std::vector<double> knot_times(const std::vector<double>& ds, const std::vector<
 }  // namespace
 
 TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, double v_start, std::optional<double> v_end,
-                                  const GroundProfile* ground) {
+                                  const GroundProfile* ground, std::span<const double> cap_mps) {
   const std::size_t n = c.size();
   if (n < 2) return TimedTrajectory({TrajectorySample{0, n ? c[0] : GroundPoint(0, 0), {0, 0}, {0, 0}}});
   const std::vector<double> kappa = curvature(c);
@@ -326,7 +327,7 @@ TimedTrajectory time_parameterize(const Path2& c, const MotionLimits& lim, doubl
   for (std::size_t i = 0; i + 1 < n; ++i) ds[i] = (c[i + 1] - c[i]).norm();
   std::optional<GroundTerms> terms;
   if (ground) terms.emplace(*ground);
-  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end, terms ? &*terms : nullptr);
+  const std::vector<double> v = speed_profile(ds, kappa, lim, v_start, v_end, terms ? &*terms : nullptr, cap_mps);
   const std::vector<double> t = knot_times(ds, v);
   std::vector<TrajectorySample> knots(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <span>
+#include <utility>
 
 namespace vehsim {
 
@@ -26,10 +28,28 @@ constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
 // (A-E 107.74 -> 91.52 s), the hills of terrainA_hills and wm_hills too, and every MovingAI map's
 // median car race 1-17% shorter, with the same races finished and refused; (34-42, 7-8) did
 // about as well, harder braking far worse. On the limits world it is 5% slower (15.86 -> 16.74 s):
-// at full speed the chassis touches the foot of the ramp, and the clean drive is at 0.9.
+// at full speed the chassis touches the foot of the ramp, and the clean drive is at 0.9 (the
+// slow-downs below make it 15.72 s at full speed).
 constexpr MotionLimits kForwardLimits{40.0, 38.0, 6.5, 8.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
+// A line whose verifying drive touches a wall is slowed where it touched, from 10 m behind the
+// body's position to 5 m ahead, to 0.9 of its speeds there, and driven again, at most three
+// times at each scale before the next scale is tried. Against the whole line at the next scale
+// alone this made A 17.38 -> 16.60 s and B 35.58 -> 34.82 s (C, D, E the same), the limits world
+// 16.74 -> 15.72 s, terrainA_hills 21.42 -> 21.14 s, and four of the 26 corpus terrains the car
+// finishes faster (up to 38.28 -> 31.28 s), none slower. Windows of 8, 15, 30 and 50 m behind,
+// and shares of 0.85 (30 m) and 0.95 (10 and 30 m), were each slower on A or B.
+// A route's slowed drives are at most six: where every line touches a wall at every scale, the
+// plan makes six drives more than without slow-downs, not four times as many. (Without that
+// bound the worst of 10 MovingAI queries planned in 442 ms instead of 688 on Boston, 115 instead
+// of 147 on den201d and 96 instead of 291 on random-32-32-20; with four, one corpus terrain lost
+// its 31.28 s race.)
+constexpr int kSlowDownDrives = 3;
+constexpr int kSlowedDrivesPerRoute = 6;
+constexpr double kSlowBackM = 10.0;
+constexpr double kSlowAheadM = 5.0;
+constexpr double kSlowShare = 0.9;
 // The speed profile reads the ground along the line over +-5 m: grades and crests on the scale of
 // the car, not the ripple of single samples its suspension absorbs.
 constexpr double kProfileBaselineM = 5.0;
@@ -41,13 +61,14 @@ constexpr double kCreepMps = 0.5;  // speeds below this count as this for the re
 
 /// Reference for one drive direction: positions with headings along the motion, and speeds
 /// (with the grade and crests of the ground under the line over a heightfield).
+/// `cap_mps` caps the profile's speeds point by point (before the scale), where given.
 void append_segment(const World& w, const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
-                    std::vector<CarReference>& out) {
+                    std::span<const double> cap_mps, std::vector<CarReference>& out) {
   if (line.size() < 2) return;
   std::optional<GroundProfile> ground;
   if (w.has_heightfield) ground = ground_profile(w, line, kProfileBaselineM);
   const TimedTrajectory t = time_parameterize(line, lim, 0.0, stop_at_end ? std::optional<double>(0.0) : std::nullopt,
-                                              ground ? &*ground : nullptr);
+                                              ground ? &*ground : nullptr, cap_mps);
   const auto& k = t.knots();
   for (std::size_t i = 0; i < k.size(); ++i) {
     const GroundPoint d = k[std::min(i + 1, k.size() - 1)].p_m - k[i == 0 ? 0 : i - 1].p_m;
@@ -121,12 +142,14 @@ struct LineChoice {
   double margin_m;
 };
 
-/// One drive-direction stretch of the route: its (maybe smoothed) line, direction, and whether a
-/// cusp follows (the car must stop at its end).
+/// One drive-direction stretch of the route: its (maybe smoothed) line, direction, whether a
+/// cusp follows (the car must stop at its end), and the speed caps a verifying drive has put on
+/// its points (of the unscaled profile; empty: none).
 struct Stretch {
   Path2 line;
   int direction;
   bool stop_at_end;
+  std::vector<double> cap_mps{};
   bool operator==(const Stretch&) const = default;
 };
 
@@ -163,10 +186,60 @@ std::vector<CarReference> build_reference(const World& w, const std::vector<Stre
     if (!ref.empty()) full.front() = {ref.back().pose.x_m, ref.back().pose.z_m};  // join at the cusp
     std::vector<CarReference> seg;
     append_segment(w, full, st.direction, st.direction > 0 ? kForwardLimits : kReverseLimits, st.stop_at_end, scale,
-                   seg);
+                   st.cap_mps, seg);
     ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
   }
   return ref;
+}
+
+/// Where a point of the stretches lies in their reference (build_reference): stretch s's point j.
+struct StretchPoint {
+  std::size_t stretch = 0, point = 0, reference_index = 0;
+};
+
+/// The point of the stretches nearest `p`. Stretch 0's point j is the reference's point j; a later
+/// stretch's point 0 is its cusp, the previous stretch's last point, and is not repeated.
+StretchPoint nearest_point(const std::vector<Stretch>& stretches, const GroundPoint& p) {
+  StretchPoint best;
+  double best_m = std::numeric_limits<double>::infinity();
+  std::size_t first = 0;  // reference index of the stretch's point 0
+  for (std::size_t s = 0; s < stretches.size(); ++s) {
+    const Path2& line = stretches[s].line;
+    for (std::size_t j = 0; j < line.size(); ++j)
+      if (const double d = (line[j] - p).norm(); d < best_m) best_m = d, best = {s, j, first + j};
+    first += line.size() - 1;
+  }
+  return best;
+}
+
+/// A verifying drive that touches a wall at the body position `hit_m` slows the line there
+/// instead of the whole line: the points of a forward stretch from kSlowBackM behind the nearest
+/// point to kSlowAheadM ahead of it are capped at kSlowShare of the speed the reference asked
+/// there (the profile then brakes into the cap). Returns whether a speed was lowered.
+bool slow_down_at(std::vector<Stretch>& stretches, const std::vector<CarReference>& ref, double scale,
+                  const GroundPoint& hit_m) {
+  const StretchPoint at = nearest_point(stretches, hit_m);
+  Stretch& st = stretches[at.stretch];
+  if (st.direction < 0) return false;
+  const Path2& line = st.line;
+  if (st.cap_mps.empty()) st.cap_mps.assign(line.size(), std::numeric_limits<double>::infinity());
+  bool lowered = false;
+  auto cap = [&](std::size_t j) {
+    const std::size_t k = at.reference_index - at.point + j;
+    const double v = kSlowShare * ref[std::min(k, ref.size() - 1)].speed_mps / scale;
+    if (v < st.cap_mps[j]) st.cap_mps[j] = v, lowered = true;
+  };
+  double behind_m = 0;
+  for (std::size_t j = at.point; j-- > 0 && behind_m <= kSlowBackM;) {
+    behind_m += (line[j + 1] - line[j]).norm();
+    if (behind_m <= kSlowBackM) cap(j);
+  }
+  double ahead_m = 0;
+  for (std::size_t j = at.point; j < line.size() && ahead_m <= kSlowAheadM; ++j) {
+    cap(j);
+    if (j + 1 < line.size()) ahead_m += (line[j + 1] - line[j]).norm();
+  }
+  return lowered;
 }
 
 /// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
@@ -231,8 +304,10 @@ class CarRacer final : public Racer {
   struct Route {
     CarRacePlan plan;
     double best_s = std::numeric_limits<double>::infinity();
+    double best_reference_s = std::numeric_limits<double>::infinity();  ///< that drive's reference_duration_s
     bool solved = false;
-    int drives = 0;  ///< verifying drives made
+    int drives = 0;         ///< verifying drives made
+    int slowed_drives = 0;  ///< of them, drives of a line slowed where it touched
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
@@ -258,15 +333,50 @@ class CarRacer final : public Racer {
       std::vector<Stretch> stretches = build_stretches(search, planner, w, choice);
       if (std::find(lines.begin(), lines.end(), stretches) == lines.end()) lines.push_back(std::move(stretches));
     }
-    for (double scale : kSpeedScales) {
-      bool clean_at_scale = false;
-      for (const auto& stretches : lines) {
-        trial.reference = build_reference(w, stretches, scale);
-        trial.speed_scale = scale;
-        clean_at_scale = keep_if_faster(w, opt, trial, c) || clean_at_scale;
-      }
-      if (clean_at_scale) break;
+    for (double scale : kSpeedScales)
+      if (drive_lines(w, opt, lines, scale, trial, c)) break;
+  }
+
+  /// Drives every line at `scale`: first each as it is, then each that touched a wall slowed
+  /// where it touched (so that the slowing knows the fastest clean drive at this scale). Returns
+  /// whether a drive was clean.
+  bool drive_lines(const World& w, const RaceOptions& opt, const std::vector<std::vector<Stretch>>& lines, double scale,
+                   CarRacePlan& trial, Route& c) const {
+    bool clean = false;
+    std::vector<std::pair<std::size_t, GroundPoint>> touched;  // line, where it touched
+    trial.speed_scale = scale;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      trial.reference = build_reference(w, lines[k], scale);
+      std::optional<GroundPoint> hit;
+      if (keep_if_faster(w, opt, trial, c, hit))
+        clean = true;
+      else if (hit)
+        touched.emplace_back(k, *hit);
     }
+    for (const auto& [k, hit] : touched) clean = drive_slowed(w, opt, lines[k], hit, scale, trial, c) || clean;
+    return clean;
+  }
+
+  /// Drives a line that touched a wall at `hit` again, slowed where it touched each time
+  /// (kSlowDownDrives times at most, and within the route's kSlowedDrivesPerRoute). Returns
+  /// whether a drive was clean.
+  bool drive_slowed(const World& w, const RaceOptions& opt, std::vector<Stretch> stretches, GroundPoint hit,
+                    double scale, CarRacePlan& trial, Route& c) const {
+    trial.speed_scale = scale;
+    trial.reference = build_reference(w, stretches, scale);
+    for (int k = 0; k < kSlowDownDrives && c.slowed_drives < kSlowedDrivesPerRoute; ++k) {
+      // Slowing only lengthens the reference: one already as long as the fastest clean drive's
+      // is not slowed further (it is not expected to drive faster than that drive).
+      if (reference_duration_s(trial.reference) >= c.best_reference_s) return false;
+      if (!slow_down_at(stretches, trial.reference, scale, hit)) return false;
+      ++c.slowed_drives;
+      trial.reference = build_reference(w, stretches, scale);
+      std::optional<GroundPoint> next;
+      if (keep_if_faster(w, opt, trial, c, next)) return true;
+      if (!next) return false;
+      hit = *next;
+    }
+    return false;
   }
 
   /// Why no route was found, when Racer::check has proved a way as wide as the car's body: the
@@ -310,11 +420,13 @@ class CarRacer final : public Racer {
     for (const CarPathPoint& p : search.path) plan.path.push_back({p.pose.x_m, p.pose.z_m});
   }
 
-  /// Drives `trial` until its first wall contact; keeps it when it is the fastest clean run yet
-  /// (or the first solved route at all). Returns whether it drove clean. A drive still on the
-  /// course at the fastest clean time yet is stopped there: it can no longer be kept, and the
-  /// scale it is driven at has a clean drive already (the ladder stops at the first such scale).
-  bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Route& c) const {
+  /// Drives `trial` until its first wall contact (its body's position then in `hit`); keeps it
+  /// when it is the fastest clean run yet (or the first solved route at all). Returns whether it
+  /// drove clean. A drive still on the course at the fastest clean time yet is stopped there: it
+  /// can no longer be kept, and the scale it is driven at has a clean drive already (the ladder
+  /// stops at the first such scale).
+  bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Route& c,
+                      std::optional<GroundPoint>& hit) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
     so.give_up_s = std::min(
@@ -325,8 +437,9 @@ class CarRacer final : public Racer {
     // Clean: no wall touched, and the chassis never down on the ground (over a heightfield the
     // suspension bottoms out in a dip taken too fast, which counts as no collision).
     const bool clean = r.finished && r.collisions == 0 && r.min_ground_clearance_m > 0;
+    if (!r.collision_points_m.empty()) hit = GroundPoint(r.collision_points_m[0].x(), r.collision_points_m[0].z());
     if ((clean && r.race_time_s < c.best_s) || !c.solved) {
-      if (clean) c.best_s = r.race_time_s;
+      if (clean) c.best_s = r.race_time_s, c.best_reference_s = reference_duration_s(trial.reference);
       c.plan = trial;
       c.plan.verified = clean;
       c.plan.racing_line.clear();
@@ -346,7 +459,7 @@ std::shared_ptr<const Racer> make_car_racer(const CarParams& params) { return st
 
 std::vector<CarReference> car_racer_reference(const World& w, const Path2& rear_line, double speed_scale) {
   std::vector<CarReference> out;
-  append_segment(w, rear_line, 1, kForwardLimits, false, speed_scale, out);
+  append_segment(w, rear_line, 1, kForwardLimits, false, speed_scale, {}, out);
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "vehsim/worlds/ground.hpp"
 
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace vehsim {
@@ -58,10 +59,11 @@ std::vector<double> curvature(const Path2& path);
 /// With `ground` (the ground along `curve`, per point) gravity along the path is added to the
 /// tangential limits (less traction and more braking uphill, the reverse downhill) and speeds
 /// over a crest are capped at 0.95 of sqrt(g cos(grade) / |vertical curvature|), the speed at which
-/// the wheels stay down.
+/// the wheels stay down. `cap_mps[i]`, where given, caps the speed at point i (points past its end
+/// are not capped).
 TimedTrajectory time_parameterize(const Path2& curve, const MotionLimits& limits, double v_start_mps = 0.0,
-                                  std::optional<double> v_end_mps = std::nullopt,
-                                  const GroundProfile* ground = nullptr);
+                                  std::optional<double> v_end_mps = std::nullopt, const GroundProfile* ground = nullptr,
+                                  std::span<const double> cap_mps = {});
 
 /// The same for a 3D curve: `curve` on the ground plane with altitude `altitude_m[i]` at point i.
 /// Speeds, arc length and curvature are those of the 3D polyline, so the limits bound the 3D
