@@ -7,10 +7,10 @@
 // - achievable: the QSS lap along the minimum-time path of the same route, the path of a point
 //   mass within those limits (the g-g-v envelope and the turning circle) kept from the walls by
 //   the disc that covers the body at any heading (minimum_time_drive, from the QSS lap on the
-//   racer's line faired clear of that disc). The QSS lap is exact for a point mass on a fixed
-//   path, so the column is a time of the envelope; the path is also driven in Bullet with the car
-//   racer's speed profile and tracker, at falling speed scales (without the racer's slow-downs
-//   where a drive touched a wall).
+//   route's search path faired clear of that disc). The QSS lap is exact for a point mass on a
+//   fixed path, so the column is a time of the envelope; the path is also driven in Bullet with
+//   the car racer's speed profile and tracker, at falling speed scales (without the racer's
+//   slow-downs where a drive touched a wall).
 //
 // Measured on a flat world without walls, from the release:
 // - drive acceleration by speed: a full-throttle run, the drop included;
@@ -393,12 +393,23 @@ void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, 
   }
 }
 
-/// The first guess's line kept from the walls by the disc that covers the body: the racer's line
-/// is clear for the car's footprint, whose body centre comes nearer a wall than the disc's radius
-/// where the car runs along it, and a minimum-time drive from a guess inside the disc cuts a wall
-/// in its first rounds (on A, from 1.5 m). A line without cusps is faired at the disc's radius,
-/// coarse to fine, as the car racer fairs its body-centre lines; where that fails (E), or the
-/// line has cusps, it stays as it is.
+/// The first guess's line: the route's search path as the body centre's, every kLineSpacingM,
+/// when the route has no cusps (else the racer's line, with its cusps, stays). The search path
+/// is the route itself, whichever of its smoothed lines the racer chose: from the racer's line
+/// the drive's first round cut a wall on A, on the line that won there once the first stretch
+/// kept its start turn.
+void search_line(const CarRacePlan& plan, const CarParams& car, std::vector<GroundPoint>& pts,
+                 std::vector<bool>& cusp) {
+  if (std::find(cusp.begin(), cusp.end(), true) != cusp.end() || plan.path.size() < 2) return;
+  pts = shifted_along_tangent(resample(plan.path, kLineSpacingM), car.shape().rear_axle_to_centre_m);
+  cusp.assign(pts.size(), false);
+}
+
+/// The first guess's line kept from the walls by the disc that covers the body: the car's lines
+/// keep its footprint clear, whose centre comes nearer a wall than the disc's radius where the
+/// car runs along it, and a minimum-time drive from a guess inside the disc can cut a wall in its
+/// first round. A line without cusps is faired at the disc's radius, coarse to fine, as the car
+/// racer fairs its body-centre lines; where that fails (A), or the line has cusps, it stays.
 void clear_of_cover_disc(const World& w, const CarParams& car, std::vector<GroundPoint>& pts, std::vector<bool>& cusp) {
   if (std::find(cusp.begin(), cusp.end(), true) != cusp.end()) return;
   const WallClearance walls(w, car.shape().cover_radius_m());
@@ -428,8 +439,8 @@ GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
 }
 
 /// The minimum-time drive of the car's envelope along the route of its racing line (the QSS lap
-/// of that line, clear_of_cover_disc, is the first guess): a point mass kept from the walls by the disc that covers
-/// the body at any heading (half its diagonal), from rest after the release.
+/// of search_line, clear_of_cover_disc, is the first guess): a point mass kept from the walls by
+/// the disc that covers the body at any heading (half its diagonal), from rest after the release.
 MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
                                     const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
   const WallClearance walls(w, car.shape().cover_radius_m());
@@ -539,6 +550,7 @@ int main(int argc, char** argv) {
     const double qss = qss_time_s(l, pts, cusp);
     std::vector<GroundPoint> guess = pts;
     std::vector<bool> guess_cusp = cusp;
+    search_line(cp, params, guess, guess_cusp);
     clear_of_cover_disc(w, params, guess, guess_cusp);
     const auto t0 = std::chrono::steady_clock::now();
     const MinTimeDrive best = minimum_time_reference(w, l, guess, guess_cusp, grip, params);

@@ -111,6 +111,29 @@ TEST(Trajectory, StraightLineFromRestMatchesClosedForm) {
   }
 }
 
+TEST(RacingLine, APinnedStartLeavesAsThePathDoes) {
+  // Up +z for 20 m, then hard right along +x: fairing alone cuts the corner from the start on.
+  const World w = test::open_square(300);
+  Path2 path;
+  for (double z = 50; z < 70; z += 1) path.push_back({50, z});
+  for (double x = 50; x <= 150; x += 1) path.push_back({x, 70});
+  const WallClearance walls(w, 1.0);
+  RacingLineParams prm;
+  prm.coarse_iterations = 300;
+  const Path2 free = smooth_racing_line(path, walls, walls, prm);
+  prm.pin_start_m = 8.0;
+  const Path2 pinned = smooth_racing_line(path, walls, walls, prm);
+  ASSERT_GE(free.size(), 10u);
+  ASSERT_GE(pinned.size(), 10u);
+  auto leaves = [](const Path2& p) { return (p[5] - p[0]).normalized(); };
+  EXPECT_LT(leaves(free).y(), 0.95);  // unpinned, the curve turns toward the corner at once
+  // Pinned, it runs up +z as the path does (to within a coarse spacing of the pin's end, where
+  // the coarse curve's next chord leaves the path).
+  for (std::size_t i = 0; i < pinned.size() && (pinned[i] - pinned[0]).norm() <= 8.0 - 1.5; ++i)
+    EXPECT_NEAR(pinned[i].x(), 50.0, 1e-9) << i;
+  EXPECT_GT(leaves(pinned).y(), 0.999);
+}
+
 TEST(Trajectory, SpeedCapsHoldAtTheirPointsAndAreBrakedIntoWithinTheLimits) {
   const MotionLimits lim{30.0, 10.0, 5.0, 8.0};
   const Path2 line = resample({{0, 0}, {400, 0}}, 0.5);

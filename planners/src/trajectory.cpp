@@ -164,13 +164,26 @@ class FairingSystem {
 
 namespace {
 
-/// `iterations` fairing steps of the evenly spaced curve `p` (ends pinned): a soft push out of
-/// the band near the walls, one implicit smoothing step, a hard projection back to the
-/// clearance; every fifth step the curve is resampled at `spacing_m`. Empty if the fairing
-/// system cannot be factorised.
+/// How many points at the start of `p` lie within `length_m` of its first point along it (the
+/// first point itself always; never the last).
+std::size_t pinned_points(const Path2& p, double length_m) {
+  std::size_t k = 1;
+  for (double along = 0; k + 1 < p.size(); ++k) {
+    along += (p[k] - p[k - 1]).norm();
+    if (along > length_m) break;
+  }
+  return k;
+}
+
+/// `iterations` fairing steps of the evenly spaced curve `p` (ends pinned, and its first
+/// prm.pin_start_m): a soft push out of the band near the walls, one implicit smoothing step, a
+/// hard projection back to the clearance; every fifth step the curve is resampled at
+/// `spacing_m`. Empty if the fairing system cannot be factorised.
 Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, double spacing_m, int iterations) {
   std::optional<FairingSystem> sys;
-  const GroundPoint first = p.front(), last = p.back();
+  const GroundPoint last = p.back();
+  // The first point, and those within pin_start_m of it along the given path, stay put.
+  const Path2 head(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(pinned_points(p, prm.pin_start_m)));
   // dist: this iteration's distance to the walls per point (a lower bound after a push); lower: a
   // lower bound carried between iterations (distance is 1-Lipschitz), so that a point surely
   // beyond the band is not queried; measured: what a projection measured at the point it left.
@@ -216,7 +229,7 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
         lower[i] = measured[i].known() ? measured[i].distance_m : -std::numeric_limits<double>::infinity();
       }
     }
-    p.front() = first;
+    std::copy(head.begin(), head.end(), p.begin());
     p.back() = last;
     // Keep spacing even, or the energy would let points bunch up at corners.
     if (it % 5 == 4) {
@@ -252,11 +265,12 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
   if (p.size() < 4) return p;
   p = fair(std::move(p), walls, prm, prm.spacing_m, prm.iterations);
   if (p.empty()) return {};
-  // The ends were given: a segment at an end that is itself closer to a wall than `verify`
-  // allows is the caller's to vouch for.
-  const bool first_free = verify.point_free(p.front()), last_free = verify.point_free(p.back());
+  // The ends (and the pinned start) were given: a segment there, or at an end that is itself
+  // closer to a wall than `verify` allows, is the caller's to vouch for.
+  const std::size_t pinned = pinned_points(p, prm.pin_start_m);
+  const bool head_free = verify.point_free(p[pinned - 1]), last_free = verify.point_free(p.back());
   for (std::size_t i = 1; i < p.size(); ++i) {
-    if ((i == 1 && !first_free) || (i + 1 == p.size() && !last_free)) continue;
+    if (i < pinned || (i == pinned && !head_free) || (i + 1 == p.size() && !last_free)) continue;
     if (!verify.segment_free(p[i - 1], p[i])) return {};
   }
   return p;

@@ -113,22 +113,24 @@ constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spa
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
 /// the footprint check afterwards catches corners this cuts too tightly.
-Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m) {
+Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m) {
   const double r = planner.car().width_m / 2 + margin_m;
   const WallClearance smooth_walls(w, r), verify_walls(w, r - margin_m / 2);
   RacingLineParams lp = kCarLineFairing;
   lp.clearance_m = r;
+  lp.pin_start_m = pin_m;
   return smooth_racing_line(rear, smooth_walls, verify_walls, lp);
 }
 
 /// Smooths a forward segment as the path of the body centre, whose covering disc (radius: half
 /// the body's diagonal) keeps the whole footprint clear, then maps it back to the rear axle.
-Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m) {
+Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m) {
   const CarShape& car = planner.car();
   const double cover_m = car.cover_radius_m();
   const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
   RacingLineParams lp = kCarLineFairing;
   lp.clearance_m = cover_m + margin_m;
+  lp.pin_start_m = pin_m;
   const Path2 smooth =
       smooth_racing_line(shifted_along_tangent(rear, car.rear_axle_to_centre_m), smooth_walls, verify_walls, lp);
   if (smooth.size() < 2) return {};
@@ -153,6 +155,42 @@ struct Stretch {
   bool operator==(const Stretch&) const = default;
 };
 
+/// Smoothing pins only a line's ends, so a smoothed line may leave the start in any direction,
+/// where the car faces along its start pose and cannot turn on the spot: it then improvised the
+/// turn onto the line (on D, released facing away from the goal, a loop the line did not have).
+/// Where the smoothed line, from its start to its point kStartLookM along, points more than
+/// kStartSlackRad away from the start heading, the line keeps the search's own start turn: the
+/// search path from the start until its heading has turned that far, less the slack, is pinned
+/// and the rest smoothed again. Against no pin this made D 17.62 -> 16.10 s and A 16.60 -> 16.58,
+/// terrainA_hills 21.14 -> 21.06 s (B, C, E, limits and wm_hills the same), room-64-64-8's median
+/// MovingAI race 17.00 -> 16.02 s (the other medians within 0.16 s, four of them faster), and the
+/// corpus terrains within 0.24 s, three of five that changed faster. A slack of 0.2 rad, or the
+/// look at 5 or 20 m, made D 17.06-17.34 s; a fixed 5 m pin made D 16.70 s and B 34.90 s.
+constexpr double kStartLookM = 10.0;
+constexpr double kStartSlackRad = 0.4;
+
+/// The length of the search's start turn that the first stretch keeps (0: none); `path` is the
+/// search's, `last` the index of the stretch's last point, `smooth` the stretch smoothed alone.
+double start_turn_m(const std::vector<CarPathPoint>& path, std::size_t last, const Path2& smooth) {
+  double along = 0;
+  std::size_t j = 1;
+  for (; j + 1 < smooth.size(); ++j) {
+    along += (smooth[j] - smooth[j - 1]).norm();
+    if (along >= kStartLookM) break;
+  }
+  const GroundPoint d = smooth[j] - smooth[0];
+  const double h0 = path[0].pose.heading_rad;
+  const double away = std::abs(wrap_angle(std::atan2(d.y(), d.x()) - h0));
+  if (away <= kStartSlackRad) return 0.0;
+  double turned = 0, arc = 0;
+  for (std::size_t k = 1; k <= last; ++k) {
+    turned += wrap_angle(path[k].pose.heading_rad - path[k - 1].pose.heading_rad);
+    arc += std::hypot(path[k].pose.x_m - path[k - 1].pose.x_m, path[k].pose.z_m - path[k - 1].pose.z_m);
+    if (std::abs(turned) >= away - kStartSlackRad) break;
+  }
+  return arc;
+}
+
 /// The route's stretches under one line choice; they do not depend on the speed scale.
 std::vector<Stretch> build_stretches(const HybridAStarResult& search, const HybridAStar& planner, const World& w,
                                      LineChoice choice) {
@@ -168,8 +206,14 @@ std::vector<Stretch> build_stretches(const HybridAStarResult& search, const Hybr
     for (std::size_t k = a == 0 ? 0 : a - 1; k <= b; ++k) raw.push_back({path[k].pose.x_m, path[k].pose.z_m});
     Path2 line = raw;
     if (dir > 0 && raw.size() > 20 && choice.how != Smoothing::kNone) {
-      Path2 smooth = choice.how == Smoothing::kRearAxle ? smooth_rear(raw, planner, w, choice.margin_m)
-                                                        : smooth_forward(raw, planner, w, choice.margin_m);
+      auto smoothed = [&](double pin_m) {
+        return choice.how == Smoothing::kRearAxle ? smooth_rear(raw, planner, w, choice.margin_m, pin_m)
+                                                  : smooth_forward(raw, planner, w, choice.margin_m, pin_m);
+      };
+      Path2 smooth = smoothed(0.0);
+      if (a == 0 && smooth.size() >= 2)
+        if (const double pin_m = start_turn_m(path, b, smooth); pin_m > 0)
+          if (Path2 pinned = smoothed(pin_m); pinned.size() >= 2) smooth = std::move(pinned);
       if (smooth.size() >= 2 && footprint_clear(smooth, dir, planner)) line = std::move(smooth);
     }
     if (line.size() >= 2) out.push_back({std::move(line), dir, b + 1 < path.size()});

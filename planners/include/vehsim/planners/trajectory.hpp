@@ -38,6 +38,9 @@ struct RacingLineParams {
   /// points, so the long bends settle far sooner at the coarse spacing. 0: fine only.
   int coarse_iterations = 0;
   double coarse_spacing_m = 4.0;
+  /// The path's first this many metres stay as given (with its first point), so that the curve
+  /// leaves the way the path does: a car's start pose, which smoothing must not turn.
+  double pin_start_m = 0.0;
 };
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
