@@ -41,10 +41,10 @@ constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
 // finishes faster (up to 38.28 -> 31.28 s), none slower. Windows of 8, 15, 30 and 50 m behind,
 // and shares of 0.85 (30 m) and 0.95 (10 and 30 m), were each slower on A or B.
 // A route's slowed drives are at most six: where every line touches a wall at every scale, the
-// plan makes six drives more than without slow-downs, not four times as many. (Without that
-// bound the worst of 10 MovingAI queries planned in 442 ms instead of 688 on Boston, 115 instead
-// of 147 on den201d and 96 instead of 291 on random-32-32-20; with four, one corpus terrain lost
-// its 31.28 s race.)
+// plan makes six drives more than without slow-downs, not four times as many. (With that bound
+// the slowest of 10 MovingAI queries planned in 442 ms where it took 688 without on Boston, 115
+// where 147 on den201d and 96 where 291 on random-32-32-20; a bound of four lost one corpus
+// terrain's 31.28 s race.)
 constexpr int kSlowDownDrives = 3;
 constexpr int kSlowedDrivesPerRoute = 6;
 constexpr double kSlowBackM = 10.0;
@@ -163,8 +163,8 @@ struct Stretch {
 /// search path from the start until its heading has turned that far, less the slack, is pinned
 /// and the rest smoothed again. Against no pin this made D 17.62 -> 16.10 s and A 16.60 -> 16.58,
 /// terrainA_hills 21.14 -> 21.06 s (B, C, E, limits and wm_hills the same), room-64-64-8's median
-/// MovingAI race 17.00 -> 16.02 s (the other medians within 0.16 s, four of them faster), and the
-/// corpus terrains within 0.24 s, three of five that changed faster. A slack of 0.2 rad, or the
+/// MovingAI race 17.00 -> 16.02 s (the other medians within 0.16 s: two faster, three slower, two
+/// the same), and the corpus terrains within 0.24 s, three of five that changed faster. A slack of 0.2 rad, or the
 /// look at 5 or 20 m, made D 17.06-17.34 s; a fixed 5 m pin made D 16.70 s and B 34.90 s.
 constexpr double kStartLookM = 10.0;
 constexpr double kStartSlackRad = 0.4;
