@@ -71,7 +71,7 @@ constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far eithe
 constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
 constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
 constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
-constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this often at 4 m spacing
+constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this often, coarse
 // Rounds of the minimum-time drive: on D the path's QSS lap falls from 14.18 s after 30 rounds
 // to 13.52 after 60 (A settles after 31; B, C and E move by 0.01 s or less).
 constexpr int kReferenceRounds = 60;
@@ -393,25 +393,21 @@ void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, 
   }
 }
 
-/// The first guess's line: the route's search path as the body centre's, every kLineSpacingM,
-/// when the route has no cusps (else the racer's line, with its cusps, stays). The search path
-/// is the route itself, whichever of its smoothed lines the racer chose: from the racer's line
-/// the drive's first round cut a wall on A, on the line that won there once the first stretch
-/// kept its start turn.
-void search_line(const CarRacePlan& plan, const CarParams& car, std::vector<GroundPoint>& pts,
-                 std::vector<bool>& cusp) {
+/// The first guess's line. Where the route has no cusps: the route's search path as the body
+/// centre's, every kLineSpacingM, faired clear of the disc that covers the body where the fairing
+/// succeeds (coarse to fine, as the car racer fairs its body-centre lines; not on A). Else the
+/// racer's line `pts`, with its `cusp`s, as it is.
+/// - The search path is the route itself, whichever of its smoothed lines the racer chose: from
+///   the racer's line the drive's first round cut a wall on A, on the line that won there once
+///   the first stretch kept its start turn.
+/// - The car's lines keep its footprint clear, whose centre comes nearer a wall than the disc's
+///   radius where the car runs along it; a drive from a guess inside the disc can cut a wall in
+///   its first round.
+void guess_line(const CarRacePlan& plan, const World& w, const CarParams& car, std::vector<GroundPoint>& pts,
+                std::vector<bool>& cusp) {
   if (std::find(cusp.begin(), cusp.end(), true) != cusp.end() || plan.path.size() < 2) return;
   pts = shifted_along_tangent(resample(plan.path, kLineSpacingM), car.shape().rear_axle_to_centre_m);
   cusp.assign(pts.size(), false);
-}
-
-/// The first guess's line kept from the walls by the disc that covers the body: the car's lines
-/// keep its footprint clear, whose centre comes nearer a wall than the disc's radius where the
-/// car runs along it, and a minimum-time drive from a guess inside the disc can cut a wall in its
-/// first round. A line without cusps is faired at the disc's radius, coarse to fine, as the car
-/// racer fairs its body-centre lines; where that fails (A), or the line has cusps, it stays.
-void clear_of_cover_disc(const World& w, const CarParams& car, std::vector<GroundPoint>& pts, std::vector<bool>& cusp) {
-  if (std::find(cusp.begin(), cusp.end(), true) != cusp.end()) return;
   const WallClearance walls(w, car.shape().cover_radius_m());
   RacingLineParams lp;
   lp.spacing_m = kLineSpacingM;
@@ -439,7 +435,7 @@ GripEnvelope envelope_of(const Limits& l, const CarParams& car) {
 }
 
 /// The minimum-time drive of the car's envelope along the route of its racing line (the QSS lap
-/// of search_line, clear_of_cover_disc, is the first guess): a point mass kept from the walls by
+/// of guess_line is the first guess): a point mass kept from the walls by
 /// the disc that covers the body at any heading (half its diagonal), from rest after the release.
 MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::vector<GroundPoint>& p,
                                     const std::vector<bool>& cusp, const GripEnvelope& grip, const CarParams& car) {
@@ -550,8 +546,7 @@ int main(int argc, char** argv) {
     const double qss = qss_time_s(l, pts, cusp);
     std::vector<GroundPoint> guess = pts;
     std::vector<bool> guess_cusp = cusp;
-    search_line(cp, params, guess, guess_cusp);
-    clear_of_cover_disc(w, params, guess, guess_cusp);
+    guess_line(cp, w, params, guess, guess_cusp);
     const auto t0 = std::chrono::steady_clock::now();
     const MinTimeDrive best = minimum_time_reference(w, l, guess, guess_cusp, grip, params);
     const double drive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -387,7 +387,12 @@ class CarRacer final : public Racer {
   bool drive_lines(const World& w, const RaceOptions& opt, const std::vector<std::vector<Stretch>>& lines, double scale,
                    CarRacePlan& trial, Route& c) const {
     bool clean = false;
-    std::vector<std::pair<std::size_t, GroundPoint>> touched;  // line, where it touched
+    struct Touched {
+      std::size_t line;
+      GroundPoint hit_m;
+      std::vector<CarReference> reference;  ///< the one driven
+    };
+    std::vector<Touched> touched;
     trial.speed_scale = scale;
     for (std::size_t k = 0; k < lines.size(); ++k) {
       trial.reference = build_reference(w, lines[k], scale);
@@ -395,19 +400,21 @@ class CarRacer final : public Racer {
       if (keep_if_faster(w, opt, trial, c, hit))
         clean = true;
       else if (hit)
-        touched.emplace_back(k, *hit);
+        touched.push_back({k, *hit, std::move(trial.reference)});
     }
-    for (const auto& [k, hit] : touched) clean = drive_slowed(w, opt, lines[k], hit, scale, trial, c) || clean;
+    for (Touched& t : touched) {
+      trial.reference = std::move(t.reference);
+      clean = drive_slowed(w, opt, lines[t.line], t.hit_m, scale, trial, c) || clean;
+    }
     return clean;
   }
 
-  /// Drives a line that touched a wall at `hit` again, slowed where it touched each time
-  /// (kSlowDownDrives times at most, and within the route's kSlowedDrivesPerRoute). Returns
-  /// whether a drive was clean.
+  /// Drives a line that touched a wall at `hit` again (trial.reference: the reference it touched
+  /// on), slowed where it touched each time (kSlowDownDrives times at most, and within the
+  /// route's kSlowedDrivesPerRoute). Returns whether a drive was clean.
   bool drive_slowed(const World& w, const RaceOptions& opt, std::vector<Stretch> stretches, GroundPoint hit,
                     double scale, CarRacePlan& trial, Route& c) const {
     trial.speed_scale = scale;
-    trial.reference = build_reference(w, stretches, scale);
     for (int k = 0; k < kSlowDownDrives && c.slowed_drives < kSlowedDrivesPerRoute; ++k) {
       // Slowing only lengthens the reference: one already as long as the fastest clean drive's
       // is not slowed further (it is not expected to drive faster than that drive).
