@@ -10,6 +10,14 @@ if(ompl_FOUND OR OMPL_FOUND)
   target_include_directories(vehsim_bench_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(vehsim_bench_ompl PRIVATE vehsim_sim ${OMPL_LIBRARIES})
   target_compile_definitions(vehsim_bench_ompl PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
+
+  # The car's own reference: its limits measured in Bullet (straight runs, skidpads), a
+  # quasi-steady-state lap of them along the racing line the car racer chose, and one along the
+  # minimum-time path of its route, headed from the start on OMPL's Dubins curves.
+  add_executable(vehsim_car_reference car_reference.cpp)
+  target_include_directories(vehsim_car_reference SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(vehsim_car_reference PRIVATE vehsim_sim vehsim_render ${OMPL_LIBRARIES})
+  target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 endif()
 
 # Drone path quality over the MovingAI corpus against a reference shortest path.
@@ -24,6 +32,4 @@ target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT
 
 # The car's own reference: its limits measured in Bullet (straight runs, skidpads) and a
 # quasi-steady-state lap of them along the racing line the car racer chose.
-add_executable(vehsim_car_reference car_reference.cpp)
-target_link_libraries(vehsim_car_reference PRIVATE vehsim_sim vehsim_render)
-target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
+

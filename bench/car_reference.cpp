@@ -7,8 +7,10 @@
 // - achievable: the QSS lap along the minimum-time path of the same route, the path of a point
 //   mass within those limits (the g-g-v envelope and the turning circle) kept from the walls by
 //   the disc that covers the body at any heading (minimum_time_drive, from the QSS lap on the
-//   route's search path faired clear of that disc). The QSS lap is exact for a point mass on a
-//   fixed path, so the column is a time of the envelope; the path is also driven in Bullet with
+//   route's search path faired clear of that disc), its head replaced by a Dubins curve from the
+//   start pose at full lock (the point mass may leave in any direction, the car may not). The
+//   QSS lap is exact for a point mass on a fixed path, so the column is a time of the envelope
+//   along a path the car can follow from its start; the path is also driven in Bullet with
 //   the car racer's speed profile and tracker, at falling speed scales (without the racer's
 //   slow-downs where a drive touched a wall).
 //
@@ -23,7 +25,7 @@
 // estimates of the least time of this car, not bounds (the skidpads' steady state understates
 // the grip it holds in short bends, and another route may be faster).
 //   vehsim_car_reference [PNG_DIR]   (prints Markdown tables; with PNG_DIR, also a top view of each
-//                                     terrain's minimum-time path, coloured by its speed, over the
+//                                     terrain's achievable path, coloured by its QSS speed, over the
 //                                     racer's line, as PNG_DIR/terrainX_car_reference.png)
 #include "open_ground.hpp"
 
@@ -37,6 +39,9 @@
 #include "vehsim/worlds/clearance.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 #include "vehsim/worlds/world.hpp"
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
 
 #include <algorithm>
 #include <chrono>
@@ -77,6 +82,11 @@ constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this o
 constexpr int kReferenceRounds = 60;
 // The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
 constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
+// The car's head onto the minimum-time path joins it this far along, at most and at least: on D
+// the fastest joins 52 m along, past the loop that turns the car round at full lock (with at
+// most 40 m allowed, its achievable time was 15.27 s, against 14.57).
+constexpr double kHeadToM = 80.0;
+constexpr double kHeadFromM = 0.5;
 constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
 
@@ -447,6 +457,58 @@ MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::
   return minimum_time_drive(qss_motion(l, p, cusp), walls, goal, grip, prm);
 }
 
+/// The Dubins curve of radius `radius_m` from the path's first point, facing `heading_rad`, onto
+/// its point j (with its tangent there), then the path from j, every kLineSpacingM; empty unless
+/// `walls` (the covering disc) clears the curve.
+std::vector<GroundPoint> dubins_onto(const std::vector<GroundPoint>& path, std::size_t j, double heading_rad,
+                                     double radius_m, const WallClearance& walls) {
+  namespace ob = ompl::base;
+  const auto space = std::make_shared<ob::DubinsStateSpace>(radius_m);
+  ob::ScopedState<ob::DubinsStateSpace> from(space), to(space), at(space);
+  from->setXY(path.front().x(), path.front().y());
+  from->setYaw(heading_rad);
+  const GroundPoint tangent = path[j + 1] - path[j - 1];
+  to->setXY(path[j].x(), path[j].y());
+  to->setYaw(std::atan2(tangent.y(), tangent.x()));
+  const double length_m = space->distance(from.get(), to.get());
+  const int steps = std::max(1, static_cast<int>(std::ceil(length_m / kLineSpacingM)));
+  std::vector<GroundPoint> headed;
+  for (int k = 0; k < steps; ++k) {
+    space->interpolate(from.get(), to.get(), static_cast<double>(k) / steps, at.get());
+    headed.emplace_back(at->getX(), at->getY());
+    if (k > 0 && !walls.segment_free(headed[headed.size() - 2], headed.back())) return {};
+  }
+  if (!walls.segment_free(headed.back(), path[j])) return {};
+  headed.insert(headed.end(), path.begin() + static_cast<std::ptrdiff_t>(j), path.end());
+  return resample(headed, kLineSpacingM);
+}
+
+/// The minimum-time path from the start pose the car can drive: the point mass may leave its
+/// start in any direction (its first steps' accelerations lie along their velocities, so the
+/// turning circle does not hold them), and the car cannot turn on the spot. The path's head is
+/// replaced by the shortest forward curve of the body centre's turning circle at full lock
+/// (Dubins) from the start, facing `heading_rad`, onto the path at one of its points kHeadFromM
+/// to kHeadToM along, the covering disc clear of the walls all the way: of those, the one with
+/// the least QSS time. The path as it is if none is clear. (Wider circles, up to 6 times the
+/// radius, were never faster on A-E.)
+std::vector<GroundPoint> with_drivable_head(const std::vector<GroundPoint>& path, double heading_rad, const Limits& l,
+                                            const GripEnvelope& grip, const WallClearance& walls) {
+  std::vector<GroundPoint> best = path;
+  double best_s = INFINITY, along_m = 0;
+  for (std::size_t j = 1; j + 1 < path.size() && along_m <= kHeadToM; ++j) {
+    along_m += (path[j] - path[j - 1]).norm();
+    if (along_m < kHeadFromM) continue;
+    std::vector<GroundPoint> headed = dubins_onto(path, j, heading_rad, grip.min_turn_radius_m, walls);
+    if (headed.size() < 2) continue;
+    const double t = qss_time_s(l, headed, std::vector<bool>(headed.size(), false));
+    if (t < best_s) {
+      best_s = t;
+      best = std::move(headed);
+    }
+  }
+  return best;
+}
+
 void print_limits(const Limits& l) {
   std::printf(
       "## The course car's limits, measured in Bullet\n\nRelease to moving: %.2f s; top speed reached %.1f m/s; "
@@ -497,21 +559,21 @@ double drive_path(const World& w, const std::vector<GroundPoint>& centre, const 
   return NAN;
 }
 
-/// A top view of the minimum-time drive (coloured by speed, the car's outline every 2 s) over
-/// the racer's body-centre line (the planned path of the picture).
+/// A top view of the achievable path, coloured by its QSS speeds, with the car's outline every
+/// 2 s of its QSS lap, over the racer's body-centre line (the planned path of the picture).
 void write_reference_png(const World& w, const char* letter, const std::vector<GroundPoint>& racer_line,
-                         const MinTimeDrive& best, double release_s, const std::string& dir) {
+                         const Limits& l, const std::vector<GroundPoint>& path, const std::string& dir) {
   SnapshotScene scene;
   scene.world = &w;
   scene.vehicle = VehicleKind::kCar;
-  scene.title = std::string("terrain ") + letter + ": minimum-time path by speed, racing line in blue";
+  scene.title = std::string("terrain ") + letter + ": achievable path by QSS speed, racing line in blue";
   scene.planned_path = racer_line;
   scene.pose_every_s = kPosePeriodS;
-  const PointMassMotion& m = best.motion;
-  for (std::size_t k = 0; k < m.p_m.size(); ++k) {
-    const GroundPoint& v = m.v_mps[std::max<std::size_t>(k, 1)];
-    scene.driven.push_back(
-        {release_s + m.step_s * static_cast<double>(k), m.p_m[k], m.v_mps[k].norm(), std::atan2(v.y(), v.x())});
+  const std::vector<double> v = qss_speeds(l, path, std::vector<bool>(path.size(), false));
+  const std::vector<double> t = times_along(path, v);
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const GroundPoint d = path[std::min(k + 1, path.size() - 1)] - path[k > 0 && k + 1 == path.size() ? k - 1 : k];
+    scene.driven.push_back({l.release_s + t[k], path[k], v[k], std::atan2(d.y(), d.x())});
   }
   write_png(render_snapshot(scene, SnapshotOptions{}), dir + "/terrain" + letter + "_car_reference.png");
 }
@@ -531,7 +593,8 @@ int main(int argc, char** argv) {
   print_limits(l);
   std::printf(
       "\n## The car's references: QSS laps along its racing line and along the minimum-time path\n\n| terrain | race "
-      "s | QSS on its line s | race / QSS | achievable s (QSS on the minimum-time path) | race / achievable | "
+      "s | QSS on its line s | race / QSS | achievable s (QSS on the minimum-time path, headed from the start) | race "
+      "/ achievable | "
       "tightest turn / lock | the path driven s (at speed scale) | minimum-time drive s | rounds | "
       "worst envelope use | drive ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const GripEnvelope grip = envelope_of(l, params);
@@ -551,11 +614,13 @@ int main(int argc, char** argv) {
     const MinTimeDrive best = minimum_time_reference(w, l, guess, guess_cusp, grip, params);
     const double drive_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     // The minimum-time drive's path, timed exactly at the envelope's limits.
-    const std::vector<GroundPoint> path = resample(best.motion.p_m, kLineSpacingM);
+    const std::vector<GroundPoint> path =
+        with_drivable_head(resample(best.motion.p_m, kLineSpacingM), cp.reference.front().pose.heading_rad, l, grip,
+                           WallClearance(w, params.shape().cover_radius_m()));
     const double path_qss = qss_time_s(l, path, std::vector<bool>(path.size(), false));
     double scale = 0;
     const double driven = drive_path(w, path, car->vehicle(), params, scale);
-    if (!png_dir.empty()) write_reference_png(w, letter, pts, best, l.release_s, png_dir);
+    if (!png_dir.empty()) write_reference_png(w, letter, pts, l, path, png_dir);
     std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f (%.2f) | %.2f | %d%s | %.3f%s | %.0f |\n",
                 letter, race.race_time_s, qss, race.race_time_s / qss, path_qss, race.race_time_s / path_qss,
                 tightest_turn(path, grip), driven, scale, l.release_s + best.time_s, best.rounds,

@@ -22,10 +22,12 @@ out=bench/RESULTS.md
   echo
   build/bin/vehsim_car_bound
   echo
-  echo "## Car: its own references (limits measured in Bullet; quasi-steady-state laps of them along its racing line and along the minimum-time path of its route)"
-  echo
-  build/bin/vehsim_car_reference | sed 's/^## /### /'
-  echo
+  if [ -x build/bin/vehsim_car_reference ]; then
+    echo "## Car: its own references (limits measured in Bullet; quasi-steady-state laps of them along its racing line and along the minimum-time path of its route)"
+    echo
+    build/bin/vehsim_car_reference | sed 's/^## /### /'
+    echo
+  fi
   echo "## Google Benchmark"
   echo
   echo '```'
