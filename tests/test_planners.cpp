@@ -134,6 +134,72 @@ TEST(RacingLine, APinnedStartLeavesAsThePathDoes) {
   EXPECT_GT(leaves(pinned).y(), 0.999);
 }
 
+namespace {
+
+/// The largest turn between consecutive segments of a polyline, in radians.
+double sharpest_turn_rad(const Path2& p) {
+  double worst = 0;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    const GroundPoint a = p[i] - p[i - 1], b = p[i + 1] - p[i];
+    worst = std::max(worst, std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b))));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(RacingLine, APinnedStartTurnStaysOnItsArcAndTheCurveJoinsItWithoutAKink) {
+  // A start turn at a car's lock (a quarter circle of 4 m radius about (54, 50)), then straight
+  // along +x. Pinned, the turn is kept as the path's own points at the fine spacing (not the
+  // coarse curve's 4 m chords, 0.5 m inside the arc), and the fairing holds it while it smooths
+  // the rest, so the curve leaves its end with no corner.
+  const World w = test::open_square(300);
+  constexpr double kRadiusM = 4.0;
+  const GroundPoint centre(54, 50);
+  Path2 path;
+  for (double a = 0; a < M_PI / 2; a += 0.25 / kRadiusM)
+    path.push_back(centre + kRadiusM * GroundPoint(-std::cos(a), std::sin(a)));
+  for (double x = 54; x <= 150; x += 0.25) path.push_back({x, 54});
+  const WallClearance walls(w, 1.0);
+  RacingLineParams prm;
+  prm.coarse_iterations = 300;
+  prm.pin_start_m = 5.0;
+  const Path2 line = smooth_racing_line(path, walls, walls, prm);
+  ASSERT_GE(line.size(), 10u);
+  double along = 0;
+  for (std::size_t i = 1; i < line.size() && along <= prm.pin_start_m - prm.spacing_m; ++i) {
+    along += (line[i] - line[i - 1]).norm();
+    EXPECT_NEAR((line[i] - centre).norm(), kRadiusM, 0.01) << i;
+  }
+  // The arc itself turns 0.25 rad a metre; the curve nowhere more than that.
+  EXPECT_LT(sharpest_turn_rad(line), 0.3);
+}
+
+TEST(RacingLine, TheLastStepKeepsItsSmoothingWhereTheCurveStaysWithinTheLastClearance) {
+  // A right-angle bend 4 m off the corner (200, 100) of a wall, 15 m arms: pulled taut, the
+  // curve wraps the corner at the clearance, where projecting single points back out after the
+  // last step leaves a kink.
+  const World w = parse_course_terrain(
+      R"({"x_low": 0, "x_high": 400, "x_N": 4, "z_low": 0, "z_high": 400, "z_N": 4,
+          "traversability": [[0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]],
+          "start_pos": {"x": 189, "y": 0, "z": 96}, "goal_pos": {"x": 204, "y": 0, "z": 110}})",
+      "corner.json");
+  Path2 path;
+  for (double x = 189; x < 204; x += 1) path.push_back({x, 96});
+  for (double z = 97; z < 111; z += 1) path.push_back({204, z});
+  const WallClearance walls(w, 2.0), verify(w, 1.5);
+  RacingLineParams prm;
+  prm.clearance_m = 2.0;
+  const Path2 projected = smooth_racing_line(path, walls, verify, prm);
+  prm.last_clearance_m = 1.75;
+  const Path2 kept = smooth_racing_line(path, walls, verify, prm);
+  ASSERT_GE(projected.size(), 10u);
+  ASSERT_GE(kept.size(), 10u);
+  for (const GroundPoint& q : kept) EXPECT_GE(walls.distance(q, 10.0), 1.75 - 1e-9) << q.transpose();
+  EXPECT_GT(sharpest_turn_rad(projected), 0.3);
+  EXPECT_LT(sharpest_turn_rad(kept), 0.5 * sharpest_turn_rad(projected));
+}
+
 TEST(Trajectory, SpeedCapsHoldAtTheirPointsAndAreBrakedIntoWithinTheLimits) {
   const MotionLimits lim{30.0, 10.0, 5.0, 8.0};
   const Path2 line = resample({{0, 0}, {400, 0}}, 0.5);

@@ -91,7 +91,8 @@ GroundPoint project_free(GroundPoint p, const WallClearance& walls, double clear
 
 namespace {
 
-/// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned.
+/// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned (the
+/// first `pinned_head` points, and the last unless told not to).
 /// A is pentadiagonal and positive definite, so it is factorised as L diag(d) L^T with L unit
 /// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (With Eigen's sparse
 /// LDL^T, or LAPACK's banded dpbtrs in its place, whole car plans took 10-15% longer: a fairing
@@ -100,8 +101,8 @@ namespace {
 class FairingSystem {
  public:
   static constexpr double kPin = 1e9;
-  FairingSystem(int n, double mu, bool pin_last = true)
-      : n_(n), mu_(mu), pin_last_(pin_last), d_(n), inv_d_(n), l1_(n, 0.0), l2_(n, 0.0) {
+  FairingSystem(int n, double mu, bool pin_last = true, int pinned_head = 1)
+      : n_(n), pinned_head_(pinned_head), mu_(mu), pin_last_(pin_last), d_(n), inv_d_(n), l1_(n, 0.0), l2_(n, 0.0) {
     // The bands of A: diagonal a0, first and second sub-diagonals a1 (row i, column i - 1) and
     // a2 (row i, column i - 2).
     std::vector<double> a0(n, 0.0), a1(n, 0.0), a2(n, 0.0);
@@ -122,7 +123,7 @@ class FairingSystem {
   }
   bool ok() const { return ok_; }
   int size() const { return n_; }
-  double weight(int i) const { return (i == 0 || (pin_last_ && i == n_ - 1)) ? kPin : mu_; }
+  double weight(int i) const { return (i < pinned_head_ || (pin_last_ && i == n_ - 1)) ? kPin : mu_; }
   /// One implicit step of one coordinate: argmin |D y|^2 + mu |y - y_now|^2 with the ends held.
   Eigen::VectorXd smooth(const Eigen::VectorXd& y) const {
     Eigen::VectorXd b(n_);
@@ -153,7 +154,7 @@ class FairingSystem {
     for (int i = n_ - 3; i >= 0; --i)
       for (int c = 0; c < C; ++c) x(i, c) -= l1_[i + 1] * x(i + 1, c) + l2_[i + 2] * x(i + 2, c);
   }
-  int n_;
+  int n_, pinned_head_;
   double mu_;
   bool pin_last_;
   std::vector<double> d_, inv_d_, l1_, l2_;  // the factor: diag(d) (and 1 / d), L's two sub-diagonals by row
@@ -194,7 +195,9 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
   for (int it = 0; it < iterations; ++it) {
     const int n = static_cast<int>(p.size());
     if (!sys || sys->size() != n) {
-      sys.emplace(n, prm.stiffness);
+      // The pinned head is held in the smoothing step itself: the points after it are faired
+      // against where it is, not where an unpinned step would have moved it.
+      sys.emplace(n, prm.stiffness, true, static_cast<int>(head.size()));
       if (!sys->ok()) return {};
     }
     // One distance query per point serves both the soft push and, after the smoothing step,
@@ -218,14 +221,17 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
       }
     }
     const Path2 target = sys->step(p);
+    const double hard = it + 1 == iterations && prm.last_clearance_m > 0
+                            ? std::min(prm.clearance_m, prm.last_clearance_m)
+                            : prm.clearance_m;
     for (int i = 1; i + 1 < n; ++i) {
       GroundPoint step = target[i] - p[i];
       const double len = step.norm();
       if (len > prm.max_step_m) step *= prm.max_step_m / len;
       p[i] += step;
       lower[i] = dist[i] - std::min(len, prm.max_step_m);
-      if (lower[i] < prm.clearance_m) {
-        p[i] = project_free(p[i], walls, prm.clearance_m, cap, measured[i]);
+      if (lower[i] < hard) {
+        p[i] = project_free(p[i], walls, hard, cap, measured[i]);
         lower[i] = measured[i].known() ? measured[i].distance_m : -std::numeric_limits<double>::infinity();
       }
     }
@@ -245,7 +251,29 @@ Path2 fair(Path2 p, const WallClearance& walls, const RacingLineParams& prm, dou
       measured.assign(p.size(), {});
     }
   }
+  // The last resampling may have slid the head's points along the curve.
+  std::copy(head.begin(), head.end(), p.begin());
   return p;
+}
+
+/// The coarse curve `coarse` (path resampled, then faired, its first `pinned` points kept) with
+/// its head replaced by the path itself up to `head_m` along it: the pinned head at the coarse
+/// spacing is a polygon of the path's chords, whose corners the fine curve would keep.
+Path2 with_given_head(const Path2& path, Path2 coarse, std::size_t pinned, double head_m) {
+  if (pinned >= coarse.size()) return coarse;
+  Path2 out{path.front()};
+  double along = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double step = (path[k] - path[k - 1]).norm();
+    if (along + step >= head_m) {
+      out.push_back(path[k - 1] + (head_m - along) / step * (path[k] - path[k - 1]));
+      break;
+    }
+    along += step;
+    out.push_back(path[k]);
+  }
+  out.insert(out.end(), coarse.begin() + static_cast<std::ptrdiff_t>(pinned), coarse.end());
+  return out;
 }
 
 }  // namespace
@@ -260,6 +288,10 @@ Path2 smooth_racing_line(const Path2& path, const WallClearance& walls, const Wa
     p = resample(p, coarse_m);
     if (p.size() >= 4) p = fair(std::move(p), walls, prm, coarse_m, prm.coarse_iterations);
     if (p.size() < 2) return {};
+    if (prm.pin_start_m > 0) {
+      const std::size_t pinned = pinned_points(p, prm.pin_start_m);
+      p = with_given_head(path, std::move(p), pinned, prm.pin_start_m);
+    }
   }
   p = resample(p, prm.spacing_m);
   if (p.size() < 4) return p;

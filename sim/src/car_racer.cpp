@@ -110,6 +110,15 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 /// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the sum of
 /// the per-map median races over the MovingAI corpus 3% shorter.
 constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
+/// The last fairing step projects the line back only to its margin less this share of it (the
+/// line is verified at half the margin): a projection after the last step left kinks where it
+/// pushed single points out at a wall's corner, and the profile slowed for each (on D, turns of
+/// 13 and 15 degrees in two consecutive metres, where the profile asked 12.6 m/s). With the
+/// pinned start held in the smoothing step itself (RacingLineParams::pin_start_m), this made
+/// B 34.82 -> 34.64 and D 15.90 -> 14.86 s (A, C, E the same). Shares of 0.1, 0.2 and 0.3 made
+/// B 34.84, 34.80 and 37.60 s, D 15.18, 14.86 and 14.86 s: on B, where every line touches a wall
+/// at full speed, which slowed drive comes clean changes with the line.
+constexpr double kLastStepGiveShare = 0.25;
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
 /// the footprint check afterwards catches corners this cuts too tightly.
@@ -118,6 +127,7 @@ Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w,
   const WallClearance smooth_walls(w, r), verify_walls(w, r - margin_m / 2);
   RacingLineParams lp = kCarLineFairing;
   lp.clearance_m = r;
+  lp.last_clearance_m = r - kLastStepGiveShare * margin_m;
   lp.pin_start_m = pin_m;
   return smooth_racing_line(rear, smooth_walls, verify_walls, lp);
 }
@@ -130,6 +140,7 @@ Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World&
   const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
   RacingLineParams lp = kCarLineFairing;
   lp.clearance_m = cover_m + margin_m;
+  lp.last_clearance_m = cover_m + (1 - kLastStepGiveShare) * margin_m;
   lp.pin_start_m = pin_m;
   const Path2 smooth =
       smooth_racing_line(shifted_along_tangent(rear, car.rear_axle_to_centre_m), smooth_walls, verify_walls, lp);
@@ -288,7 +299,11 @@ bool slow_down_at(std::vector<Stretch>& stretches, const std::vector<CarReferenc
 
 /// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
 /// or the search's own path. (A fifth, the body centre at 1 m of margin, won no race on A–E or
-/// the heightfields and moved no median over the corpus.)
+/// the heightfields and moved no median over the corpus. The fastest clean line reshaped for
+/// time under the profile's limits, as the drone's lines are by minimum_time_line, timed
+/// 0.1-2% faster in the profile on A, B and D, and touched a wall in every verifying drive with
+/// its covering disc kept 0.15, 0.5 or 1 m clear: the smoothed lines are already near the
+/// profile's own least time.)
 constexpr LineChoice kLineChoices[] = {
     {Smoothing::kBodyCentre, 0.3}, {Smoothing::kRearAxle, 0.3}, {Smoothing::kRearAxle, 1.0}, {Smoothing::kNone, 0.0}};
 

@@ -41,6 +41,10 @@ struct RacingLineParams {
   /// The path's first this many metres stay as given (with its first point), so that the curve
   /// leaves the way the path does: a car's start pose, which smoothing must not turn.
   double pin_start_m = 0.0;
+  /// When positive (and below clearance_m), the last step projects back only to this clearance:
+  /// its smoothing is kept wherever it stays this far from the walls. (A projection after the
+  /// last step leaves kinks where it pushes single points out at a wall's corner.)
+  double last_clearance_m = 0.0;
 };
 
 /// Smooths `path` (a free polyline) into a curve of low curvature (implicit fairing of the squared
