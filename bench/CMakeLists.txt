@@ -30,6 +30,3 @@ add_executable(vehsim_car_bound car_bound.cpp)
 target_link_libraries(vehsim_car_bound PRIVATE vehsim_sim)
 target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 
-# The car's own reference: its limits measured in Bullet (straight runs, skidpads) and a
-# quasi-steady-state lap of them along the racing line the car racer chose.
-

@@ -83,8 +83,9 @@ constexpr int kReferenceRounds = 60;
 // The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
 constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
 // The car's head onto the minimum-time path joins it this far along, at most and at least: on D
-// the fastest joins 52 m along, past the loop that turns the car round at full lock (with at
-// most 40 m allowed, its achievable time was 15.27 s, against 14.57).
+// the fastest joins 52.5 m along, past the loop that turns the car round at full lock (with at
+// most 40 m allowed, D's achievable time was 15.27 s against 14.57 with 80 m, on the route D
+// was raced on before its line lost its kinks).
 constexpr double kHeadToM = 80.0;
 constexpr double kHeadFromM = 0.5;
 constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often

@@ -117,7 +117,10 @@ constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spa
 /// pinned start held in the smoothing step itself (RacingLineParams::pin_start_m), this made
 /// B 34.82 -> 34.64 and D 15.90 -> 14.86 s (A, C, E the same). Shares of 0.1, 0.2 and 0.3 made
 /// B 34.84, 34.80 and 37.60 s, D 15.18, 14.86 and 14.86 s: on B, where every line touches a wall
-/// at full speed, which slowed drive comes clean changes with the line.
+/// at full speed, which slowed drive comes clean changes with the line. (The last stretch's end,
+/// pinned at the search's end, left free inside the goal disc instead: A 16.18, B 41.20,
+/// C 6.46, D 15.98 and E 16.50 s; inside half the disc D 14.30 s, but E 30.08 s, where the disc
+/// lies across a wall and the line's end was drawn into it.)
 constexpr double kLastStepGiveShare = 0.25;
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
