@@ -163,7 +163,7 @@ TEST_P(CarRaceOnTerrain, BeatsTheCourseWithoutCollisions) {
   EXPECT_LT(r.race_time_s, ref->best_car_s) << w.name;
   EXPECT_LT((r.steps.back().p_m - w.goal_m).norm(), w.goal_tolerance_m);
   EXPECT_GE(r.path_length_m, ref->car_shortest_path_m - 0.1);
-  // Same input, same trajectory, whether the plan's routes ran on one thread or on several.
+  // Same input, same trajectory, whatever number of threads the racer may plan on.
   for (int threads : {1, 2, 3}) {
     RaceOptions opt;
     opt.planner_threads = threads;

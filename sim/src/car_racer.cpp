@@ -1,5 +1,4 @@
 // The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
-#include "vehsim/core/parallel.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
@@ -312,7 +311,14 @@ constexpr LineChoice kLineChoices[] = {
 
 /// Hybrid A* resolutions tried: the default (0.5 m, 3.3 m primitives) and a coarse one. Two
 /// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,
-/// and the other way round).
+/// and the other way round). The coarse route is planned first, and the default one against its
+/// best: the coarse one won A, B, C and E (D a tie), and on B and C the default route's lines
+/// touch walls down to 0.8 of the profile. Against both routes planned at once, each on its own,
+/// this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms and E 50-53 -> 43 ms
+/// (A and D within the runs' noise), with the same times on A-E, the heightfields and the MovingAI medians; six
+/// corpus terrains 8.30 -> 8.32 s (the default route's line, 0.02 s faster, has a longer
+/// reference and is not driven) and one 19.58 -> 18.00 s. On two threads, where the routes had
+/// planned at once, plans take longer: A, D, E 49-64 -> 74-109 ms.
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
   p.xy_resolution_m = 1.0;
@@ -330,17 +336,18 @@ class CarRacer final : public Racer {
   const Vehicle& vehicle() const override { return *vehicle_; }
 
   /// Each route's lines are driven in the simulator at falling speed scales, and the fastest run
-  /// that finishes without touching a wall wins. The routes are independent and may be planned
-  /// on threads of their own (opt.planner_threads); they are merged in route order, so the plan
-  /// is the one a single thread makes.
+  /// that finishes without touching a wall wins. The routes are planned one after the other, each
+  /// against the fastest clean drive of those before it (Route::to_beat_s), on one thread: the
+  /// plan does not depend on opt.planner_threads.
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
-    const HybridAStarParams searches[] = {HybridAStarParams{}, coarse_search()};
-    const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
-    std::vector<Route> routes = parallel_map<Route>(std::size(searches), threads, [&](std::size_t k) {
-      Route r;
-      try_route(w, opt, searches[k], r);
-      return r;
-    });
+    const HybridAStarParams searches[] = {coarse_search(), HybridAStarParams{}};
+    std::vector<Route> routes(std::size(searches));
+    for (std::size_t k = 0; k < routes.size(); ++k) {
+      for (std::size_t j = 0; j < k; ++j)
+        if (routes[j].best_s < routes[k].to_beat_s)
+          routes[k].to_beat_s = routes[j].best_s, routes[k].to_beat_reference_s = routes[j].best_reference_s;
+      try_route(w, opt, searches[k], routes[k]);
+    }
     // As if raced one after the other: a later route wins when the earlier drove nothing, or
     // when it drove clean strictly faster.
     std::size_t pick = 0;
@@ -367,6 +374,11 @@ class CarRacer final : public Racer {
     CarRacePlan plan;
     double best_s = std::numeric_limits<double>::infinity();
     double best_reference_s = std::numeric_limits<double>::infinity();  ///< that drive's reference_duration_s
+    /// The fastest clean drive of the routes before, and its reference_duration_s. A route wins
+    /// only strictly faster, so a drive still on the course at that time is stopped there, and a
+    /// reference as long as that drive's is not driven (as a line slowed that far is not).
+    double to_beat_s = std::numeric_limits<double>::infinity();
+    double to_beat_reference_s = std::numeric_limits<double>::infinity();
     bool solved = false;
     int drives = 0;         ///< verifying drives made
     int slowed_drives = 0;  ///< of them, drives of a line slowed where it touched
@@ -414,6 +426,7 @@ class CarRacer final : public Racer {
     trial.speed_scale = scale;
     for (std::size_t k = 0; k < lines.size(); ++k) {
       trial.reference = build_reference(w, lines[k], scale);
+      if (reference_duration_s(trial.reference) >= c.to_beat_reference_s) continue;
       std::optional<GroundPoint> hit;
       if (keep_if_faster(w, opt, trial, c, hit))
         clean = true;
@@ -436,7 +449,7 @@ class CarRacer final : public Racer {
     for (int k = 0; k < kSlowDownDrives && c.slowed_drives < kSlowedDrivesPerRoute; ++k) {
       // Slowing only lengthens the reference: one already as long as the fastest clean drive's
       // is not slowed further (it is not expected to drive faster than that drive).
-      if (reference_duration_s(trial.reference) >= c.best_reference_s) return false;
+      if (reference_duration_s(trial.reference) >= std::min(c.best_reference_s, c.to_beat_reference_s)) return false;
       if (!slow_down_at(stretches, trial.reference, scale, hit)) return false;
       ++c.slowed_drives;
       trial.reference = build_reference(w, stretches, scale);
@@ -498,8 +511,8 @@ class CarRacer final : public Racer {
                       std::optional<GroundPoint>& hit) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
-    so.give_up_s = std::min(
-        {so.give_up_s, c.best_s, kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS});
+    so.give_up_s = std::min({so.give_up_s, c.best_s, c.to_beat_s,
+                             kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS});
     CarTrackingController ctrl(&trial.reference, p_);
     const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
     ++c.drives;
