@@ -312,13 +312,13 @@ constexpr LineChoice kLineChoices[] = {
 /// Hybrid A* resolutions tried: the default (0.5 m, 3.3 m primitives) and a coarse one. Two
 /// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,
 /// and the other way round). The coarse route is planned first, and the default one against its
-/// best: the coarse one won A, B, C and E (D a tie), and on B and C the default route's lines
-/// touch walls down to 0.8 of the profile. Against both routes planned at once, each on its own,
+/// best: the coarse one won A, B, C and E (D a tie), and on B and C the default route made 15
+/// and 10 drives that could not win (41.20 and 10.56 s at best). Against both routes planned at once, each on its own,
 /// this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms and E 50-53 -> 43 ms
 /// (A and D within the runs' noise), with the same times on A-E, the heightfields and the MovingAI medians; six
 /// corpus terrains 8.30 -> 8.32 s (the default route's line, 0.02 s faster, has a longer
 /// reference and is not driven) and one 19.58 -> 18.00 s. On two threads, where the routes had
-/// planned at once, plans take longer: A, D, E 49-64 -> 74-109 ms.
+/// planned at once, plans take longer: A, D, E 48-64 -> 74-109 ms.
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
   p.xy_resolution_m = 1.0;
