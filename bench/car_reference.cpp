@@ -458,24 +458,36 @@ MinTimeDrive minimum_time_reference(const World& w, const Limits& l, const std::
   return minimum_time_drive(qss_motion(l, p, cusp), walls, goal, grip, prm);
 }
 
-/// The Dubins curve of radius `radius_m` from the path's first point, facing `heading_rad`, onto
-/// its point j (with its tangent there), then the path from j, every kLineSpacingM; empty unless
-/// `walls` (the covering disc) clears the curve.
-std::vector<GroundPoint> dubins_onto(const std::vector<GroundPoint>& path, std::size_t j, double heading_rad,
-                                     double radius_m, const WallClearance& walls) {
+/// Forward curves of the body centre's turning circle at full lock (Dubins, OMPL's state space)
+/// from the start pose: made once, tried onto many points of a path.
+struct DubinsFromStart {
+  DubinsFromStart(const GroundPoint& start, double heading_rad, double radius_m)
+      : radius_m(radius_m), space(std::make_shared<ompl::base::DubinsStateSpace>(radius_m)), from(space) {
+    from->setXY(start.x(), start.y());
+    from->setYaw(heading_rad);
+  }
+  double radius_m;
+  std::shared_ptr<ompl::base::DubinsStateSpace> space;
+  ompl::base::ScopedState<ompl::base::DubinsStateSpace> from;
+};
+
+/// The Dubins curve from the start onto the path's point j (with its tangent there), then the
+/// path from j, every kLineSpacingM; empty unless `walls` (the covering disc) clears the curve.
+std::vector<GroundPoint> dubins_onto(const DubinsFromStart& start, const std::vector<GroundPoint>& path, std::size_t j,
+                                     const WallClearance& walls) {
   namespace ob = ompl::base;
-  const auto space = std::make_shared<ob::DubinsStateSpace>(radius_m);
-  ob::ScopedState<ob::DubinsStateSpace> from(space), to(space), at(space);
-  from->setXY(path.front().x(), path.front().y());
-  from->setYaw(heading_rad);
+  ob::ScopedState<ob::DubinsStateSpace> to(start.space), at(start.space);
   const GroundPoint tangent = path[j + 1] - path[j - 1];
   to->setXY(path[j].x(), path[j].y());
   to->setYaw(std::atan2(tangent.y(), tangent.x()));
-  const double length_m = space->distance(from.get(), to.get());
+  // The curve is solved once and sampled along (interpolate() alone would solve it per sample).
+  ob::DubinsStateSpace::DubinsPath curve = start.space->dubins(start.from.get(), to.get());
+  bool solve = false;
+  const double length_m = curve.length() * start.radius_m;
   const int steps = std::max(1, static_cast<int>(std::ceil(length_m / kLineSpacingM)));
   std::vector<GroundPoint> headed;
   for (int k = 0; k < steps; ++k) {
-    space->interpolate(from.get(), to.get(), static_cast<double>(k) / steps, at.get());
+    start.space->interpolate(start.from.get(), to.get(), static_cast<double>(k) / steps, solve, curve, at.get());
     headed.emplace_back(at->getX(), at->getY());
     if (k > 0 && !walls.segment_free(headed[headed.size() - 2], headed.back())) return {};
   }
@@ -494,12 +506,13 @@ std::vector<GroundPoint> dubins_onto(const std::vector<GroundPoint>& path, std::
 /// radius, were never faster on A-E.)
 std::vector<GroundPoint> with_drivable_head(const std::vector<GroundPoint>& path, double heading_rad, const Limits& l,
                                             const GripEnvelope& grip, const WallClearance& walls) {
+  const DubinsFromStart start(path.front(), heading_rad, grip.min_turn_radius_m);
   std::vector<GroundPoint> best = path;
   double best_s = INFINITY, along_m = 0;
   for (std::size_t j = 1; j + 1 < path.size() && along_m <= kHeadToM; ++j) {
     along_m += (path[j] - path[j - 1]).norm();
     if (along_m < kHeadFromM) continue;
-    std::vector<GroundPoint> headed = dubins_onto(path, j, heading_rad, grip.min_turn_radius_m, walls);
+    std::vector<GroundPoint> headed = dubins_onto(start, path, j, walls);
     if (headed.size() < 2) continue;
     const double t = qss_time_s(l, headed, std::vector<bool>(headed.size(), false));
     if (t < best_s) {
