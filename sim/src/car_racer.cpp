@@ -177,8 +177,9 @@ struct Stretch {
 /// and the rest smoothed again. Against no pin this made D 17.62 -> 16.10 s and A 16.60 -> 16.58,
 /// terrainA_hills 21.14 -> 21.06 s (B, C, E, limits and wm_hills the same), room-64-64-8's median
 /// MovingAI race 17.00 -> 16.02 s (the other medians within 0.16 s: two faster, three slower, two
-/// the same), and the corpus terrains within 0.24 s, three of five that changed faster. A slack of 0.2 rad, or the
-/// look at 5 or 20 m, made D 17.06-17.34 s; a fixed 5 m pin made D 16.70 s and B 34.90 s.
+/// the same), and the corpus terrains within 0.24 s, three of five that changed faster. A slack
+/// of 0.2 rad, or the look at 5 or 20 m, made D 17.06-17.34 s; a fixed 5 m pin made D 16.70 s
+/// and B 34.90 s.
 constexpr double kStartLookM = 10.0;
 constexpr double kStartSlackRad = 0.4;
 
@@ -313,12 +314,13 @@ constexpr LineChoice kLineChoices[] = {
 /// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,
 /// and the other way round). The coarse route is planned first, and the default one against its
 /// best: the coarse one won A, B, C and E (D a tie), and on B and C the default route made 15
-/// and 10 drives that could not win (41.20 and 10.56 s at best). Against both routes planned at once, each on its own,
-/// this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms and E 50-53 -> 43 ms
-/// (A and D within the runs' noise), with the same times on A-E, the heightfields and the MovingAI medians; six
-/// corpus terrains 8.30 -> 8.32 s (the default route's line, 0.02 s faster, has a longer
-/// reference and is not driven) and one 19.58 -> 18.00 s. On two threads, where the routes had
-/// planned at once, plans take longer: A, D, E 48-64 -> 74-109 ms.
+/// and 10 drives that could not win (41.20 and 10.56 s at best). Against both routes planned at
+/// once, each on its own, this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms
+/// and E 50-53 -> 43 ms (A and D within the runs' noise), with the same times on A-E, the
+/// heightfields and the MovingAI medians; six corpus terrains 8.30 -> 8.32 s (the default route's
+/// line, 0.02 s faster, has a longer reference and is not driven) and one 19.58 -> 18.00 s. On
+/// two threads, where the routes had planned at once, plans take longer: A, D, E 48-64 -> 74-109
+/// ms.
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
   p.xy_resolution_m = 1.0;
