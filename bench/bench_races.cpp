@@ -112,7 +112,7 @@ void BM_HybridAStar(benchmark::State& state) {
 }
 
 // Everything before the car's release: Hybrid A*, smoothing, profiles, verifying drives, on
-// one thread and on two (its two routes at once).
+// one thread and on two (its two routes searched and smoothed at once).
 void BM_CarPlan(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
   RaceOptions opt;

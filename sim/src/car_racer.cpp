@@ -1,4 +1,5 @@
 // The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
+#include "vehsim/core/parallel.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/sim/builtin_racers.hpp"
@@ -318,9 +319,10 @@ constexpr LineChoice kLineChoices[] = {
 /// once, each on its own, this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms
 /// and E 50-53 -> 43 ms (A and D within the runs' noise), with the same times on A-E, the
 /// heightfields and the MovingAI medians; six corpus terrains 8.30 -> 8.32 s (the default route's
-/// line, 0.02 s faster, has a longer reference and is not driven) and one 19.58 -> 18.00 s. On
-/// two threads, where the routes had planned at once, plans take longer: A, D, E 48-64 -> 74-109
-/// ms.
+/// line, 0.02 s faster, has a longer reference and is not driven) and one 19.58 -> 18.00 s. The
+/// searches and lines, which no drive changes, are still made at once: on two threads that made
+/// plans 0.67-0.75 of those with everything in turn (A 61 -> 41-45, B 72-78 -> 54, D 54-56 ->
+/// 35-36 ms; BM_CarPlan, the VM's fast state), the same plans.
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
   p.xy_resolution_m = 1.0;
@@ -338,17 +340,21 @@ class CarRacer final : public Racer {
   const Vehicle& vehicle() const override { return *vehicle_; }
 
   /// Each route's lines are driven in the simulator at falling speed scales, and the fastest run
-  /// that finishes without touching a wall wins. The routes are planned one after the other, each
-  /// against the fastest clean drive of those before it (Route::to_beat_s), on one thread: the
-  /// plan does not depend on opt.planner_threads.
+  /// that finishes without touching a wall wins. The routes' searches and lines, independent of
+  /// each other, are made at once on up to opt.planner_threads threads; their drives then follow
+  /// one after the other, each route against the fastest clean drive of those before it
+  /// (Route::to_beat_s). The plan does not depend on the number of threads.
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
     const HybridAStarParams searches[] = {coarse_search(), HybridAStarParams{}};
+    const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
+    std::vector<RouteLines> lines = parallel_map<RouteLines>(
+        std::size(searches), threads, [&](std::size_t k) { return route_lines(w, searches[k]); });
     std::vector<Route> routes(std::size(searches));
     for (std::size_t k = 0; k < routes.size(); ++k) {
       for (std::size_t j = 0; j < k; ++j)
         if (routes[j].best_s < routes[k].to_beat_s)
           routes[k].to_beat_s = routes[j].best_s, routes[k].to_beat_reference_s = routes[j].best_reference_s;
-      try_route(w, opt, searches[k], routes[k]);
+      drive_route(w, opt, lines[k], routes[k]);
     }
     // As if raced one after the other: a later route wins when the earlier drove nothing, or
     // when it drove clean strictly faster.
@@ -392,25 +398,40 @@ class CarRacer final : public Racer {
     return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - kGoalInsetM};
   }
 
-  void try_route(const World& w, const RaceOptions& opt, const HybridAStarParams& hp, Route& c) const {
-    HybridAStar planner(w, p_.shape(), hp);
-    CarRacePlan trial;
-    const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
-    describe_search(search, trial);
-    if (search.status != PlannerStatus::kExactSolution) {
-      if (!c.solved) c.plan = trial;
-      return;
-    }
-    // One set of stretches per line choice, reused at every scale. A choice whose smoothing
-    // failed falls back to the search's own path, which another choice may have given already:
-    // the same line drives the same way, so it is driven once.
+  /// A route's search and the lines made from it: what its drives need, and nothing another
+  /// route's drives change.
+  struct RouteLines {
+    CarRacePlan trial;  ///< the search described (describe_search)
+    bool found = false;
     std::vector<std::vector<Stretch>> lines;
+  };
+
+  /// Searches a route with `hp` and makes its lines: one set of stretches per line choice. A
+  /// choice whose smoothing failed falls back to the search's own path, which another choice may
+  /// have given already: the same line drives the same way, so it is kept once.
+  RouteLines route_lines(const World& w, const HybridAStarParams& hp) const {
+    HybridAStar planner(w, p_.shape(), hp);
+    RouteLines out;
+    const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
+    describe_search(search, out.trial);
+    out.found = search.status == PlannerStatus::kExactSolution;
+    if (!out.found) return out;
     for (const LineChoice& choice : kLineChoices) {
       std::vector<Stretch> stretches = build_stretches(search, planner, w, choice);
-      if (std::find(lines.begin(), lines.end(), stretches) == lines.end()) lines.push_back(std::move(stretches));
+      if (std::find(out.lines.begin(), out.lines.end(), stretches) == out.lines.end())
+        out.lines.push_back(std::move(stretches));
+    }
+    return out;
+  }
+
+  /// Drives the route's lines at falling speed scales until a scale drives one clean.
+  void drive_route(const World& w, const RaceOptions& opt, RouteLines& r, Route& c) const {
+    if (!r.found) {
+      if (!c.solved) c.plan = r.trial;
+      return;
     }
     for (double scale : kSpeedScales)
-      if (drive_lines(w, opt, lines, scale, trial, c)) break;
+      if (drive_lines(w, opt, r.lines, scale, r.trial, c)) break;
   }
 
   /// Drives every line at `scale`: first each as it is, then each that touched a wall slowed
