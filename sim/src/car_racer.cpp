@@ -108,7 +108,12 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 /// The car's lines are faired coarse to fine: the long bends of a course settle at 4 m spacing
 /// (300 iterations there cost about 75 at 1 m). Against fairing at 1 m only, this made every
 /// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the sum of
-/// the per-map median races over the MovingAI corpus 3% shorter.
+/// the per-map median races over the MovingAI corpus 3% shorter. Fairing longer, nearer the
+/// least curvature within the clearance (600 iterations at 1 m instead of 300), made A-E
+/// 86.88 -> 86.36 s (C 6.24 -> 6.26) and seven corpus terrains faster (up to 18.00 -> 16.18 s),
+/// but terrainA_hills 20.76 -> 21.08 s and one-thread plans 1.1-1.4 times as long (B 101-139 ms):
+/// not adopted. (1000 or 2000 iterations: A-E 86.12 and 86.06 s, plans up to twice as long.)
+/// Smaller or larger stiffness, or a narrower or weaker soft band, made B 36.7-51.3 s.
 constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
 /// The last fairing step projects the line back only to its margin less this share of it (the
 /// line is verified at half the margin): a projection after the last step left kinks where it
