@@ -11,8 +11,8 @@
 //   start pose at full lock (the point mass may leave in any direction, the car may not). The
 //   QSS lap is exact for a point mass on a fixed path, so the column is a time of the envelope
 //   along a path the car can follow from its start; the path is also driven in Bullet with
-//   the car racer's speed profile and tracker, at falling speed scales (without the racer's
-//   slow-downs where a drive touched a wall).
+//   the car racer's speed profile and tracker, at falling speed scales, slowed where a drive
+//   touched a wall, as the racer drives its own lines (car_racer_line_plan).
 //
 // Measured on a flat world without walls, from the release:
 // - drive acceleration by speed: a full-throttle run, the drop included;
@@ -80,8 +80,6 @@ constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this o
 // Rounds of the minimum-time drive: on D the path's QSS lap falls from 14.18 s after 30 rounds
 // to 13.52 after 60 (A settles after 31; B, C and E move by 0.01 s or less).
 constexpr int kReferenceRounds = 60;
-// The minimum-time path is driven at these of the car racer's speeds, the first clean one kept.
-constexpr double kPathScales[] = {1.0, 0.95, 0.9, 0.85, 0.8, 0.7};
 // The car's head onto the minimum-time path joins it this far along, at most and at least: on D
 // the fastest joins 52.5 m along, past the loop that turns the car round at full lock (with at
 // most 40 m allowed, D's achievable time was 15.27 s against 14.57 with 80 m, on the route D
@@ -552,25 +550,19 @@ double tightest_turn(const std::vector<GroundPoint>& p, const GripEnvelope& grip
   return worst;
 }
 
-/// The body-centre path driven in Bullet as the car racer drives its own lines (its speed
-/// profile and tracker), at the first of kPathScales that finishes without touching a wall;
-/// NAN (and scale 0) if none does.
-double drive_path(const World& w, const std::vector<GroundPoint>& centre, const Vehicle& car, const CarParams& params,
+/// The body-centre path driven in Bullet as the car racer drives its own lines
+/// (car_racer_line_plan: its speed profile and tracker, falling speed scales, each drive that
+/// touched a wall slowed where it touched); NAN (and scale 0) if no drive was clean.
+double drive_path(const World& w, const std::vector<GroundPoint>& centre, const Racer& car, const CarParams& params,
                   double& scale) {
   const Path2 rear = shifted_along_tangent(centre, -params.shape().rear_axle_to_centre_m);
-  SimulationOptions so;
-  so.stop_at_first_collision = true;
-  for (double s : kPathScales) {
-    const std::vector<CarReference> ref = car_racer_reference(w, rear, s);
-    CarTrackingController ctrl(&ref, params);
-    const RaceResult r = drive(w, car, ctrl, nullptr, so);
-    if (r.finished && r.collisions == 0) {
-      scale = s;
-      return r.race_time_s;
-    }
-  }
+  const CarRacePlan plan = car_racer_line_plan(w, rear, RaceOptions{}, params);
   scale = 0;
-  return NAN;
+  if (!plan.verified) return NAN;
+  const RaceResult r = race_plan(w, car, plan, RaceOptions{});
+  if (!r.finished || r.collisions > 0) return NAN;
+  scale = plan.speed_scale;
+  return r.race_time_s;
 }
 
 /// A top view of the achievable path, coloured by its QSS speeds, with the car's outline every
@@ -633,7 +625,7 @@ int main(int argc, char** argv) {
                            WallClearance(w, params.shape().cover_radius_m()));
     const double path_qss = qss_time_s(l, path, std::vector<bool>(path.size(), false));
     double scale = 0;
-    const double driven = drive_path(w, path, car->vehicle(), params, scale);
+    const double driven = drive_path(w, path, *car, params, scale);
     if (!png_dir.empty()) write_reference_png(w, letter, pts, l, path, png_dir);
     std::printf("| %s | %.2f | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f (%.2f) | %.2f | %d%s | %.3f%s | %.0f |\n",
                 letter, race.race_time_s, qss, race.race_time_s / qss, path_qss, race.race_time_s / path_qss,

@@ -203,3 +203,32 @@ TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
 TEST(CarRace, CorpusTerrainsFinishOrAreRefusedCleanly) {
   test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_car_racer(), RaceOptions{}); });
 }
+
+TEST(CarRace, ALineOfOnesOwnIsDrivenAsTheRacerDrivesItsOwn) {
+  // The racer's own winning line on C, given back as a line of one's own: the same drive.
+  const World w = load_world(test::world_path("C"));
+  const auto racer = make_car_racer();
+  const std::unique_ptr<RacePlan> own = make_race_plan(w, *racer, RaceOptions{});
+  const RaceResult own_race = race_plan(w, *racer, *own, RaceOptions{});
+  const CarRacePlan line = car_racer_line_plan(w, own->racing_line);
+  ASSERT_TRUE(line.verified);
+  EXPECT_EQ(line.status, PlannerStatus::kExactSolution);
+  const RaceResult r = race_plan(w, *racer, line, RaceOptions{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_NEAR(r.race_time_s, own_race.race_time_s, rules::kStepS);
+  EXPECT_EQ(race_plan(w, *racer, car_racer_line_plan(w, own->racing_line), RaceOptions{}).trajectory_hash,
+            r.trajectory_hash);
+}
+
+TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
+  // Straight from A's start to its goal: through the walls between them.
+  const World w = load_world(test::world_path("A"));
+  const GroundPoint from(w.start_m.x(), w.start_m.z() + CarParams{}.rear_wheel_z_m), to = w.goal_ground();
+  Path2 straight;
+  for (int k = 0; k <= 100; ++k) straight.push_back(from + (to - from) * (k / 100.0));
+  const CarRacePlan plan = car_racer_line_plan(w, straight);
+  EXPECT_FALSE(plan.verified);
+  EXPECT_FALSE(plan.reference.empty());
+  EXPECT_NE(car_racer_line_plan(w, Path2{from}).status, PlannerStatus::kExactSolution);
+}

@@ -377,6 +377,20 @@ class CarRacer final : public Racer {
     return best;
   }
 
+  /// car_racer_line_plan(): the route's drives on one given forward line.
+  CarRacePlan line_plan(const World& w, const RaceOptions& opt, const Path2& rear_line) const {
+    RouteLines r;
+    r.found = rear_line.size() >= 2;
+    r.trial.status = r.found ? PlannerStatus::kExactSolution : PlannerStatus::kNoSolution;
+    r.trial.path = rear_line;
+    for (std::size_t k = 1; k < rear_line.size(); ++k)
+      r.trial.path_length_m += (rear_line[k] - rear_line[k - 1]).norm();
+    if (r.found) r.lines.push_back({Stretch{rear_line, 1, false}});
+    Route c;
+    drive_route(w, opt, r, c);
+    return std::move(c.plan);
+  }
+
   std::unique_ptr<Controller> controller(const World&, const RacePlan& plan) const override {
     return std::make_unique<CarTrackingController>(&static_cast<const CarRacePlan&>(plan).reference, p_);
   }
@@ -567,10 +581,9 @@ class CarRacer final : public Racer {
 
 std::shared_ptr<const Racer> make_car_racer(const CarParams& params) { return std::make_shared<CarRacer>(params); }
 
-std::vector<CarReference> car_racer_reference(const World& w, const Path2& rear_line, double speed_scale) {
-  std::vector<CarReference> out;
-  append_segment(w, rear_line, 1, kForwardLimits, false, speed_scale, {}, out);
-  return out;
+CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt,
+                                const CarParams& params) {
+  return CarRacer(params).line_plan(w, opt, rear_line);
 }
 
 }  // namespace vehsim

@@ -20,11 +20,6 @@ std::shared_ptr<const Racer> make_drone_racer(const DroneParams& params = {});
 /// pursuit and speed PID.
 std::shared_ptr<const Racer> make_car_racer(const CarParams& params = {});
 
-/// The car racer's reference along one forward line of the rear axle, from rest, as it drives
-/// its own lines: its speed profile (with the grade and crests over a heightfield) at
-/// `speed_scale` of its speeds. For driving a line of one's own the way the racer would.
-std::vector<CarReference> car_racer_reference(const World& w, const Path2& rear_line, double speed_scale = 1.0);
-
 /// The car racer's plan: the RacePlan plus the speed-profiled reference its controller follows.
 struct CarRacePlan : RacePlan {
   std::vector<CarReference> reference;
@@ -32,6 +27,16 @@ struct CarRacePlan : RacePlan {
   bool verified = false;     ///< a simulated run of it finished without touching a wall
   long expansions = 0;       ///< Hybrid A* expansions of the chosen route
 };
+
+/// The car racer's verifying drives on one forward line of the rear axle of one's own (its first
+/// point where the rear axle is at the release: the world's start moved rear_wheel_z_m along z,
+/// the car facing +z), from rest: the line under the racer's speed profile is driven in the simulator with its
+/// tracker at falling speed scales, each drive that touches a wall driven again slowed where it
+/// touched, as the racer drives its own lines; the fastest clean drive's reference is kept.
+/// `verified` is false when every drive touched a wall (the plan then holds the first). Race it
+/// with race_plan() and make_car_racer(params). Deterministic; safe to call from several threads.
+CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt = {},
+                                const CarParams& params = {});
 
 /// The drone racer's plan: the RacePlan plus its exact-model rollout.
 struct DroneRacePlan : RacePlan {
