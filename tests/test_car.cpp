@@ -231,4 +231,5 @@ TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
   EXPECT_FALSE(plan.verified);
   EXPECT_FALSE(plan.reference.empty());
   EXPECT_NE(car_racer_line_plan(w, Path2{from}).status, PlannerStatus::kExactSolution);
+  EXPECT_NE(car_racer_line_plan(w, Path2{from, GroundPoint(NAN, 0)}).status, PlannerStatus::kExactSolution);
 }

@@ -380,8 +380,12 @@ class CarRacer final : public Racer {
   /// car_racer_line_plan(): the route's drives on one given forward line.
   CarRacePlan line_plan(const World& w, const RaceOptions& opt, const Path2& rear_line) const {
     RouteLines r;
-    r.found = rear_line.size() >= 2;
+    const bool finite =
+        std::all_of(rear_line.begin(), rear_line.end(), [](const GroundPoint& p) { return p.allFinite(); });
+    r.found = rear_line.size() >= 2 && finite;
     r.trial.status = r.found ? PlannerStatus::kExactSolution : PlannerStatus::kNoSolution;
+    if (!r.found)
+      r.trial.failure = finite ? "the line has fewer than two points" : "the line has a point that is not finite";
     r.trial.path = rear_line;
     for (std::size_t k = 1; k < rear_line.size(); ++k)
       r.trial.path_length_m += (rear_line[k] - rear_line[k - 1]).norm();
