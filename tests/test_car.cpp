@@ -217,6 +217,7 @@ TEST(CarRace, ALineOfOnesOwnIsDrivenAsTheRacerDrivesItsOwn) {
   EXPECT_TRUE(r.finished);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_NEAR(r.race_time_s, own_race.race_time_s, rules::kStepS);
+  EXPECT_EQ(line.speed_scale, static_cast<const CarRacePlan&>(*own).speed_scale);
   EXPECT_EQ(race_plan(w, *racer, car_racer_line_plan(w, own->racing_line), RaceOptions{}).trajectory_hash,
             r.trajectory_hash);
 }
@@ -230,6 +231,28 @@ TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
   const CarRacePlan plan = car_racer_line_plan(w, straight);
   EXPECT_FALSE(plan.verified);
   EXPECT_FALSE(plan.reference.empty());
-  EXPECT_NE(car_racer_line_plan(w, Path2{from}).status, PlannerStatus::kExactSolution);
-  EXPECT_NE(car_racer_line_plan(w, Path2{from, GroundPoint(NAN, 0)}).status, PlannerStatus::kExactSolution);
+  EXPECT_EQ(plan.status, PlannerStatus::kNotDrivable);
+  EXPECT_TRUE(std::regex_search(plan.failure, std::regex("on every one of its [0-9]+ simulated drives of the line")))
+      << plan.failure;
+  const CarRacePlan point = car_racer_line_plan(w, Path2{from});
+  EXPECT_EQ(point.status, PlannerStatus::kNoSolution);
+  EXPECT_EQ(point.failure, "the line has fewer than two points");
+  const CarRacePlan nan = car_racer_line_plan(w, Path2{from, GroundPoint(NAN, 0)});
+  EXPECT_EQ(nan.status, PlannerStatus::kNoSolution);
+  EXPECT_EQ(nan.failure, "the line has a point that is not finite");
+}
+
+TEST(CarRace, ALineOfOnesOwnThatTouchesAtFullSpeedIsSlowedUntilItDrivesClean) {
+  // B's winning line, given back without the slow-downs its plan found: driven at the profile's
+  // full speed it touches a wall, and only the ladder makes it clean.
+  const World w = load_world(test::world_path("B"));
+  const auto racer = make_car_racer();
+  const std::unique_ptr<RacePlan> own = make_race_plan(w, *racer, RaceOptions{});
+  const RaceResult own_race = race_plan(w, *racer, *own, RaceOptions{});
+  const CarRacePlan line = car_racer_line_plan(w, own->racing_line);
+  ASSERT_TRUE(line.verified) << line.failure;
+  const RaceResult r = race_plan(w, *racer, line, RaceOptions{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LT(r.race_time_s, 1.1 * own_race.race_time_s);
 }

@@ -112,7 +112,8 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 /// least curvature within the clearance (600 iterations at 1 m instead of 300), made A-E
 /// 86.88 -> 86.36 s (C 6.24 -> 6.26) and seven corpus terrains faster (up to 18.00 -> 16.18 s),
 /// but terrainA_hills 20.76 -> 21.08 s and one-thread plans 1.1-1.4 times as long (B 101-139 ms):
-/// not adopted. (1000 or 2000 iterations: A-E 86.12 and 86.06 s, plans up to twice as long.)
+/// not adopted. (1000 at both spacings, or 2000 at 1 m: A-E 86.12 and 86.06 s, plans up to
+/// twice as long; 800-1500 at 1 m left B at 37.2-37.4 s.)
 /// Smaller or larger stiffness, or a narrower or weaker soft band, made B 36.7-51.3 s.
 constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
 /// The last fairing step projects the line back only to its margin less this share of it (the
@@ -326,7 +327,7 @@ constexpr LineChoice kLineChoices[] = {
 /// heightfields and the MovingAI medians; six corpus terrains 8.30 -> 8.32 s (the default route's
 /// line, 0.02 s faster, has a longer reference and is not driven) and one 19.58 -> 18.00 s. The
 /// searches and lines, which no drive changes, are still made at once: on two threads that made
-/// plans 0.67-0.75 of those with everything in turn (A 61 -> 41-45, B 72-78 -> 54, D 54-56 ->
+/// plans 0.62-0.75 of those with everything in turn (A 60-62 -> 41-45, B 72-78 -> 54, D 54-56 ->
 /// 35-36 ms; BM_CarPlan, the VM's fast state), the same plans.
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
@@ -372,7 +373,9 @@ class CarRacer final : public Racer {
     } else if (!best->verified) {
       // Every line at every speed touched a wall (or the ground) when driven: the race would, too.
       best->status = PlannerStatus::kNotDrivable;
-      best->failure = undrivable_reason(routes);
+      int drives = 0;
+      for (const Route& r : routes) drives += r.drives;
+      best->failure = undrivable_reason(drives, "the routes found");
     }
     return best;
   }
@@ -392,6 +395,10 @@ class CarRacer final : public Racer {
     if (r.found) r.lines.push_back({Stretch{rear_line, 1, false}});
     Route c;
     drive_route(w, opt, r, c);
+    if (c.solved && !c.plan.verified) {
+      c.plan.status = PlannerStatus::kNotDrivable;
+      c.plan.failure = undrivable_reason(c.drives, "the line");
+    }
     return std::move(c.plan);
   }
 
@@ -527,16 +534,14 @@ class CarRacer final : public Racer {
     return why;
   }
 
-  /// Why the routes found cannot be raced: every drive of them touched a wall or the ground.
-  static std::string undrivable_reason(const std::vector<Route>& routes) {
-    int drives = 0;
-    for (const Route& r : routes) drives += r.drives;
-    char why[200];
-    std::snprintf(
-        why, sizeof why,
-        "the car touched a wall or the ground on every one of its %d simulated drives of the routes found (every line "
-        "at every speed scale down to %.2f)",
-        drives, kSpeedScales[std::size(kSpeedScales) - 1]);
+  /// Why `what` (the routes found, or a line) cannot be raced: every one of its `drives` touched
+  /// a wall or the ground.
+  static std::string undrivable_reason(int drives, const char* what) {
+    char why[240];
+    std::snprintf(why, sizeof why,
+                  "the car touched a wall or the ground on every one of its %d simulated drives of %s (every line at "
+                  "every speed scale down to %.2f)",
+                  drives, what, kSpeedScales[std::size(kSpeedScales) - 1]);
     return why;
   }
 

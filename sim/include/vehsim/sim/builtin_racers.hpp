@@ -28,13 +28,18 @@ struct CarRacePlan : RacePlan {
   long expansions = 0;       ///< Hybrid A* expansions of the chosen route
 };
 
-/// The car racer's verifying drives on one forward line of the rear axle of one's own (its first
-/// point where the rear axle is at the release: the world's start moved rear_wheel_z_m along z,
-/// the car facing +z), from rest: the line under the racer's speed profile is driven in the simulator with its
-/// tracker at falling speed scales, each drive that touches a wall driven again slowed where it
-/// touched, as the racer drives its own lines; the fastest clean drive's reference is kept.
-/// `verified` is false when every drive touched a wall (the plan then holds the first). Race it
-/// with race_plan() and make_car_racer(params). Deterministic; safe to call from several threads.
+/// The car racer's verifying drives on a forward line of the rear axle of one's own, from rest.
+/// The line gets the racer's speed profile and is driven in the simulator with its tracker at
+/// falling speed scales; each drive that touches a wall is driven again, slowed where it touched,
+/// as the racer drives its own lines. The fastest clean drive's plan is returned (`path` and
+/// `racing_line` the line, `path_length_m` its whole length, `speed_scale` that drive's).
+/// The car is released at the world's start, so the line should begin where its rear axle then
+/// is: the start moved rear_wheel_z_m along z (1.6 m toward -z for the course car), facing +z.
+/// That is not checked: the tracker steers onto a line that begins elsewhere.
+/// Where no drive finishes clean (each touched a wall or the ground, or ran out of time),
+/// `verified` is false and the status kNotDrivable, with the failure said. A line of fewer than
+/// two points, or with a point not finite, is kNoSolution. Race the plan with race_plan() and
+/// make_car_racer(params). Deterministic; safe to call from several threads at once.
 CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt = {},
                                 const CarParams& params = {});
 
