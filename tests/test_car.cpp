@@ -204,22 +204,38 @@ TEST(CarRace, CorpusTerrainsFinishOrAreRefusedCleanly) {
   test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_car_racer(), RaceOptions{}); });
 }
 
+namespace {
+
+/// The car racer's own race on a course terrain, and its winning line given back to
+/// car_racer_line_plan as a line of one's own, raced.
+struct OwnLineGivenBack {
+  explicit OwnLineGivenBack(const char* terrain)
+      : w(load_world(test::world_path(terrain))),
+        own(make_race_plan(w, *racer, RaceOptions{})),
+        own_race(race_plan(w, *racer, *own, RaceOptions{})),
+        line(car_racer_line_plan(w, own->racing_line)),
+        line_race(race_plan(w, *racer, line, RaceOptions{})) {}
+  World w;
+  std::shared_ptr<const Racer> racer = make_car_racer();
+  std::unique_ptr<RacePlan> own;
+  RaceResult own_race;
+  CarRacePlan line;
+  RaceResult line_race;
+};
+
+}  // namespace
+
 TEST(CarRace, ALineOfOnesOwnIsDrivenAsTheRacerDrivesItsOwn) {
   // The racer's own winning line on C, given back as a line of one's own: the same drive.
-  const World w = load_world(test::world_path("C"));
-  const auto racer = make_car_racer();
-  const std::unique_ptr<RacePlan> own = make_race_plan(w, *racer, RaceOptions{});
-  const RaceResult own_race = race_plan(w, *racer, *own, RaceOptions{});
-  const CarRacePlan line = car_racer_line_plan(w, own->racing_line);
-  ASSERT_TRUE(line.verified);
-  EXPECT_EQ(line.status, PlannerStatus::kExactSolution);
-  const RaceResult r = race_plan(w, *racer, line, RaceOptions{});
-  EXPECT_TRUE(r.finished);
-  EXPECT_EQ(r.collisions, 0);
-  EXPECT_NEAR(r.race_time_s, own_race.race_time_s, rules::kStepS);
-  EXPECT_EQ(line.speed_scale, static_cast<const CarRacePlan&>(*own).speed_scale);
-  EXPECT_EQ(race_plan(w, *racer, car_racer_line_plan(w, own->racing_line), RaceOptions{}).trajectory_hash,
-            r.trajectory_hash);
+  const OwnLineGivenBack c("C");
+  ASSERT_TRUE(c.line.verified);
+  EXPECT_EQ(c.line.status, PlannerStatus::kExactSolution);
+  EXPECT_TRUE(c.line_race.finished);
+  EXPECT_EQ(c.line_race.collisions, 0);
+  EXPECT_NEAR(c.line_race.race_time_s, c.own_race.race_time_s, rules::kStepS);
+  EXPECT_EQ(c.line.speed_scale, static_cast<const CarRacePlan&>(*c.own).speed_scale);
+  EXPECT_EQ(race_plan(c.w, *c.racer, car_racer_line_plan(c.w, c.own->racing_line), RaceOptions{}).trajectory_hash,
+            c.line_race.trajectory_hash);
 }
 
 TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
@@ -245,14 +261,9 @@ TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
 TEST(CarRace, ALineOfOnesOwnThatTouchesAtFullSpeedIsSlowedUntilItDrivesClean) {
   // B's winning line, given back without the slow-downs its plan found: driven at the profile's
   // full speed it touches a wall, and only the ladder makes it clean.
-  const World w = load_world(test::world_path("B"));
-  const auto racer = make_car_racer();
-  const std::unique_ptr<RacePlan> own = make_race_plan(w, *racer, RaceOptions{});
-  const RaceResult own_race = race_plan(w, *racer, *own, RaceOptions{});
-  const CarRacePlan line = car_racer_line_plan(w, own->racing_line);
-  ASSERT_TRUE(line.verified) << line.failure;
-  const RaceResult r = race_plan(w, *racer, line, RaceOptions{});
-  EXPECT_TRUE(r.finished);
-  EXPECT_EQ(r.collisions, 0);
-  EXPECT_LT(r.race_time_s, 1.1 * own_race.race_time_s);
+  const OwnLineGivenBack b("B");
+  ASSERT_TRUE(b.line.verified) << b.line.failure;
+  EXPECT_TRUE(b.line_race.finished);
+  EXPECT_EQ(b.line_race.collisions, 0);
+  EXPECT_LT(b.line_race.race_time_s, 1.1 * b.own_race.race_time_s);
 }
