@@ -1,4 +1,5 @@
 // The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
+#include "vehsim/core/geometry.hpp"
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
@@ -390,8 +391,7 @@ class CarRacer final : public Racer {
     if (!r.found)
       r.trial.failure = finite ? "the line has fewer than two points" : "the line has a point that is not finite";
     r.trial.path = rear_line;
-    for (std::size_t k = 1; k < rear_line.size(); ++k)
-      r.trial.path_length_m += (rear_line[k] - rear_line[k - 1]).norm();
+    r.trial.path_length_m = path_length_m(rear_line);
     if (r.found) r.lines.push_back({Stretch{rear_line, 1, false}});
     Route c;
     drive_route(w, opt, r, c);
