@@ -73,13 +73,15 @@ add_subdirectory(planners)
 add_subdirectory(controllers)
 add_subdirectory(vehicles)
 add_subdirectory(sim)
+add_subdirectory(racers)
 add_subdirectory(render)
+add_subdirectory(sweeps)
 add_subdirectory(apps)
 
 # vehsim::vehsim: everything a plugin or a program of its own needs.
 add_library(vehsim_umbrella INTERFACE)
 add_library(vehsim::vehsim ALIAS vehsim_umbrella)
-target_link_libraries(vehsim_umbrella INTERFACE vehsim_sim vehsim_race_snapshot)
+target_link_libraries(vehsim_umbrella INTERFACE vehsim_racers vehsim_sweeps vehsim_sim vehsim_render)
 set_target_properties(vehsim_umbrella PROPERTIES EXPORT_NAME vehsim)
 install(TARGETS vehsim_umbrella EXPORT vehsimTargets)
 

@@ -1,7 +1,5 @@
-find_package(SQLite3 REQUIRED)
-add_executable(vehsim vehsim.cpp sweep_command.cpp db_command.cpp db_report.cpp lap_db.cpp)
-target_link_libraries(vehsim PRIVATE vehsim_sim vehsim_race_snapshot CLI11::CLI11 nlohmann_json::nlohmann_json
-                                     SQLite::SQLite3)
+add_executable(vehsim vehsim.cpp sweep_command.cpp db_command.cpp)
+target_link_libraries(vehsim PRIVATE vehsim_racers vehsim_sweeps vehsim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(vehsim PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438"
                                           VEHSIM_HEIGHTFIELD_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/heightfield")
 # The sweep results name the build: the project version and the commit it was built from (the

@@ -1,23 +1,12 @@
 #include "sweep_command.hpp"
 
+#include "flag_errors.hpp"
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
-#include "vehsim/core/parallel.hpp"
-#include "vehsim/sim/race_io.hpp"
-#include "vehsim/sim/sweep.hpp"
+#include "vehsim/sweeps/sweep_runner.hpp"
 
-#include <unistd.h>
-#include <nlohmann/json.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <ctime>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
-#include <memory>
 
 #ifndef VEHSIM_VERSION
 #define VEHSIM_VERSION "unknown"
@@ -25,8 +14,6 @@
 #include "vehsim_git_commit.hpp"  // VEHSIM_GIT_COMMIT, generated at build time (cmake/git_commit.cmake)
 
 namespace vehsim {
-
-using nlohmann::json;
 
 namespace {
 
@@ -39,129 +26,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {k, n};
 }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-/// The run's coordinates in the grid, which name it in a results file.
-json coordinates(const SweepSpec& spec, const SweepRun& r) {
-  json options = json::object();
-  for (const auto& [name, value] : r.options) {
-    if (sweep_option_is_flag(name))
-      options[name] = value != 0;
-    else if (std::floor(value) == value && std::abs(value) < 9e15)
-      options[name] = static_cast<long long>(value);  // whole numbers as such
-    else
-      options[name] = value;
-  }
-  return {{"run", r.index},
-          {"world_file", spec.worlds[r.world].name},
-          {"racer", r.racer},
-          {"seed", r.seed},
-          {"options", options}};
-}
-
-/// What every results line says of where and when it ran, but the start time.
-json provenance() {
-  char host[256] = {};
-  return {{"vehsim_version", VEHSIM_VERSION},
-          {"git_commit", VEHSIM_GIT_COMMIT},
-          {"host", gethostname(host, sizeof host - 1) == 0 ? host : "unknown"}};
-}
-
-/// One results line: the race's summary (as `run --json` prints it), its coordinates, and where and
-/// when it ran. A world the racer refuses is a result too: `refused` holds the reason.
-json race_line(const SweepSpec& spec, const SweepRun& r, const World& w, const json& where,
-               const std::string& started) {
-  json line;
-  const Racer& racer = RacerRegistry::global().get(r.racer);
-  try {
-    line = json::parse(summary_json(run_race(w, racer, sweep_race_options(r))));
-  } catch (const InputError& e) {
-    line = {
-        {"world", w.name}, {"vehicle", to_string(racer.vehicle().kind())}, {"finished", false}, {"refused", e.what()}};
-  }
-  line.update(coordinates(spec, r));
-  line.update(where);
-  line["started_utc"] = started;
-  return line;
-}
-
-/// A results file read back: the whole lines that name a run of this shard with its coordinates
-/// (by run), and how many lines it has in all; a line cut off by a kill, or of another sweep or
-/// shard, is not kept.
-struct ResultLines {
-  std::map<std::size_t, std::string> kept;
-  std::size_t lines = 0;
-};
-
-ResultLines read_results(const std::string& path, const SweepSpec& spec,
-                         const std::map<std::size_t, SweepRun>& wanted) {
-  ResultLines out;
-  std::ifstream in(path);
-  for (std::string text; std::getline(in, text);) {
-    ++out.lines;
-    const json j = json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) continue;
-    const auto it = wanted.find(j["run"].get<std::size_t>());
-    if (it == wanted.end()) continue;
-    const json c = coordinates(spec, it->second);
-    bool same = true;
-    for (auto f = c.begin(); f != c.end(); ++f) same = same && j.contains(f.key()) && j[f.key()] == *f;
-    if (same) out.kept[it->first] = text;
-  }
-  return out;
-}
-
-/// The sweep's worlds with each file loaded once (the queries of a set share their map): a run's
-/// world is its file's, or a copy with the run's overrides on it.
-class LoadedWorlds {
- public:
-  /// Loads every file and tries every override: a bad file or query stops the sweep up front.
-  explicit LoadedWorlds(const SweepSpec& spec) : spec_(spec) {
-    for (const SweepWorld& w : spec.worlds) {
-      const std::pair<std::string, double> key{w.file, w.overrides.movingai_cell_size_m};
-      auto it = files_.find(key);
-      if (it == files_.end()) it = files_.emplace(key, load_world_file(w.file, key.second)).first;
-      file_of_.push_back(&it->second);
-      check_map_size(w, it->second);
-      World scratch;
-      world(file_of_.size() - 1, scratch);
-    }
-  }
-  /// The world of run k: the file's own when the run puts nothing on it, else `scratch` with
-  /// the run's overrides.
-  const World& world(std::size_t k, World& scratch) const {
-    const SweepWorld& w = spec_.worlds[k];
-    if (!w.overrides.changes_world()) return *file_of_[k];
-    scratch = *file_of_[k];
-    apply_world_overrides(scratch, w.file, w.overrides);
-    return scratch;
-  }
-
- private:
-  const SweepSpec& spec_;
-  /// A query's line states its map's size: a scenario of another map is refused.
-  static void check_map_size(const SweepWorld& w, const World& map) {
-    if (!w.is_query() || (map.grid.x_n == w.map_width && map.grid.z_n == w.map_height)) return;
-    throw InputError(w.scenario_file, "line " + std::to_string(w.scenario_line),
-                     "for a " + std::to_string(w.map_width) + " x " + std::to_string(w.map_height) + " map, " + w.file +
-                         " is " + std::to_string(map.grid.x_n) + " x " + std::to_string(map.grid.z_n));
-  }
-
-  std::map<std::pair<std::string, double>, World> files_;
-  std::vector<const World*> file_of_;
-};
-
-void list_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
-  for (const SweepRun& r : runs) std::cout << coordinates(spec, r).dump() << "\n";
-}
-
 }  // namespace
 
 int cmd_sweep(const SweepArgs& a) {
@@ -172,60 +36,16 @@ int cmd_sweep(const SweepArgs& a) {
     runs = sweep_shard(runs, k, n);
   }
   if (a.list) {
-    list_runs(spec, runs);
+    for (const SweepRun& r : runs) std::cout << sweep_run_json(spec, r) << "\n";
     return 0;
   }
   if (a.out.empty()) throw InputError("(command line)", "--out", "give the results file (or --list)");
-  check_output_file(a.out, "--out");
-  std::map<std::size_t, SweepRun> wanted;
-  for (const SweepRun& r : runs) wanted[r.index] = r;
-  if (std::filesystem::exists(a.out)) {
-    // A finished shard: done if it holds exactly these runs, refused if anything else.
-    const ResultLines finished = read_results(a.out, spec, wanted);
-    if (finished.lines == wanted.size() && finished.kept.size() == wanted.size()) {
-      std::cerr << "vehsim: " << a.out << " already holds all " << wanted.size() << " runs of this shard\n";
-      return 0;
-    }
-    throw InputError(a.out, "--out", "exists and holds other runs than this sweep's shard");
-  }
-  const LoadedWorlds worlds(spec);
-  const std::string partial = a.out + ".partial";
-  std::map<std::size_t, std::string> done = read_results(partial, spec, wanted).kept;
-  {
-    AtomicFile clean(partial);  // the kept lines only: a cut-off tail would spoil what follows
-    for (const auto& [index, text] : done) clean.write(text + "\n");
-    clean.commit();
-  }
-  std::vector<SweepRun> todo;
-  for (const SweepRun& r : runs)
-    if (!done.count(r.index)) todo.push_back(r);
-  std::cerr << "vehsim: " << runs.size() << " runs in this shard, " << done.size() << " already done\n";
-  struct Close {
-    void operator()(std::FILE* f) const { std::fclose(f); }
-  };
-  const std::unique_ptr<std::FILE, Close> log(std::fopen(partial.c_str(), "a"));
-  if (!log) throw InputError(partial, "file", "cannot append");
-  const json where = provenance();
-  // Batches of `jobs` races; each batch's lines reach the file before the next starts.
-  const std::size_t batch = static_cast<std::size_t>(std::max(1, a.jobs));
-  for (std::size_t first = 0; first < todo.size(); first += batch) {
-    const std::size_t count = std::min(batch, todo.size() - first);
-    const std::string started = utc_now();
-    const std::vector<std::string> lines = parallel_map<std::string>(count, a.jobs, [&](std::size_t k) {
-      const SweepRun& r = todo[first + k];
-      World scratch;
-      return race_line(spec, r, worlds.world(r.world, scratch), where, started).dump();
-    });
-    for (std::size_t k = 0; k < count; ++k) {
-      std::fputs((lines[k] + "\n").c_str(), log.get());
-      done[todo[first + k].index] = lines[k];
-    }
-    if (std::fflush(log.get()) != 0) throw InputError(partial, "file", "cannot write");
-  }
-  AtomicFile out(a.out);  // the shard whole, in run order, or nothing
-  for (const auto& [index, text] : done) out.write(text + "\n");
-  out.commit();
-  std::filesystem::remove(partial);
+  SweepRaceOptions options;
+  options.jobs = a.jobs;
+  options.build = {VEHSIM_VERSION, VEHSIM_GIT_COMMIT};
+  options.log = &std::cerr;
+  with_flag_names({{"results file", "--out"}},
+                  [&] { return race_sweep(spec, runs, a.out, RacerRegistry::global(), options); });
   return 0;
 }
 

@@ -10,7 +10,7 @@
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 
@@ -88,6 +88,15 @@ GroundPoint parse_xz(const std::string& text, const char* flag) {
   return {x, z};
 }
 
+/// The registered racer of that name; an unknown name is the --racer flag's error.
+const Racer& racer_named(const std::string& name) {
+  try {
+    return RacerRegistry::global().get(name);
+  } catch (const UnknownRacer& e) {
+    throw InputError("(command line)", "--racer", e.what());
+  }
+}
+
 RaceOptions race_options(const CommonOptions& c) {
   RaceOptions o;
   o.seed = c.seed;
@@ -101,7 +110,7 @@ RaceOptions race_options(const CommonOptions& c) {
 RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0) {
   RaceOptions o = race_options(c);
   o.planner_threads = planner_threads;
-  return run_race(w, RacerRegistry::global().get(racer), o);
+  return run_race(w, racer_named(racer), o);
 }
 
 void load_plugins(const std::vector<std::string>& plugins) {
@@ -115,7 +124,7 @@ std::vector<std::string> chosen_racers(const CommonOptions& c, const std::vector
   std::vector<std::string> names = !c.racers.empty()    ? c.racers
                                    : !c.vehicle.empty() ? std::vector<std::string>{c.vehicle}
                                                         : fallback;
-  for (const std::string& n : names) RacerRegistry::global().get(n);  // unknown names fail here
+  for (const std::string& n : names) racer_named(n);  // unknown names fail here
   return names;
 }
 
@@ -343,7 +352,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   std::vector<World> worlds;
   for (const std::string& f : files) worlds.push_back(load_world(f));
   for (const std::string& name : racers)
-    for (const World& w : worlds) RacerRegistry::global().get(name).check(w);
+    for (const World& w : worlds) racer_named(name).check(w);
   struct Board {
     const Racer* racer;
     std::vector<RaceResult> results;
@@ -358,7 +367,7 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   std::vector<RaceTask> tasks;
   std::vector<std::size_t> board_of;  // per task
   for (const std::string& name : racers) {
-    const Racer& racer = RacerRegistry::global().get(name);
+    const Racer& racer = racer_named(name);
     // The car's planner draws no random numbers: one seed says all there is to say about it.
     std::vector<std::uint64_t> seeds{c.seed};
     if (!sel.write_baseline.empty())
@@ -585,6 +594,7 @@ int main(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 0 : kExitUsage;
   }
   try {
+    register_builtin_racers();
     return dispatch(o);
   } catch (const std::exception& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";

@@ -1,5 +1,5 @@
 add_executable(vehsim_bench bench_races.cpp)
-target_link_libraries(vehsim_bench PRIVATE vehsim_sim vehsim_race_snapshot benchmark::benchmark)
+target_link_libraries(vehsim_bench PRIVATE vehsim_racers vehsim_render benchmark::benchmark)
 target_compile_definitions(vehsim_bench PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 
 
@@ -8,7 +8,7 @@ find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)
   add_executable(vehsim_bench_ompl bench_ompl.cpp)
   target_include_directories(vehsim_bench_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(vehsim_bench_ompl PRIVATE vehsim_sim ${OMPL_LIBRARIES})
+  target_link_libraries(vehsim_bench_ompl PRIVATE vehsim_racers ${OMPL_LIBRARIES})
   target_compile_definitions(vehsim_bench_ompl PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 
   # The car's own reference: its limits measured in Bullet (straight runs, skidpads), a
@@ -16,17 +16,17 @@ if(ompl_FOUND OR OMPL_FOUND)
   # minimum-time path of its route, headed from the start on OMPL's Dubins curves.
   add_executable(vehsim_car_reference car_reference.cpp)
   target_include_directories(vehsim_car_reference SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(vehsim_car_reference PRIVATE vehsim_sim vehsim_render ${OMPL_LIBRARIES})
+  target_link_libraries(vehsim_car_reference PRIVATE vehsim_racers vehsim_render ${OMPL_LIBRARIES})
   target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 endif()
 
 # Drone path quality over the MovingAI corpus against a reference shortest path.
 add_executable(vehsim_corpus_paths corpus_paths.cpp reference_path.cpp)
-target_link_libraries(vehsim_corpus_paths PRIVATE vehsim_sim)
+target_link_libraries(vehsim_corpus_paths PRIVATE vehsim_racers)
 target_compile_definitions(vehsim_corpus_paths PRIVATE VEHSIM_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
 
 # The car's distance-only lower bound on the course terrains, from a straight full-throttle run.
 add_executable(vehsim_car_bound car_bound.cpp)
-target_link_libraries(vehsim_car_bound PRIVATE vehsim_sim)
+target_link_libraries(vehsim_car_bound PRIVATE vehsim_racers)
 target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 

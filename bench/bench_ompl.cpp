@@ -5,7 +5,7 @@
 // the lengths it reaches with 25, 50, 100 and 200 ms budgets. Lengths run to where a path enters the goal region.
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/rrt_star.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 
 #include <ompl/base/MotionValidator.h>

@@ -5,7 +5,7 @@
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/physics_world.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 
 #include <benchmark/benchmark.h>
 #include <btBulletDynamicsCommon.h>
@@ -87,7 +87,8 @@ void BM_DroneSim(benchmark::State& state) {
 // The proof before any planning that the drone's sphere can get from the start into the goal.
 void BM_ReachabilityProof(benchmark::State& state) {
   const World& w = terrain(static_cast<int>(state.range(0)));
-  const Racer& drone = RacerRegistry::global().get("drone");
+  const auto drone_racer = make_drone_racer();
+  const Racer& drone = *drone_racer;
   for (auto _ : state) drone.check(w);
   state.SetLabel(w.name);
 }

@@ -7,7 +7,7 @@
 //   vehsim_car_bound   (prints a Markdown table)
 #include "open_ground.hpp"
 
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
 #include "vehsim/worlds/course_reference.hpp"

@@ -33,7 +33,7 @@
 #include "vehsim/planners/min_time_drive.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/render/snapshot.hpp"
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
 #include "vehsim/worlds/clearance.hpp"

@@ -8,7 +8,7 @@
 // --car-per-map of the same queries (finished, refused, collisions, race and plan times).
 #include "reference_path.hpp"
 
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 
@@ -74,7 +74,8 @@ World query_world(const fs::path& map, const Query& q) {
 MapRow race_map(const fs::path& map, const std::vector<Query>& queries) {
   MapRow row;
   row.map = map.filename().string();
-  const Racer& drone = RacerRegistry::global().get("drone");
+  const auto drone_racer = make_drone_racer();
+  const Racer& drone = *drone_racer;
   for (const Query& q : queries) {
     ++row.queries;
     const World w = query_world(map, q);
@@ -114,7 +115,8 @@ struct CarRow {
 CarRow race_car(const fs::path& map, const std::vector<Query>& queries) {
   CarRow row;
   row.map = map.filename().string();
-  const Racer& car = RacerRegistry::global().get("car");
+  const auto car_racer = make_car_racer();
+  const Racer& car = *car_racer;
   for (const Query& q : queries) {
     ++row.queries;
     RaceOptions opt;

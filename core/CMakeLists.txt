@@ -2,5 +2,5 @@
 # vehicles' parameters and the course's drone model, commands, observations and the Controller
 # interface, output files written whole. Eigen only; every other vehsim library builds on this one.
 vehsim_library(core src/geometry.cpp src/trajectory.cpp src/vehicles.cpp src/planning.cpp src/control.cpp
-               src/output_file.cpp)
+               src/output_file.cpp src/race_result.cpp)
 target_link_libraries(vehsim_core PUBLIC Eigen3::Eigen)

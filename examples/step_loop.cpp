@@ -2,7 +2,7 @@
 // plan with the built-in drone racer, then step the simulation with its controller, printing
 // the drone's state every second and the race's summary at the end.
 //   step_loop WORLD.json [SEED]
-#include <vehsim/sim/race.hpp>
+#include <vehsim/racers/builtin.hpp>
 #include <vehsim/sim/race_io.hpp>
 
 #include <chrono>

@@ -9,7 +9,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(VEHSIM_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
 # NO_EXTRAS: no LTO or stripping, so the module is built with the same flags as the libraries.
 pybind11_add_module(vehsim_python MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(vehsim_python PRIVATE vehsim_sim vehsim_race_snapshot)
+target_link_libraries(vehsim_python PRIVATE vehsim_racers vehsim_render)
 set(VEHSIM_PYTHON_INSTALL_DIR
     lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
     CACHE STRING "Where cmake --install puts the vehsim package, relative to the prefix")

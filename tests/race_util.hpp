@@ -2,7 +2,7 @@
 #pragma once
 
 #include "test_util.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 
 #include <functional>
 

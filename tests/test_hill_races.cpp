@@ -1,7 +1,7 @@
 // Racing over heightfield ground: the drone in 3D, the car on slopes and crests.
 #include "test_util.hpp"
 #include "vehsim/sim/physics_world.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/vehicles/drone.hpp"
 #include "vehsim/worlds/ground.hpp"
 
@@ -55,7 +55,7 @@ double bump(double x, double centre_m, double height_m, double width_m) {
 TEST(HillDrone, FliesOverARidgeHigherThanItsReleaseWithoutTouchingTheGround) {
   const World w = ridge_world(
       "ridge", 300, [](double x) { return bump(x, 150, 20, 25); }, 20, 280);
-  const RaceResult r = run_race(w, *RacerRegistry::global().find("drone"), RaceOptions{});
+  const RaceResult r = run_race(w, *make_drone_racer(), RaceOptions{});
   ASSERT_TRUE(r.finished);
   EXPECT_EQ(r.collisions, 0);
   double top = 0;
@@ -71,7 +71,7 @@ TEST(HillDrone, FliesDownIntoAValleyToReachAGoalOnItsFloor) {
   // Start on a 25 m plateau, goal at the bottom of a 25 m deep valley: the 10 m rule needs a descent.
   const World w = ridge_world(
       "valley", 300, [](double x) { return 25 - bump(x, 220, 25, 40); }, 20, 220);
-  const RaceResult r = run_race(w, *RacerRegistry::global().find("drone"), RaceOptions{});
+  const RaceResult r = run_race(w, *make_drone_racer(), RaceOptions{});
   ASSERT_TRUE(r.finished);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_LT(r.steps.back().p_m.y(), 10.0);
@@ -81,7 +81,8 @@ TEST(HillDrone, FliesDownIntoAValleyToReachAGoalOnItsFloor) {
 TEST(HillDrone, SameWorldAndSeedGiveTheSameTrajectory) {
   const World w = ridge_world(
       "ridge2", 300, [](double x) { return bump(x, 150, 12, 25); }, 20, 280);
-  const Racer& drone = *RacerRegistry::global().find("drone");
+  const auto drone_racer = make_drone_racer();
+  const Racer& drone = *drone_racer;
   EXPECT_EQ(run_race(w, drone, RaceOptions{}).trajectory_hash, run_race(w, drone, RaceOptions{}).trajectory_hash);
 }
 
@@ -159,7 +160,7 @@ TEST(HillCar, GradeLimitComesFromTyresEngineAndTrack) {
 
 TEST(HillCar, ClimbsTheGentleFaceAndLeavesTheSteepOneAlone) {
   const World w = limits_world();
-  const RaceResult r = run_race(w, *RacerRegistry::global().find("car"), RaceOptions{});
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
   ASSERT_TRUE(r.finished) << r.retired;
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GT(r.climb_m, 9.0);  // up the 10 m ridge
@@ -182,7 +183,7 @@ TEST(HillCar, ClimbsTheGentleFaceAndLeavesTheSteepOneAlone) {
 
 TEST(HillCar, SlowsForTheCrest) {
   // The crest of the limits world has a vertical radius of 15 m from x = 150: sqrt(g R) = 12.1 m/s.
-  const RaceResult r = run_race(limits_world(), *RacerRegistry::global().find("car"), RaceOptions{});
+  const RaceResult r = run_race(limits_world(), *make_car_racer(), RaceOptions{});
   ASSERT_TRUE(r.finished);
   double crest_speed = 0, top_speed = 0;
   for (const StepRecord& s : r.steps) {
@@ -199,13 +200,13 @@ TEST(HillCar, AGoalRingedByCliffsIsRefusedBeforePlanning) {
   auto mesa = [](double x) { return std::clamp(3.0 * (x - 200), 0.0, 12.0); };
   const World w = ridge_world("mesa", 300, mesa, 20, 280);
   try {
-    RacerRegistry::global().find("car")->check(w);
+    make_car_racer()->check(w);
     FAIL() << "planned into a cliff-ringed goal";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "heightfield");
     EXPECT_NE(std::string(e.what()).find("steeper than 57%"), std::string::npos) << e.what();
   }
-  const RaceResult r = run_race(w, *RacerRegistry::global().find("drone"), RaceOptions{});
+  const RaceResult r = run_race(w, *make_drone_racer(), RaceOptions{});
   EXPECT_TRUE(r.finished);
   EXPECT_EQ(r.collisions, 0);
 }

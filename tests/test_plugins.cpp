@@ -69,10 +69,10 @@ TEST(Plugins, ATakenRacerNameIsRefused) {
 
 TEST(Registry, UnknownNamesListTheKnownOnes) {
   try {
+    register_builtin_racers();
     RacerRegistry::global().get("boat");
     FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "--racer");
+  } catch (const UnknownRacer& e) {
     EXPECT_NE(std::string(e.what()).find("known: drone, car"), std::string::npos) << e.what();
   }
 }

@@ -2,7 +2,7 @@
 #include "test_util.hpp"
 #include "vehsim/render/chart.hpp"
 #include "vehsim/render/race_snapshot.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Sweep specs: their grid in its fixed order, shards that split it, and refusals naming the field.
 #include "test_util.hpp"
-#include "vehsim/sim/builtin_racers.hpp"
-#include "vehsim/sim/sweep.hpp"
+#include "vehsim/racers/builtin.hpp"
+#include "vehsim/sweeps/sweep.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,6 +28,7 @@ std::string spec_file(const std::string& name, const std::string& body) {
 }
 
 SweepSpec parse(const std::string& path) {
+  register_builtin_racers();
   return parse_sweep_spec(test::read_file(path), path, RacerRegistry::global());
 }
 

@@ -3,7 +3,7 @@
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
-#include "vehsim/sim/race.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/ground.hpp"
 
@@ -278,6 +278,7 @@ WorldPtr load(const std::string& path, double cell_size, std::optional<std::pair
 
 PYBIND11_MODULE(_vehsim, m) {
   m.doc() = "vehsim's C++ core; use the vehsim package.";
+  register_builtin_racers();
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

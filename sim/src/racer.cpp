@@ -1,7 +1,5 @@
 #include "vehsim/sim/racer.hpp"
 
-#include "vehsim/sim/builtin_racers.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,12 +21,7 @@ bool valid_name(const std::string& n) {
 }  // namespace
 
 RacerRegistry& RacerRegistry::global() {
-  static RacerRegistry* registry = [] {
-    auto* r = new RacerRegistry;  // never destroyed: plugins' racers may outlive static destruction
-    r->add(make_drone_racer());
-    r->add(make_car_racer());
-    return r;
-  }();
+  static RacerRegistry* registry = new RacerRegistry;  // never destroyed: plugins' racers may outlive it
   return *registry;
 }
 
@@ -51,7 +44,7 @@ const Racer& RacerRegistry::get(std::string_view name) const {
   if (const Racer* r = find(name)) return *r;
   std::string known;
   for (const auto& r : racers_) known += (known.empty() ? "" : ", ") + r->name();
-  throw InputError("(command line)", "--racer", "unknown racer '" + std::string(name) + "' (known: " + known + ")");
+  throw UnknownRacer("unknown racer '" + std::string(name) + "' (known: " + known + ")");
 }
 
 std::vector<const Racer*> RacerRegistry::racers() const {

@@ -45,12 +45,6 @@ class StepHash {
 
 }  // namespace
 
-std::optional<double> RaceResult::metric(std::string_view name) const {
-  for (const Metric& m : metrics)
-    if (m.name == name) return m.value;
-  return std::nullopt;
-}
-
 struct Simulation::Impl {
   const World& world;
   SimulationOptions options;

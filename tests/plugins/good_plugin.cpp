@@ -1,6 +1,6 @@
 // A plugin as a user writes one: a racer of its own, built from vehsim's public parts (the
 // built-in drone's plan with a slower, simpler controller of its own).
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/plugin.hpp"
 
 #include <memory>

@@ -1,8 +1,8 @@
-// A snapshot scene from a race result (kept apart from vehsim_render, which needs no simulator).
+// A snapshot scene from a race result: the result is plain data (vehsim/core/race_result.hpp).
 #pragma once
 
 #include "vehsim/render/snapshot.hpp"
-#include "vehsim/sim/simulation.hpp"
+#include "vehsim/core/race_result.hpp"
 
 namespace vehsim {
 

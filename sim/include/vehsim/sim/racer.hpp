@@ -1,6 +1,7 @@
 // Racers: a named pairing of a vehicle, its planning and its controller, and the registry that
 // the command line, the regression suite and plugins choose them from by name. The built-in
-// "drone" and "car" are racers like any other (vehsim/sim/builtin_racers.hpp).
+// "drone" and "car" are racers like any other, registered by register_builtin_racers()
+// (vehsim/racers/builtin.hpp); the registry itself names none.
 #pragma once
 
 #include "vehsim/core/control.hpp"
@@ -11,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,17 +56,24 @@ class Racer {
   virtual std::unique_ptr<Controller> controller(const World& world, const RacePlan& plan) const = 0;
 };
 
+/// A racer name the registry does not hold; what() lists the names it does.
+class UnknownRacer : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 /// Racers by name, in registration order. add() is not thread-safe; lookups are, once every
 /// racer is added.
 class RacerRegistry {
  public:
-  /// The registry of the command line, holding the built-in racers from the start.
+  /// The process's registry: the command line, Python and plugins share it. It starts empty; the
+  /// programs register the built-in racers into it (register_builtin_racers()).
   static RacerRegistry& global();
 
   /// @throws std::invalid_argument for an empty or malformed name or one already registered.
   void add(std::shared_ptr<const Racer> racer);
   const Racer* find(std::string_view name) const;
-  /// @throws InputError("(command line)", "--racer", ...) listing the known names.
+  /// @throws UnknownRacer listing the known names.
   const Racer& get(std::string_view name) const;
   std::vector<const Racer*> racers() const;
 

@@ -4,7 +4,7 @@
 #include "vehsim/planners/exact_flight.hpp"
 #include "vehsim/planners/planner.hpp"
 #include "vehsim/planners/trajectory.hpp"
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/worlds/clearance.hpp"
 #include "vehsim/worlds/ground.hpp"
 

@@ -3,7 +3,7 @@
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
-#include "vehsim/sim/builtin_racers.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/worlds/clearance.hpp"
 
 #include <algorithm>

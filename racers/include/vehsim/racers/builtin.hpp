@@ -1,5 +1,5 @@
-// The built-in racers, registered as "drone" and "car" in RacerRegistry::global(). Made through
-// the same Racer interface a plugin implements.
+// The built-in racers "drone" and "car", made through the same Racer interface a plugin
+// implements, and registered by the programs with register_builtin_racers().
 #pragma once
 
 #include "vehsim/controllers/car.hpp"
@@ -9,6 +9,11 @@
 #include <vector>
 
 namespace vehsim {
+
+/// Adds "drone" and "car" (default parameters) to `registry`, each unless a racer of that name is
+/// there already, so that a second call is harmless. The vehsim command line and the Python
+/// module call it on RacerRegistry::global() before loading plugins.
+void register_builtin_racers(RacerRegistry& registry = RacerRegistry::global());
 
 /// Informed RRT* path (0.3 m margin, 0.06 m for narrower passages), racing line with soft wall
 /// repulsion, friction-circle speed profile at 99% of the limits, each candidate checked by a

@@ -1,16 +1,14 @@
-// `vehsim db report`: the lap-time database as plots (PNG) and a Markdown summary.
-#include "db_command.hpp"
-#include "lap_db.hpp"
+#include "vehsim/sweeps/report.hpp"
+
+#include "vehsim/sweeps/lap_db.hpp"
 
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
-#include "vehsim/render/chart.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -134,43 +132,49 @@ std::string markdown(const std::map<GroupKey, Group>& groups, const std::map<Gro
 
 }  // namespace
 
-int cmd_db_report(const DbReportArgs& a) {
-  const std::vector<StoredRun> runs = read_lap_db(a.db);
-  if (runs.empty()) throw InputError(a.db, "runs", "the database holds no runs");
-  const std::string commit = pick_commit(runs, a.commit, a.db, "--commit");
+LapDbReport make_lap_db_report(const std::string& db_path, const std::string& commit_wanted,
+                               const std::string& baseline_wanted) {
+  const std::vector<StoredRun> runs = read_lap_db(db_path);
+  if (runs.empty()) throw InputError(db_path, "runs", "the database holds no runs");
+  const std::string commit = pick_commit(runs, commit_wanted, db_path, "commit");
   const std::map<GroupKey, Group> groups = groups_at(runs, commit);
   std::map<GroupKey, Group> base;
-  if (!a.baseline.empty()) base = groups_at(runs, pick_commit(runs, a.baseline, a.db, "--baseline"));
-  // Everything is drawn before anything is written.
-  std::vector<std::pair<std::string, Image>> pngs;
-  pngs.emplace_back("laptimes.png",
-                    render_box_chart(chart_of(groups, "LAP TIMES AT " + commit, "LAP TIME S",
-                                              [](const GroupKey&, const Group& g) { return g.lap_s; })));
-  pngs.emplace_back(
+  if (!baseline_wanted.empty()) base = groups_at(runs, pick_commit(runs, baseline_wanted, db_path, "baseline"));
+  LapDbReport report;
+  report.commit = commit;
+  auto& charts = report.charts;
+  charts.emplace_back("laptimes.png",
+                      render_box_chart(chart_of(groups, "LAP TIMES AT " + commit, "LAP TIME S",
+                                                [](const GroupKey&, const Group& g) { return g.lap_s; })));
+  charts.emplace_back(
       "finish_rate.png",
       render_bar_chart(chart_of(groups, "FINISHED AT " + commit, "FINISHED %", [](const GroupKey&, const Group& g) {
         return std::vector<double>{100.0 * g.finished / g.runs};
       })));
-  pngs.emplace_back("planning_time.png",
-                    render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
-                                              [](const GroupKey&, const Group& g) { return g.planning_ms; })));
-  if (!a.baseline.empty()) {
-    pngs.emplace_back("regression.png", render_bar_chart(chart_of(
-                                            groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + a.baseline, "CHANGE %",
-                                            [&](const GroupKey& key, const Group& g) {
-                                              return std::vector<double>{change_pct(g, baseline_median_s(base, key))};
-                                            })));
+  charts.emplace_back("planning_time.png",
+                      render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
+                                                [](const GroupKey&, const Group& g) { return g.planning_ms; })));
+  if (!baseline_wanted.empty()) {
+    charts.emplace_back("regression.png",
+                        render_bar_chart(chart_of(groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + baseline_wanted,
+                                                  "CHANGE %", [&](const GroupKey& key, const Group& g) {
+                                                    return std::vector<double>{
+                                                        change_pct(g, baseline_median_s(base, key))};
+                                                  })));
   }
-  const std::string md = markdown(groups, a.baseline.empty() ? nullptr : &base, commit, a.baseline, a.db);
+  report.markdown =
+      markdown(groups, baseline_wanted.empty() ? nullptr : &base, commit, baseline_wanted, db_path);
+  return report;
+}
+
+void write_lap_db_report(const LapDbReport& report, const std::string& dir) {
   std::error_code ec;
-  fs::create_directories(a.png_dir, ec);
-  if (!fs::is_directory(a.png_dir, ec)) throw InputError(a.png_dir, "--png-dir", "cannot create the directory");
-  for (const auto& [name, img] : pngs) write_png(img, (fs::path(a.png_dir) / name).string());
-  AtomicFile out((fs::path(a.png_dir) / "report.md").string());
-  out.write(md);
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "report directory", "cannot create the directory");
+  for (const auto& [name, img] : report.charts) write_png(img, (fs::path(dir) / name).string());
+  AtomicFile out((fs::path(dir) / "report.md").string());
+  out.write(report.markdown);
   out.commit();
-  std::cout << md;
-  return 0;
 }
 
 }  // namespace vehsim

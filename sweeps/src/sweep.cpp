@@ -1,4 +1,4 @@
-#include "vehsim/sim/sweep.hpp"
+#include "vehsim/sweeps/sweep.hpp"
 
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/parse_number.hpp"

@@ -1,4 +1,4 @@
-#include "lap_db.hpp"
+#include "vehsim/sweeps/lap_db.hpp"
 
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
@@ -95,7 +95,7 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
 /// A database connection and the one transaction a merge makes.
 class Db {
  public:
-  /// `field` names the database in errors ("--db", or "database" for a positional argument).
+  /// `field` names the database in errors ("database", or "database" for a positional argument).
   Db(const std::string& path, bool create, std::string field) : path_(path), field_(std::move(field)) {
     const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
     if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
@@ -314,7 +314,7 @@ MergeStats merge_results(const std::vector<ResultsFile>& results, const std::str
   const bool created = !fs::exists(db_path, ec);
   MergeStats stats;
   try {
-    Db db(db_path, true, "--db");
+    Db db(db_path, true, "database");
     db.begin();
     prepare_schema(db, true);
     Statement insert(db,
@@ -420,7 +420,7 @@ std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results
   for (const ResultsFile& f : results) {
     const std::string stem = fs::path(f.path).stem().string();
     if (!stems.insert(stem).second)
-      throw InputError(f.path, "--ompl-logs",
+      throw InputError(f.path, "ompl_logs",
                        "another results file has the name " + stem + ": their logs would overwrite each other");
     Runs rows;
     for (const ResultRow& r : f.rows) rows.push_back(&r);
@@ -431,7 +431,7 @@ std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "--ompl-logs", "cannot create the directory");
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "ompl_logs", "cannot create the directory");
   std::vector<std::string> written;
   try {
     for (const auto& [path, text] : logs) {

@@ -1,0 +1,50 @@
+// A race's outcome as plain data: what the step loop records, the outputs write and the
+// renderer draws. Nothing here knows the physics engine.
+#pragma once
+
+#include "vehsim/core/control.hpp"
+#include "vehsim/core/geometry.hpp"
+#include "vehsim/core/record.hpp"
+#include "vehsim/core/trajectory.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vehsim {
+
+/// A race's outcome. Frames and units as in vehsim/core/geometry.hpp.
+struct RaceResult {
+  std::string world;  ///< the world's short name
+  std::string racer;  ///< the racer's registered name ("drone", "car", or a user's)
+  VehicleKind vehicle = VehicleKind::kDrone;
+  std::uint64_t seed = 0;
+  bool finished = false;
+  double race_time_s = 0;      ///< release to goal, or the give-up time
+  double planning_time_s = 0;  ///< wall clock, before the release
+  int collisions = 0;          ///< new contacts of the vehicle's body with a wall or the ground
+  std::string retired;         ///< why the vehicle left the race early ("rolled over"), else empty
+  double path_length_m = 0;    ///< planned path up to where it enters the goal region
+  double max_speed_mps = 0;
+  double max_accel_mps2 = 0;
+  /// Total ascent of the measured position, rises under 0.1 m ignored (suspension travel).
+  double climb_m = 0;
+  /// Smallest clearance of the body above the ground over the race (VehicleBody::ground_clearance_m).
+  double min_ground_clearance_m = 0;
+  Path2 planned_path;             ///< planner output
+  Path2 racing_line;              ///< the curve the vehicle was meant to follow
+  TimedTrajectory trajectory;     ///< timed reference
+  std::vector<StepRecord> steps;  ///< the release (t = 0) and every physics step after it
+  std::vector<Eigen::Vector3d> collision_points_m;
+  std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"
+  std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, 16 hex digits
+
+  /// The named metric, if the vehicle has it.
+  std::optional<double> metric(std::string_view name) const;
+};
+
+}  // namespace vehsim
