@@ -14,7 +14,7 @@ if(ompl_FOUND OR OMPL_FOUND)
   # The car's own reference: its limits measured in Bullet (straight runs, skidpads), a
   # quasi-steady-state lap of them along the racing line the car racer chose, and one along the
   # minimum-time path of its route, headed from the start on OMPL's Dubins curves.
-  add_executable(vehsim_car_reference car_reference.cpp)
+  add_executable(vehsim_car_reference car_reference.cpp car_limits.cpp)
   target_include_directories(vehsim_car_reference SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(vehsim_car_reference PRIVATE vehsim_racers vehsim_render ${OMPL_LIBRARIES})
   target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")

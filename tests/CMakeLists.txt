@@ -160,3 +160,14 @@ endif()
 add_test(NAME slurm.sweep_on_one_node COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/sweep_on_one_node.sh
                                               $<TARGET_FILE:vehsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm.sweep_on_one_node PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE LABELS slurm)
+
+# The docs against the code: the README's results table against the lap-time baseline, its two
+# commands and links, and the layer table of docs/architecture.md against every folder's includes.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "VEHSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS docs
+                                            TIMEOUT 120)

@@ -19,33 +19,16 @@ namespace vehsim {
 namespace {
 
 constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
-// Speed-profile limits. Bullet's raycast car with the course's steer helper holds lateral
-// accelerations well beyond mu g: on skidpads driven by its own tracker, 30-39 m/s^2 above
-// 20 m/s with the downforce (bench/car_reference.cpp; tests/test_car.cpp). It pulls about
-// 6 m/s^2 from rest. The profile asks for that grip in the bends and brakes gently (8 m/s^2,
-// well inside what the footbrake gives): the tracker follows an early, long braking far better
-// than a late, hard one. The planner then drives the plan in the simulator and scales the speeds
-// down until no wall is touched. Against (18, 11) m/s^2 this made every course terrain faster
-// (A-E 107.74 -> 91.52 s), the hills of terrainA_hills and wm_hills too, and every MovingAI map's
-// median car race 1-17% shorter, with the same races finished and refused; (34-42, 7-8) did
-// about as well, harder braking far worse. On the limits world it is 5% slower (15.86 -> 16.74 s):
-// at full speed the chassis touches the foot of the ramp, and the clean drive is at 0.9 (the
-// slow-downs below make it 15.72 s at full speed).
+// Speed-profile limits: Bullet's raycast car with the course's steer helper holds 30-39 m/s^2
+// laterally above 20 m/s (bench/car_reference.cpp) and pulls about 6 m/s^2 from rest; the profile
+// brakes gently (8 m/s^2), as the tracker follows an early, long braking far better than a late one.
 constexpr MotionLimits kForwardLimits{40.0, 38.0, 6.5, 8.0};
 constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
+// The speed scales the verifying drives fall through, fastest first, until one drives clean.
 constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
-// A line whose verifying drive touches a wall is slowed where it touched, from 10 m behind the
-// body's position to 5 m ahead, to 0.9 of its speeds there, and driven again, at most three
-// times at each scale before the next scale is tried. Against the whole line at the next scale
-// alone this made A 17.38 -> 16.60 s and B 35.58 -> 34.82 s (C, D, E the same), the limits world
-// 16.74 -> 15.72 s, terrainA_hills 21.42 -> 21.14 s, and four of the 26 corpus terrains the car
-// finishes faster (up to 38.28 -> 31.28 s), none slower. Windows of 8, 15, 30 and 50 m behind,
-// and shares of 0.85 (30 m) and 0.95 (10 and 30 m), were each slower on A or B.
-// A route's slowed drives are at most six: where every line touches a wall at every scale, the
-// plan makes six drives more than without slow-downs, not four times as many. (With that bound
-// the slowest of 10 MovingAI queries planned in 442 ms where it took 688 without on Boston, 115
-// where 147 on den201d and 96 where 291 on random-32-32-20; a bound of four lost one corpus
-// terrain's 31.28 s race.)
+// A line whose verifying drive touches a wall is driven again with its speeds from kSlowBackM
+// behind the body's position to kSlowAheadM ahead capped at kSlowShare of the reference's: at most
+// kSlowDownDrives times per scale, and kSlowedDrivesPerRoute per route to bound the planning time.
 constexpr int kSlowDownDrives = 3;
 constexpr int kSlowedDrivesPerRoute = 6;
 constexpr double kSlowBackM = 10.0;
@@ -107,27 +90,11 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
 }
 
 /// The car's lines are faired coarse to fine: the long bends of a course settle at 4 m spacing
-/// (300 iterations there cost about 75 at 1 m). Against fairing at 1 m only, this made every
-/// course terrain and heightfield faster (A 21.66 -> 20.56 s, C 7.02 -> 6.78 s) and the sum of
-/// the per-map median races over the MovingAI corpus 3% shorter. Fairing longer, nearer the
-/// least curvature within the clearance (600 iterations at 1 m instead of 300), made A-E
-/// 86.88 -> 86.36 s (C 6.24 -> 6.26) and seven corpus terrains faster (up to 18.00 -> 16.18 s),
-/// but terrainA_hills 20.76 -> 21.08 s and one-thread plans 1.1-1.4 times as long (B 101-139 ms):
-/// not adopted. (1000 at both spacings, or 2000 at 1 m: A-E 86.12 and 86.06 s, plans up to
-/// twice as long; 800-1500 at 1 m left B at 37.2-37.4 s.)
-/// Smaller or larger stiffness, or a narrower or weaker soft band, made B 36.7-51.3 s.
+/// (300 iterations there cost about 75 at 1 m).
 constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
 /// The last fairing step projects the line back only to its margin less this share of it (the
-/// line is verified at half the margin): a projection after the last step left kinks where it
-/// pushed single points out at a wall's corner, and the profile slowed for each (on D, turns of
-/// 13 and 15 degrees in two consecutive metres, where the profile asked 12.6 m/s). With the
-/// pinned start held in the smoothing step itself (RacingLineParams::pin_start_m), this made
-/// B 34.82 -> 34.64 and D 15.90 -> 14.86 s (A, C, E the same). Shares of 0.1, 0.2 and 0.3 made
-/// B 34.84, 34.80 and 37.60 s, D 15.18, 14.86 and 14.86 s: on B, where every line touches a wall
-/// at full speed, which slowed drive comes clean changes with the line. (The last stretch's end,
-/// pinned at the search's end, left free inside the goal disc instead: A 16.18, B 41.20,
-/// C 6.46, D 15.98 and E 16.50 s; inside half the disc D 14.30 s, but E 30.08 s, where the disc
-/// lies across a wall and the line's end was drawn into it.)
+/// line is verified at half the margin): a full projection after the last step would leave kinks
+/// where it pushes single points out at a wall's corner, and the profile would slow for each.
 constexpr double kLastStepGiveShare = 0.25;
 
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
@@ -176,18 +143,10 @@ struct Stretch {
   bool operator==(const Stretch&) const = default;
 };
 
-/// Smoothing pins only a line's ends, so a smoothed line may leave the start in any direction,
-/// where the car faces along its start pose and cannot turn on the spot: it then improvised the
-/// turn onto the line (on D, released facing away from the goal, a loop the line did not have).
-/// Where the smoothed line, from its start to its point kStartLookM along, points more than
-/// kStartSlackRad away from the start heading, the line keeps the search's own start turn: the
-/// search path from the start until its heading has turned that far, less the slack, is pinned
-/// and the rest smoothed again. Against no pin this made D 17.62 -> 16.10 s and A 16.60 -> 16.58,
-/// terrainA_hills 21.14 -> 21.06 s (B, C, E, limits and wm_hills the same), room-64-64-8's median
-/// MovingAI race 17.00 -> 16.02 s (the other medians within 0.16 s: two faster, three slower, two
-/// the same), and the corpus terrains within 0.24 s, three of five that changed faster. A slack
-/// of 0.2 rad, or the look at 5 or 20 m, made D 17.06-17.34 s; a fixed 5 m pin made D 16.70 s
-/// and B 34.90 s.
+/// Smoothing pins only a line's ends, so a smoothed line may leave the start in a direction the
+/// car does not face, and it cannot turn on the spot. Where the line's chord to its point
+/// kStartLookM along points more than kStartSlackRad off the start heading, the search's own start
+/// turn (until its heading has turned that far, less the slack) is pinned and the rest smoothed again.
 constexpr double kStartLookM = 10.0;
 constexpr double kStartSlackRad = 0.4;
 
@@ -309,27 +268,14 @@ bool slow_down_at(std::vector<Stretch>& stretches, const std::vector<CarReferenc
 }
 
 /// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
-/// or the search's own path. (A fifth, the body centre at 1 m of margin, won no race on A–E or
-/// the heightfields and moved no median over the corpus. The fastest clean line reshaped for
-/// time under the profile's limits, as the drone's lines are by minimum_time_line, timed
-/// 0.1-2% faster in the profile on A, B and D, and touched a wall in every verifying drive with
-/// its covering disc kept 0.15, 0.5 or 1 m clear: the smoothed lines are already near the
-/// profile's own least time.)
+/// or the search's own path.
 constexpr LineChoice kLineChoices[] = {
     {Smoothing::kBodyCentre, 0.3}, {Smoothing::kRearAxle, 0.3}, {Smoothing::kRearAxle, 1.0}, {Smoothing::kNone, 0.0}};
 
-/// Hybrid A* resolutions tried: the default (0.5 m, 3.3 m primitives) and a coarse one. Two
-/// resolutions find different routes (a coarse one may avoid a short reversal a fine one takes,
-/// and the other way round). The coarse route is planned first, and the default one against its
-/// best: the coarse one won A, B, C and E (D a tie), and on B and C the default route made 15
-/// and 10 drives that could not win (41.20 and 10.56 s at best). Against both routes planned at
-/// once, each on its own, this made one-thread plans B 182-186 -> 102-112 ms, C 38-45 -> 22-26 ms
-/// and E 50-53 -> 43 ms (A and D within the runs' noise), with the same times on A-E, the
-/// heightfields and the MovingAI medians; six corpus terrains 8.30 -> 8.32 s (the default route's
-/// line, 0.02 s faster, has a longer reference and is not driven) and one 19.58 -> 18.00 s. The
-/// searches and lines, which no drive changes, are still made at once: on two threads that made
-/// plans 0.62-0.75 of those with everything in turn (A 60-62 -> 41-45, B 72-78 -> 54, D 54-56 ->
-/// 35-36 ms; BM_CarPlan, the VM's fast state), the same plans.
+/// The coarse one of the two Hybrid A* resolutions each plan searches (the other is the default:
+/// 0.5 m, 3.3 m primitives), as two resolutions find different routes: a coarse one may avoid a
+/// short reversal a fine one takes, and the other way round. Its route is driven first, as it
+/// most often wins, and the default route's drives are then held to beat it (Route::to_beat_s).
 HybridAStarParams coarse_search() {
   HybridAStarParams p;
   p.xy_resolution_m = 1.0;

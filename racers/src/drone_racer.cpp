@@ -40,8 +40,7 @@ static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verifie
 constexpr double kReshapeMarginsM[] = {0.2, 0.4};
 // The reshaping's passes: bumps every 4 m (16 m wide) from 1 m moves, then every 2 m (8 m wide)
 // from 0.25 m moves on the result, each down to 2 cm moves or 6000 trial timings (the point
-// timings' cap only guards against a pathological line). Against 5 cm and 2000 timings this made
-// A, B, D and E 0.2-0.5% faster at every seed of the baseline for 20-40 ms more planning.
+// timings' cap only guards against a pathological line).
 constexpr int kReshapeEvaluations = 6000;
 constexpr long kReshapePointTimings = 100'000'000;
 const MinimumTimeParams kReshapePasses[] = {{4.0, 8.0, 1.0, 0.02, kReshapeEvaluations, kReshapePointTimings},

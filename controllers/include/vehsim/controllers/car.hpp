@@ -40,13 +40,7 @@ struct CarTrackingParams {
 /// lengths and cusps). One controller per race; not thread-safe.
 ///
 /// The default look-ahead is tuned for the built-in car racer's lines, which it verifies with this
-/// tracker. With a base of 2 or 4 m, a growth of 0.2, 0.25, 0.35 or 0.4 s, or a cap of 10 or 18 m,
-/// no course terrain was more than 0.1 s faster, and all but the caps slowed B (34.86-37.92 s
-/// against 34.64) or A and D (up to 17.08 and 15.96 s against 16.44 and 14.86). A rear-wheel
-/// feedback law in its place (the path's curvature fed forward, lateral and heading errors fed
-/// back with gains from the same look-ahead length; Paden et al. 2016) was slower on every course
-/// terrain (A 16.50-26.02 s with previews of 0-0.3 s against 16.44): the car's slip and the steer
-/// helper are not in its model.
+/// tracker.
 class CarTrackingController final : public Controller {
  public:
   CarTrackingController(const std::vector<CarReference>* path, const CarParams& car, CarTrackingParams params = {});

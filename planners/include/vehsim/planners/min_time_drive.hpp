@@ -53,8 +53,7 @@ struct MinTimeDriveParams {
   double wall_search_m = 4.0;
   /// Each half of the grip ellipse is bounded by this many tangent lines plus one, the two
   /// halves sharing the lines across (the polygon reaches at most 1 / cos(90 deg / facets) of
-  /// the ellipse: 0.2% at 24; at 12 a weave across the direction cost nothing at full drive and
-  /// the rounds oscillated).
+  /// the ellipse: 0.2% at 24).
   int ellipse_facets = 24;
 };
 
