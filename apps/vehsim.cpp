@@ -210,7 +210,9 @@ void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& result
     const double course = ref ? (car ? ref->best_car_s : ref->best_drone_s) : NAN;
     if (ref) total += r.race_time_s, total_course += course;
     const std::string time = r.finished ? fmt(r.race_time_s) : std::string("DNF");
-    const std::string course_s = ref ? fmt(course) : "-", ratio = ref ? fmt(r.race_time_s / course, "%.3f") : "-";
+    // A race that did not finish has no time to compare: its ratio is "-".
+    const std::string course_s = ref ? fmt(course) : "-";
+    const std::string ratio = ref && r.finished ? fmt(r.race_time_s / course, "%.3f") : "-";
     if (car)
       std::printf("%-*s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f %8.1f %8.2f\n", name_w, r.world.c_str(),
                   time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000,

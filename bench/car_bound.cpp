@@ -53,7 +53,7 @@ int main() {
   bench::FullThrottle throttle;
   SimulationOptions so;
   so.collision_penalty = false;
-  const RaceResult run = drive(straight, car->vehicle(), throttle, nullptr, so);
+  const RaceResult run = drive(straight, car->vehicle(), throttle, so);
   std::printf("| terrain | shortest car path m | bound s | car race s | race / bound |\n|---|---:|---:|---:|---:|\n");
   for (const char* letter : {"A", "B", "C", "D", "E"}) {
     const World w = load_world(std::string(VEHSIM_WORLDS_DIR) + "/terrain" + letter + ".json");

@@ -94,7 +94,7 @@ void measure_straight(const Vehicle& car, const World& w, Limits& l) {
   so.give_up_s = kThrottleRunS;
   so.stop_at_first_collision = true;  // the map's edge ends a run; none should reach it
   bench::FullThrottle throttle;
-  const RaceResult run = drive(w, car, throttle, nullptr, so);
+  const RaceResult run = drive(w, car, throttle, so);
   for (const StepRecord& s : run.steps) {
     const double v = ground_speed(s);
     if (v > kMovingMps && l.release_s == 0) l.release_s = s.t_s;
@@ -104,7 +104,7 @@ void measure_straight(const Vehicle& car, const World& w, Limits& l) {
   so.give_up_s = kBrakeRunS;
   for (int level = kBrakeLevels; level >= 1; --level) {
     StraightRun straight(static_cast<double>(level) / kBrakeLevels);
-    const RaceResult braking = drive(w, car, straight, nullptr, so);
+    const RaceResult braking = drive(w, car, straight, so);
     if (straight.upset() || straight.end_s() < 0) continue;
     add_windowed(braking, straight.begin_s(), straight.end_s(), -1.0, l.brake_mps2);
     l.brake_level = static_cast<double>(level) / kBrakeLevels;

@@ -85,10 +85,11 @@ class PdDrone final : public Racer {
 
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
     auto plan = std::make_unique<RacePlan>();
+    const RaceRegion region = race_region(w, vehicle());
     PathRequest req;
     req.world = &w;
-    req.start = {w.start_m.x(), w.start_m.z(), 0};
-    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y() + vehicle_->ride_height_m()) - 0.05};
+    req.start = region.start;
+    req.goal = {region.goal.centre_m, region.goal.radius_m - 0.05};
     req.budget = opt.planner_budget();
     req.seed = opt.seed;
     for (double margin_m : kDroneMarginsM) {
@@ -193,18 +194,19 @@ struct StanleyPlan : RacePlan {
   std::vector<Pose2> rear_axle;
 };
 
-class StanleyCar final : public Racer {
+class StanleyCar final : public TypedRacer<StanleyPlan> {
  public:
   std::string name() const override { return "stanley-car"; }
   std::string description() const override { return "example: built-in Hybrid A* path (forward), Stanley steering"; }
   const Vehicle& vehicle() const override { return *vehicle_; }
 
-  std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions&) const override {
+  std::unique_ptr<StanleyPlan> plan_for(const World& w, const RaceOptions&) const override {
     auto plan = std::make_unique<StanleyPlan>();
+    const RaceRegion region = race_region(w, vehicle());
     PathRequest req;
     req.world = &w;
-    req.start = {w.start_m.x(), w.start_m.z() + car_.rear_wheel_z_m, M_PI / 2};  // rear axle, heading +z
-    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, w.start_m.y()) - 0.1};
+    req.start = region.start.ahead(car_.rear_wheel_z_m);  // the rear axle, which Hybrid A* plans
+    req.goal = {region.goal.centre_m, region.goal.radius_m - 0.1};
     for (double margin_m : kCarMarginsM) {
       HybridAStarParams hp;
       hp.allow_reverse = false;
@@ -212,18 +214,17 @@ class StanleyCar final : public Racer {
       CarShape shape = car_.shape();
       shape.max_steer_rad *= kPlannedSteerShare;
       const PlannedPath path = make_hybrid_a_star_planner(shape, hp)->solve(req);
-      plan->status = path.status;
       if (path.status != PlannerStatus::kExactSolution) continue;
       plan->rear_axle = path.poses;
       plan->path = plan->racing_line = path.points();
       plan->path_length_m = path.length_m;
-      break;
+      return plan;
     }
-    return plan;
+    throw PlanningFailed(PlannerStatus::kNoSolution, "no forward Hybrid A* path at any margin");
   }
 
-  std::unique_ptr<Controller> controller(const World&, const RacePlan& plan) const override {
-    return std::make_unique<StanleyController>(static_cast<const StanleyPlan&>(plan).rear_axle, car_);
+  std::unique_ptr<Controller> controller_for(const World&, const StanleyPlan& plan) const override {
+    return std::make_unique<StanleyController>(plan.rear_axle, car_);
   }
 
  private:

@@ -56,6 +56,7 @@ target_link_libraries(vehsim_test_good_plugin PRIVATE vehsim::vehsim)
 target_link_libraries(vehsim_test_clash_plugin PRIVATE vehsim::vehsim)
 target_link_libraries(vehsim_test_old_abi_plugin PRIVATE vehsim::sim)
 vehsim_test(test_plugins LIBS vehsim_racers SOURCES test_plugins.cpp)
+vehsim_test(test_racer_api LIBS vehsim_racers SOURCES test_racer_api.cpp)
 target_compile_definitions(test_plugins PRIVATE VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(test_plugins vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin
                  vehsim_test_clash_plugin)

@@ -26,13 +26,12 @@ TEST(Simulation, AHandWrittenStepLoopReproducesTheRace) {
   const RaceResult raced = run_race(w, *racer, opt);
   const auto plan = racer->plan(w, opt);
   const auto ctrl = racer->controller(w, *plan);
-  Simulation sim(w, racer->vehicle(), opt.simulation(), plan.get());
+  Simulation sim(w, racer->vehicle(), opt.simulation());
   long steps = 0;
   while (!sim.done()) {
     const Observation& o = sim.step(ctrl->command(sim.observation()));
     EXPECT_EQ(o.step, ++steps);
     EXPECT_DOUBLE_EQ(o.time_s, steps * 0.02);
-    EXPECT_EQ(o.plan, plan.get());
   }
   const RaceResult mine = sim.take_result();
   EXPECT_TRUE(mine.finished);

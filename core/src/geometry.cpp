@@ -4,6 +4,10 @@
 
 namespace vehsim {
 
+Pose2 Pose2::ahead(double distance_m) const {
+  return {x_m + distance_m * std::cos(heading_rad), z_m + distance_m * std::sin(heading_rad), heading_rad};
+}
+
 Path2 shifted_along_tangent(const Path2& path, double distance_m) {
   Path2 out;
   out.reserve(path.size());

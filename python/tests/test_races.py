@@ -139,3 +139,14 @@ def test_a_python_controller_has_lap_time_baselines(terrain, source_dir, tmp_pat
     assert regressions == 1 and rows[0]["verdict"] == "SLOWER"
     with pytest.raises(ValueError, match="no baseline run of racer 'other'"):
         reg.check(base, tracker(0.9), racer="other", worlds=worlds)
+
+
+def test_the_submodules_are_there_after_import_vehsim_alone():
+    import subprocess
+    import sys
+
+    code = "import vehsim, sys; f = vehsim.plot.speed; r = vehsim.regression; print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "True"  # loaded by vehsim.plot, on first use
+    lazy = "import vehsim, sys; print('matplotlib' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", lazy], capture_output=True, text=True, check=True).stdout.strip() == "False"

@@ -17,7 +17,19 @@ from ._vehsim import InputError, World, load_plugin
 from ._vehsim import racers as _racers
 from . import _vehsim
 
-__all__ = ["World", "InputError", "Result", "race", "racers", "load_plugin", "Env", "Box"]
+__all__ = ["World", "InputError", "Result", "race", "racers", "load_plugin", "Env", "Box", "plot", "regression"]
+
+_SUBMODULES = ("plot", "regression")
+
+
+def __getattr__(name):
+    """vehsim.plot and vehsim.regression load on first use, so that `import vehsim` alone does not
+    import matplotlib."""
+    if name in _SUBMODULES:
+        import importlib
+
+        return importlib.import_module("." + name, __name__)
+    raise AttributeError(f"module 'vehsim' has no attribute '{name}'")
 
 
 def racers():

@@ -283,7 +283,7 @@ HybridAStarParams coarse_search() {
   return p;
 }
 
-class CarRacer final : public Racer {
+class CarRacer final : public TypedRacer<CarRacePlan> {
  public:
   explicit CarRacer(const CarParams& p) : p_(p), vehicle_(make_car_vehicle(p)) {}
   std::string name() const override { return "car"; }
@@ -297,7 +297,7 @@ class CarRacer final : public Racer {
   /// each other, are made at once on up to opt.planner_threads threads; their drives then follow
   /// one after the other, each route against the fastest clean drive of those before it
   /// (Route::to_beat_s). The plan does not depend on the number of threads.
-  std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
+  std::unique_ptr<CarRacePlan> plan_for(const World& w, const RaceOptions& opt) const override {
     const HybridAStarParams searches[] = {coarse_search(), HybridAStarParams{}};
     const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
     std::vector<RouteLines> lines = parallel_map<RouteLines>(
@@ -348,8 +348,8 @@ class CarRacer final : public Racer {
     return std::move(c.plan);
   }
 
-  std::unique_ptr<Controller> controller(const World&, const RacePlan& plan) const override {
-    return std::make_unique<CarTrackingController>(&static_cast<const CarRacePlan&>(plan).reference, p_);
+  std::unique_ptr<Controller> controller_for(const World&, const CarRacePlan& plan) const override {
+    return std::make_unique<CarTrackingController>(&plan.reference, p_);
   }
 
  private:
@@ -510,8 +510,9 @@ class CarRacer final : public Racer {
     so.stop_at_first_collision = true;
     so.give_up_s = std::min({so.give_up_s, c.best_s, c.to_beat_s,
                              kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS});
+    if (!trial.trajectory.empty()) so.expected_duration_s = trial.trajectory.duration_s();
     CarTrackingController ctrl(&trial.reference, p_);
-    const RaceResult r = drive(w, *vehicle_, ctrl, &trial, so);
+    const RaceResult r = drive(w, *vehicle_, ctrl, so);
     ++c.drives;
     // Clean: no wall touched, and the chassis never down on the ground (over a heightfield the
     // suspension bottoms out in a dip taken too fast, which counts as no collision).

@@ -59,6 +59,11 @@ void Racer::check(const World& w) const {
                    v.max_grade());
 }
 
+RaceRegion race_region(const World& w, const Vehicle& v) {
+  return {Pose2::at(w.start_ground(), M_PI / 2),
+          {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, v.ride_height_m()))}};
+}
+
 void attach_plan(RaceResult& r, const Racer& racer, const RacePlan& plan, std::uint64_t seed) {
   r.racer = racer.name();
   r.seed = seed;
@@ -71,7 +76,9 @@ void attach_plan(RaceResult& r, const Racer& racer, const RacePlan& plan, std::u
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, Controller& controller,
                      const RaceOptions& opt) {
-  RaceResult r = drive(w, racer.vehicle(), controller, &plan, opt.simulation());
+  SimulationOptions so = opt.simulation();
+  if (!plan.trajectory.empty()) so.expected_duration_s = plan.trajectory.duration_s();
+  RaceResult r = drive(w, racer.vehicle(), controller, so);
   attach_plan(r, racer, plan, opt.seed);
   return r;
 }
@@ -84,7 +91,14 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, c
 std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {
   racer.check(w);
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<RacePlan> plan = racer.plan(w, opt);
+  std::unique_ptr<RacePlan> plan;
+  try {
+    plan = racer.plan(w, opt);
+  } catch (const PlanningFailed& e) {
+    plan = std::make_unique<RacePlan>();
+    plan->status = e.status() == PlannerStatus::kExactSolution ? PlannerStatus::kNoSolution : e.status();
+    plan->failure = e.what();
+  }
   if (!plan) throw std::logic_error("racer '" + racer.name() + "' returned no plan");
   plan->planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (plan->status != PlannerStatus::kExactSolution) {

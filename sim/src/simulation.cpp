@@ -48,7 +48,6 @@ class StepHash {
 struct Simulation::Impl {
   const World& world;
   SimulationOptions options;
-  const RacePlan* plan;
   PhysicsWorld physics;
   std::unique_ptr<VehicleBody> body;
   std::vector<std::unique_ptr<StepMetric>> metrics;
@@ -61,20 +60,19 @@ struct Simulation::Impl {
   bool rising = false;
   bool done = false;
 
-  Impl(const World& w, const Vehicle& v, const SimulationOptions& o, const RacePlan* p)
+  Impl(const World& w, const Vehicle& v, const SimulationOptions& o)
       : world(w),
         options(o),
-        plan(p),
         physics(w),
         body(v.spawn(physics.dynamics(), w)),
         metrics(v.metrics()),
         max_steps(static_cast<long>(std::floor(o.give_up_s / rules::kStepS + 1e-9))) {
     result.world = w.name;
     result.vehicle = v.kind();
-    obs.plan = p;
     body->observe(obs);
-    if (p && !p->trajectory.empty())
-      result.steps.reserve(static_cast<std::size_t>(p->trajectory.duration_s() / rules::kStepS) + 2);
+    if (o.expected_duration_s > 0)
+      result.steps.reserve(
+          static_cast<std::size_t>(std::min(o.expected_duration_s, o.give_up_s) / rules::kStepS) + 2);
     result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0, ground_under(obs.position_m)});
     hash.add(result.steps.back());
     result.min_ground_clearance_m = body->ground_clearance_m(world);
@@ -162,9 +160,8 @@ struct Simulation::Impl {
   }
 };
 
-Simulation::Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options,
-                       const RacePlan* plan)
-    : impl_(std::make_unique<Impl>(world, vehicle, options, plan)) {}
+Simulation::Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options)
+    : impl_(std::make_unique<Impl>(world, vehicle, options)) {}
 Simulation::~Simulation() = default;
 
 const Observation& Simulation::observation() const { return impl_->obs; }
@@ -181,9 +178,9 @@ RaceResult Simulation::take_result() {
   return impl_->finish(std::move(impl_->result));
 }
 
-RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller, const RacePlan* plan,
+RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller,
                  const SimulationOptions& options) {
-  Simulation sim(world, vehicle, options, plan);
+  Simulation sim(world, vehicle, options);
   while (!sim.done()) sim.step(controller.command(sim.observation()));
   return sim.take_result();
 }

@@ -35,9 +35,11 @@ using Command = std::variant<DroneCommand, CarCommand>;
 
 /// What a racer's planning produced before the release. Racers may derive from it to carry more
 /// (a car's speed-profiled reference, say); the step loop and the outputs use these fields.
+/// A plan is good unless it says otherwise: a racer that cannot plan sets another status and
+/// the failure, or throws PlanningFailed (vehsim/sim/racer.hpp).
 struct RacePlan {
   virtual ~RacePlan() = default;
-  PlannerStatus status = PlannerStatus::kBudgetSpent;
+  PlannerStatus status = PlannerStatus::kExactSolution;
   std::string failure;         ///< why, when status is not kExactSolution (shown to the user)
   Path2 path;                  ///< the planner's geometric path, start first
   double path_length_m = 0;    ///< up to where the path enters the goal region
@@ -65,8 +67,7 @@ struct Observation {
   /// Car: wheel spin rates in rad/s (front left, front right, rear left, rear right), > 0 rolling
   /// forward. Zero for a drone.
   std::array<double, 4> wheel_speeds_radps{0, 0, 0, 0};
-  bool grounded = false;           ///< car: every wheel touches the ground
-  const RacePlan* plan = nullptr;  ///< the racer's plan (null when racing without one)
+  bool grounded = false;  ///< car: every wheel touches the ground
 };
 
 /// A feedback law for one race. command() is called once per step, in order, from one thread;

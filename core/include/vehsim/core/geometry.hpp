@@ -19,6 +19,11 @@ using GroundPoint = Eigen::Vector2d;
 struct Pose2 {
   double x_m = 0, z_m = 0;
   double heading_rad = 0;
+  /// The pose at ground point `p` heading `heading_rad` (0 = +x, pi/2 = +z).
+  static Pose2 at(const GroundPoint& p, double heading_rad) { return {p.x(), p.y(), heading_rad}; }
+  GroundPoint position() const { return {x_m, z_m}; }
+  /// The pose moved `distance_m` along its heading (backward for a negative distance).
+  Pose2 ahead(double distance_m) const;
 };
 
 /// Axis-aligned rectangle on the ground plane, [min, max] in (x, z).

@@ -16,8 +16,9 @@
 #include <string>
 
 /// The ABI of Racer, Vehicle, Controller, RacePlan, Observation and the commands; bumped when
-/// they change (2: DroneCommand and DroneState carry the vertical, VehicleBody the ground).
-#define VEHSIM_PLUGIN_ABI_VERSION 2
+/// they change (2: DroneCommand and DroneState carry the vertical, VehicleBody the ground;
+/// 3: Observation without the plan, RaceResult in core).
+#define VEHSIM_PLUGIN_ABI_VERSION 3
 
 #define VEHSIM_PLUGIN_ABI_SYMBOL "vehsim_plugin_abi_version"
 #define VEHSIM_PLUGIN_REGISTER_SYMBOL "vehsim_plugin_register"

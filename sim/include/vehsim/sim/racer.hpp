@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace vehsim {
@@ -31,8 +32,18 @@ struct RaceOptions {
   double planner_time_s = 0.0;  ///< optional wall-clock cap (breaks bit-identical replays)
   /// Threads a racer may plan on (0: the machine's); the plan is the same for any number.
   int planner_threads = 0;
-  SimulationOptions simulation() const { return {collision_penalty, give_up_s, false}; }
+  SimulationOptions simulation() const { return {collision_penalty, give_up_s, false, 0}; }
   Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
+};
+
+/// Thrown by a racer's plan() that cannot plan: the race is refused with `status` and what().
+class PlanningFailed : public std::runtime_error {
+ public:
+  PlanningFailed(PlannerStatus status, const std::string& why) : std::runtime_error(why), status_(status) {}
+  PlannerStatus status() const { return status_; }
+
+ private:
+  PlannerStatus status_;
 };
 
 /// A vehicle with its planning and control. Implementations are immutable once registered:
@@ -49,8 +60,8 @@ class Racer {
   /// Refuses a world this racer cannot race. The default is check_race_input() for the
   /// vehicle's footprint radius and ride height. @throws InputError naming the file and field.
   virtual void check(const World& world) const;
-  /// Everything before the release. A plan whose status is not kExactSolution ends the race
-  /// with an InputError that quotes plan->failure.
+  /// Everything before the release. A plan whose status is not kExactSolution, or a
+  /// PlanningFailed thrown, ends the race with an InputError that quotes the failure.
   virtual std::unique_ptr<RacePlan> plan(const World& world, const RaceOptions& options) const = 0;
   /// A fresh controller for one race of `plan` (made by this racer's plan()).
   virtual std::unique_ptr<Controller> controller(const World& world, const RacePlan& plan) const = 0;
@@ -61,6 +72,45 @@ class UnknownRacer : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// A racer whose plans are of its own type `PlanT` (a RacePlan with what its controller needs):
+/// it implements plan_for() and controller_for(), and gets its own plan back typed.
+///
+///   struct MyPlan : RacePlan { std::vector<Pose2> poses; };
+///   class MyRacer final : public TypedRacer<MyPlan> {
+///     std::unique_ptr<MyPlan> plan_for(const World&, const RaceOptions&) const override;
+///     std::unique_ptr<Controller> controller_for(const World&, const MyPlan&) const override;
+///     ...name(), description(), vehicle()
+///   };
+template <class PlanT>
+class TypedRacer : public Racer {
+  static_assert(std::is_base_of_v<RacePlan, PlanT>, "a racer's plan type derives from RacePlan");
+
+ public:
+  std::unique_ptr<RacePlan> plan(const World& world, const RaceOptions& options) const final {
+    return plan_for(world, options);
+  }
+  /// @throws std::invalid_argument for a plan that is not a PlanT (another racer's).
+  std::unique_ptr<Controller> controller(const World& world, const RacePlan& plan) const final {
+    const auto* own = dynamic_cast<const PlanT*>(&plan);
+    if (!own) throw std::invalid_argument("racer '" + name() + "' was given a plan of another racer");
+    return controller_for(world, *own);
+  }
+
+ protected:
+  virtual std::unique_ptr<PlanT> plan_for(const World& world, const RaceOptions& options) const = 0;
+  virtual std::unique_ptr<Controller> controller_for(const World& world, const PlanT& plan) const = 0;
+};
+
+/// Where a race of a vehicle starts and must end, on the ground plane: the pose of the vehicle's
+/// measured position at the release (the world's start, heading +z), and the disc that position
+/// must enter to finish (the goal tolerance at the height the vehicle has at the goal). A car's
+/// planner that plans the rear axle takes start.ahead(CarParams::rear_wheel_z_m).
+struct RaceRegion {
+  Pose2 start;
+  GoalDisc goal;
+};
+RaceRegion race_region(const World& world, const Vehicle& vehicle);
 
 /// Racers by name, in registration order. add() is not thread-safe; lookups are, once every
 /// racer is added.

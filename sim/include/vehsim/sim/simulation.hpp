@@ -27,6 +27,9 @@ struct SimulationOptions {
   bool collision_penalty = true;         ///< the course's: each collision halves the drone's acceleration limit
   double give_up_s = rules::kGiveUpS;    ///< the race ends unfinished after this long
   bool stop_at_first_collision = false;  ///< end at the first wall or ground contact (for checking plans)
+  /// Room for the steps of a race this long is reserved up front (the plan's duration, say), so
+  /// that the record does not grow by copying; 0: none.
+  double expected_duration_s = 0;
 };
 
 /// One vehicle racing in one world. Not thread-safe; separate simulations may run on separate
@@ -34,10 +37,8 @@ struct SimulationOptions {
 class Simulation {
  public:
   /// Builds the physics world and releases the vehicle at rest 3 m above start_pos, heading +z.
-  /// `world`, `vehicle` and `plan` (handed to controllers in every observation) must outlive
-  /// the simulation.
-  Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options = {},
-             const RacePlan* plan = nullptr);
+  /// `world` and `vehicle` must outlive the simulation.
+  Simulation(const World& world, const Vehicle& vehicle, const SimulationOptions& options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -64,7 +65,7 @@ class Simulation {
 };
 
 /// Runs `controller` from the release until the simulation is done.
-RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller, const RacePlan* plan,
-                 const SimulationOptions& options);
+RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller,
+                 const SimulationOptions& options = {});
 
 }  // namespace vehsim
