@@ -2,6 +2,7 @@
 //
 // Exit status: 0 finished, 3 ran but did not finish, 2 bad input or usage, 4 lap-time regression.
 #include "db_command.hpp"
+#include "flag_errors.hpp"
 #include "sweep_command.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
@@ -10,6 +11,7 @@
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/plugin.hpp"
+#include "vehsim/sim/options.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/course_reference.hpp"
@@ -78,6 +80,7 @@ struct CommonOptions {
   long iterations = RaceOptions{}.planner_iterations;
   long iterations_after_solution = RaceOptions{}.planner_iterations_after_solution;
   bool no_penalty = false;
+  std::vector<std::string> sets;  ///< --set NAME=VALUE: race options and racer parameters by name
 };
 
 GroundPoint parse_xz(const std::string& text, const char* flag) {
@@ -108,9 +111,11 @@ RaceOptions race_options(const CommonOptions& c) {
 
 /// One race; its racer plans on `planner_threads` (0: the machine's).
 RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0) {
+  const Racer& r = racer_named(racer);
   RaceOptions o = race_options(c);
   o.planner_threads = planner_threads;
-  return run_race(w, racer_named(racer), o);
+  for (const std::string& text : c.sets) set_option_text(o, r, text, "(command line)", "--set");
+  return run_race(w, r, o);
 }
 
 void load_plugins(const std::vector<std::string>& plugins) {
@@ -160,6 +165,8 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
       ->check(CLI::Range(0L, 10000000L))
       ->capture_default_str();
   cmd->add_flag("--no-penalty", c.no_penalty, "Do not halve the acceleration limit on a collision");
+  cmd->add_option("--set", c.sets,
+                  "NAME=VALUE: a race option or a parameter of the racer, by name (repeatable; vehsim racers --params)");
   cmd->add_flag("--json", c.json, "Print results as JSON on stdout");
 }
 
@@ -440,10 +447,16 @@ std::string one_line(std::string s) {
   return s;
 }
 
-int cmd_racers(const std::vector<std::string>& plugins) {
+int cmd_racers(const std::vector<std::string>& plugins, bool params) {
   load_plugins(plugins);
-  for (const Racer* r : RacerRegistry::global().racers())
+  if (params) std::printf("# race options (--set NAME=VALUE)\n%s", describe_options(race_option_specs()).c_str());
+  for (const Racer* r : RacerRegistry::global().racers()) {
+    if (params) {
+      std::printf("# racer %s\n%s", r->name().c_str(), describe_options(r->params()).c_str());
+      continue;
+    }
     std::printf("%s\t%s\t%s\n", r->name().c_str(), to_string(r->vehicle().kind()), one_line(r->description()).c_str());
+  }
   return kExitFinished;
 }
 
@@ -457,6 +470,7 @@ struct Cli {
   RaceSelection sel;
   std::string render_world, render_csv, render_plan, render_png, render_vehicle;
   std::vector<std::string> racers_plugins;
+  bool racers_params = false;
   SweepArgs sweep;
   std::vector<std::string> sweep_plugins;
   DbMergeArgs db_merge;
@@ -513,6 +527,8 @@ void add_render_command(CLI::App& app, Cli& o) {
 void add_racers_command(CLI::App& app, Cli& o) {
   o.racers = app.add_subcommand("racers", "List the racers: NAME<TAB>VEHICLE<TAB>description, one per line");
   add_plugin_option(o.racers, o.racers_plugins);
+  o.racers->add_flag("--params", o.racers_params,
+                     "List the race options and each racer's parameters: NAME<TAB>KIND<TAB>RANGE<TAB>DEFAULT<TAB>help");
 }
 
 void add_sweep_command(CLI::App& app, Cli& o) {
@@ -544,7 +560,7 @@ int dispatch(Cli& o) {
     rov.movingai_cell_size_m = o.cell_size;
     return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_vehicle, o.render_pic);
   }
-  if (*o.racers) return cmd_racers(o.racers_plugins);
+  if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {
@@ -597,7 +613,7 @@ int main(int argc, char** argv) {
   }
   try {
     register_builtin_racers();
-    return dispatch(o);
+    return with_flag_names({{"planner_iterations", "--iterations"}}, [&] { return dispatch(o); });
   } catch (const std::exception& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";
     return kExitUsage;

@@ -320,13 +320,20 @@ double tightest_turn(const std::vector<GroundPoint>& p, const GripEnvelope& grip
   return worst;
 }
 
+/// The car racer's default tuning for the car `params`.
+CarRacerParams racer_params(const CarParams& params) {
+  CarRacerParams p;
+  p.vehicle = params;
+  return p;
+}
+
 /// The body-centre path driven in Bullet as the car racer drives its own lines
 /// (car_racer_line_plan: its speed profile and tracker, falling speed scales, each drive that
 /// touched a wall slowed where it touched); NAN (and scale 0) if no drive was clean.
 double drive_path(const World& w, const std::vector<GroundPoint>& centre, const Racer& car, const CarParams& params,
                   double& scale) {
   const Path2 rear = shifted_along_tangent(centre, -params.shape().rear_axle_to_centre_m);
-  const CarRacePlan plan = car_racer_line_plan(w, rear, RaceOptions{}, params);
+  const CarRacePlan plan = car_racer_line_plan(w, rear, RaceOptions{}, racer_params(params));
   scale = 0;
   if (!plan.verified) return NAN;
   const RaceResult r = race_plan(w, car, plan, RaceOptions{});
@@ -364,7 +371,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const CarParams params;
-  const auto car = make_car_racer(params);
+  const auto car = make_car_racer(racer_params(params));
   const Limits l = measure_limits(car->vehicle(), params);
   print_limits(l);
   std::printf(

@@ -2,6 +2,7 @@
 // or exception, the race's start pose and goal region, poses on the ground plane.
 #include "../bench/open_ground.hpp"
 #include "race_util.hpp"
+#include "vehsim/sim/options.hpp"
 
 #include <gtest/gtest.h>
 
@@ -117,4 +118,62 @@ TEST(RacerApi, APoseIsMadeFromAGroundPointAndMovesAlongItsHeading) {
   EXPECT_NEAR(q.x_m, 3, 1e-12);
   EXPECT_NEAR(q.z_m, 2.4, 1e-12);
   EXPECT_EQ(q.heading_rad, p.heading_rad);
+}
+
+TEST(RaceOptionsByName, ARaceOptionAndARacerParameterAreSetByTheirNames) {
+  const auto car = make_car_racer();
+  RaceOptions o;
+  set_option(o, *car, "give_up_s", 60, "f", "x");
+  set_option(o, *car, "slow_share", 0.8, "f", "x");
+  EXPECT_EQ(o.give_up_s, 60);
+  EXPECT_EQ(o.racer_params.at("slow_share"), 0.8);
+  set_option_text(o, *car, "collision_penalty=false", "f", "x");
+  EXPECT_FALSE(o.collision_penalty);
+}
+
+TEST(RaceOptionsByName, AnUnknownNameOrAValueOutOfRangeIsRefusedNamingTheField) {
+  const auto drone = make_drone_racer();
+  RaceOptions o;
+  for (const auto& [name, value] : std::vector<std::pair<std::string, double>>{
+           {"slow_share", 0.8}, {"give_up_s", -1}, {"planner_iterations", 2.5}, {"plan_margin_m", NAN}}) {
+    try {
+      set_option(o, *drone, name, value, "spec.json", "options");
+      FAIL() << name << " = " << value << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "spec.json");
+      EXPECT_EQ(e.field(), "options");
+      EXPECT_NE(std::string(e.what()).find(name == "slow_share" ? "no option or parameter" : name), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(set_option_text(o, *drone, "plan_margin_m", "f", "x"), InputError);  // no '='
+  RaceOptions direct;
+  direct.racer_params["nope_m"] = 1;  // set without the schema: refused before planning
+  EXPECT_THROW(make_race_plan(load_world(test::world_path("C")), *drone, direct), InputError);
+}
+
+TEST(RaceOptionsByName, EveryParameterSpecHoldsItsStructsDefaultWithinItsRange) {
+  for (const auto& specs : {drone_racer_param_specs(), car_racer_param_specs(), race_option_specs()})
+    for (const OptionSpec& s : specs) {
+      EXPECT_LE(s.min, s.default_value) << s.name;
+      EXPECT_GE(s.max, s.default_value) << s.name;
+      EXPECT_FALSE(s.help.empty()) << s.name;
+    }
+  EXPECT_EQ(car_racer_param_specs().size(), 17u);
+  EXPECT_EQ(with_params(CarRacerParams{}, {{"brake_mps2", 5}}).forward_limits.max_brake_decel_mps2, 5);
+}
+
+TEST(RaceOptionsByName, ARacerParameterChangesTheRaceAndItsDefaultChangesNothing) {
+  const World w = load_world(test::world_path("C"));
+  const auto car = make_car_racer();
+  const RaceResult plain = run_race(w, *car, RaceOptions{});
+  RaceOptions same;
+  same.racer_params["slow_share"] = CarRacerParams{}.slow_share;
+  EXPECT_EQ(run_race(w, *car, same).trajectory_hash, plain.trajectory_hash);
+  RaceOptions slow;
+  slow.racer_params["max_speed_mps"] = 12;
+  const RaceResult capped = run_race(w, *car, slow);
+  EXPECT_TRUE(capped.finished);
+  EXPECT_GT(capped.race_time_s, plain.race_time_s);
+  EXPECT_LE(capped.max_speed_mps, 12 * 1.1);
 }

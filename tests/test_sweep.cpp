@@ -57,6 +57,18 @@ TEST(Sweep, ExpandsWorldsRacersSeedsAndOptionsInItsDocumentedOrder) {
   EXPECT_EQ(o.planner_iterations_after_solution, 1000);
 }
 
+TEST(Sweep, ARacersParametersAreSweptByNameBesideTheRaceOptions) {
+  const std::string path = spec_file("params", R"({"worlds": ["maps/a.json"], "racers": ["car"], "seeds": [1],
+                   "options": {"slow_share": [0.8, 0.9], "give_up_s": [60]}})");
+  const SweepSpec spec = parse(path);
+  const std::vector<SweepRun> runs = expand_sweep(spec);
+  ASSERT_EQ(runs.size(), 2u);
+  const RaceOptions o = sweep_race_options(runs[0]);
+  EXPECT_EQ(o.give_up_s, 60);
+  EXPECT_EQ(o.racer_params.at("slow_share"), 0.8);
+  EXPECT_FALSE(spec.is_flag("slow_share"));
+}
+
 TEST(Sweep, MovingAiQueriesBecomeWorldsAfterTheFilesSpreadEvenlyOverTheirBuckets) {
   const SweepSpec spec = parse(spec_file("movingai", R"({"worlds": ["more/c.json"], "racers": ["drone"], "seeds": [1],
       "movingai": [{"map": "maps/q.map", "buckets": "1-2", "count": 2, "cell_size_m": 8, "goal_tolerance_m": 4}]})"));
@@ -104,6 +116,11 @@ TEST(Sweep, BadSpecsAreRefusedNamingTheField) {
       {R"({"worlds": ["missing.json"], "racers": ["drone"], "seeds": [1]})", "worlds[0]"},
       {R"({"worlds": ["maps/a.json", "maps/a.json"], "racers": ["drone"], "seeds": [1]})", "worlds"},
       {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"speed": [1]}})", "options.speed"},
+      // A parameter of the car only, swept for both racers.
+      {R"({"worlds": ["maps/a.json"], "racers": ["drone", "car"], "seeds": [1], "options": {"slow_share": [0.8]}})",
+       "options.slow_share"},
+      {R"({"worlds": ["maps/a.json"], "racers": ["car"], "seeds": [1], "options": {"slow_share": [1.5]}})",
+       "options.slow_share[0]"},
       {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"planner_iterations": [0]}})",
        "options.planner_iterations[0]"},
       {R"({"worlds": ["maps/a.json"], "racers": ["drone"], "seeds": [1], "options": {"give_up_s": ["x"]}})",

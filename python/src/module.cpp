@@ -2,6 +2,7 @@
 // C++ core. Physics steps and whole races run with the GIL released.
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
+#include "vehsim/sim/options.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -87,10 +89,14 @@ const Racer& racer_named(const std::string& vehicle, const std::optional<std::st
   return RacerRegistry::global().get(racer ? *racer : vehicle);
 }
 
-RaceOptions options_for(std::uint64_t seed, bool collision_penalty) {
+/// The race's options: `options` holds race options and the racer's parameters by name
+/// (vehsim/sim/options.hpp), checked as the command line's --set is.
+RaceOptions options_for(const Racer& racer, std::uint64_t seed, bool collision_penalty,
+                        const std::map<std::string, double>& options) {
   RaceOptions o;
   o.seed = seed;
   o.collision_penalty = collision_penalty;
+  for (const auto& [name, value] : options) set_option(o, racer, name, value, "(python)", "options");
   return o;
 }
 
@@ -149,9 +155,9 @@ class PythonController final : public Controller {
 
 RaceResult race(const WorldPtr& w, const std::string& vehicle, std::uint64_t seed,
                 const std::optional<std::string>& racer_name, const std::optional<py::function>& controller,
-                bool collision_penalty) {
+                bool collision_penalty, const std::map<std::string, double>& options) {
   const Racer& racer = racer_named(vehicle, racer_name);
-  const RaceOptions opt = options_for(seed, collision_penalty);
+  const RaceOptions opt = options_for(racer, seed, collision_penalty, options);
   py::gil_scoped_release nogil;
   if (!controller) return run_race(*w, racer, opt);
   // The racer's plan, driven by the Python controller.
@@ -195,8 +201,10 @@ class EnvCore {
   static constexpr double kCollisionPenalty = 10.0;  // reward lost per new collision
 
   EnvCore(WorldPtr w, const std::string& vehicle, std::uint64_t seed, const std::optional<std::string>& racer,
-          bool collision_penalty)
-      : world_(std::move(w)), racer_(&racer_named(vehicle, racer)), opt_(options_for(seed, collision_penalty)) {}
+          bool collision_penalty, const std::map<std::string, double>& options)
+      : world_(std::move(w)),
+        racer_(&racer_named(vehicle, racer)),
+        opt_(options_for(*racer_, seed, collision_penalty, options)) {}
 
   VehicleKind kind() const { return racer_->vehicle().kind(); }
   bool flies_3d() const { return kind() == VehicleKind::kDrone && world_->has_heightfield; }
@@ -342,7 +350,21 @@ PYBIND11_MODULE(_vehsim, m) {
       });
 
   m.def("race", &race, py::arg("world"), py::arg("vehicle") = "drone", py::arg("seed") = 1,
-        py::arg("racer") = py::none(), py::arg("controller") = py::none(), py::arg("collision_penalty") = true);
+        py::arg("racer") = py::none(), py::arg("controller") = py::none(), py::arg("collision_penalty") = true,
+        py::arg("options") = std::map<std::string, double>{});
+  m.def(
+      "option_specs",
+      [](const std::optional<std::string>& racer) {
+        py::list out;
+        const std::vector<OptionSpec> specs =
+            racer ? RacerRegistry::global().get(*racer).params() : race_option_specs();
+        for (const OptionSpec& o : specs) {
+          const char* kind = o.kind == OptionKind::kFlag ? "flag" : o.kind == OptionKind::kWhole ? "whole" : "number";
+          out.append(py::make_tuple(o.name, kind, o.min, o.max, o.default_value, o.help));
+        }
+        return out;
+      },
+      py::arg("racer") = py::none());
   m.def("racers", [] {
     py::list out;
     for (const Racer* r : RacerRegistry::global().racers())
@@ -398,9 +420,10 @@ PYBIND11_MODULE(_vehsim, m) {
   });
 
   py::class_<EnvCore>(m, "EnvCore")
-      .def(py::init<WorldPtr, const std::string&, std::uint64_t, const std::optional<std::string>&, bool>(),
+      .def(py::init<WorldPtr, const std::string&, std::uint64_t, const std::optional<std::string>&, bool,
+                    const std::map<std::string, double>&>(),
            py::arg("world"), py::arg("vehicle") = "drone", py::arg("seed") = 1, py::arg("racer") = py::none(),
-           py::arg("collision_penalty") = true)
+           py::arg("collision_penalty") = true, py::arg("options") = std::map<std::string, double>{})
       .def_property_readonly("vehicle", [](const EnvCore& e) { return to_string(e.kind()); })
       .def_property_readonly("flies_3d", &EnvCore::flies_3d)
       .def("reset", &EnvCore::reset, py::arg("seed") = py::none())

@@ -150,3 +150,20 @@ def test_the_submodules_are_there_after_import_vehsim_alone():
     assert out.strip() == "True"  # loaded by vehsim.plot, on first use
     lazy = "import vehsim, sys; print('matplotlib' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", lazy], capture_output=True, text=True, check=True).stdout.strip() == "False"
+
+
+def test_options_set_race_options_and_racer_parameters_by_name(terrain):
+    import vehsim
+
+    names = [o[0] for o in vehsim.options("car")]
+    assert "slow_share" in names and "max_speed_mps" in names
+    assert "give_up_s" in [o[0] for o in vehsim.options()]
+    short = vehsim.race(terrain("C"), options={"give_up_s": 2.0})
+    assert not short.finished and short.race_time_s == 2.0
+    plain = vehsim.race(terrain("C"), vehicle="car")
+    capped = vehsim.race(terrain("C"), vehicle="car", options={"max_speed_mps": 12})
+    assert capped.finished and capped.race_time_s > plain.race_time_s
+    with pytest.raises(ValueError, match="no option or parameter of racer 'drone' named 'slow_share'"):
+        vehsim.race(terrain("C"), options={"slow_share": 0.5})
+    with pytest.raises(ValueError, match="plan_margin_m: expected 0 to 10"):
+        vehsim.Env(terrain("C"), options={"plan_margin_m": -1})

@@ -17,7 +17,8 @@ from ._vehsim import InputError, World, load_plugin
 from ._vehsim import racers as _racers
 from . import _vehsim
 
-__all__ = ["World", "InputError", "Result", "race", "racers", "load_plugin", "Env", "Box", "plot", "regression"]
+__all__ = ["World", "InputError", "Result", "race", "racers", "options", "load_plugin", "Env", "Box", "plot",
+           "regression"]
 
 _SUBMODULES = ("plot", "regression")
 
@@ -66,17 +67,31 @@ class Result:
         return "<vehsim.Result %s %s: %s, %d collisions>" % (self.world, self.racer, state, self.collisions)
 
 
-def race(world, vehicle="drone", seed=1, racer=None, controller=None, collision_penalty=True):
+def _option_values(options):
+    """{name: number or bool} as the core takes it (true/false as 1/0)."""
+    return {str(k): float(v) for k, v in (options or {}).items()}
+
+
+def options(racer=None):
+    """The race options (racer=None) or a racer's tuning parameters that `options=` takes by
+    name, as (name, kind, min, max, default, help) tuples; `vehsim racers --params` lists the same."""
+    return [tuple(o) for o in _vehsim.option_specs(racer)]
+
+
+def race(world, vehicle="drone", seed=1, racer=None, controller=None, collision_penalty=True, options=None):
     """Races `world` once and returns a Result equal to the command line's for the same world,
     racer and seed (trajectory hash included).
 
     vehicle: the built-in racer "drone" or "car"; racer: any registered racer by name instead.
     controller: a Python callable obs -> action that replaces the racer's controller (the racer
     still plans; obs and action as in Env). Such a result's racer is "python:<racer>".
+    options: race options and the racer's parameters by name, e.g. {"give_up_s": 60,
+    "slow_share": 0.8} (see vehsim.options()); a name neither has, or a value out of its range,
+    raises InputError.
     """
     if isinstance(world, str):
         world = World.load(world)
-    core = _vehsim.race(world, vehicle, int(seed), racer, controller, bool(collision_penalty))
+    core = _vehsim.race(world, vehicle, int(seed), racer, controller, bool(collision_penalty), _option_values(options))
     return Result(core, world)
 
 
@@ -123,11 +138,11 @@ class Env:
 
     collision_penalty = _vehsim.EnvCore.collision_penalty
 
-    def __init__(self, world, vehicle="drone", seed=1, racer=None, collision_penalty=True):
+    def __init__(self, world, vehicle="drone", seed=1, racer=None, collision_penalty=True, options=None):
         if isinstance(world, str):
             world = World.load(world)
         self.world = world
-        self._core = _vehsim.EnvCore(world, vehicle, int(seed), racer, bool(collision_penalty))
+        self._core = _vehsim.EnvCore(world, vehicle, int(seed), racer, bool(collision_penalty), _option_values(options))
         self.vehicle = self._core.vehicle
         self.observation_space = {
             "time_s": Box(0.0, _INF),

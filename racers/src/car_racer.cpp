@@ -18,39 +18,14 @@ namespace vehsim {
 
 namespace {
 
-constexpr double kGoalInsetM = 0.1;  // plan a little inside the finish circle
-// Speed-profile limits: Bullet's raycast car with the course's steer helper holds 30-39 m/s^2
-// laterally above 20 m/s (bench/car_reference.cpp) and pulls about 6 m/s^2 from rest; the profile
-// brakes gently (8 m/s^2), as the tracker follows an early, long braking far better than a late one.
-constexpr MotionLimits kForwardLimits{40.0, 38.0, 6.5, 8.0};
-constexpr MotionLimits kReverseLimits{4.0, 6.0, 2.0, 3.0};
-// The speed scales the verifying drives fall through, fastest first, until one drives clean.
-constexpr double kSpeedScales[] = {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4};
-// A line whose verifying drive touches a wall is driven again with its speeds from kSlowBackM
-// behind the body's position to kSlowAheadM ahead capped at kSlowShare of the reference's: at most
-// kSlowDownDrives times per scale, and kSlowedDrivesPerRoute per route to bound the planning time.
-constexpr int kSlowDownDrives = 3;
-constexpr int kSlowedDrivesPerRoute = 6;
-constexpr double kSlowBackM = 10.0;
-constexpr double kSlowAheadM = 5.0;
-constexpr double kSlowShare = 0.9;
-// The speed profile reads the ground along the line over +-5 m: grades and crests on the scale of
-// the car, not the ripple of single samples its suspension absorbs.
-constexpr double kProfileBaselineM = 5.0;
-// A verifying drive that has not finished this long after the reference's own duration (times
-// the factor, plus the slack) has failed: it is stopped there instead of at the give-up time.
-constexpr double kVerifyOverrunFactor = 1.5;
-constexpr double kVerifyOverrunS = 5.0;
-constexpr double kCreepMps = 0.5;  // speeds below this count as this for the reference's duration
-
 /// Reference for one drive direction: positions with headings along the motion, and speeds
 /// (with the grade and crests of the ground under the line over a heightfield).
 /// `cap_mps` caps the profile's speeds point by point (before the scale), where given.
 void append_segment(const World& w, const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
-                    std::span<const double> cap_mps, std::vector<CarReference>& out) {
+                    std::span<const double> cap_mps, double profile_baseline_m, std::vector<CarReference>& out) {
   if (line.size() < 2) return;
   std::optional<GroundProfile> ground;
-  if (w.has_heightfield) ground = ground_profile(w, line, kProfileBaselineM);
+  if (w.has_heightfield) ground = ground_profile(w, line, profile_baseline_m);
   const TimedTrajectory t = time_parameterize(line, lim, 0.0, stop_at_end ? std::optional<double>(0.0) : std::nullopt,
                                               ground ? &*ground : nullptr, cap_mps);
   const auto& k = t.knots();
@@ -68,11 +43,11 @@ void append_segment(const World& w, const Path2& line, int dir, const MotionLimi
 }
 
 /// Time the reference takes at its planned speeds: each step at the mean of its ends' speeds.
-double reference_duration_s(const std::vector<CarReference>& ref) {
+double reference_duration_s(const std::vector<CarReference>& ref, double creep_mps) {
   double t = 0;
   for (std::size_t k = 1; k < ref.size(); ++k) {
     const double ds = std::hypot(ref[k].pose.x_m - ref[k - 1].pose.x_m, ref[k].pose.z_m - ref[k - 1].pose.z_m);
-    t += ds / std::max(kCreepMps, 0.5 * (ref[k].speed_mps + ref[k - 1].speed_mps));
+    t += ds / std::max(creep_mps, 0.5 * (ref[k].speed_mps + ref[k - 1].speed_mps));
   }
   return t;
 }
@@ -89,48 +64,35 @@ bool footprint_clear(const Path2& line, int dir, const HybridAStar& planner) {
   return true;
 }
 
-/// The car's lines are faired coarse to fine: the long bends of a course settle at 4 m spacing
-/// (300 iterations there cost about 75 at 1 m).
-constexpr RacingLineParams kCarLineFairing{.coarse_iterations = 300, .coarse_spacing_m = 4.0};
-/// The last fairing step projects the line back only to its margin less this share of it (the
-/// line is verified at half the margin): a full projection after the last step would leave kinks
-/// where it pushes single points out at a wall's corner, and the profile would slow for each.
-constexpr double kLastStepGiveShare = 0.25;
-
 /// Smooths a forward segment as the path of the rear axle with a disc of the car's half width;
 /// the footprint check afterwards catches corners this cuts too tightly.
-Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m) {
+Path2 smooth_rear(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m,
+                  const CarRacerParams& p) {
   const double r = planner.car().width_m / 2 + margin_m;
   const WallClearance smooth_walls(w, r), verify_walls(w, r - margin_m / 2);
-  RacingLineParams lp = kCarLineFairing;
+  RacingLineParams lp = p.line_fairing;
   lp.clearance_m = r;
-  lp.last_clearance_m = r - kLastStepGiveShare * margin_m;
+  lp.last_clearance_m = r - p.last_step_give_share * margin_m;
   lp.pin_start_m = pin_m;
   return smooth_racing_line(rear, smooth_walls, verify_walls, lp);
 }
 
 /// Smooths a forward segment as the path of the body centre, whose covering disc (radius: half
 /// the body's diagonal) keeps the whole footprint clear, then maps it back to the rear axle.
-Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m) {
+Path2 smooth_forward(const Path2& rear, const HybridAStar& planner, const World& w, double margin_m, double pin_m,
+                     const CarRacerParams& p) {
   const CarShape& car = planner.car();
   const double cover_m = car.cover_radius_m();
   const WallClearance smooth_walls(w, cover_m + margin_m), verify_walls(w, cover_m + margin_m / 2);
-  RacingLineParams lp = kCarLineFairing;
+  RacingLineParams lp = p.line_fairing;
   lp.clearance_m = cover_m + margin_m;
-  lp.last_clearance_m = cover_m + (1 - kLastStepGiveShare) * margin_m;
+  lp.last_clearance_m = cover_m + (1 - p.last_step_give_share) * margin_m;
   lp.pin_start_m = pin_m;
   const Path2 smooth =
       smooth_racing_line(shifted_along_tangent(rear, car.rear_axle_to_centre_m), smooth_walls, verify_walls, lp);
   if (smooth.size() < 2) return {};
   return shifted_along_tangent(smooth, -car.rear_axle_to_centre_m);
 }
-
-enum class Smoothing { kNone, kRearAxle, kBodyCentre };
-
-struct LineChoice {
-  Smoothing how;
-  double margin_m;
-};
 
 /// One drive-direction stretch of the route: its (maybe smoothed) line, direction, whether a
 /// cusp follows (the car must stop at its end), and the speed caps a verifying drive has put on
@@ -145,36 +107,34 @@ struct Stretch {
 
 /// Smoothing pins only a line's ends, so a smoothed line may leave the start in a direction the
 /// car does not face, and it cannot turn on the spot. Where the line's chord to its point
-/// kStartLookM along points more than kStartSlackRad off the start heading, the search's own start
+/// `look_m` along points more than `slack_rad` off the start heading, the search's own start
 /// turn (until its heading has turned that far, less the slack) is pinned and the rest smoothed again.
-constexpr double kStartLookM = 10.0;
-constexpr double kStartSlackRad = 0.4;
-
 /// The length of the search's start turn that the first stretch keeps (0: none); `path` is the
 /// search's, `last` the index of the stretch's last point, `smooth` the stretch smoothed alone.
-double start_turn_m(const std::vector<CarPathPoint>& path, std::size_t last, const Path2& smooth) {
+double start_turn_m(const std::vector<CarPathPoint>& path, std::size_t last, const Path2& smooth, double look_m,
+                    double slack_rad) {
   double along = 0;
   std::size_t j = 1;
   for (; j + 1 < smooth.size(); ++j) {
     along += (smooth[j] - smooth[j - 1]).norm();
-    if (along >= kStartLookM) break;
+    if (along >= look_m) break;
   }
   const GroundPoint d = smooth[j] - smooth[0];
   const double h0 = path[0].pose.heading_rad;
   const double away = std::abs(wrap_angle(std::atan2(d.y(), d.x()) - h0));
-  if (away <= kStartSlackRad) return 0.0;
+  if (away <= slack_rad) return 0.0;
   double turned = 0, arc = 0;
   for (std::size_t k = 1; k <= last; ++k) {
     turned += wrap_angle(path[k].pose.heading_rad - path[k - 1].pose.heading_rad);
     arc += std::hypot(path[k].pose.x_m - path[k - 1].pose.x_m, path[k].pose.z_m - path[k - 1].pose.z_m);
-    if (std::abs(turned) >= away - kStartSlackRad) break;
+    if (std::abs(turned) >= away - slack_rad) break;
   }
   return arc;
 }
 
 /// The route's stretches under one line choice; they do not depend on the speed scale.
 std::vector<Stretch> build_stretches(const HybridAStarResult& search, const HybridAStar& planner, const World& w,
-                                     LineChoice choice) {
+                                     CarLineChoice choice, const CarRacerParams& p) {
   std::vector<Stretch> out;
   const auto& path = search.path;
   std::size_t a = 0;
@@ -186,14 +146,14 @@ std::vector<Stretch> build_stretches(const HybridAStarResult& search, const Hybr
     // A segment starts where the previous one ended (the cusp).
     for (std::size_t k = a == 0 ? 0 : a - 1; k <= b; ++k) raw.push_back({path[k].pose.x_m, path[k].pose.z_m});
     Path2 line = raw;
-    if (dir > 0 && raw.size() > 20 && choice.how != Smoothing::kNone) {
+    if (dir > 0 && raw.size() > 20 && choice.how != CarSmoothing::kNone) {
       auto smoothed = [&](double pin_m) {
-        return choice.how == Smoothing::kRearAxle ? smooth_rear(raw, planner, w, choice.margin_m, pin_m)
-                                                  : smooth_forward(raw, planner, w, choice.margin_m, pin_m);
+        return choice.how == CarSmoothing::kRearAxle ? smooth_rear(raw, planner, w, choice.margin_m, pin_m, p)
+                                                     : smooth_forward(raw, planner, w, choice.margin_m, pin_m, p);
       };
       Path2 smooth = smoothed(0.0);
       if (a == 0 && smooth.size() >= 2)
-        if (const double pin_m = start_turn_m(path, b, smooth); pin_m > 0)
+        if (const double pin_m = start_turn_m(path, b, smooth, p.start_look_m, p.start_slack_rad); pin_m > 0)
           if (Path2 pinned = smoothed(pin_m); pinned.size() >= 2) smooth = std::move(pinned);
       if (smooth.size() >= 2 && footprint_clear(smooth, dir, planner)) line = std::move(smooth);
     }
@@ -204,14 +164,15 @@ std::vector<Stretch> build_stretches(const HybridAStarResult& search, const Hybr
 }
 
 /// Speed-profiled reference along the stretches, speeds scaled by `scale`.
-std::vector<CarReference> build_reference(const World& w, const std::vector<Stretch>& stretches, double scale) {
+std::vector<CarReference> build_reference(const World& w, const std::vector<Stretch>& stretches, double scale,
+                                          const CarRacerParams& p) {
   std::vector<CarReference> ref;
   for (const Stretch& st : stretches) {
     Path2 full = st.line;
     if (!ref.empty()) full.front() = {ref.back().pose.x_m, ref.back().pose.z_m};  // join at the cusp
     std::vector<CarReference> seg;
-    append_segment(w, full, st.direction, st.direction > 0 ? kForwardLimits : kReverseLimits, st.stop_at_end, scale,
-                   st.cap_mps, seg);
+    append_segment(w, full, st.direction, st.direction > 0 ? p.forward_limits : p.reverse_limits, st.stop_at_end, scale,
+                   st.cap_mps, p.profile_baseline_m, seg);
     ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
   }
   return ref;
@@ -238,11 +199,11 @@ StretchPoint nearest_point(const std::vector<Stretch>& stretches, const GroundPo
 }
 
 /// A verifying drive that touches a wall at the body position `hit_m` slows the line there
-/// instead of the whole line: the points of a forward stretch from kSlowBackM behind the nearest
-/// point to kSlowAheadM ahead of it are capped at kSlowShare of the speed the reference asked
+/// instead of the whole line: the points of a forward stretch from slow_back_m behind the nearest
+/// point to slow_ahead_m ahead of it are capped at slow_share of the speed the reference asked
 /// there (the profile then brakes into the cap). Returns whether a speed was lowered.
 bool slow_down_at(std::vector<Stretch>& stretches, const std::vector<CarReference>& ref, double scale,
-                  const GroundPoint& hit_m) {
+                  const GroundPoint& hit_m, const CarRacerParams& p) {
   const StretchPoint at = nearest_point(stretches, hit_m);
   Stretch& st = stretches[at.stretch];
   if (st.direction < 0) return false;
@@ -251,26 +212,21 @@ bool slow_down_at(std::vector<Stretch>& stretches, const std::vector<CarReferenc
   bool lowered = false;
   auto cap = [&](std::size_t j) {
     const std::size_t k = at.reference_index - at.point + j;
-    const double v = kSlowShare * ref[std::min(k, ref.size() - 1)].speed_mps / scale;
+    const double v = p.slow_share * ref[std::min(k, ref.size() - 1)].speed_mps / scale;
     if (v < st.cap_mps[j]) st.cap_mps[j] = v, lowered = true;
   };
   double behind_m = 0;
-  for (std::size_t j = at.point; j-- > 0 && behind_m <= kSlowBackM;) {
+  for (std::size_t j = at.point; j-- > 0 && behind_m <= p.slow_back_m;) {
     behind_m += (line[j + 1] - line[j]).norm();
-    if (behind_m <= kSlowBackM) cap(j);
+    if (behind_m <= p.slow_back_m) cap(j);
   }
   double ahead_m = 0;
-  for (std::size_t j = at.point; j < line.size() && ahead_m <= kSlowAheadM; ++j) {
+  for (std::size_t j = at.point; j < line.size() && ahead_m <= p.slow_ahead_m; ++j) {
     cap(j);
     if (j + 1 < line.size()) ahead_m += (line[j + 1] - line[j]).norm();
   }
   return lowered;
 }
-
-/// The lines each route is driven on: smoothed as the body centre or the rear axle at a margin,
-/// or the search's own path.
-constexpr LineChoice kLineChoices[] = {
-    {Smoothing::kBodyCentre, 0.3}, {Smoothing::kRearAxle, 0.3}, {Smoothing::kRearAxle, 1.0}, {Smoothing::kNone, 0.0}};
 
 /// The coarse one of the two Hybrid A* resolutions each plan searches (the other is the default:
 /// 0.5 m, 3.3 m primitives), as two resolutions find different routes: a coarse one may avoid a
@@ -285,12 +241,13 @@ HybridAStarParams coarse_search() {
 
 class CarRacer final : public TypedRacer<CarRacePlan> {
  public:
-  explicit CarRacer(const CarParams& p) : p_(p), vehicle_(make_car_vehicle(p)) {}
+  explicit CarRacer(const CarRacerParams& p) : p_(p), vehicle_(make_car_vehicle(p.vehicle)) {}
   std::string name() const override { return "car"; }
   std::string description() const override {
     return "course car: Hybrid A*, smoothed line and speed profile verified in Bullet, pure pursuit";
   }
   const Vehicle& vehicle() const override { return *vehicle_; }
+  std::vector<OptionSpec> params() const override { return car_racer_param_specs(); }
 
   /// Each route's lines are driven in the simulator at falling speed scales, and the fastest run
   /// that finishes without touching a wall wins. The routes' searches and lines, independent of
@@ -298,6 +255,11 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   /// one after the other, each route against the fastest clean drive of those before it
   /// (Route::to_beat_s). The plan does not depend on the number of threads.
   std::unique_ptr<CarRacePlan> plan_for(const World& w, const RaceOptions& opt) const override {
+    if (!opt.racer_params.empty()) {  // a racer of these parameters plans it
+      RaceOptions own = opt;
+      own.racer_params.clear();
+      return CarRacer(with_params(p_, opt.racer_params)).plan_for(w, own);
+    }
     const HybridAStarParams searches[] = {coarse_search(), HybridAStarParams{}};
     const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
     std::vector<RouteLines> lines = parallel_map<RouteLines>(
@@ -349,7 +311,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   }
 
   std::unique_ptr<Controller> controller_for(const World&, const CarRacePlan& plan) const override {
-    return std::make_unique<CarTrackingController>(&plan.reference, p_);
+    return std::make_unique<CarTrackingController>(&plan.reference, p_.vehicle, p_.tracking);
   }
 
  private:
@@ -369,9 +331,9 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
-  Pose2 start_pose(const World& w) const { return {w.start_m.x(), w.start_m.z() + p_.rear_wheel_z_m, M_PI / 2}; }
+  Pose2 start_pose(const World& w) const { return {w.start_m.x(), w.start_m.z() + p_.vehicle.rear_wheel_z_m, M_PI / 2}; }
   GoalDisc goal(const World& w) const {
-    return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - kGoalInsetM};
+    return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - p_.goal_inset_m};
   }
 
   /// A route's search and the lines made from it: what its drives need, and nothing another
@@ -386,14 +348,14 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   /// choice whose smoothing failed falls back to the search's own path, which another choice may
   /// have given already: the same line drives the same way, so it is kept once.
   RouteLines route_lines(const World& w, const HybridAStarParams& hp) const {
-    HybridAStar planner(w, p_.shape(), hp);
+    HybridAStar planner(w, p_.vehicle.shape(), hp);
     RouteLines out;
     const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
     describe_search(search, out.trial);
     out.found = search.status == PlannerStatus::kExactSolution;
     if (!out.found) return out;
-    for (const LineChoice& choice : kLineChoices) {
-      std::vector<Stretch> stretches = build_stretches(search, planner, w, choice);
+    for (const CarLineChoice& choice : p_.line_choices) {
+      std::vector<Stretch> stretches = build_stretches(search, planner, w, choice, p_);
       if (std::find(out.lines.begin(), out.lines.end(), stretches) == out.lines.end())
         out.lines.push_back(std::move(stretches));
     }
@@ -406,7 +368,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
       if (!c.solved) c.plan = r.trial;
       return;
     }
-    for (double scale : kSpeedScales)
+    for (double scale : p_.speed_scales)
       if (drive_lines(w, opt, r.lines, scale, r.trial, c)) break;
   }
 
@@ -424,8 +386,8 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     std::vector<Touched> touched;
     trial.speed_scale = scale;
     for (std::size_t k = 0; k < lines.size(); ++k) {
-      trial.reference = build_reference(w, lines[k], scale);
-      if (reference_duration_s(trial.reference) >= c.to_beat_reference_s) continue;
+      trial.reference = build_reference(w, lines[k], scale, p_);
+      if (reference_duration_s(trial.reference, p_.creep_mps) >= c.to_beat_reference_s) continue;
       std::optional<GroundPoint> hit;
       if (keep_if_faster(w, opt, trial, c, hit))
         clean = true;
@@ -440,18 +402,18 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   }
 
   /// Drives a line that touched a wall at `hit` again (trial.reference: the reference it touched
-  /// on), slowed where it touched each time (kSlowDownDrives times at most, and within the
-  /// route's kSlowedDrivesPerRoute). Returns whether a drive was clean.
+  /// on), slowed where it touched each time (slow_down_drives times at most, and within the
+  /// route's slowed_drives_per_route). Returns whether a drive was clean.
   bool drive_slowed(const World& w, const RaceOptions& opt, std::vector<Stretch> stretches, GroundPoint hit,
                     double scale, CarRacePlan& trial, Route& c) const {
     trial.speed_scale = scale;
-    for (int k = 0; k < kSlowDownDrives && c.slowed_drives < kSlowedDrivesPerRoute; ++k) {
+    for (int k = 0; k < p_.slow_down_drives && c.slowed_drives < p_.slowed_drives_per_route; ++k) {
       // Slowing only lengthens the reference: one already as long as the fastest clean drive's
       // is not slowed further (it is not expected to drive faster than that drive).
-      if (reference_duration_s(trial.reference) >= std::min(c.best_reference_s, c.to_beat_reference_s)) return false;
-      if (!slow_down_at(stretches, trial.reference, scale, hit)) return false;
+      if (reference_duration_s(trial.reference, p_.creep_mps) >= std::min(c.best_reference_s, c.to_beat_reference_s)) return false;
+      if (!slow_down_at(stretches, trial.reference, scale, hit, p_)) return false;
       ++c.slowed_drives;
-      trial.reference = build_reference(w, stretches, scale);
+      trial.reference = build_reference(w, stretches, scale, p_);
       std::optional<GroundPoint> next;
       if (keep_if_faster(w, opt, trial, c, next)) return true;
       if (!next) return false;
@@ -464,7 +426,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   /// way needs turns the car cannot make (every pose the search reaches explored), or more
   /// manoeuvring than the search's budget. Other failures keep their status's wording.
   std::string failure_reason(PlannerStatus status) const {
-    const CarShape car = p_.shape();
+    const CarShape car = p_.vehicle.shape();
     const char* what = nullptr;
     if (status == PlannerStatus::kNoSolution)
       what = "every pose its search can reach was explored";
@@ -482,12 +444,12 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
 
   /// Why `what` (the routes found, or a line) cannot be raced: every one of its `drives` touched
   /// a wall or the ground.
-  static std::string undrivable_reason(int drives, const char* what) {
+  std::string undrivable_reason(int drives, const char* what) const {
     char why[240];
     std::snprintf(why, sizeof why,
                   "the car touched a wall or the ground on every one of its %d simulated drives of %s (every line at "
                   "every speed scale down to %.2f)",
-                  drives, what, kSpeedScales[std::size(kSpeedScales) - 1]);
+                  drives, what, p_.speed_scales.empty() ? 1.0 : p_.speed_scales.back());
     return why;
   }
 
@@ -509,9 +471,9 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
     so.give_up_s = std::min({so.give_up_s, c.best_s, c.to_beat_s,
-                             kVerifyOverrunFactor * reference_duration_s(trial.reference) + kVerifyOverrunS});
+                             p_.verify_overrun_factor * reference_duration_s(trial.reference, p_.creep_mps) + p_.verify_overrun_s});
     if (!trial.trajectory.empty()) so.expected_duration_s = trial.trajectory.duration_s();
-    CarTrackingController ctrl(&trial.reference, p_);
+    CarTrackingController ctrl(&trial.reference, p_.vehicle, p_.tracking);
     const RaceResult r = drive(w, *vehicle_, ctrl, so);
     ++c.drives;
     // Clean: no wall touched, and the chassis never down on the ground (over a heightfield the
@@ -519,7 +481,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     const bool clean = r.finished && r.collisions == 0 && r.min_ground_clearance_m > 0;
     if (!r.collision_points_m.empty()) hit = GroundPoint(r.collision_points_m[0].x(), r.collision_points_m[0].z());
     if ((clean && r.race_time_s < c.best_s) || !c.solved) {
-      if (clean) c.best_s = r.race_time_s, c.best_reference_s = reference_duration_s(trial.reference);
+      if (clean) c.best_s = r.race_time_s, c.best_reference_s = reference_duration_s(trial.reference, p_.creep_mps);
       c.plan = trial;
       c.plan.verified = clean;
       c.plan.racing_line.clear();
@@ -529,17 +491,21 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     return clean;
   }
 
-  CarParams p_;
+  CarRacerParams p_;
   std::shared_ptr<const Vehicle> vehicle_;
 };
 
 }  // namespace
 
-std::shared_ptr<const Racer> make_car_racer(const CarParams& params) { return std::make_shared<CarRacer>(params); }
+std::shared_ptr<const Racer> make_car_racer(const CarRacerParams& params) {
+  return std::make_shared<CarRacer>(params);
+}
 
 CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt,
-                                const CarParams& params) {
-  return CarRacer(params).line_plan(w, opt, rear_line);
+                                const CarRacerParams& params) {
+  RaceOptions own = opt;  // the racer parameters are the racer's, with those of `opt` over them
+  own.racer_params.clear();
+  return CarRacer(with_params(params, opt.racer_params)).line_plan(w, own, rear_line);
 }
 
 }  // namespace vehsim

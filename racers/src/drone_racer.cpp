@@ -14,51 +14,6 @@ namespace vehsim {
 
 namespace {
 
-constexpr double kPlanMarginM = 0.3;         // RRT* clearance beyond the radius
-constexpr double kThinPlanMarginM = 0.06;    // for passages too narrow for the full margin
-constexpr double kSmoothShare = 2.0 / 3;     // racing line is smoothed at this share of it
-constexpr double kVerifyShare = 1.0 / 3;     // and must keep this share
-constexpr double kRolloutMarginM = 0.02;     // simulated flight must keep this
-constexpr double kGoalInsetM = 0.05;         // plan a hair inside the finish circle
-constexpr double kFinishInsetM = 1e-4;       // the exact-model flight ends this far inside it
-constexpr double kRunThroughGoalM = 6.0;     // the line goes on past the goal entry, so the finish is crossed at speed
-constexpr double kUnsmoothedSpacingM = 0.5;  // resampling of an unsmoothed path
-// Over a heightfield the sphere's bottom keeps this much above the highest ground within its
-// radius plus kGroundDiscMarginM (tracking error, the line between points).
-constexpr double kGroundMarginM = 1.0;
-constexpr double kGroundDiscMarginM = 0.5;
-// The exact-model flight is flown as planned, so its margins over the ground are a step's travel
-// (0.3 m at 15 m/s) beside and 0.1 m below.
-constexpr double kExactGroundDiscMarginM = 0.3;
-constexpr double kExactGroundMarginM = 0.1;
-
-// Lines smoothed this close to the walls (beyond the radius; verified at half of it, above the
-// rollout's margin) cut corners tighter than the planner's margin allows; the rollout decides.
-constexpr double kTightLineMarginM = 0.05;
-static_assert(kTightLineMarginM / 2 >= kRolloutMarginM, "a tight line is verified outside the rollout's margin");
-// Clearances beyond the radius each clear line is reshaped for time at, tightest first.
-constexpr double kReshapeMarginsM[] = {0.2, 0.4};
-// The reshaping's passes: bumps every 4 m (16 m wide) from 1 m moves, then every 2 m (8 m wide)
-// from 0.25 m moves on the result, each down to 2 cm moves or 6000 trial timings (the point
-// timings' cap only guards against a pathological line).
-constexpr int kReshapeEvaluations = 6000;
-constexpr long kReshapePointTimings = 100'000'000;
-const MinimumTimeParams kReshapePasses[] = {{4.0, 8.0, 1.0, 0.02, kReshapeEvaluations, kReshapePointTimings},
-                                            {2.0, 4.0, 0.25, 0.02, kReshapeEvaluations, kReshapePointTimings}};
-
-/// Racing-line settings: the smoothing stiffness (0: the path itself), the share of the
-/// acceleration limit the speed profile may use, and the clearance beyond the radius it is
-/// smoothed at (negative: the planning margin times kSmoothShare, verified at kVerifyShare).
-/// After kLines, the stiffness of the fastest clear one is tried again at kTightLineMarginM.
-struct LineAttempt {
-  double stiffness;
-  double accel_fraction;
-  double smooth_margin_m = -1;
-};
-constexpr LineAttempt kLines[] = {{0.02, 0.99}, {0.05, 0.99}};
-// If no racing line is clear, the planner's own path, slower but with its full clearance margin.
-constexpr LineAttempt kFallbacks[] = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
-
 /// Appends a straight run past the goal entry so the vehicle crosses the finish at speed.
 Path2 extend_through_goal(Path2 line, const WallClearance& walls, double extra_m) {
   if (line.size() < 2) return line;
@@ -83,14 +38,15 @@ struct FlightSpace {
   const World& world;
   const WallClearance& walls;  ///< sphere radius plus the rollout margin
   double radius_m;             ///< the sphere's
+  double margin_m;             ///< the rollout's clearance (DroneRacerParams::rollout_margin_m)
   /// Clear of walls between two centres, and of the ground (its triangles, as Bullet's) at the
   /// second one.
   bool clear(const DroneState& from, const DroneState& to) const {
     if (!walls.segment_free(from.p_m, to.p_m)) return false;
     if (!world.has_heightfield) return true;
     // Above the highest ground within the radius: clear (the cheap test, true for most steps).
-    if (to.y_m - radius_m - max_ground_in_disc_m(world, to.p_m, radius_m) > kRolloutMarginM) return true;
-    const double reach_m = radius_m + kRolloutMarginM;
+    if (to.y_m - radius_m - max_ground_in_disc_m(world, to.p_m, radius_m) > margin_m) return true;
+    const double reach_m = radius_m + margin_m;
     return ground_distance_m(world, {to.p_m.x(), to.y_m, to.p_m.y()}, reach_m) > reach_m;
   }
 };
@@ -144,17 +100,23 @@ Rollout rollout(const World& world, const DroneParams& drone, const TimedTraject
 
 class DroneRacer final : public Racer {
  public:
-  explicit DroneRacer(const DroneParams& p) : p_(p), vehicle_(make_drone_vehicle(p)) {}
+  explicit DroneRacer(const DroneRacerParams& p) : p_(p), vehicle_(make_drone_vehicle(p.vehicle)) {}
   std::string name() const override { return "drone"; }
   std::string description() const override {
     return "course drone: informed RRT*, racing line, minimum-time flight under the exact model, PD tracking";
   }
   const Vehicle& vehicle() const override { return *vehicle_; }
+  std::vector<OptionSpec> params() const override { return drone_racer_param_specs(); }
 
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& opt) const override {
+    if (!opt.racer_params.empty()) {  // a racer of these parameters plans it
+      RaceOptions own = opt;
+      own.racer_params.clear();
+      return DroneRacer(with_params(p_, opt.racer_params)).plan(w, own);
+    }
     auto plan = std::make_unique<DroneRacePlan>();
     // A passage narrower than the drone plus the planning margin is retried with a thin margin.
-    for (const double margin_m : {kPlanMarginM, kThinPlanMarginM}) {
+    for (const double margin_m : {p_.plan_margin_m, p_.thin_plan_margin_m}) {
       const PlannedPath path = search(w, opt, margin_m);
       plan->search_time_s += path.solve_time_s;
       plan->status = path.status;
@@ -169,7 +131,7 @@ class DroneRacer final : public Racer {
   }
 
   std::unique_ptr<Controller> controller(const World&, const RacePlan& plan) const override {
-    return std::make_unique<DroneTrackingController>(&plan.trajectory, p_.max_accel_mps2);
+    return std::make_unique<DroneTrackingController>(&plan.trajectory, p_.vehicle.max_accel_mps2);
   }
 
  private:
@@ -177,7 +139,7 @@ class DroneRacer final : public Racer {
   double altitude_m(const World& w) const { return w.start_m.y() + vehicle_->ride_height_m(); }
   /// Lowest altitude the plan flies at over ground point p (heightfield worlds).
   double floor_m(const World& w, const GroundPoint& p) const {
-    return max_ground_in_disc_m(w, p, p_.radius_m + kGroundDiscMarginM) + p_.radius_m + kGroundMarginM;
+    return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.ground_disc_margin_m) + p_.vehicle.radius_m + p_.ground_margin_m;
   }
   /// Altitude at which the goal region's size is judged: the release altitude on flat worlds,
   /// the floor above the goal over a heightfield.
@@ -188,7 +150,7 @@ class DroneRacer final : public Racer {
   /// The timed reference along `line`: on the ground plane, or over a heightfield with a smooth
   /// altitude profile above the floor, down into the goal's reach near the goal.
   TimedTrajectory time_line(const World& w, const Path2& line, double accel_fraction) const {
-    const MotionLimits lim{p_.max_speed_mps, accel_fraction * p_.max_accel_mps2};
+    const MotionLimits lim{p_.vehicle.max_speed_mps, accel_fraction * p_.vehicle.max_accel_mps2};
     if (!w.has_heightfield) return time_parameterize(line, lim);
     std::vector<double> low(line.size()), high(line.size());
     for (std::size_t i = 0; i < line.size(); ++i) {
@@ -196,7 +158,7 @@ class DroneRacer final : public Racer {
       const double d = (line[i] - w.goal_ground()).norm();
       const double reach_sq = w.goal_tolerance_m * w.goal_tolerance_m - d * d;
       high[i] =
-          reach_sq > 0 ? w.goal_m.y() + std::sqrt(reach_sq) - kGoalInsetM : std::numeric_limits<double>::infinity();
+          reach_sq > 0 ? w.goal_m.y() + std::sqrt(reach_sq) - p_.goal_inset_m : std::numeric_limits<double>::infinity();
     }
     return time_parameterize_3d(line, fair_altitude(line, low, high, altitude_m(w)), lim);
   }
@@ -206,24 +168,24 @@ class DroneRacer final : public Racer {
     std::string what =
         "the drone's RRT* found no path within its budget of " + std::to_string(opt.planner_iterations) + " iterations";
     if (opt.planner_time_s > 0) what += " or " + std::to_string(opt.planner_time_s) + " s";
-    return InputError(w.source_path, "--iterations", what + "; a larger budget may find one");
+    return InputError(w.source_path, "planner_iterations", what + "; a larger budget may find one");
   }
 
   PlannedPath search(const World& w, const RaceOptions& opt, double margin_m) const {
     PathRequest req;
     req.world = &w;
     req.start = {w.start_m.x(), w.start_m.z(), M_PI / 2};
-    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
+    req.goal = {w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - p_.goal_inset_m};
     req.budget = opt.planner_budget();
     req.seed = opt.seed;
-    return make_rrt_star_planner(p_.radius_m, margin_m)->solve(req);
+    return make_rrt_star_planner(p_.vehicle.radius_m, margin_m)->solve(req);
   }
 
   /// Racing lines from a few smoothing stiffnesses and clearances, then each clear one reshaped
   /// for time; the fastest whose rollout stays clear wins.
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
-    const WallClearance rollout_walls(w, p_.radius_m + kRolloutMarginM);
-    const FlightSpace space{w, rollout_walls, p_.radius_m};
+    const WallClearance rollout_walls(w, p_.vehicle.radius_m + p_.rollout_margin_m);
+    const FlightSpace space{w, rollout_walls, p_.vehicle.radius_m, p_.rollout_margin_m};
     struct Flight {
       bool better, clear;  // it became the plan's line; its rollout stayed clear and finished
     };
@@ -232,7 +194,7 @@ class DroneRacer final : public Racer {
     auto fly = [&](const Path2& line, double accel_fraction) {
       TimedTrajectory traj = time_line(w, line, accel_fraction);
       PointMassMotion flown;
-      const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s, &flown);
+      const Rollout r = rollout(w, p_.vehicle, traj, space, altitude_m(w), opt.give_up_s, &flown);
       const bool clear = r.clear && r.finished;
       const bool better = plan.trajectory.empty() || (clear && !plan.rollout_clear) ||
                           (clear == plan.rollout_clear && r.time_s < plan.predicted_time_s);
@@ -246,40 +208,40 @@ class DroneRacer final : public Racer {
       return Flight{better, clear};
     };
     std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
-    auto attempt = [&](const LineAttempt& at) {
+    auto attempt = [&](const DroneLineAttempt& at) {
       const bool tight = at.smooth_margin_m >= 0;
-      const WallClearance smooth_walls(w, p_.radius_m + (tight ? at.smooth_margin_m : margin_m * kSmoothShare));
-      const WallClearance verify_walls(w, p_.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * kVerifyShare));
+      const WallClearance smooth_walls(w, p_.vehicle.radius_m + (tight ? at.smooth_margin_m : margin_m * p_.smooth_share));
+      const WallClearance verify_walls(w, p_.vehicle.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * p_.verify_share));
       RacingLineParams lp;
       lp.stiffness = at.stiffness;
       lp.clearance_m = smooth_walls.radius_m();
       Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
-                                    : resample(plan.path, kUnsmoothedSpacingM);
+                                    : resample(plan.path, p_.unsmoothed_spacing_m);
       if (line.size() < 2) return Flight{false, false};
-      line = extend_through_goal(line, verify_walls, kRunThroughGoalM);
+      line = extend_through_goal(line, verify_walls, p_.run_through_goal_m);
       const Flight f = fly(line, at.accel_fraction);
       if (f.clear) clear_lines.push_back(std::move(line));
       return f;
     };
     double best_stiffness = 0;
-    for (const LineAttempt& at : kLines)
+    for (const DroneLineAttempt& at : p_.lines)
       if (attempt(at).better && plan.rollout_clear) best_stiffness = at.stiffness;
-    if (best_stiffness > 0) attempt({best_stiffness, kLines[0].accel_fraction, kTightLineMarginM});
+    if (best_stiffness > 0) attempt({best_stiffness, p_.lines[0].accel_fraction, p_.tight_line_margin_m});
     // Each clear line, reshaped for time under the profile's own limits, at a few clearances (the
     // reshaped line runs at the friction limit, so the tracking needs room); the rollout decides.
     // Not only the fastest: a slower line may reshape into a faster one. Over a heightfield the
     // reshaping times the line on the ground plane; the rollout flies it in 3D.
-    const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - kGoalInsetM};
-    const MotionLimits lim{p_.max_speed_mps, kLines[0].accel_fraction * p_.max_accel_mps2};
+    const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - p_.goal_inset_m};
+    const MotionLimits lim{p_.vehicle.max_speed_mps, p_.lines[0].accel_fraction * p_.vehicle.max_accel_mps2};
     for (const Path2& base : clear_lines)
-      for (const double margin : kReshapeMarginsM) {
-        const WallClearance reshape_walls(w, p_.radius_m + margin);
+      for (const double margin : p_.reshape_margins_m) {
+        const WallClearance reshape_walls(w, p_.vehicle.radius_m + margin);
         Path2 line = base;
-        for (const MinimumTimeParams& pass : kReshapePasses)
+        for (const MinimumTimeParams& pass : p_.reshape_passes)
           line = minimum_time_line(line, reshape_walls, goal, lim, pass);
-        if (fly(line, kLines[0].accel_fraction).clear) break;  // the tightest clearance whose line flies clear
+        if (fly(line, p_.lines[0].accel_fraction).clear) break;  // the tightest clearance whose line flies clear
       }
-    for (const LineAttempt& at : kFallbacks)
+    for (const DroneLineAttempt& at : p_.fallbacks)
       if (!plan.rollout_clear) attempt(at);
     if (plan.rollout_clear) fly_minimum_time(w, opt, best_flight, space, plan);
   }
@@ -289,39 +251,39 @@ class DroneRacer final : public Racer {
   void fly_minimum_time(const World& w, const RaceOptions& opt, const PointMassMotion& flown, const FlightSpace& space,
                         DroneRacePlan& plan) const {
     ExactFlightParams prm;
-    prm.max_speed_mps = p_.max_speed_mps;
-    prm.max_accel_mps2 = p_.max_accel_mps2;
+    prm.max_speed_mps = p_.vehicle.max_speed_mps;
+    prm.max_accel_mps2 = p_.vehicle.max_accel_mps2;
     PointMassMotion fast;
     if (w.has_heightfield) {
-      // The sphere's bottom keeps kExactGroundMarginM above the highest ground within its radius
+      // The sphere's bottom keeps p_.exact_ground_margin_m above the highest ground within its radius
       // plus a step's travel.
       const FlightFloor floor = [&](const GroundPoint& p, double reach_m) {
-        return max_ground_in_disc_m(w, p, p_.radius_m + kExactGroundDiscMarginM + reach_m) + p_.radius_m +
-               kExactGroundMarginM;
+        return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.exact_ground_disc_margin_m + reach_m) + p_.vehicle.radius_m +
+               p_.exact_ground_margin_m;
       };
-      const FlightGoal finish{w.goal_ground(), w.goal_m.y(), w.goal_tolerance_m - kFinishInsetM};
+      const FlightGoal finish{w.goal_ground(), w.goal_m.y(), w.goal_tolerance_m - p_.finish_inset_m};
       fast = minimum_time_flight_3d(flown, space.walls, floor, finish, prm);
     } else {
       // The finish by the 3D rule, from the release altitude.
-      const GoalDisc finish{w.goal_ground(), goal_radius_in_plane_m(w, altitude_m(w)) - kFinishInsetM};
+      const GoalDisc finish{w.goal_ground(), goal_radius_in_plane_m(w, altitude_m(w)) - p_.finish_inset_m};
       fast = minimum_time_flight(flown, space.walls, finish, prm);
     }
     if (fast.steps() >= flown.steps()) return;
     TimedTrajectory traj = fast.trajectory();
-    const Rollout r = rollout(w, p_, traj, space, altitude_m(w), opt.give_up_s);
+    const Rollout r = rollout(w, p_.vehicle, traj, space, altitude_m(w), opt.give_up_s);
     if (!r.clear || !r.finished || r.time_s >= plan.predicted_time_s) return;
     plan.racing_line = fast.p_m;
     plan.trajectory = std::move(traj);
     plan.predicted_time_s = r.time_s;
   }
 
-  DroneParams p_;
+  DroneRacerParams p_;
   std::shared_ptr<const Vehicle> vehicle_;
 };
 
 }  // namespace
 
-std::shared_ptr<const Racer> make_drone_racer(const DroneParams& params) {
+std::shared_ptr<const Racer> make_drone_racer(const DroneRacerParams& params) {
   return std::make_shared<DroneRacer>(params);
 }
 

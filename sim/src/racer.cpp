@@ -1,5 +1,7 @@
 #include "vehsim/sim/racer.hpp"
 
+#include "vehsim/sim/options.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -89,6 +91,7 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, c
 }
 
 std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {
+  check_racer_params(opt, racer, "race options");
   racer.check(w);
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<RacePlan> plan;

@@ -1,5 +1,7 @@
 #include "vehsim/sweeps/sweep.hpp"
 
+#include "vehsim/sim/options.hpp"
+
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/parse_number.hpp"
 #include "vehsim/worlds/world.hpp"
@@ -11,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 
 namespace vehsim {
@@ -19,41 +22,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-enum class OptionKind { kWhole, kNumber, kFlag };
-
-/// A RaceOptions field a sweep may vary: its name, kind, allowed range and how to set it.
-struct SweepOption {
-  const char* name;
-  OptionKind kind;
-  double min, max;
-  void (*set)(RaceOptions&, double);
-};
-
-const SweepOption kOptions[] = {
-    {"planner_iterations", OptionKind::kWhole, 1, 1e7,
-     [](RaceOptions& o, double v) { o.planner_iterations = static_cast<long>(v); }},
-    {"planner_iterations_after_solution", OptionKind::kWhole, 0, 1e7,
-     [](RaceOptions& o, double v) { o.planner_iterations_after_solution = static_cast<long>(v); }},
-    {"planner_time_s", OptionKind::kNumber, 0, 3600, [](RaceOptions& o, double v) { o.planner_time_s = v; }},
-    {"give_up_s", OptionKind::kNumber, 1e-3, 1e6, [](RaceOptions& o, double v) { o.give_up_s = v; }},
-    {"collision_penalty", OptionKind::kFlag, 0, 1, [](RaceOptions& o, double v) { o.collision_penalty = v != 0; }},
-    // The plan is the same on any number of threads: only the planning time changes.
-    {"planner_threads", OptionKind::kWhole, 0, 1024,
-     [](RaceOptions& o, double v) { o.planner_threads = static_cast<int>(v); }},
-};
-
-const SweepOption* find_option(const std::string& name) {
-  for (const SweepOption& o : kOptions)
-    if (name == o.name) return &o;
-  return nullptr;
-}
-
-std::string option_list() {
-  std::string s;
-  for (const SweepOption& o : kOptions) s += (s.empty() ? "" : ", ") + std::string(o.name);
-  return s;
-}
 
 fs::path resolve(const std::string& entry, const fs::path& spec_dir) {
   const fs::path given(entry);
@@ -234,8 +202,7 @@ std::vector<std::string> parse_racers(const json& list, const std::string& key, 
   return out;
 }
 
-double option_value(const SweepOption& o, const json& v, const std::string& path, const std::string& field) {
-  double x = 0;
+double option_value(const OptionSpec& o, const json& v, const std::string& path, const std::string& field) {
   if (o.kind == OptionKind::kFlag) {
     if (!v.is_boolean()) throw InputError(path, field, "expected true or false, got " + v.dump());
     return v.get<bool>() ? 1 : 0;
@@ -244,7 +211,7 @@ double option_value(const SweepOption& o, const json& v, const std::string& path
     throw InputError(path, field,
                      std::string(o.kind == OptionKind::kWhole ? "expected a whole number" : "expected a number") +
                          ", got " + v.dump());
-  x = v.get<double>();
+  const double x = v.get<double>();
   if (!std::isfinite(x) || x < o.min || x > o.max) {
     char range[96];
     std::snprintf(range, sizeof range, "expected %g to %g, got ", o.min, o.max);
@@ -253,17 +220,42 @@ double option_value(const SweepOption& o, const json& v, const std::string& path
   return x;
 }
 
-std::vector<std::pair<std::string, std::vector<double>>> parse_options(const json& options, const std::string& path) {
+/// The spec of option `name`: a race option, or a parameter every racer of the sweep declares
+/// (the same kind and range for each). @throws InputError naming the field.
+OptionSpec option_spec(const std::string& name, const std::vector<std::string>& racers, const RacerRegistry& registry,
+                       const std::string& path, const std::string& field) {
+  if (const OptionSpec* o = find_option_spec(race_option_specs(), name)) return *o;
+  std::optional<OptionSpec> found;
+  for (const std::string& racer : racers) {
+    const std::vector<OptionSpec> params = registry.get(racer).params();
+    const OptionSpec* p = find_option_spec(params, name);
+    if (!p) {
+      std::string known;
+      for (const OptionSpec& o : race_option_specs()) known += (known.empty() ? "" : ", ") + o.name;
+      throw InputError(path, field,
+                       "no such option; race options are " + known + ", and racer '" + racer +
+                           "' has no parameter of this name (vehsim racers --params)");
+    }
+    if (!found || p->min > found->min) found = *p;  // the narrowest range of the racers'
+  }
+  if (!found) throw InputError(path, field, "no such option");
+  return *found;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> parse_options(const json& options, const std::string& path,
+                                                                       const std::vector<std::string>& racers,
+                                                                       const RacerRegistry& registry,
+                                                                       std::set<std::string>& flags) {
   if (!options.is_object()) throw InputError(path, "options", "expected an object of option: [values]");
   std::vector<std::pair<std::string, std::vector<double>>> out;
   for (auto it = options.begin(); it != options.end(); ++it) {
     const std::string field = "options." + it.key();
-    const SweepOption* o = find_option(it.key());
-    if (!o) throw InputError(path, field, "no such option; one of " + option_list());
+    const OptionSpec o = option_spec(it.key(), racers, registry, path, field);
+    if (o.kind == OptionKind::kFlag) flags.insert(o.name);
     if (!it->is_array() || it->empty()) throw InputError(path, field, "expected a non-empty list of values");
     std::vector<double> values;
     for (std::size_t k = 0; k < it->size(); ++k) {
-      const double v = option_value(*o, (*it)[k], path, field + "[" + std::to_string(k) + "]");
+      const double v = option_value(o, (*it)[k], path, field + "[" + std::to_string(k) + "]");
       if (std::find(values.begin(), values.end(), v) != values.end())
         throw InputError(path, field + "[" + std::to_string(k) + "]", "value given twice");
       values.push_back(v);
@@ -309,7 +301,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path, con
   spec.racers = parse_racers(j[racer_key], racer_key, path, registry);
   if (!j.contains("seeds")) throw InputError(path, "seeds", "missing");
   spec.seeds = parse_seeds(j["seeds"], path);
-  if (j.contains("options")) spec.options = parse_options(j["options"], path);
+  if (j.contains("options")) spec.options = parse_options(j["options"], path, spec.racers, registry, spec.flags);
   // The grid's size, without overflow.
   double runs = static_cast<double>(spec.worlds.size()) * spec.racers.size() * spec.seeds.size();
   for (const auto& [name, values] : spec.options) runs *= static_cast<double>(values.size());
@@ -349,20 +341,9 @@ std::vector<SweepRun> sweep_shard(const std::vector<SweepRun>& runs, int k, int 
   return out;
 }
 
-std::vector<std::string> sweep_option_names() {
-  std::vector<std::string> names;
-  for (const SweepOption& o : kOptions) names.push_back(o.name);
-  return names;
-}
-
-bool sweep_option_is_flag(const std::string& name) {
-  const SweepOption* o = find_option(name);
-  return o && o->kind == OptionKind::kFlag;
-}
-
 RaceOptions sweep_race_options(const SweepRun& run, RaceOptions base) {
   base.seed = run.seed;
-  for (const auto& [name, value] : run.options) find_option(name)->set(base, value);
+  for (const auto& [name, value] : run.options) apply_option(base, name, value);
   return base;
 }
 

@@ -37,7 +37,7 @@ std::string utc_now() {
 json coordinates(const SweepSpec& spec, const SweepRun& r) {
   json options = json::object();
   for (const auto& [name, value] : r.options) {
-    if (sweep_option_is_flag(name))
+    if (spec.is_flag(name))
       options[name] = value != 0;
     else if (std::floor(value) == value && std::abs(value) < 9e15)
       options[name] = static_cast<long long>(value);  // whole numbers as such

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "vehsim/controllers/car.hpp"
+#include "vehsim/racers/params.hpp"
 #include "vehsim/sim/racer.hpp"
 
 #include <memory>
@@ -18,12 +19,12 @@ void register_builtin_racers(RacerRegistry& registry = RacerRegistry::global());
 /// Informed RRT* path (0.3 m margin, 0.06 m for narrower passages), racing line with soft wall
 /// repulsion, friction-circle speed profile at 99% of the limits, each candidate checked by a
 /// rollout of the course's exact drone model; PD + feed-forward tracking.
-std::shared_ptr<const Racer> make_drone_racer(const DroneParams& params = {});
+std::shared_ptr<const Racer> make_drone_racer(const DroneRacerParams& params = {});
 
 /// Hybrid A* at two resolutions, smoothed forward stretches, traction-limited speed profile,
 /// every candidate driven in Bullet at falling speed scales, the fastest clean run kept; pure
 /// pursuit and speed PID.
-std::shared_ptr<const Racer> make_car_racer(const CarParams& params = {});
+std::shared_ptr<const Racer> make_car_racer(const CarRacerParams& params = {});
 
 /// The car racer's plan: the RacePlan plus the speed-profiled reference its controller follows.
 struct CarRacePlan : RacePlan {
@@ -46,7 +47,7 @@ struct CarRacePlan : RacePlan {
 /// two points, or with a point not finite, is kNoSolution. Race the plan with race_plan() and
 /// make_car_racer(params). Deterministic; safe to call from several threads at once.
 CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt = {},
-                                const CarParams& params = {});
+                                const CarRacerParams& params = {});
 
 /// The drone racer's plan: the RacePlan plus its exact-model rollout.
 struct DroneRacePlan : RacePlan {

@@ -11,6 +11,7 @@
 #include "vehsim/worlds/world.hpp"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,17 @@
 #include <vector>
 
 namespace vehsim {
+
+/// A number a race can be given by name (vehsim/sim/options.hpp): a race option or a racer's
+/// tuning parameter, with its kind, range, default and a line of help.
+enum class OptionKind { kWhole, kNumber, kFlag };
+struct OptionSpec {
+  std::string name;  ///< carries the unit, as every field does ("slow_back_m")
+  OptionKind kind = OptionKind::kNumber;
+  double min = 0, max = 0;
+  double default_value = 0;
+  std::string help;
+};
 
 /// How one race is run; planner budgets for racers that plan by iterations.
 struct RaceOptions {
@@ -32,6 +44,9 @@ struct RaceOptions {
   double planner_time_s = 0.0;  ///< optional wall-clock cap (breaks bit-identical replays)
   /// Threads a racer may plan on (0: the machine's); the plan is the same for any number.
   int planner_threads = 0;
+  /// The racer's tuning parameters by name (Racer::params()), over its defaults; checked before
+  /// planning (an unknown name or a value out of range is refused).
+  std::map<std::string, double> racer_params;
   SimulationOptions simulation() const { return {collision_penalty, give_up_s, false, 0}; }
   Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
 };
@@ -57,6 +72,8 @@ class Racer {
   /// One line for `vehsim racers`.
   virtual std::string description() const = 0;
   virtual const Vehicle& vehicle() const = 0;
+  /// The tuning parameters it takes by name in RaceOptions::racer_params (none by default).
+  virtual std::vector<OptionSpec> params() const { return {}; }
   /// Refuses a world this racer cannot race. The default is check_race_input() for the
   /// vehicle's footprint radius and ride height. @throws InputError naming the file and field.
   virtual void check(const World& world) const;

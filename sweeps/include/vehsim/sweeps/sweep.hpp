@@ -6,6 +6,7 @@
 #include "vehsim/worlds/world.hpp"
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,13 +38,16 @@ struct SweepWorld {
 /// named "<map>#<scenario file name>:<line>" after the `worlds`. At least one of `worlds` and
 /// `movingai`.
 /// `racers` (or `vehicles`): registered racer names. `seeds`: whole numbers and inclusive ranges
-/// "A-B". `options` (may be left out): a RaceOptions field by name and the list of its values; see
-/// sweep_option_names().
+/// "A-B". `options` (may be left out): an option by name and the list of its values: a race
+/// option (race_option_specs()) or a tuning parameter that every racer of the spec declares
+/// (Racer::params()).
 struct SweepSpec {
   std::vector<SweepWorld> worlds;  ///< expanded, in the spec's order
   std::vector<std::string> racers;
   std::vector<std::uint64_t> seeds;
   std::vector<std::pair<std::string, std::vector<double>>> options;  ///< sorted by name
+  std::set<std::string> flags;  ///< the options that are true/false (their values are 1 and 0)
+  bool is_flag(const std::string& option) const { return flags.count(option) != 0; }
 };
 
 /// One race of a sweep.
@@ -69,11 +73,6 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
 /// Shard k of n (1 <= k <= n): the runs whose index is k - 1 modulo n (round-robin, so every shard
 /// gets a share of every world and racer).
 std::vector<SweepRun> sweep_shard(const std::vector<SweepRun>& runs, int k, int n);
-
-/// The option names a spec may sweep: RaceOptions fields.
-std::vector<std::string> sweep_option_names();
-/// Whether the option is true/false (its values are 1 and 0); false for unknown names.
-bool sweep_option_is_flag(const std::string& name);
 
 /// `base` with the run's seed and option values.
 RaceOptions sweep_race_options(const SweepRun& run, RaceOptions base = {});
