@@ -1,0 +1,67 @@
+// What the command line's race commands share: exit codes, the options of run and race, and the
+// one race they all go through. Internal to the vehsim program.
+#pragma once
+
+#include "vehsim/core/parallel.hpp"
+#include "vehsim/render/snapshot.hpp"
+#include "vehsim/sim/racer.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vehsim::cli {
+
+constexpr int kExitFinished = 0;
+constexpr int kExitUsage = 2;
+constexpr int kExitNotFinished = 3;
+constexpr int kExitRegression = 4;
+constexpr int kMaxJobs = 256;  // races a command may run at once
+
+struct PictureOptions {
+  std::string view = "top";
+  std::string size = "1600x1200";
+  /// @throws InputError naming --size for a size that is not WxH within the limits.
+  SnapshotOptions parsed() const;
+
+};
+
+struct CommonOptions {
+  std::string vehicle;               ///< --vehicle: a built-in racer, "drone" or "car"
+  std::vector<std::string> racers;   ///< --racer; empty: --vehicle, else drone (run) or both (race)
+  std::vector<std::string> plugins;  ///< --plugin libraries, loaded before anything races
+  std::uint64_t seed = 1;
+  bool json = false;
+  long iterations = RaceOptions{}.planner_iterations;
+  long iterations_after_solution = RaceOptions{}.planner_iterations_after_solution;
+  bool no_penalty = false;
+  std::vector<std::string> sets;  ///< --set NAME=VALUE: race options and racer parameters by name
+};
+
+struct RaceSelection {
+  std::vector<std::string> worlds_dirs;  ///< --worlds, in order
+  std::string png_dir, check, write_baseline;
+  std::vector<std::string> only;  ///< world names; empty: all
+  std::vector<std::uint64_t> seeds;
+  double tolerance = -1;       ///< < 0: the baseline's
+  int jobs = hardware_jobs();  ///< races at once; results do not depend on it
+};
+
+/// Draws the race's snapshot into `png`. @throws InputError for a bad --size or file.
+void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p);
+/// "X,Z" in metres. @throws InputError naming `flag`.
+GroundPoint parse_xz(const std::string& text, const char* flag);
+/// The registered racer of that name; an unknown name is the --racer flag's error.
+const Racer& racer_named(const std::string& name);
+RaceOptions race_options(const CommonOptions& c);
+/// One race; its racer plans on `planner_threads` (0: the machine's). --set is applied here.
+RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0);
+void load_plugins(const std::vector<std::string>& plugins);
+/// The racers a command races: --racer, else --vehicle's built-in, else `fallback`.
+std::vector<std::string> chosen_racers(const CommonOptions& c, const std::vector<std::string>& fallback);
+std::string fmt(double v, const char* f = "%.2f");
+
+/// `vehsim race`: the selection's worlds for each racer, leaderboards, pictures, baselines.
+int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOptions& pic);
+
+}  // namespace vehsim::cli
