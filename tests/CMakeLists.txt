@@ -25,7 +25,7 @@ vehsim_test(test_hybrid_a_star LIBS vehsim_planners SOURCES test_hybrid_a_star.c
 vehsim_test(test_controllers LIBS vehsim_controllers vehsim_planners SOURCES test_controllers.cpp)
 vehsim_test(test_drone_race LIBS vehsim_racers SOURCES test_drone_race.cpp)
 vehsim_test(test_car LIBS vehsim_racers SOURCES test_car.cpp)
-vehsim_test(test_simulation LIBS vehsim_racers SOURCES test_simulation.cpp)
+vehsim_test(test_simulation LIBS vehsim_racers nlohmann_json::nlohmann_json SOURCES test_simulation.cpp)
 vehsim_test(test_heightfield LIBS vehsim_racers PNG::PNG SOURCES test_heightfield.cpp)
 vehsim_test(test_hill_races LIBS vehsim_racers SOURCES test_hill_races.cpp)
 vehsim_test(test_sweep LIBS vehsim_racers vehsim_sweeps SOURCES test_sweep.cpp)

@@ -1,5 +1,9 @@
 // The step API and the one race loop: a hand-written loop is the race.
 #include "race_util.hpp"
+#include "vehsim/sim/baseline.hpp"
+#include "vehsim/sim/race_io.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -94,4 +98,30 @@ TEST(Racers, RaceOnSeveralThreadsAtOnceAsOnOne) {
     threads.emplace_back([&, k] { together[k] = run_race(w, *racers[k % 2], RaceOptions{}).trajectory_hash; });
   for (auto& t : threads) t.join();
   for (int k = 0; k < 4; ++k) EXPECT_EQ(together[k], alone[k % 2]) << k;
+}
+
+TEST(RaceIo, ASummaryReadBackWritesTheSameSummaryAndABaselineRunIsItsFields) {
+  const World w = load_world(test::world_path("C"));
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
+  ASSERT_FALSE(r.metrics.empty());  // the car's reversing_s and min_turn_radius_m come along
+  const RaceResult back = parse_summary_json(summary_json(r), "summary.json");
+  // Every field but the step count (the steps themselves are not in a summary).
+  std::vector<std::string> fields;
+  const nlohmann::json all = nlohmann::json::parse(summary_json(r));
+  for (auto it = all.begin(); it != all.end(); ++it)
+    if (it.key() != "steps") fields.push_back(it.key());
+  EXPECT_EQ(summary_json(back, fields), summary_json(r, fields));
+  EXPECT_EQ(back.trajectory_hash, r.trajectory_hash);
+  EXPECT_EQ(back.race_time_s, r.race_time_s);
+  // A baseline keeps its fields of the same summary, byte for byte.
+  EXPECT_EQ(baseline_run_json(baseline_run(r)), summary_json(r, kBaselineFields));
+  EXPECT_THROW(parse_summary_json(R"({"world": "w"})", "x.json"), InputError);
+  nlohmann::json negative_seed = nlohmann::json::parse(summary_json(r));
+  negative_seed["seed"] = -1;
+  try {
+    parse_summary_json(negative_seed.dump(), "x.json");
+    FAIL() << "a negative seed was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "seed");
+  }
 }

@@ -377,13 +377,7 @@ PYBIND11_MODULE(_vehsim, m) {
   m.def("read_baseline", [](const std::string& path) {
     const Baseline b = read_baseline(path);
     py::list runs;
-    for (const BaselineRun& r : b.runs) {
-      py::dict d;
-      d["world"] = r.world, d["racer"] = r.racer, d["vehicle"] = r.vehicle, d["seed"] = r.seed;
-      d["finished"] = r.finished, d["race_time_s"] = r.race_time_s, d["collisions"] = r.collisions;
-      d["path_length_m"] = r.path_length_m, d["trajectory_hash"] = r.trajectory_hash;
-      runs.append(d);
-    }
+    for (const BaselineRun& r : b.runs) runs.append(baseline_run_json(r));  // JSON, read by vehsim.regression
     return py::make_tuple(b.tolerance, runs);
   });
   m.def("write_baseline", [](const std::string& path, const std::vector<RaceResult>& results,

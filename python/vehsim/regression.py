@@ -8,6 +8,7 @@ more than the tolerance, not finishing or any collision regresses; faster passes
     reg.write("mine.json", [mine(vehsim.World.load(p), 1) for p in paths], racer="mine")
     rows, regressions = reg.check("mine.json", mine, racer="mine", worlds=["worlds/dd2438"])
 """
+import json as _json
 import os
 
 from . import World, _vehsim
@@ -32,7 +33,8 @@ def check(path, race, racer, worlds, tolerance=None):
     """Races again every run of baseline `path` whose racer is `racer`, through
     race(world, seed) -> vehsim.Result, and compares. Returns (rows, regressions): one dict per
     run with world, seed, old_s, new_s, verdict, regression."""
-    base_tolerance, runs = _vehsim.read_baseline(str(path))
+    base_tolerance, texts = _vehsim.read_baseline(str(path))
+    runs = [_json.loads(t) for t in texts]
     tol = base_tolerance if tolerance is None else float(tolerance)
     rows, regressions = [], 0
     for index, run in enumerate(runs):

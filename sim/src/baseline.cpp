@@ -1,6 +1,7 @@
 #include "vehsim/sim/baseline.hpp"
 
 #include "vehsim/core/output_file.hpp"
+#include "vehsim/sim/race_io.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -106,18 +107,29 @@ Baseline parse_baseline(const std::string& text, const std::string& path) {
   return b;
 }
 
+const std::vector<std::string> kBaselineFields = {"world",         "racer",         "vehicle",
+                                                  "seed",          "finished",      "race_time_s",
+                                                  "collisions",    "path_length_m", "trajectory_hash"};
+
+RaceResult as_result(const BaselineRun& run) {
+  RaceResult r;
+  r.world = run.world;
+  r.racer = run.racer;
+  r.vehicle = vehicle_kind(run.vehicle).value_or(VehicleKind::kDrone);
+  r.seed = run.seed;
+  r.finished = run.finished;
+  r.race_time_s = run.race_time_s;
+  r.collisions = run.collisions;
+  r.path_length_m = run.path_length_m;
+  r.trajectory_hash = run.trajectory_hash;
+  return r;
+}
+
+std::string baseline_run_json(const BaselineRun& run) { return summary_json(as_result(run), kBaselineFields); }
+
 void write_baseline(const Baseline& b, const std::string& path) {
   json runs = json::array();
-  for (const BaselineRun& r : b.runs)
-    runs.push_back({{"world", r.world},
-                    {"racer", r.racer},
-                    {"vehicle", r.vehicle},
-                    {"seed", r.seed},
-                    {"finished", r.finished},
-                    {"race_time_s", r.race_time_s},
-                    {"collisions", r.collisions},
-                    {"path_length_m", r.path_length_m},
-                    {"trajectory_hash", r.trajectory_hash}});
+  for (const BaselineRun& r : b.runs) runs.push_back(json::parse(baseline_run_json(r)));
   AtomicFile out(path);
   out.write(json{{"tolerance", b.tolerance}, {"runs", runs}}.dump(2) + "\n");
   out.commit();

@@ -60,6 +60,73 @@ json plan_object(const RaceResult& r) {
 }  // namespace
 
 std::string summary_json(const RaceResult& r) { return summary_object(r).dump(); }
+
+std::string summary_json(const RaceResult& r, const std::vector<std::string>& fields, int indent) {
+  const json all = summary_object(r);
+  json some = json::object();
+  for (const std::string& f : fields)
+    if (all.contains(f)) some[f] = all[f];
+  return some.dump(indent);
+}
+
+namespace {
+
+/// The summary's scalar fields, each refused by name when missing or of the wrong type.
+class SummaryReader {
+ public:
+  SummaryReader(const json& j, const std::string& path) : j_(j), path_(path) {}
+  const json& at(const char* key, bool (json::*is)() const noexcept, const char* what) const {
+    const auto it = j_.find(key);
+    if (it == j_.end()) throw InputError(path_, key, "missing");
+    if (!((*it).*is)()) throw InputError(path_, key, std::string("expected ") + what + ", got " + it->dump());
+    return *it;
+  }
+  std::string text(const char* key) const { return at(key, &json::is_string, "a string").get<std::string>(); }
+  double number(const char* key) const { return at(key, &json::is_number, "a number").get<double>(); }
+  std::uint64_t whole(const char* key) const {
+    return at(key, &json::is_number_unsigned, "a whole number").get<std::uint64_t>();
+  }
+  bool flag(const char* key) const { return at(key, &json::is_boolean, "true or false").get<bool>(); }
+
+ private:
+  const json& j_;
+  const std::string& path_;
+};
+
+}  // namespace
+
+RaceResult parse_summary_json(const std::string& text, const std::string& path) {
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw InputError(path, "(document)", "expected a JSON object");
+  const SummaryReader in(j, path);
+  RaceResult r;
+  r.world = in.text("world");
+  r.racer = in.text("racer");
+  const std::string vehicle = in.text("vehicle");
+  const auto kind = vehicle_kind(vehicle);
+  if (!kind) throw InputError(path, "vehicle", "expected \"drone\" or \"car\", got \"" + vehicle + "\"");
+  r.vehicle = *kind;
+  r.seed = in.whole("seed");
+  r.finished = in.flag("finished");
+  r.race_time_s = in.number("race_time_s");
+  r.planning_time_s = in.number("planning_time_s");
+  r.collisions = static_cast<int>(in.whole("collisions"));
+  r.retired = in.text("retired");
+  r.path_length_m = in.number("path_length_m");
+  r.max_speed_mps = in.number("max_speed_mps");
+  r.max_accel_mps2 = in.number("max_accel_mps2");
+  r.climb_m = in.number("climb_m");
+  r.min_ground_clearance_m = in.number("min_ground_clearance_m");
+  in.whole("steps");
+  r.trajectory_hash = in.text("trajectory_hash");
+  const json known = summary_object(RaceResult{});
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!known.contains(it.key())) {
+      if (!it->is_number()) throw InputError(path, it.key(), "expected a number (a metric), got " + it->dump());
+      r.metrics.push_back({it.key(), it->get<double>()});
+    }
+  return r;
+}
 std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
 
 namespace {

@@ -35,6 +35,12 @@ Baseline read_baseline(const std::string& path);
 Baseline parse_baseline(const std::string& text, const std::string& path);
 void write_baseline(const Baseline& b, const std::string& path);
 BaselineRun baseline_run(const RaceResult& r);
+/// The run as a RaceResult of those fields (the rest left as made), for the one serializer.
+RaceResult as_result(const BaselineRun& run);
+/// The fields of a race a baseline keeps, written by summary_json(r, kBaselineFields).
+extern const std::vector<std::string> kBaselineFields;
+/// One baseline run as a JSON object, as the baseline file holds it.
+std::string baseline_run_json(const BaselineRun& run);
 
 struct Comparison {
   bool regression = false;
