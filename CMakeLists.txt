@@ -94,6 +94,22 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake C
 install(FILES ${CMAKE_BINARY_DIR}/vehsimConfig.cmake ${CMAKE_BINARY_DIR}/vehsimConfigVersion.cmake
         DESTINATION ${VEHSIM_CMAKE_DIR})
 
+# The public headers' reference (Doxygen, Debian's doxygen): `cmake --build build --target docs`.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(VEHSIM_DOCS_OUT ${CMAKE_BINARY_DIR}/docs)
+  set(VEHSIM_DOCS_INPUT "")
+  set(VEHSIM_DOCS_INCLUDE_ROOTS "")
+  foreach(dir core worlds planners controllers vehicles sim racers render sweeps)
+    string(APPEND VEHSIM_DOCS_INPUT " ${PROJECT_SOURCE_DIR}/${dir}/include")
+    string(APPEND VEHSIM_DOCS_INCLUDE_ROOTS " ${PROJECT_SOURCE_DIR}/${dir}/include")
+  endforeach()
+  configure_file(docs/Doxyfile.in ${CMAKE_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND ${DOXYGEN_EXECUTABLE} ${CMAKE_BINARY_DIR}/Doxyfile
+                    WORKING_DIRECTORY ${CMAKE_BINARY_DIR} COMMENT "The headers' reference in ${VEHSIM_DOCS_OUT}/html"
+                    VERBATIM)
+endif()
+
 if(VEHSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -108,3 +124,4 @@ endif()
 if(VEHSIM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+

@@ -170,5 +170,10 @@ endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
 add_test(NAME docs.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                   ${CMAKE_CURRENT_SOURCE_DIR}/docs)
+if(TARGET docs)
+  # The headers' reference builds without a warning (Doxygen's WARN_AS_ERROR).
+  add_test(NAME docs.doxygen COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target docs)
+  set_tests_properties(docs.doxygen PROPERTIES LABELS docs TIMEOUT 300)
+endif()
 set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "VEHSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS docs
                                             TIMEOUT 120)

@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Circle, Rectangle
 
-__all__ = ["speed", "trajectory"]
+__all__ = ["speed", "trajectory", "lap_times"]
 
 
 def _finish(fig, path):
@@ -75,5 +75,40 @@ def trajectory(result, world, path=None):
                                                "%.2f s" % result.race_time_s if result.finished else "DNF",
                                                result.collisions))
     ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def lap_times(db, path=None, commit=None):
+    """Box plots of the finished races' lap times per world group (a file, or a MovingAI query
+    set's map) and racer with its options, at `commit` (default: the last one merged), from a
+    lap-time database of `vehsim db merge`: the chart of `vehsim db report`'s laptimes.png, drawn
+    with matplotlib. Saved as PNG when `path` is given. Returns the figure."""
+    import sqlite3
+
+    con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+    try:
+        if commit is None:
+            row = con.execute("SELECT git_commit FROM runs ORDER BY id DESC LIMIT 1").fetchone()
+            if row is None:
+                raise ValueError("%s: the database holds no runs" % db)
+            commit = row[0]
+        rows = con.execute("SELECT world, racer, options, race_time_s FROM runs WHERE git_commit = ? AND finished = 1 "
+                           "ORDER BY world, racer, options", (commit,)).fetchall()
+    finally:
+        con.close()
+    groups = {}
+    for world, racer, options, time_s in rows:
+        label = "%s\n%s%s" % (world.split("#")[0].rsplit("/", 1)[-1].rsplit(".", 1)[0], racer,
+                              "" if options in ("{}", None) else " " + options)
+        groups.setdefault(label, []).append(time_s)
+    labels = list(groups)
+    fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(labels) + 2), 4.5))
+    if labels:
+        ax.boxplot([groups[k] for k in labels], labels=labels, showfliers=True)
+    ax.set_ylabel("lap time [s]")
+    ax.set_title("lap times at %s (%d finished races)" % (commit, len(rows)))
+    ax.grid(axis="y", alpha=0.3)
+    plt.setp(ax.get_xticklabels(), fontsize=8)
     fig.tight_layout()
     return _finish(fig, path)
