@@ -301,7 +301,15 @@ int main(int argc, char** argv) {
   }
   try {
     register_builtin_racers();
-    return with_flag_names({{"planner_iterations", "--iterations"}}, [&] { return dispatch(o); });
+    // The library names the fields its errors are about; here they are the flags that set them.
+    return with_flag_names({{"planner_iterations", "--iterations"},
+                            {"start", "--start"},
+                            {"goal", "--goal"},
+                            {"goal_tolerance_m", "--goal-tolerance"},
+                            {"cell_size_m", "--cell-size"},
+                            {"output directory", "--out"},
+                            {"plugin", "--plugin"}},
+                           [&] { return dispatch(o); });
   } catch (const std::exception& e) {
     std::cerr << "vehsim: error: " << e.what() << "\n";
     return kExitUsage;

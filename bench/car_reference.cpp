@@ -66,13 +66,10 @@ constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far eithe
 constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
 constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
 constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this often, coarse
-// Rounds of the minimum-time drive: on D the path's QSS lap falls from 14.18 s after 30 rounds
-// to 13.52 after 60 (A settles after 31; B, C and E move by 0.01 s or less).
+// Rounds of the minimum-time drive: D's path keeps gaining well past 30 rounds; the others settle sooner.
 constexpr int kReferenceRounds = 60;
-// The car's head onto the minimum-time path joins it this far along, at most and at least: on D
-// the fastest joins 52.5 m along, past the loop that turns the car round at full lock (with at
-// most 40 m allowed, D's achievable time was 15.27 s against 14.57 with 80 m, on the route D
-// was raced on before its line lost its kinks).
+// The car's head onto the minimum-time path joins it this far along, at most and at least: far
+// enough for the loop at full lock that turns round a car released facing away from the goal (D).
 constexpr double kHeadToM = 80.0;
 constexpr double kHeadFromM = 0.5;
 constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often
@@ -197,9 +194,8 @@ void centre_line(const CarRacePlan& plan, const CarParams& car, const World& w, 
 /// centre's, every kLineSpacingM, faired clear of the disc that covers the body where the fairing
 /// succeeds (coarse to fine, as the car racer fairs its body-centre lines; not on A). Else the
 /// racer's line `pts`, with its `cusp`s, as it is.
-/// - The search path is the route itself, whichever of its smoothed lines the racer chose: from
-///   the racer's line the drive's first round cut a wall on A, on the line that won there once
-///   the first stretch kept its start turn.
+/// - The search path is the route itself, whichever of its smoothed lines the racer chose (a
+///   first round from the racer's own line can cut a wall).
 /// - The car's lines keep its footprint clear, whose centre comes nearer a wall than the disc's
 ///   radius where the car runs along it; a drive from a guess inside the disc can cut a wall in
 ///   its first round.
@@ -291,8 +287,7 @@ std::vector<GroundPoint> dubins_onto(const DubinsFromStart& start, const std::ve
 /// replaced by the shortest forward curve of the body centre's turning circle at full lock
 /// (Dubins) from the start, facing `heading_rad`, onto the path at one of its points kHeadFromM
 /// to kHeadToM along, the covering disc clear of the walls all the way: of those, the one with
-/// the least QSS time. The path as it is if none is clear. (Wider circles, up to 6 times the
-/// radius, were never faster on A-E.)
+/// the least QSS time. The path as it is if none is clear.
 std::vector<GroundPoint> with_drivable_head(const std::vector<GroundPoint>& path, double heading_rad, const Limits& l,
                                             const GripEnvelope& grip, const WallClearance& walls) {
   const DubinsFromStart start(path.front(), heading_rad, grip.min_turn_radius_m);

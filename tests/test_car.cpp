@@ -193,7 +193,7 @@ TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
     const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
     ADD_FAILURE() << "raced: finished " << r.finished << ", " << r.collisions << " collisions";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "--goal");
+    EXPECT_EQ(e.field(), "goal");  // the overridden goal (the command line calls it --goal)
     EXPECT_TRUE(std::regex_search(
         e.problem(), std::regex("touched a wall or the ground on every one of its [0-9]+ simulated drives")))
         << e.what();

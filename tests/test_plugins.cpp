@@ -15,7 +15,7 @@ std::string load_error(const std::string& path) {
     load_plugin(path, registry);
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.field(), "--plugin");
+    EXPECT_EQ(e.field(), "plugin");
     return e.what();
   }
   return "";

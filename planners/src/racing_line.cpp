@@ -92,10 +92,9 @@ namespace {
 /// Factorised A = D^T D + mu I for n points, D the second-difference operator; ends pinned (the
 /// first `pinned_head` points, and the last unless told not to).
 /// A is pentadiagonal and positive definite, so it is factorised as L diag(d) L^T with L unit
-/// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (With Eigen's sparse
-/// LDL^T, or LAPACK's banded dpbtrs in its place, whole car plans took 10-15% longer: a fairing
-/// step is one solve of a few hundred points, where their orderings, permutations and per-column
-/// calls cost more than the arithmetic.)
+/// lower triangular of bandwidth 2, in O(n), and each step is two sweeps. (A fairing step is one
+/// solve of a few hundred points, where a general sparse or banded solver's orderings,
+/// permutations and per-column calls cost more than the arithmetic.)
 class FairingSystem {
  public:
   static constexpr double kPin = 1e9;

@@ -17,8 +17,7 @@ namespace vehsim {
 namespace {
 
 // Over a crest the profile plans this share of the speed at which the wheels stay down: a car's
-// tracker braking into a crest overshoots its reference (planned at the full wheels-down speed,
-// the course car, braking gently at 8 m/s^2, went over the limits world's crest 6% above it).
+// tracker braking into a crest overshoots its reference.
 constexpr double kCrestSpeedShare = 0.95;
 
 /// What the ground adds at each point: a speed cap over crests and gravity along the path.

@@ -18,7 +18,7 @@ std::string last_dl_error() {
 }  // namespace
 
 void load_plugin(const std::string& path, RacerRegistry& registry) {
-  const char* field = "--plugin";
+  const char* field = "plugin";
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, field, "no such file");
   // dlopen searches the library path for a bare name; a path with a slash is taken as it is.

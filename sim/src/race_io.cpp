@@ -165,7 +165,7 @@ void write_trajectory_csv(const RaceResult& r, const std::string& path) {
 void write_race_outputs(const RaceResult& r, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "--out", "cannot create directory (" + ec.message() + ")");
+  if (ec) throw InputError(dir, "output directory", "cannot create directory (" + ec.message() + ")");
   // All three written and closed beside their places first, so that any write error leaves the
   // previous run untouched; then renamed into place, summary.json last.
   AtomicFile csv(dir + "/trajectory.csv"), plan(dir + "/plan.json"), summary(dir + "/summary.json");

@@ -347,7 +347,7 @@ World load_movingai_map(const std::string& path, double cell_size_m) {
 
 World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m) {
   if (!(cell_size_m > 0) || !std::isfinite(cell_size_m))
-    throw InputError(path, "--cell-size", "must be a positive number of metres");
+    throw InputError(path, "cell_size_m", "must be a positive number of metres");
   std::istringstream in(text);
   std::string line;
   int height = -1, width = -1;
@@ -413,8 +413,8 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
   g.z_low_m = 0;
   g.x_high_m = width * cell_size_m;
   g.z_high_m = height * cell_size_m;
-  check_map_side(g.x_low_m, g.x_high_m, 'x', path, "--cell-size", "--cell-size");
-  check_map_side(g.z_low_m, g.z_high_m, 'z', path, "--cell-size", "--cell-size");
+  check_map_side(g.x_low_m, g.x_high_m, 'x', path, "cell_size_m", "cell_size_m");
+  check_map_side(g.z_low_m, g.z_high_m, 'z', path, "cell_size_m", "cell_size_m");
   g.wall.assign(static_cast<std::size_t>(width) * height, 0);
   for (int row = 0; row < height; ++row)
     for (int c = 0; c < width; ++c) {
@@ -458,10 +458,10 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
     w.goal_field = o.goal_field;
   }
   if (ext == ".map" && (!o.start_m || !o.goal_m))
-    throw InputError(path, o.start_m ? "--goal" : "--start", "a MovingAI map needs --start X,Z and --goal X,Z");
+    throw InputError(path, o.start_m ? o.goal_field : o.start_field, "a MovingAI map has no start or goal of its own: give both");
   if (o.goal_tolerance_m) {
     if (!(*o.goal_tolerance_m > 0) || !std::isfinite(*o.goal_tolerance_m))
-      throw InputError(path, "--goal-tolerance", "must be a positive number of metres");
+      throw InputError(path, "goal_tolerance_m", "must be a positive number of metres");
     w.goal_tolerance_m = *o.goal_tolerance_m;
   }
   check_inside(w, w.start_m, w.start_field.c_str());

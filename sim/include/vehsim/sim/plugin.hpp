@@ -34,7 +34,7 @@ namespace vehsim {
 
 /// Loads the shared library at `path` and lets it register its racers with `registry`. The
 /// library stays loaded until the process ends. Not thread-safe.
-/// @throws InputError(path, "--plugin", ...) when the file cannot be loaded, lacks the entry
+/// @throws InputError(path, "plugin", ...) when the file cannot be loaded, lacks the entry
 /// points, was built for another ABI version, or registers a racer badly (a taken name, say).
 void load_plugin(const std::string& path, RacerRegistry& registry);
 

@@ -107,8 +107,8 @@ struct WorldOverrides {
   std::optional<GroundPoint> start_m, goal_m;
   std::optional<double> goal_tolerance_m;
   double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
-  /// What errors about the overridden start and goal call them.
-  std::string start_field = "--start", goal_field = "--goal";
+  /// What errors about the overridden start and goal call them (the command line: its flags).
+  std::string start_field = "start", goal_field = "goal";
   /// Whether apply_world_overrides would move anything (the cell size is read at loading).
   bool changes_world() const { return start_m || goal_m || goal_tolerance_m; }
 };
