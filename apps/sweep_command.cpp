@@ -31,8 +31,8 @@ std::pair<int, int> parse_shard(const std::string& text) {
 int cmd_sweep(const SweepArgs& a) {
   const SweepSpec spec = parse_sweep_spec(read_input_file(a.spec), a.spec, RacerRegistry::global());
   std::vector<SweepRun> runs = expand_sweep(spec);
-  if (!a.shard.empty()) {
-    const auto [k, n] = parse_shard(a.shard);
+  if (a.shard) {
+    const auto [k, n] = parse_shard(*a.shard);
     runs = sweep_shard(runs, k, n);
   }
   if (a.list) {

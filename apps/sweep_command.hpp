@@ -1,6 +1,7 @@
 // `vehsim sweep`: races the runs of a sweep spec (or one shard of them) into a JSON Lines file.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace vehsim {
@@ -8,7 +9,7 @@ namespace vehsim {
 struct SweepArgs {
   std::string spec;   ///< the spec file
   std::string out;    ///< JSON Lines results; empty with `list`
-  std::string shard;  ///< "K/N", empty: all runs
+  std::optional<std::string> shard;  ///< "K/N"; not given: all runs (given empty: refused)
   int jobs = 1;       ///< races at once; results do not depend on it
   bool list = false;  ///< print the runs instead of racing them
 };

@@ -47,16 +47,21 @@ add_dependencies(test_cli vehsim vehsim_test_good_plugin vehsim_test_no_entry_pl
 
 # Plugins for the plugin tests: a good one, one without entry points, one for another ABI, one
 # that registers a taken name.
-foreach(p good no_entry old_abi clash)
+foreach(p good no_entry old_abi clash evil)
   add_library(vehsim_test_${p}_plugin MODULE plugins/${p}_plugin.cpp)
   set_target_properties(vehsim_test_${p}_plugin PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY
                                                            ${CMAKE_BINARY_DIR}/test_plugins)
 endforeach()
 target_link_libraries(vehsim_test_good_plugin PRIVATE vehsim::vehsim)
 target_link_libraries(vehsim_test_clash_plugin PRIVATE vehsim::vehsim)
+target_link_libraries(vehsim_test_evil_plugin PRIVATE vehsim::vehsim)
 target_link_libraries(vehsim_test_old_abi_plugin PRIVATE vehsim::sim)
 vehsim_test(test_plugins LIBS vehsim_racers SOURCES test_plugins.cpp)
 vehsim_test(test_racer_api LIBS vehsim_racers SOURCES test_racer_api.cpp)
+vehsim_test(test_misbehaviour LIBS vehsim_worlds nlohmann_json::nlohmann_json SOURCES test_misbehaviour.cpp)
+target_compile_definitions(test_misbehaviour PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
+                                                     VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+add_dependencies(test_misbehaviour vehsim vehsim_test_evil_plugin)
 target_compile_definitions(test_plugins PRIVATE VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(test_plugins vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin
                  vehsim_test_clash_plugin)

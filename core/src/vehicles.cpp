@@ -8,13 +8,18 @@
 
 namespace vehsim {
 
+// The squared norm of a finite vector over about 1e154 overflows: its norm is then taken without
+// squaring (stableNorm), so that every finite input clips to `limit`. Other inputs take norm(),
+// the course's arithmetic, bit for bit.
 GroundPoint clip_norm(const GroundPoint& v, double limit) {
-  const double n = v.norm();
+  double n = v.norm();
+  if (std::isinf(n) && v.allFinite()) n = v.stableNorm();
   return n > limit ? GroundPoint(v * (limit / n)) : v;
 }
 
 Eigen::Vector3d clip_norm_3d(const Eigen::Vector3d& v, double limit) {
-  const double n = v.norm();
+  double n = v.norm();
+  if (std::isinf(n) && v.allFinite()) n = v.stableNorm();
   return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
 }
 

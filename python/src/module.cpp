@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <map>
 #include <optional>
 #include <string>
@@ -210,6 +211,7 @@ class EnvCore {
   bool flies_3d() const { return kind() == VehicleKind::kDrone && world_->has_heightfield; }
 
   py::tuple reset(std::optional<std::uint64_t> seed) {
+    const Busy busy(*this);
     if (seed) opt_.seed = *seed;
     {
       py::gil_scoped_release nogil;
@@ -226,6 +228,7 @@ class EnvCore {
   }
 
   py::tuple step(const py::array_t<double, py::array::forcecast>& action) {
+    const Busy busy(*this);
     if (!sim_) throw py::value_error("step() before reset()");
     if (sim_->done()) throw py::value_error("step() after the episode ended; call reset()");
     const Command c = command_from(kind(), flies_3d(), action);
@@ -244,7 +247,8 @@ class EnvCore {
   }
 
   /// The whole episode so far as a race result.
-  RaceResult result() const {
+  RaceResult result() {
+    const Busy busy(*this);
     if (!sim_) throw py::value_error("result() before reset()");
     RaceResult r = sim_->result();
     attach_plan(r, *racer_, *plan_, opt_.seed);
@@ -252,6 +256,19 @@ class EnvCore {
   }
 
  private:
+  /// An Env serves one thread at a time: reset() and step() release the GIL, so a second thread
+  /// could otherwise enter the simulation while the first steps it. The second call raises.
+  class Busy {
+   public:
+    explicit Busy(EnvCore& env) : lock_(env.busy_, std::try_to_lock) {
+      if (!lock_.owns_lock())
+        throw std::runtime_error("vehsim.Env is in reset() or step() on another thread; an Env serves one thread");
+    }
+
+   private:
+    std::unique_lock<std::mutex> lock_;
+  };
+
   static GroundPoint ground(const Observation& o) { return {o.position_m.x(), o.position_m.z()}; }
   py::dict info_dict() const {
     py::dict d;
@@ -262,6 +279,7 @@ class EnvCore {
     return d;
   }
 
+  std::mutex busy_;
   WorldPtr world_;
   const Racer* racer_;
   RaceOptions opt_;

@@ -122,3 +122,48 @@ def test_over_a_heightfield_the_drone_takes_three_axes(source_dir):
     for _ in range(50):  # 1 s at 5 m/s^2 up: 2.5 m
         obs = env.step([0.0, 5.0, 0.0])[0]
     assert obs["position_m"][1] == pytest.approx(y0 + 0.5 * 5.0 * 1.0 ** 2, abs=0.06)
+
+
+def test_huge_finite_actions_clip_to_the_course_limit(terrain):
+    import numpy as np
+
+    import vehsim
+
+    for action in ([1e155, 1e155], [1e308, 0.0], [-1e308, 1e308]):
+        env = vehsim.Env(terrain("C"))
+        env.reset()
+        obs, *_ = env.step(action)
+        v = np.asarray(obs["velocity_mps"])
+        assert abs(np.hypot(v[0], v[2]) - 15.0 * 0.02) < 1e-9, (action, v)
+
+
+def test_threads_stepping_one_env_are_refused_not_corrupted(terrain):
+    import threading
+
+    import vehsim
+
+    env = vehsim.Env(terrain("C"))
+    env.reset()
+    counts = {"ok": 0, "busy": 0}
+    lock = threading.Lock()
+
+    def stepper():
+        for _ in range(300):
+            try:
+                env.step([1.0, 1.0])
+                with lock:
+                    counts["ok"] += 1
+            except RuntimeError as e:
+                assert "another thread" in str(e)
+                with lock:
+                    counts["busy"] += 1
+            except ValueError:  # the episode ended
+                return
+
+    threads = [threading.Thread(target=stepper) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    result = env.result()
+    assert len(result.trajectory["t"]) == counts["ok"] + 1  # the release, then every step that ran

@@ -20,6 +20,42 @@ bool valid_name(const std::string& n) {
   });
 }
 
+/// Runs a part of the racer's own code (`what`, as "plan()"): anything it throws but an InputError
+/// or a PlanningFailed (which say what was wrong) becomes the race's refusal naming the racer, so
+/// that a racer that throws costs only its own race.
+template <class F>
+auto guarded(const World& w, const Racer& racer, const char* what, F&& f) -> decltype(f()) {
+  const auto failed = [&](const std::string& why) {
+    return InputError(w.source_path, "racer", "racer '" + racer.name() + "' failed in " + what + ": " + why);
+  };
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const PlanningFailed&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw failed(e.what());
+  } catch (...) {
+    throw failed("it threw something that is not a std::exception");
+  }
+}
+
+/// The first point of the plan that is not finite, named ("racing_line[12]"), or empty.
+std::string first_non_finite(const RacePlan& plan) {
+  for (std::size_t k = 0; k < plan.path.size(); ++k)
+    if (!plan.path[k].allFinite()) return "path[" + std::to_string(k) + "]";
+  for (std::size_t k = 0; k < plan.racing_line.size(); ++k)
+    if (!plan.racing_line[k].allFinite()) return "racing_line[" + std::to_string(k) + "]";
+  const auto& knots = plan.trajectory.knots();
+  for (std::size_t k = 0; k < knots.size(); ++k)
+    if (!std::isfinite(knots[k].t_s) || !knots[k].p_m.allFinite() || !knots[k].v_mps.allFinite() ||
+        !knots[k].a_mps2.allFinite())
+      return "trajectory[" + std::to_string(k) + "]";
+  if (!std::isfinite(plan.path_length_m)) return "path_length_m";
+  return {};
+}
+
 }  // namespace
 
 RacerRegistry& RacerRegistry::global() {
@@ -86,29 +122,32 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, C
 }
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
-  const std::unique_ptr<Controller> ctrl = racer.controller(w, plan);
-  return race_plan(w, racer, plan, *ctrl, opt);
+  const std::unique_ptr<Controller> ctrl = guarded(w, racer, "controller()", [&] { return racer.controller(w, plan); });
+  if (!ctrl) throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' made no controller (null)");
+  return guarded(w, racer, "its controller", [&] { return race_plan(w, racer, plan, *ctrl, opt); });
 }
 
 std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {
   check_racer_params(opt, racer, "race options");
-  racer.check(w);
+  guarded(w, racer, "check()", [&] { racer.check(w); });
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<RacePlan> plan;
   try {
-    plan = racer.plan(w, opt);
+    plan = guarded(w, racer, "plan()", [&] { return racer.plan(w, opt); });
   } catch (const PlanningFailed& e) {
     plan = std::make_unique<RacePlan>();
     plan->status = e.status() == PlannerStatus::kExactSolution ? PlannerStatus::kNoSolution : e.status();
     plan->failure = e.what();
   }
-  if (!plan) throw std::logic_error("racer '" + racer.name() + "' returned no plan");
+  if (!plan) throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' returned no plan (null)");
   plan->planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (plan->status != PlannerStatus::kExactSolution) {
     const std::string why = plan->failure.empty() ? to_string(plan->status) : plan->failure;
     throw InputError(w.source_path, plan->status == PlannerStatus::kInvalidStart ? w.start_field : w.goal_field,
                      racer.name() + " planner failed: " + why);
   }
+  if (const std::string bad = first_non_finite(*plan); !bad.empty())
+    throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' planned a point that is not finite (" + bad + ")");
   return plan;
 }
 

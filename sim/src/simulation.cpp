@@ -43,6 +43,22 @@ class StepHash {
   std::uint64_t h_ = 1469598103934665603ull;
 };
 
+/// @throws std::invalid_argument for a give-up time that is not in (0, rules::kMaxGiveUpS].
+void check_give_up(double give_up_s) {
+  if (!(give_up_s > 0 && give_up_s <= rules::kMaxGiveUpS))
+    throw std::invalid_argument("Simulation: give_up_s must be more than 0 and at most " +
+                                std::to_string(rules::kMaxGiveUpS) + " s");
+}
+
+/// Every number of the command is finite.
+bool finite(const Command& command) {
+  if (const auto* d = std::get_if<DroneCommand>(&command))
+    return d->accel_mps2.allFinite() && std::isfinite(d->accel_y_mps2);
+  const CarCommand& c = std::get<CarCommand>(command);
+  return std::isfinite(c.steering) && std::isfinite(c.accel) && std::isfinite(c.footbrake) &&
+         std::isfinite(c.handbrake);
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -61,7 +77,7 @@ struct Simulation::Impl {
   bool done = false;
 
   Impl(const World& w, const Vehicle& v, const SimulationOptions& o)
-      : world(w),
+      : world((check_give_up(o.give_up_s), w)),
         options(o),
         physics(w),
         body(v.spawn(physics.dynamics(), w)),
@@ -131,6 +147,11 @@ struct Simulation::Impl {
 
   void step(const Command& command) {
     if (done) throw std::logic_error("Simulation::step called after the race ended");
+    if (!finite(command)) {  // the vehicle leaves the race; nothing that is not finite reaches the physics
+      result.retired = "the controller's command at step " + std::to_string(obs.step + 1) + " is not finite";
+      done = true;
+      return;
+    }
     const Eigen::Vector3d v_before = obs.velocity_mps;
     body->apply(command);
     physics.step();

@@ -289,6 +289,10 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
 
 }  // namespace
 
+ResultRow parse_result_line(const std::string& text, std::size_t line, const std::string& path) {
+  return parse_row(text, line, path);
+}
+
 ResultsFile read_results_file(const std::string& path) {
   std::istringstream in(read_input_file(path));
   ResultsFile file{path, {}};

@@ -3,8 +3,12 @@
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
+#include "vehsim/sweeps/lap_db.hpp"
 #include "vehsim/sim/race_io.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
@@ -94,6 +98,11 @@ ResultLines read_results(const std::string& path, const SweepSpec& spec,
     if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) continue;
     const auto it = wanted.find(j["run"].get<std::size_t>());
     if (it == wanted.end()) continue;
+    try {
+      parse_result_line(text, out.lines, path);  // a line a merge would refuse is raced again
+    } catch (const InputError&) {
+      continue;
+    }
     const json c = coordinates(spec, it->second);
     bool same = true;
     for (auto f = c.begin(); f != c.end(); ++f) same = same && j.contains(f.key()) && j[f.key()] == *f;
@@ -101,6 +110,39 @@ ResultLines read_results(const std::string& path, const SweepSpec& spec,
   }
   return out;
 }
+
+/// RESULTS.lock, held (flock) while a sweep writes RESULTS and RESULTS.partial, so that a second
+/// sweep writing the same results file is refused instead of overwriting the first one's runs.
+/// The lock file is removed when the sweep ends.
+class ResultsLock {
+ public:
+  explicit ResultsLock(const std::string& results_path) : path_(results_path + ".lock") {
+    for (;;) {
+      fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd_ < 0) throw InputError(path_, "results file", "cannot create the lock file");
+      if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd_);
+        throw InputError(results_path, "results file", "another sweep is writing it (" + path_ + " is locked)");
+      }
+      // Locked; but if the sweep that held it removed the file meanwhile, lock the file now there.
+      struct stat held {}, now {};
+      if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
+          held.st_dev == now.st_dev)
+        return;
+      ::close(fd_);
+    }
+  }
+  ~ResultsLock() {
+    ::unlink(path_.c_str());
+    ::close(fd_);
+  }
+  ResultsLock(const ResultsLock&) = delete;
+  ResultsLock& operator=(const ResultsLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
 
 /// The sweep's worlds with each file loaded once (the queries of a set share their map): a run's
 /// world is its file's, or a copy with the run's overrides on it.
@@ -149,6 +191,7 @@ std::string sweep_run_json(const SweepSpec& spec, const SweepRun& run) { return 
 bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::string& results_path,
                 const RacerRegistry& registry, const SweepRaceOptions& options) {
   check_output_file(results_path, "results file");
+  const ResultsLock lock(results_path);
   std::map<std::size_t, SweepRun> wanted;
   for (const SweepRun& r : runs) wanted[r.index] = r;
   if (std::filesystem::exists(results_path)) {

@@ -46,6 +46,8 @@ class Simulation {
   /// The state after the last step (at the release before the first).
   const Observation& observation() const;
   /// Holds `command` for one physics step, then records and tests for the goal and the give-up.
+  /// A command with a number that is not finite is not applied: the vehicle retires (retired()
+  /// says so) and the race ends unfinished.
   /// @throws std::logic_error when done(); std::invalid_argument for another vehicle's command.
   const Observation& step(const Command& command);
   /// Finished, given up, retired, or stopped at a collision.

@@ -45,6 +45,9 @@ struct ResultsFile {
 
 /// @throws InputError naming the file and "line N" for a line that is not a sweep result.
 ResultsFile read_results_file(const std::string& path);
+/// One results line read and checked by the rules read_results_file() and a merge apply.
+/// @throws InputError(path, "line N", ...) for a line that is not a sweep result.
+ResultRow parse_result_line(const std::string& text, std::size_t line, const std::string& path);
 
 /// A racer with its option values, as reports and OMPL logs name it:
 /// "drone planner_iterations=3000 collision_penalty=false" (`options`: the JSON object text).
