@@ -23,7 +23,6 @@ struct PictureOptions {
   std::string size = "1600x1200";
   /// @throws InputError naming --size for a size that is not WxH within the limits.
   SnapshotOptions parsed() const;
-
 };
 
 struct CommonOptions {

@@ -31,9 +31,8 @@ int cmd_db_merge(const DbMergeArgs& a) {
 }
 
 int cmd_db_report(const DbReportArgs& a) {
-  const LapDbReport report =
-      with_flag_names({{"commit", "--commit"}, {"baseline", "--baseline"}},
-                      [&] { return make_lap_db_report(a.db, a.commit, a.baseline); });
+  const LapDbReport report = with_flag_names({{"commit", "--commit"}, {"baseline", "--baseline"}},
+                                             [&] { return make_lap_db_report(a.db, a.commit, a.baseline); });
   with_flag_names({{"report directory", "--png-dir"}}, [&] { write_lap_db_report(report, a.png_dir); });
   std::cout << report.markdown;
   return 0;

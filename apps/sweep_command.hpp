@@ -7,11 +7,11 @@
 namespace vehsim {
 
 struct SweepArgs {
-  std::string spec;   ///< the spec file
-  std::string out;    ///< JSON Lines results; empty with `list`
+  std::string spec;                  ///< the spec file
+  std::string out;                   ///< JSON Lines results; empty with `list`
   std::optional<std::string> shard;  ///< "K/N"; not given: all runs (given empty: refused)
-  int jobs = 1;       ///< races at once; results do not depend on it
-  bool list = false;  ///< print the runs instead of racing them
+  int jobs = 1;                      ///< races at once; results do not depend on it
+  bool list = false;                 ///< print the runs instead of racing them
 };
 
 /// Exit status 0 when every run of the shard has its line in `out` (raced now or before).

@@ -8,12 +8,12 @@
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/core/parse_number.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
-#include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/options.hpp"
-#include "vehsim/racers/builtin.hpp"
+#include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 
@@ -79,8 +79,9 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
       ->check(CLI::Range(0L, 10000000L))
       ->capture_default_str();
   cmd->add_flag("--no-penalty", c.no_penalty, "Do not halve the acceleration limit on a collision");
-  cmd->add_option("--set", c.sets,
-                  "NAME=VALUE: a race option or a parameter of the racer, by name (repeatable; vehsim racers --params)");
+  cmd->add_option(
+      "--set", c.sets,
+      "NAME=VALUE: a race option or a parameter of the racer, by name (repeatable; vehsim racers --params)");
   cmd->add_flag("--json", c.json, "Print results as JSON on stdout");
 }
 

@@ -3,9 +3,9 @@
 //   build/bin/vehsim_bench --benchmark_filter=Sim   just the physics
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/rrt_star.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/physics_world.hpp"
-#include "vehsim/racers/builtin.hpp"
 
 #include <benchmark/benchmark.h>
 #include <btBulletDynamicsCommon.h>

@@ -13,7 +13,7 @@
 
 namespace vehsim::bench {
 
-constexpr double kBinMps = 1.0;         // speed bins of the measured tables
+constexpr double kBinMps = 1.0;  // speed bins of the measured tables
 
 /// A table by speed bin, made from samples: each bin's median (drive, braking: robust to the
 /// single steps where the wheels catch or lock) or greatest (lateral).

@@ -33,8 +33,8 @@
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/planners/min_time_drive.hpp"
 #include "vehsim/planners/trajectory.hpp"
-#include "vehsim/render/snapshot.hpp"
 #include "vehsim/racers/builtin.hpp"
+#include "vehsim/render/snapshot.hpp"
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
 #include "vehsim/worlds/clearance.hpp"
@@ -61,8 +61,8 @@ using bench::Limits;
 using bench::measure_limits;
 using bench::print_limits;
 
-constexpr double kLineSpacingM = 0.5;    // the racing line is resampled at this spacing
-constexpr double kCurvatureBaseM = 2.0;  // curvature from points this far either side
+constexpr double kLineSpacingM = 0.5;       // the racing line is resampled at this spacing
+constexpr double kCurvatureBaseM = 2.0;     // curvature from points this far either side
 constexpr double kReferenceStepS = 0.0125;  // the minimum-time drive's steps: 0.8 m at top speed
 constexpr double kGuessStepS = 0.02;        // the QSS lap as the first guess, at this step
 constexpr int kGuessCoarseFairings = 300;   // the guess's line is faired this often, coarse
@@ -74,7 +74,6 @@ constexpr double kHeadToM = 80.0;
 constexpr double kHeadFromM = 0.5;
 constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
-
 
 /// The grip left for driving or braking with `lateral` of the lateral limit in use (ellipse).
 double share_left(double lateral_mps2, double limit_mps2) {

@@ -1,7 +1,7 @@
 // The course car on Bullet against its parameters, and the car race on the course terrains.
 #include "race_util.hpp"
-#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/racers/builtin.hpp"
+#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/vehicles/car.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 

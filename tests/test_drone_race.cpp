@@ -1,6 +1,6 @@
 #include "race_util.hpp"
-#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/racers/builtin.hpp"
+#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/vehicles/drone.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 

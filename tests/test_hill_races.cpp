@@ -1,7 +1,7 @@
 // Racing over heightfield ground: the drone in 3D, the car on slopes and crests.
 #include "test_util.hpp"
-#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/racers/builtin.hpp"
+#include "vehsim/sim/physics_world.hpp"
 #include "vehsim/vehicles/drone.hpp"
 #include "vehsim/worlds/ground.hpp"
 

@@ -72,9 +72,9 @@ TEST(Misbehaviour, ANonFiniteCommandRetiresTheRunAndEveryOutputStaysFinite) {
     EXPECT_EQ(csv.find("inf"), std::string::npos);
     EXPECT_TRUE(std::filesystem::file_size(dir / "c.png") > 0);
     // vehsim's own render reads back what it wrote.
-    const CommandRun again = run_vehsim("render --world " + terrain_c() + " --trajectory " +
-                                        (dir / "out" / "trajectory.csv").string() + " --plan " +
-                                        (dir / "out" / "plan.json").string() + " --png " + (dir / "r.png").string());
+    const CommandRun again =
+        run_vehsim("render --world " + terrain_c() + " --trajectory " + (dir / "out" / "trajectory.csv").string() +
+                   " --plan " + (dir / "out" / "plan.json").string() + " --png " + (dir / "r.png").string());
     EXPECT_EQ(again.status, 0) << again.err;
   }
 }

@@ -1,8 +1,8 @@
 // Snapshots decoded and probed where the scene puts things.
 #include "test_util.hpp"
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/chart.hpp"
 #include "vehsim/render/race_snapshot.hpp"
-#include "vehsim/racers/builtin.hpp"
 
 #include <gtest/gtest.h>
 

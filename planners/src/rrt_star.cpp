@@ -125,11 +125,10 @@ namespace {
 constexpr int kGoalProbeSamples = 2000;  // goal-region samples tried before declaring it blocked
 constexpr std::size_t kKdLeafSize = 16;  // nanoflann leaf size
 constexpr std::size_t kKdMaxPoints = 1u << 22;
-constexpr long kClockCheckEvery = 64;  // iterations between wall-clock checks
-constexpr double kCostTieM = 1e-12;    // a rewire or a new best must gain more than this
-constexpr double kSameNodeM = 1e-9;  // a sample this close to the tree adds nothing
-constexpr std::size_t kInitialNodes =
-    4096;  // nodes reserved without an iteration cap
+constexpr long kClockCheckEvery = 64;        // iterations between wall-clock checks
+constexpr double kCostTieM = 1e-12;          // a rewire or a new best must gain more than this
+constexpr double kSameNodeM = 1e-9;          // a sample this close to the tree adds nothing
+constexpr std::size_t kInitialNodes = 4096;  // nodes reserved without an iteration cap
 
 /// One run of informed RRT*: the tree, the sampler and the best solution so far.
 class Search {

@@ -1,10 +1,10 @@
 // The vehsim Python extension: worlds, races, a step-by-step environment and snapshots, over the
 // C++ core. Physics steps and whole races run with the GIL released.
+#include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
 #include "vehsim/sim/options.hpp"
 #include "vehsim/sim/plugin.hpp"
-#include "vehsim/racers/builtin.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/ground.hpp"
 
@@ -14,9 +14,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
-#include <map>
 #include <optional>
 #include <string>
 

@@ -331,9 +331,12 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   };
 
   /// Rear-axle start pose (heading +z) and the goal disc for the body centre.
-  Pose2 start_pose(const World& w) const { return {w.start_m.x(), w.start_m.z() + p_.vehicle.rear_wheel_z_m, M_PI / 2}; }
+  Pose2 start_pose(const World& w) const {
+    return {w.start_m.x(), w.start_m.z() + p_.vehicle.rear_wheel_z_m, M_PI / 2};
+  }
   GoalDisc goal(const World& w) const {
-    return {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - p_.goal_inset_m};
+    return {w.goal_ground(),
+            goal_radius_in_plane_m(w, height_at_goal_m(w, vehicle_->ride_height_m())) - p_.goal_inset_m};
   }
 
   /// A route's search and the lines made from it: what its drives need, and nothing another
@@ -410,7 +413,8 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     for (int k = 0; k < p_.slow_down_drives && c.slowed_drives < p_.slowed_drives_per_route; ++k) {
       // Slowing only lengthens the reference: one already as long as the fastest clean drive's
       // is not slowed further (it is not expected to drive faster than that drive).
-      if (reference_duration_s(trial.reference, p_.creep_mps) >= std::min(c.best_reference_s, c.to_beat_reference_s)) return false;
+      if (reference_duration_s(trial.reference, p_.creep_mps) >= std::min(c.best_reference_s, c.to_beat_reference_s))
+        return false;
       if (!slow_down_at(stretches, trial.reference, scale, hit, p_)) return false;
       ++c.slowed_drives;
       trial.reference = build_reference(w, stretches, scale, p_);
@@ -470,8 +474,9 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
                       std::optional<GroundPoint>& hit) const {
     SimulationOptions so = opt.simulation();
     so.stop_at_first_collision = true;
-    so.give_up_s = std::min({so.give_up_s, c.best_s, c.to_beat_s,
-                             p_.verify_overrun_factor * reference_duration_s(trial.reference, p_.creep_mps) + p_.verify_overrun_s});
+    so.give_up_s = std::min(
+        {so.give_up_s, c.best_s, c.to_beat_s,
+         p_.verify_overrun_factor * reference_duration_s(trial.reference, p_.creep_mps) + p_.verify_overrun_s});
     if (!trial.trajectory.empty()) so.expected_duration_s = trial.trajectory.duration_s();
     CarTrackingController ctrl(&trial.reference, p_.vehicle, p_.tracking);
     const RaceResult r = drive(w, *vehicle_, ctrl, so);
@@ -497,9 +502,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
 
 }  // namespace
 
-std::shared_ptr<const Racer> make_car_racer(const CarRacerParams& params) {
-  return std::make_shared<CarRacer>(params);
-}
+std::shared_ptr<const Racer> make_car_racer(const CarRacerParams& params) { return std::make_shared<CarRacer>(params); }
 
 CarRacePlan car_racer_line_plan(const World& w, const Path2& rear_line, const RaceOptions& opt,
                                 const CarRacerParams& params) {

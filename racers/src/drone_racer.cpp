@@ -139,7 +139,8 @@ class DroneRacer final : public Racer {
   double altitude_m(const World& w) const { return w.start_m.y() + vehicle_->ride_height_m(); }
   /// Lowest altitude the plan flies at over ground point p (heightfield worlds).
   double floor_m(const World& w, const GroundPoint& p) const {
-    return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.ground_disc_margin_m) + p_.vehicle.radius_m + p_.ground_margin_m;
+    return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.ground_disc_margin_m) + p_.vehicle.radius_m +
+           p_.ground_margin_m;
   }
   /// Altitude at which the goal region's size is judged: the release altitude on flat worlds,
   /// the floor above the goal over a heightfield.
@@ -210,8 +211,10 @@ class DroneRacer final : public Racer {
     std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
     auto attempt = [&](const DroneLineAttempt& at) {
       const bool tight = at.smooth_margin_m >= 0;
-      const WallClearance smooth_walls(w, p_.vehicle.radius_m + (tight ? at.smooth_margin_m : margin_m * p_.smooth_share));
-      const WallClearance verify_walls(w, p_.vehicle.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * p_.verify_share));
+      const WallClearance smooth_walls(w,
+                                       p_.vehicle.radius_m + (tight ? at.smooth_margin_m : margin_m * p_.smooth_share));
+      const WallClearance verify_walls(
+          w, p_.vehicle.radius_m + (tight ? at.smooth_margin_m / 2 : margin_m * p_.verify_share));
       RacingLineParams lp;
       lp.stiffness = at.stiffness;
       lp.clearance_m = smooth_walls.radius_m();
@@ -258,8 +261,8 @@ class DroneRacer final : public Racer {
       // The sphere's bottom keeps p_.exact_ground_margin_m above the highest ground within its radius
       // plus a step's travel.
       const FlightFloor floor = [&](const GroundPoint& p, double reach_m) {
-        return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.exact_ground_disc_margin_m + reach_m) + p_.vehicle.radius_m +
-               p_.exact_ground_margin_m;
+        return max_ground_in_disc_m(w, p, p_.vehicle.radius_m + p_.exact_ground_disc_margin_m + reach_m) +
+               p_.vehicle.radius_m + p_.exact_ground_margin_m;
       };
       const FlightGoal finish{w.goal_ground(), w.goal_m.y(), w.goal_tolerance_m - p_.finish_inset_m};
       fast = minimum_time_flight_3d(flown, space.walls, floor, finish, prm);

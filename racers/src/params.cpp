@@ -22,20 +22,34 @@ struct Param {
 
 template <class P>
 Param<P> number(std::string name, double P::*field, double min, double max, std::string help) {
-  return {std::move(name), OptionKind::kNumber, min, max, std::move(help), [field](const P& p) { return p.*field; },
+  return {std::move(name),
+          OptionKind::kNumber,
+          min,
+          max,
+          std::move(help),
+          [field](const P& p) { return p.*field; },
           [field](P& p, double v) { p.*field = v; }};
 }
 
 template <class P>
 Param<P> whole(std::string name, int P::*field, double min, double max, std::string help) {
-  return {std::move(name), OptionKind::kWhole, min, max, std::move(help), [field](const P& p) { return double(p.*field); },
+  return {std::move(name),
+          OptionKind::kWhole,
+          min,
+          max,
+          std::move(help),
+          [field](const P& p) { return double(p.*field); },
           [field](P& p, double v) { p.*field = static_cast<int>(v); }};
 }
 
 /// A field of a member struct of P (a MotionLimits, say).
 template <class P, class S>
 Param<P> nested(std::string name, S P::*outer, double S::*field, double min, double max, std::string help) {
-  return {std::move(name), OptionKind::kNumber, min, max, std::move(help),
+  return {std::move(name),
+          OptionKind::kNumber,
+          min,
+          max,
+          std::move(help),
           [outer, field](const P& p) { return p.*outer.*field; },
           [outer, field](P& p, double v) { p.*outer.*field = v; }};
 }
@@ -53,7 +67,8 @@ const std::vector<Param<DroneRacerParams>>& drone_params() {
       number("run_through_goal_m", &P::run_through_goal_m, 0, 100, "the line goes on this far past the goal"),
       number("unsmoothed_spacing_m", &P::unsmoothed_spacing_m, 0.05, 10, "resampling of a path raced unsmoothed"),
       number("ground_margin_m", &P::ground_margin_m, 0, 20, "heightfield: the sphere's bottom above the ground"),
-      number("ground_disc_margin_m", &P::ground_disc_margin_m, 0, 20, "heightfield: ground looked at beyond the radius"),
+      number("ground_disc_margin_m", &P::ground_disc_margin_m, 0, 20,
+             "heightfield: ground looked at beyond the radius"),
       number("exact_ground_disc_margin_m", &P::exact_ground_disc_margin_m, 0, 20,
              "heightfield: the minimum-time flight's ground look-around"),
       number("exact_ground_margin_m", &P::exact_ground_margin_m, 0, 20,

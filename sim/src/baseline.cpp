@@ -107,9 +107,8 @@ Baseline parse_baseline(const std::string& text, const std::string& path) {
   return b;
 }
 
-const std::vector<std::string> kBaselineFields = {"world",         "racer",         "vehicle",
-                                                  "seed",          "finished",      "race_time_s",
-                                                  "collisions",    "path_length_m", "trajectory_hash"};
+const std::vector<std::string> kBaselineFields = {
+    "world", "racer", "vehicle", "seed", "finished", "race_time_s", "collisions", "path_length_m", "trajectory_hash"};
 
 RaceResult as_result(const BaselineRun& run) {
   RaceResult r;

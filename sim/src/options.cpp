@@ -113,8 +113,9 @@ void check_racer_params(const RaceOptions& options, const Racer& racer, const st
     const std::string field = "racer_params." + name;
     const OptionSpec* p = find_option_spec(params, name);
     if (!p)
-      throw InputError(file, field,
-                       "racer '" + racer.name() + "' has no parameter '" + name + "'; its parameters: " + names_of(params));
+      throw InputError(
+          file, field,
+          "racer '" + racer.name() + "' has no parameter '" + name + "'; its parameters: " + names_of(params));
     checked_option_value(*p, value, file, field);
   }
 }
@@ -122,8 +123,7 @@ void check_racer_params(const RaceOptions& options, const Racer& racer, const st
 void set_option_text(RaceOptions& options, const Racer& racer, const std::string& text, const std::string& file,
                      const std::string& field) {
   const std::size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(file, field, "expected NAME=VALUE, got '" + text + "'");
+  if (eq == std::string::npos || eq == 0) throw InputError(file, field, "expected NAME=VALUE, got '" + text + "'");
   const std::string name = text.substr(0, eq), value_text = text.substr(eq + 1);
   double value = 0;
   if (value_text == "true" || value_text == "false")

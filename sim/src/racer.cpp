@@ -147,7 +147,8 @@ std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, con
                      racer.name() + " planner failed: " + why);
   }
   if (const std::string bad = first_non_finite(*plan); !bad.empty())
-    throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' planned a point that is not finite (" + bad + ")");
+    throw InputError(w.source_path, "racer",
+                     "racer '" + racer.name() + "' planned a point that is not finite (" + bad + ")");
   return plan;
 }
 

@@ -87,8 +87,7 @@ struct Simulation::Impl {
     result.vehicle = v.kind();
     body->observe(obs);
     if (o.expected_duration_s > 0)
-      result.steps.reserve(
-          static_cast<std::size_t>(std::min(o.expected_duration_s, o.give_up_s) / rules::kStepS) + 2);
+      result.steps.reserve(static_cast<std::size_t>(std::min(o.expected_duration_s, o.give_up_s) / rules::kStepS) + 2);
     result.steps.push_back({0.0, obs.position_m, obs.velocity_mps, {0, 0, 0}, 0, ground_under(obs.position_m)});
     hash.add(result.steps.back());
     result.min_ground_clearance_m = body->ground_clearance_m(world);
@@ -199,8 +198,7 @@ RaceResult Simulation::take_result() {
   return impl_->finish(std::move(impl_->result));
 }
 
-RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller,
-                 const SimulationOptions& options) {
+RaceResult drive(const World& world, const Vehicle& vehicle, Controller& controller, const SimulationOptions& options) {
   Simulation sim(world, vehicle, options);
   while (!sim.done()) sim.step(controller.command(sim.observation()));
   return sim.take_result();

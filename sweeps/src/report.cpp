@@ -155,15 +155,13 @@ LapDbReport make_lap_db_report(const std::string& db_path, const std::string& co
                       render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
                                                 [](const GroupKey&, const Group& g) { return g.planning_ms; })));
   if (!baseline_wanted.empty()) {
-    charts.emplace_back("regression.png",
-                        render_bar_chart(chart_of(groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + baseline_wanted,
-                                                  "CHANGE %", [&](const GroupKey& key, const Group& g) {
-                                                    return std::vector<double>{
-                                                        change_pct(g, baseline_median_s(base, key))};
-                                                  })));
+    charts.emplace_back("regression.png", render_bar_chart(chart_of(
+                                              groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + baseline_wanted,
+                                              "CHANGE %", [&](const GroupKey& key, const Group& g) {
+                                                return std::vector<double>{change_pct(g, baseline_median_s(base, key))};
+                                              })));
   }
-  report.markdown =
-      markdown(groups, baseline_wanted.empty() ? nullptr : &base, commit, baseline_wanted, db_path);
+  report.markdown = markdown(groups, baseline_wanted.empty() ? nullptr : &base, commit, baseline_wanted, db_path);
   return report;
 }
 

@@ -3,8 +3,8 @@
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
-#include "vehsim/sweeps/lap_db.hpp"
 #include "vehsim/sim/race_io.hpp"
+#include "vehsim/sweeps/lap_db.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -125,7 +125,8 @@ class ResultsLock {
         throw InputError(results_path, "results file", "another sweep is writing it (" + path_ + " is locked)");
       }
       // Locked; but if the sweep that held it removed the file meanwhile, lock the file now there.
-      struct stat held {}, now {};
+      struct stat held {
+      }, now{};
       if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
           held.st_dev == now.st_dev)
         return;
@@ -198,7 +199,8 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
     // A finished shard: done if it holds exactly these runs, refused if anything else.
     const ResultLines finished = read_results(results_path, spec, wanted);
     if (finished.lines == wanted.size() && finished.kept.size() == wanted.size()) {
-      if (options.log) *options.log << "vehsim: " << results_path << " already holds all " << wanted.size() << " runs of this shard\n";
+      if (options.log)
+        *options.log << "vehsim: " << results_path << " already holds all " << wanted.size() << " runs of this shard\n";
       return false;
     }
     throw InputError(results_path, "results file", "exists and holds other runs than this sweep's shard");
@@ -214,7 +216,8 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
   std::vector<SweepRun> todo;
   for (const SweepRun& r : runs)
     if (!done.count(r.index)) todo.push_back(r);
-  if (options.log) *options.log << "vehsim: " << runs.size() << " runs in this shard, " << done.size() << " already done\n";
+  if (options.log)
+    *options.log << "vehsim: " << runs.size() << " runs in this shard, " << done.size() << " already done\n";
   struct Close {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };

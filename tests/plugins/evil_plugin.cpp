@@ -12,7 +12,15 @@ namespace {
 
 using namespace vehsim;
 
-enum class Fault { kThrowInPlan, kThrowIntInPlan, kNullController, kNanPlan, kNanCommand, kInfCommand, kThrowInCommand };
+enum class Fault {
+  kThrowInPlan,
+  kThrowIntInPlan,
+  kNullController,
+  kNanPlan,
+  kNanCommand,
+  kInfCommand,
+  kThrowInCommand
+};
 
 /// The built-in drone's tracking, but from the command for step kFaultStep + 1 on (the
 /// observation after step kFaultStep) the controller's fault.

@@ -458,7 +458,8 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
     w.goal_field = o.goal_field;
   }
   if (ext == ".map" && (!o.start_m || !o.goal_m))
-    throw InputError(path, o.start_m ? o.goal_field : o.start_field, "a MovingAI map has no start or goal of its own: give both");
+    throw InputError(path, o.start_m ? o.goal_field : o.start_field,
+                     "a MovingAI map has no start or goal of its own: give both");
   if (o.goal_tolerance_m) {
     if (!(*o.goal_tolerance_m > 0) || !std::isfinite(*o.goal_tolerance_m))
       throw InputError(path, "goal_tolerance_m", "must be a positive number of metres");

@@ -14,8 +14,8 @@ constexpr double kGiveUpS = 150.0;        ///< a race this long counts as did-no
 /// The longest race a simulation runs: an hour of 0.02 s steps keeps a race's record of its
 /// steps under 20 MB (180 000 steps); a longer give-up time is refused.
 constexpr double kMaxGiveUpS = 3600.0;
-constexpr double kWallHeightM = 15.0;     ///< wall boxes are centred on the ground
-constexpr double kGravityMps2 = 9.81;     ///< downward along -y
+constexpr double kWallHeightM = 15.0;  ///< wall boxes are centred on the ground
+constexpr double kGravityMps2 = 9.81;  ///< downward along -y
 /// The drone's collision penalty: each new wall contact multiplies its acceleration limit by this
 /// and stops it.
 constexpr double kCollisionAccelFactor = 0.5;

@@ -26,16 +26,16 @@ struct DroneLineAttempt {
 };
 
 struct DroneRacerParams {
-  DroneParams vehicle;                  ///< the course drone (physics, not tuning)
-  double plan_margin_m = 0.3;           ///< RRT* clearance beyond the radius
-  double thin_plan_margin_m = 0.06;     ///< the retry's, for passages too narrow for plan_margin_m
-  double smooth_share = 2.0 / 3;        ///< racing lines are smoothed at this share of the margin...
-  double verify_share = 1.0 / 3;        ///< ...and must keep this share of it
-  double rollout_margin_m = 0.02;       ///< the exact-model rollout keeps this from every wall
-  double goal_inset_m = 0.05;           ///< plan a hair inside the finish circle
-  double finish_inset_m = 1e-4;         ///< the minimum-time flight ends this far inside it
-  double run_through_goal_m = 6.0;      ///< the line goes on past the goal, crossed at speed
-  double unsmoothed_spacing_m = 0.5;    ///< resampling of a path raced unsmoothed
+  DroneParams vehicle;                ///< the course drone (physics, not tuning)
+  double plan_margin_m = 0.3;         ///< RRT* clearance beyond the radius
+  double thin_plan_margin_m = 0.06;   ///< the retry's, for passages too narrow for plan_margin_m
+  double smooth_share = 2.0 / 3;      ///< racing lines are smoothed at this share of the margin...
+  double verify_share = 1.0 / 3;      ///< ...and must keep this share of it
+  double rollout_margin_m = 0.02;     ///< the exact-model rollout keeps this from every wall
+  double goal_inset_m = 0.05;         ///< plan a hair inside the finish circle
+  double finish_inset_m = 1e-4;       ///< the minimum-time flight ends this far inside it
+  double run_through_goal_m = 6.0;    ///< the line goes on past the goal, crossed at speed
+  double unsmoothed_spacing_m = 0.5;  ///< resampling of a path raced unsmoothed
   /// Over a heightfield the sphere's bottom keeps ground_margin_m above the highest ground within
   /// its radius plus ground_disc_margin_m (tracking error, the line between points).
   double ground_margin_m = 1.0;

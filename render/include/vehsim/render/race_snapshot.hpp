@@ -1,8 +1,8 @@
 // A snapshot scene from a race result: the result is plain data (vehsim/core/race_result.hpp).
 #pragma once
 
-#include "vehsim/render/snapshot.hpp"
 #include "vehsim/core/race_result.hpp"
+#include "vehsim/render/snapshot.hpp"
 
 namespace vehsim {
 

@@ -18,9 +18,9 @@ struct SweepBuild {
 };
 
 struct SweepRaceOptions {
-  int jobs = 1;                  ///< races at once; the results do not depend on it
-  SweepBuild build;              ///< recorded in every line
-  std::ostream* log = nullptr;   ///< progress lines ("N runs in this shard, K already done"), or none
+  int jobs = 1;                 ///< races at once; the results do not depend on it
+  SweepBuild build;             ///< recorded in every line
+  std::ostream* log = nullptr;  ///< progress lines ("N runs in this shard, K already done"), or none
 };
 
 /// The run's coordinates in the grid as one JSON object (run, world_file, racer, seed, options),
