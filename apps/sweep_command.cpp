@@ -44,6 +44,7 @@ int cmd_sweep(const SweepArgs& a) {
   options.jobs = a.jobs;
   options.build = {VEHSIM_VERSION, VEHSIM_GIT_COMMIT};
   options.log = &std::cerr;
+  options.isolate = a.isolate;
   with_flag_names({{"results file", "--out"}},
                   [&] { return race_sweep(spec, runs, a.out, RacerRegistry::global(), options); });
   return 0;

@@ -12,6 +12,7 @@ struct SweepArgs {
   std::optional<std::string> shard;  ///< "K/N"; not given: all runs (given empty: refused)
   int jobs = 1;                      ///< races at once; results do not depend on it
   bool list = false;                 ///< print the runs instead of racing them
+  bool isolate = false;              ///< each race in a child process (SweepRaceOptions::isolate)
 };
 
 /// Exit status 0 when every run of the shard has its line in `out` (raced now or before).

@@ -236,6 +236,8 @@ void add_sweep_command(CLI::App& app, Cli& o) {
       ->check(CLI::Range(1, kMaxJobs))
       ->capture_default_str();
   s->add_flag("--list", o.sweep.list, "Print the runs (one JSON object each) instead of racing them");
+  s->add_flag("--isolate", o.sweep.isolate,
+              "Race each run in a child process: a racer that crashes costs only its own run (recorded as refused)");
   add_plugin_option(s, o.sweep_plugins);
 }
 

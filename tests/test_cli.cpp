@@ -239,6 +239,7 @@ TEST(Cli, PluginErrorsAreOneLineAndExitTwo) {
       {"racers --plugin " + test_plugin("vehsim_test_no_entry_plugin"), "not a vehsim plugin"},
       {"racers --plugin " + test_plugin("vehsim_test_old_abi_plugin"), "built for plugin ABI 999"},
       {"run" + world + " --racer boat", "unknown racer 'boat'"},
+      {"run" + world + " --racer \"$(printf 'bo\\nat')\"", "unknown racer 'bo\\x0aat'"},
       {"run" + world + " --set nope=1", "field '--set': no option or parameter of racer 'drone' named 'nope'"},
       {"run" + world + " --vehicle car --set slow_share=2", "field '--set': slow_share: expected 0.01 to 1, got 2"},
       {"race --racer boat", "unknown racer 'boat'"},

@@ -152,6 +152,45 @@ TEST(LapDb, BadResultsAreRefusedInOneLineLeavingTheDatabaseAsItWas) {
   EXPECT_EQ(vehsim_cmd("db merge " + s.shard1 + " --db " + not_ours).status, 2);
 }
 
+TEST(LapDb, AMergeIntoANewDatabaseThatFailsInItsTransactionLeavesNoFile) {
+  const Sweep& s = raced();
+  const fs::path dir = vehsim::test::scratch_dir("lap_db_new");
+  std::string line;
+  std::getline(std::istringstream(vehsim::test::read_file(s.shard1)), line);
+  nlohmann::json other = nlohmann::json::parse(line);
+  other["trajectory_hash"] = "0000000000000000";
+  // Each file reads well alone; the second's run conflicts with the first's inside the merge.
+  const std::string a = vehsim::test::write_file(dir, "a.jsonl", line + "\n");
+  const std::string b = vehsim::test::write_file(dir, "b.jsonl", other.dump() + "\n");
+  const std::string db = (dir / "new.sqlite").string();
+  const CommandRun r = vehsim_cmd("db merge " + a + " " + b + " --db " + db);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(db), std::string::npos) << r.err;  // the error names the database asked for
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().extension() == ".jsonl", true) << "left behind: " << e.path();
+  ASSERT_EQ(vehsim_cmd("db merge " + a + " --db " + db).status, 0);
+  EXPECT_EQ(query(db, "SELECT COUNT(*) FROM runs"), std::vector<std::string>{"1"});
+}
+
+TEST(LapDb, ADatabaseOfAnotherSchemaIsRefusedInOneLineWithoutSqlitesChatter) {
+  const Sweep& s = raced();
+  const fs::path dir = vehsim::test::scratch_dir("lap_db_schema");
+  const std::string db = (dir / "other.sqlite").string();
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h,
+                         "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT); "
+                         "INSERT INTO meta VALUES ('schema_version', '99');",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  const CommandRun r = vehsim_cmd("db merge " + s.shard1 + " --db " + db);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("schema version '99'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("another row"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(LapDb, OmplBenchmarkLogsAreReadByTheDebianOmplScript) {
   const char* tool = "/usr/bin/ompl_benchmark_statistics";
   if (!fs::exists(tool)) GTEST_SKIP() << tool << " is not installed (Debian package ompl-demos)";

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -163,4 +164,43 @@ TEST(Misbehaviour, AGiveUpTimeOverAnHourIsRefusedSoThatARaceStaysBoundedInMemory
   const CommandRun r = run_vehsim("run --world " + terrain_c() + " --set give_up_s=1000000");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("give_up_s: expected 0.001 to 3600"), std::string::npos) << r.err;
+}
+
+TEST(Misbehaviour, UnderIsolateARacerThatCrashesOrExitsCostsOnlyItsOwnRuns) {
+  const auto dir = vehsim::test::scratch_dir("misbehaviour_isolate");
+  const std::string spec = vehsim::test::write_file(
+      dir, "spec.json",
+      R"({"worlds": [")" + terrain_c() + R"("], "racers": ["drone", "evil-crash", "evil-exit", "car"], "seeds": [1]})");
+  const std::string out = (dir / "r.jsonl").string();
+  const CommandRun r = run_vehsim("sweep " + spec + " --out " + out + " --jobs 2 --isolate --plugin " + kPlugin);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::map<std::string, nlohmann::json> by_racer;
+  for (const auto& j : lines_of(out)) by_racer[j["racer"].get<std::string>()] = j;
+  ASSERT_EQ(by_racer.size(), 4u);
+  EXPECT_EQ(by_racer["drone"]["finished"], true);
+  EXPECT_EQ(by_racer["car"]["finished"], true);
+  EXPECT_NE(by_racer["evil-crash"]["refused"].get<std::string>().find("crashed: signal 9"), std::string::npos)
+      << by_racer["evil-crash"].dump();
+  EXPECT_NE(by_racer["evil-exit"]["refused"].get<std::string>().find("ended its process"), std::string::npos)
+      << by_racer["evil-exit"].dump();
+  // The same races isolated or not: the built-in racers' lines are the same race.
+  const std::string plain_out = (dir / "plain.jsonl").string();
+  const std::string plain_spec = vehsim::test::write_file(
+      dir, "plain.json", R"({"worlds": [")" + terrain_c() + R"("], "racers": ["drone", "car"], "seeds": [1]})");
+  ASSERT_EQ(run_vehsim("sweep " + plain_spec + " --out " + plain_out).status, 0);
+  for (const auto& j : lines_of(plain_out))
+    EXPECT_EQ(j["trajectory_hash"], by_racer[j["racer"].get<std::string>()]["trajectory_hash"]);
+}
+
+TEST(Misbehaviour, WithoutIsolateARacerThatExitsEndsTheSweepWithStatusTwoKeepingWhatFinished) {
+  const auto dir = vehsim::test::scratch_dir("misbehaviour_exit");
+  const std::string spec = vehsim::test::write_file(
+      dir, "spec.json", R"({"worlds": [")" + terrain_c() + R"("], "racers": ["drone", "evil-exit"], "seeds": [1]})");
+  const std::string out = (dir / "r.jsonl").string();
+  const CommandRun r = run_vehsim("sweep " + spec + " --out " + out + " --jobs 1 --plugin " + kPlugin);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("a racer ended the process in the middle of the sweep"), std::string::npos) << r.err;
+  const std::vector<nlohmann::json> kept = lines_of(out + ".partial");
+  ASSERT_EQ(kept.size(), 1u);  // the drone's run, written as it finished
+  EXPECT_EQ(kept[0]["racer"], "drone");
 }

@@ -292,6 +292,8 @@ class EnvCore {
 
 WorldPtr load(const std::string& path, double cell_size, std::optional<std::pair<double, double>> start,
               std::optional<std::pair<double, double>> goal, std::optional<double> goal_tolerance) {
+  // A C string ends at its first NUL: "terrainC.json\0junk" would open terrainC.json.
+  if (path.find('\0') != std::string::npos) throw InputError("(python)", "path", "contains a NUL character");
   WorldOverrides ov;
   ov.movingai_cell_size_m = cell_size;
   if (start) ov.start_m = GroundPoint(start->first, start->second);

@@ -167,3 +167,10 @@ def test_options_set_race_options_and_racer_parameters_by_name(terrain):
         vehsim.race(terrain("C"), options={"slow_share": 0.5})
     with pytest.raises(ValueError, match="plan_margin_m: expected 0 to 10"):
         vehsim.Env(terrain("C"), options={"plan_margin_m": -1})
+
+
+def test_a_path_with_a_nul_character_is_refused(source_dir):
+    import vehsim
+
+    with pytest.raises(ValueError, match="NUL"):
+        vehsim.World.load(str(source_dir / "worlds" / "dd2438" / "terrainC.json") + "\0junk")

@@ -20,6 +20,21 @@ bool valid_name(const std::string& n) {
   });
 }
 
+/// `name` for a one-line message: control characters (a newline, say) written as \xNN.
+std::string printable(std::string_view name) {
+  std::string out;
+  for (const char c : name) {
+    if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) {
+      out += c;
+      continue;
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+    out += hex;
+  }
+  return out;
+}
+
 /// Runs a part of the racer's own code (`what`, as "plan()"): anything it throws but an InputError
 /// or a PlanningFailed (which say what was wrong) becomes the race's refusal naming the racer, so
 /// that a racer that throws costs only its own race.
@@ -67,7 +82,7 @@ void RacerRegistry::add(std::shared_ptr<const Racer> racer) {
   if (!racer) throw std::invalid_argument("cannot register a null racer");
   const std::string name = racer->name();
   if (!valid_name(name))
-    throw std::invalid_argument("racer name '" + name + "' must be letters, digits, '_', '-' or '.'");
+    throw std::invalid_argument("racer name '" + printable(name) + "' must be letters, digits, '_', '-' or '.'");
   if (find(name)) throw std::invalid_argument("a racer named '" + name + "' is already registered");
   racers_.push_back(std::move(racer));
 }
@@ -82,7 +97,7 @@ const Racer& RacerRegistry::get(std::string_view name) const {
   if (const Racer* r = find(name)) return *r;
   std::string known;
   for (const auto& r : racers_) known += (known.empty() ? "" : ", ") + r->name();
-  throw UnknownRacer("unknown racer '" + std::string(name) + "' (known: " + known + ")");
+  throw UnknownRacer("unknown racer '" + printable(name) + "' (known: " + known + ")");
 }
 
 std::vector<const Racer*> RacerRegistry::racers() const {

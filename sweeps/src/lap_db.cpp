@@ -4,11 +4,16 @@
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/worlds/world.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <stdio.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -95,8 +100,10 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
 /// A database connection and the one transaction a merge makes.
 class Db {
  public:
-  /// `field` names the database in errors ("database", or "database" for a positional argument).
-  Db(const std::string& path, bool create, std::string field) : path_(path), field_(std::move(field)) {
+  /// `field` names the database in errors; `shown` is the path errors give (default: `path`; a new
+  /// database is made beside its place and errors name the place).
+  Db(const std::string& path, bool create, std::string field, const std::string& shown = {})
+      : path_(shown.empty() ? path : shown), field_(std::move(field)) {
     const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
     if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
       const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -124,9 +131,12 @@ class Db {
     exec("COMMIT");
     in_transaction_ = false;
   }
+  /// A call into SQLite failed: `what`, then SQLite's own word for it.
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(path_, field_, what + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"));
   }
+  /// The database is not what it should be (SQLite itself did nothing wrong).
+  [[noreturn]] void refuse(const std::string& what) const { throw InputError(path_, field_, what); }
   sqlite3* handle() const { return db_; }
   const std::string& path() const { return path_; }
 
@@ -225,11 +235,11 @@ void prepare_schema(Db& db, bool create) {
   }
   Statement has_meta(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
   has_meta.step();
-  if (has_meta.whole(0) == 0) db.fail("not a vehsim lap-time database (no meta table)");
+  if (has_meta.whole(0) == 0) db.refuse("not a vehsim lap-time database (no meta table)");
   Statement version(db, "SELECT value FROM meta WHERE key = 'schema_version'");
-  if (!version.step()) db.fail("not a vehsim lap-time database (no schema_version)");
+  if (!version.step()) db.refuse("not a vehsim lap-time database (no schema_version)");
   if (version.text(0) != std::to_string(kLapDbSchemaVersion))
-    db.fail("schema version '" + version.text(0) + "', this vehsim writes " + std::to_string(kLapDbSchemaVersion));
+    db.refuse("schema version '" + version.text(0) + "', this vehsim writes " + std::to_string(kLapDbSchemaVersion));
 }
 
 /// The outcome a stored race must share with a merged one: what the race did, not when or where.
@@ -313,12 +323,14 @@ std::string racer_label(const std::string& racer, const std::string& options) {
   return label;
 }
 
-MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path) {
-  std::error_code ec;
-  const bool created = !fs::exists(db_path, ec);
+namespace {
+
+/// The merge's one transaction on the database at `open_path` (errors name `db_path`).
+MergeStats merge_into(const std::vector<ResultsFile>& results, const std::string& open_path,
+                      const std::string& db_path) {
   MergeStats stats;
-  try {
-    Db db(db_path, true, "database");
+  {
+    Db db(open_path, true, "database", db_path);
     db.begin();
     prepare_schema(db, true);
     Statement insert(db,
@@ -336,10 +348,38 @@ MergeStats merge_results(const std::vector<ResultsFile>& results, const std::str
         (merge_row(db, insert, add_option, stored, r, f.path) ? stats.added : stats.known) += 1;
       }
     db.commit();
+  }
+  return stats;
+}
+
+void remove_database_files(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-journal", "-wal", "-shm"}) fs::remove(path + suffix, ec);
+}
+
+}  // namespace
+
+MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path) {
+  std::error_code ec;
+  if (fs::exists(db_path, ec)) return merge_into(results, db_path, db_path);
+  // A new database is made whole beside its place and renamed into it, so that a failed merge, a
+  // full disk or a kill leaves no database without its tables behind.
+  const std::string fresh = db_path + ".new-" + std::to_string(::getpid());
+  remove_database_files(fresh);
+  MergeStats stats;
+  try {
+    stats = merge_into(results, fresh, db_path);
   } catch (...) {
-    // A file this merge created and nothing committed to (another merge may have, meanwhile).
-    if (created && fs::exists(db_path, ec) && fs::file_size(db_path, ec) == 0) fs::remove(db_path, ec);
+    remove_database_files(fresh);
     throw;
+  }
+  if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, db_path.c_str(), RENAME_NOREPLACE) != 0) {
+    const int err = errno;
+    remove_database_files(fresh);
+    // Another merge made the database meanwhile: merge into it as into any other.
+    if (err == EEXIST) return merge_results(results, db_path);
+    throw InputError(db_path, "database",
+                     std::string("cannot move the new database into place: ") + std::strerror(err));
   }
   return stats;
 }

@@ -9,18 +9,25 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 
 namespace vehsim {
 
@@ -79,6 +86,91 @@ json race_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, con
   line["started_utc"] = started;
   return line;
 }
+
+/// The line of a run whose race never gave one (`why`: its process crashed, say).
+json lost_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, const World& w, const json& where,
+               const std::string& started, const std::string& why) {
+  json line = {{"world", w.name},
+               {"vehicle", to_string(racer.vehicle().kind())},
+               {"finished", false},
+               {"refused", "racer '" + racer.name() + "' " + why}};
+  line.update(coordinates(spec, r));
+  line.update(where);
+  line["started_utc"] = started;
+  return line;
+}
+
+/// Runs `race` in a child process (fork) and returns the line it writes back through a pipe; a
+/// child that dies first (a signal, an exit without its line) gives `lost(why)` instead.
+std::string in_child(const std::function<std::string()>& race,
+                     const std::function<std::string(const std::string&)>& lost) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error(std::string("sweep --isolate: pipe: ") + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("sweep --isolate: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string line;
+    try {
+      line = race();
+    } catch (...) {
+      ::_exit(3);
+    }
+    for (std::size_t at = 0; at < line.size();) {
+      const ssize_t n = ::write(fds[1], line.data() + at, line.size() - at);
+      if (n <= 0) ::_exit(4);
+      at += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string text;
+  char buf[65536];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !text.empty()) return text;
+  if (WIFSIGNALED(status))
+    return lost("crashed: signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
+  return lost("ended its process with status " + std::to_string(WEXITSTATUS(status)) + " before its result");
+}
+
+/// While a sweep races in this process, a racer that calls exit() ends it with status 2 and a
+/// line saying so, instead of status 0 and no results file.
+std::atomic<const char*> g_racing_into{nullptr};
+
+void refuse_exit_while_racing() {
+  if (const char* partial = g_racing_into.load()) {
+    std::fprintf(stderr,
+                 "vehsim: error: a racer ended the process in the middle of the sweep; the runs finished "
+                 "so far are in %s (race again to go on, or use --isolate)\n",
+                 partial);
+    std::fflush(stderr);
+    ::_exit(2);
+  }
+}
+
+/// Marks the process as racing into `partial` while it lives.
+class RacingInto {
+ public:
+  explicit RacingInto(const std::string& partial) : partial_(partial) {
+    static const bool registered = std::atexit(refuse_exit_while_racing) == 0;
+    (void)registered;
+    g_racing_into.store(partial_.c_str());
+  }
+  ~RacingInto() { g_racing_into.store(nullptr); }
+  RacingInto(const RacingInto&) = delete;
+  RacingInto& operator=(const RacingInto&) = delete;
+
+ private:
+  std::string partial_;
+};
 
 /// A results file read back: the whole lines that name a run of this shard with its coordinates
 /// (by run), and how many lines it has in all; a line cut off by a kill, or of another sweep or
@@ -224,21 +316,29 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
   const std::unique_ptr<std::FILE, Close> log(std::fopen(partial.c_str(), "a"));
   if (!log) throw InputError(partial, "file", "cannot append");
   const json where = provenance(options.build);
-  // Batches of `jobs` races; each batch's lines reach the file before the next starts.
+  const RacingInto racing(partial);
+  std::mutex log_mutex;
+  // Batches of `jobs` races, each line written to the partial file as its race ends (a crash
+  // loses only the races still running).
   const std::size_t batch = static_cast<std::size_t>(std::max(1, options.jobs));
   for (std::size_t first = 0; first < todo.size(); first += batch) {
     const std::size_t count = std::min(batch, todo.size() - first);
     const std::string started = utc_now();
     const std::vector<std::string> lines = parallel_map<std::string>(count, options.jobs, [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
+      const Racer& racer = registry.get(r.racer);
       World scratch;
-      return race_line(spec, r, registry.get(r.racer), worlds.world(r.world, scratch), where, started).dump();
+      const World& w = worlds.world(r.world, scratch);
+      auto race = [&] { return race_line(spec, r, racer, w, where, started).dump(); };
+      auto lost = [&](const std::string& why) { return lost_line(spec, r, racer, w, where, started, why).dump(); };
+      const std::string line = options.isolate ? in_child(race, lost) : race();
+      const std::lock_guard<std::mutex> hold(log_mutex);
+      std::fputs((line + "\n").c_str(), log.get());
+      std::fflush(log.get());
+      return line;
     });
-    for (std::size_t k = 0; k < count; ++k) {
-      std::fputs((lines[k] + "\n").c_str(), log.get());
-      done[todo[first + k].index] = lines[k];
-    }
-    if (std::fflush(log.get()) != 0) throw InputError(partial, "file", "cannot write");
+    for (std::size_t k = 0; k < count; ++k) done[todo[first + k].index] = lines[k];
+    if (std::ferror(log.get()) != 0) throw InputError(partial, "file", "cannot write");
   }
   AtomicFile out(results_path);  // the shard whole, in run order, or nothing
   for (const auto& [index, text] : done) out.write(text + "\n");

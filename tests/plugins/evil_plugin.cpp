@@ -4,6 +4,8 @@
 #include "vehsim/sim/plugin.hpp"
 
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -19,7 +21,9 @@ enum class Fault {
   kNanPlan,
   kNanCommand,
   kInfCommand,
-  kThrowInCommand
+  kThrowInCommand,
+  kCrashInPlan,
+  kExitInPlan
 };
 
 /// The built-in drone's tracking, but from the command for step kFaultStep + 1 on (the
@@ -51,6 +55,8 @@ class EvilRacer final : public Racer {
   std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& o) const override {
     if (fault_ == Fault::kThrowInPlan) throw std::runtime_error("plan exploded");
     if (fault_ == Fault::kThrowIntInPlan) throw 42;
+    if (fault_ == Fault::kCrashInPlan) std::raise(SIGKILL);  // as a segfault would, without a sanitizer's report
+    if (fault_ == Fault::kExitInPlan) std::exit(0);
     std::unique_ptr<RacePlan> plan = base_->plan(w, o);
     if (fault_ == Fault::kNanPlan) plan->racing_line.push_back({NAN, 1.0});
     return plan;
@@ -76,4 +82,6 @@ VEHSIM_PLUGIN(registry) {
   registry.add(std::make_shared<EvilRacer>("evil-nan-command", Fault::kNanCommand));
   registry.add(std::make_shared<EvilRacer>("evil-inf-command", Fault::kInfCommand));
   registry.add(std::make_shared<EvilRacer>("evil-throw-command", Fault::kThrowInCommand));
+  registry.add(std::make_shared<EvilRacer>("evil-crash", Fault::kCrashInPlan));
+  registry.add(std::make_shared<EvilRacer>("evil-exit", Fault::kExitInPlan));
 }

@@ -21,6 +21,10 @@ struct SweepRaceOptions {
   int jobs = 1;                 ///< races at once; the results do not depend on it
   SweepBuild build;             ///< recorded in every line
   std::ostream* log = nullptr;  ///< progress lines ("N runs in this shard, K already done"), or none
+  /// Each race in a child process of its own: a racer that crashes (a signal, exit(), abort())
+  /// costs its run only, whose line says so under "refused". Off: races run in this process, and
+  /// a racer that calls exit() ends it with status 2.
+  bool isolate = false;
 };
 
 /// The run's coordinates in the grid as one JSON object (run, world_file, racer, seed, options),
