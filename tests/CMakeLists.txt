@@ -4,12 +4,24 @@ include(GoogleTest)
 set(VEHSIM_TEST_WORLDS "${PROJECT_SOURCE_DIR}/worlds/dd2438")
 set(VEHSIM_TEST_CORPUS "${PROJECT_SOURCE_DIR}/../shared/corpus")
 
+# The headers every test program includes are precompiled once (for test_core, reused by the
+# others), so that a fresh clone's test build is quick.
+set(VEHSIM_TEST_PCH_HEADERS <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <string> <vector> <filesystem>)
+
 # vehsim_test(NAME LIBS lib... SOURCES file...): one test program for one library, linked with
 # only what that library needs.
 function(vehsim_test name)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+                                        Eigen3::Eigen)
+  get_property(owner GLOBAL PROPERTY VEHSIM_TEST_PCH_OWNER)
+  if(owner)
+    target_precompile_headers(${name} REUSE_FROM ${owner})
+  else()
+    target_precompile_headers(${name} PRIVATE ${VEHSIM_TEST_PCH_HEADERS})
+    set_property(GLOBAL PROPERTY VEHSIM_TEST_PCH_OWNER ${name})
+  endif()
   target_compile_definitions(${name} PRIVATE VEHSIM_TEST_WORLDS="${VEHSIM_TEST_WORLDS}"
                                              VEHSIM_TEST_CORPUS="${VEHSIM_TEST_CORPUS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
