@@ -16,7 +16,9 @@ namespace {
 
 using CliRun = vehsim::test::CommandRun;
 
-CliRun run_vehsim(const std::string& args) { return vehsim::test::run_command(std::string(VEHSIM_BIN) + " " + args); }
+CliRun run_vehsim(const std::string& args) {
+  return vehsim::test::run_command(vehsim::test::command_line(VEHSIM_BIN, args));
+}
 
 std::string terrain(const std::string& letter) { return vehsim::test::world_path(letter); }
 

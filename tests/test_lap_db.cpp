@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 using vehsim::test::CommandRun;
 
 CommandRun vehsim_cmd(const std::string& args) {
-  return vehsim::test::run_command(std::string(VEHSIM_BIN) + " " + args);
+  return vehsim::test::run_command(vehsim::test::command_line(VEHSIM_BIN, args));
 }
 
 /// The rows of a query, each as one text of its columns ("|" between them).

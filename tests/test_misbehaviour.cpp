@@ -23,7 +23,7 @@ using vehsim::test::CommandRun;
 const std::string kPlugin = std::string(VEHSIM_TEST_PLUGIN_DIR) + "/libvehsim_test_evil_plugin.so";
 
 CommandRun run_vehsim(const std::string& args) {
-  return vehsim::test::run_command(std::string(VEHSIM_BIN) + " " + args);
+  return vehsim::test::run_command(vehsim::test::command_line(VEHSIM_BIN, args));
 }
 
 std::string terrain_c() { return vehsim::test::world_path("C"); }

@@ -17,7 +17,19 @@
 namespace vehsim::test {
 
 inline std::string world_path(const std::string& letter) {
-  return std::string(VEHSIM_TEST_WORLDS) + "/terrain" + letter + ".json";
+  std::string path = VEHSIM_TEST_WORLDS;  // appended, not added: GCC 12 warns wrongly on string&& + literal
+  path += "/terrain";
+  path += letter;
+  path += ".json";
+  return path;
+}
+
+/// `program args`, as one shell command line.
+inline std::string command_line(const char* program, const std::string& args) {
+  std::string line = program;
+  line += ' ';
+  line += args;
+  return line;
 }
 
 inline std::string read_file(const std::string& path) {
