@@ -7,10 +7,25 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+
 #include <cmath>
-#include <regex>
 
 using namespace vehsim;
+
+namespace {
+
+/// `text` holds `before`, a whole number, then `after`.
+bool says_a_count_between(const std::string& text, const std::string& before, const std::string& after) {
+  const std::size_t at = text.find(before);
+  if (at == std::string::npos) return false;
+  std::size_t end = at + before.size();
+  const std::size_t digits = end;
+  while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+  return end > digits && text.compare(end, after.size(), after) == 0;
+}
+
+}  // namespace
 
 namespace {
 
@@ -194,8 +209,8 @@ TEST(CarRace, ARouteEveryDriveOfWhichTouchesAWallIsRefusedNotRaced) {
     ADD_FAILURE() << "raced: finished " << r.finished << ", " << r.collisions << " collisions";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "goal");  // the overridden goal (the command line calls it --goal)
-    EXPECT_TRUE(std::regex_search(
-        e.problem(), std::regex("touched a wall or the ground on every one of its [0-9]+ simulated drives")))
+    EXPECT_TRUE(
+        says_a_count_between(e.problem(), "touched a wall or the ground on every one of its ", " simulated drives"))
         << e.what();
   }
 }
@@ -248,7 +263,7 @@ TEST(CarRace, ALineOfOnesOwnThroughAWallIsDrivenButNotVerified) {
   EXPECT_FALSE(plan.verified);
   EXPECT_FALSE(plan.reference.empty());
   EXPECT_EQ(plan.status, PlannerStatus::kNotDrivable);
-  EXPECT_TRUE(std::regex_search(plan.failure, std::regex("on every one of its [0-9]+ simulated drives of the line")))
+  EXPECT_TRUE(says_a_count_between(plan.failure, "on every one of its ", " simulated drives of the line"))
       << plan.failure;
   const CarRacePlan point = car_racer_line_plan(w, Path2{from});
   EXPECT_EQ(point.status, PlannerStatus::kNoSolution);
