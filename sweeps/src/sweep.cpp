@@ -211,13 +211,7 @@ double option_value(const OptionSpec& o, const json& v, const std::string& path,
     throw InputError(path, field,
                      std::string(o.kind == OptionKind::kWhole ? "expected a whole number" : "expected a number") +
                          ", got " + v.dump());
-  const double x = v.get<double>();
-  if (!std::isfinite(x) || x < o.min || x > o.max) {
-    char range[96];
-    std::snprintf(range, sizeof range, "expected %g to %g, got ", o.min, o.max);
-    throw InputError(path, field, range + v.dump());
-  }
-  return x;
+  return checked_option_value(o, v.get<double>(), path, field);
 }
 
 /// The spec of option `name`: a race option, or a parameter every racer of the sweep declares
