@@ -100,11 +100,9 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
   if (c.json) {
     std::cout << summary_json(r) << "\n";
   } else {
-    const std::string outcome =
-        r.finished ? "finished in " + fmt(r.race_time_s) + " s"
-        : !r.retired.empty()
-            ? "retired after " + fmt(r.steps.empty() ? 0.0 : r.steps.back().t_s) + " s (" + r.retired + ")"
-            : "did not finish in " + fmt(r.race_time_s) + " s";
+    const std::string outcome = r.finished           ? "finished in " + fmt(r.race_time_s) + " s"
+                                : !r.retired.empty() ? "retired after " + fmt(r.end_time_s()) + " s (" + r.retired + ")"
+                                                     : "did not finish in " + fmt(r.race_time_s) + " s";
     std::cout << r.world << " " << r.racer << ": " << outcome << ", " << r.collisions << " collisions, planned in "
               << fmt(r.planning_time_s * 1000, "%.1f") << " ms, path " << fmt(r.path_length_m, "%.1f") << " m\n";
   }

@@ -8,13 +8,10 @@ namespace vehsim {
 SnapshotScene race_scene(const World& w, const RaceResult& r) {
   SnapshotScene s;
   s.world = &w;
-  // A retired vehicle left the race when its last step was recorded, not at the give-up time.
-  const bool retired = !r.finished && !r.retired.empty();
-  const double time_s = retired && !r.steps.empty() ? r.steps.back().t_s : r.race_time_s;
-  const char* outcome = r.finished ? "FINISHED IN" : retired ? "RETIRED AT" : "DNF AT";
+  const char* outcome = r.finished ? "FINISHED IN" : !r.retired.empty() ? "RETIRED AT" : "DNF AT";
   char title[160];
   std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.racer.c_str(), outcome,
-                time_s, r.collisions);
+                r.end_time_s(), r.collisions);
   s.title = title;
   s.vehicle = r.vehicle;
   s.goal_radius_m = w.goal_tolerance_m;

@@ -43,6 +43,9 @@ struct RaceResult {
   std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"
   std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, 16 hex digits
 
+  /// When the race ended for the vehicle: race_time_s, but for a vehicle that retired the time of
+  /// its last recorded step.
+  double end_time_s() const { return !finished && !retired.empty() && !steps.empty() ? steps.back().t_s : race_time_s; }
   /// The named metric, if the vehicle has it.
   std::optional<double> metric(std::string_view name) const;
 };
