@@ -11,17 +11,19 @@ namespace vehsim {
 // The squared norm of a finite vector over about 1e154 overflows: its norm is then taken without
 // squaring (stableNorm), so that every finite input clips to `limit`. Other inputs take norm(),
 // the course's arithmetic, bit for bit.
-GroundPoint clip_norm(const GroundPoint& v, double limit) {
+namespace {
+
+template <class V>
+V clipped(const V& v, double limit) {
   double n = v.norm();
   if (std::isinf(n) && v.allFinite()) n = v.stableNorm();
-  return n > limit ? GroundPoint(v * (limit / n)) : v;
+  return n > limit ? V(v * (limit / n)) : v;
 }
 
-Eigen::Vector3d clip_norm_3d(const Eigen::Vector3d& v, double limit) {
-  double n = v.norm();
-  if (std::isinf(n) && v.allFinite()) n = v.stableNorm();
-  return n > limit ? Eigen::Vector3d(v * (limit / n)) : v;
-}
+}  // namespace
+
+GroundPoint clip_norm(const GroundPoint& v, double limit) { return clipped(v, limit); }
+Eigen::Vector3d clip_norm_3d(const Eigen::Vector3d& v, double limit) { return clipped(v, limit); }
 
 GroundPoint course_drone_velocity(const GroundPoint& v, const GroundPoint& a, double max_accel, double max_speed,
                                   double dt) {
