@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <functional>
+#include <type_traits>
+#include <utility>
 
 namespace vehsim {
 
@@ -20,38 +22,33 @@ struct Param {
   std::function<void(P&, double)> set;
 };
 
-template <class P>
-Param<P> number(std::string name, double P::*field, double min, double max, std::string help) {
+/// The parameter that `field` (P& -> a double or an int of it) reaches; an int is a whole number.
+template <class P, class Field>
+Param<P> param(std::string name, double min, double max, std::string help, Field field) {
+  using T = std::remove_reference_t<decltype(field(std::declval<P&>()))>;
   return {std::move(name),
-          OptionKind::kNumber,
+          std::is_integral_v<T> ? OptionKind::kWhole : OptionKind::kNumber,
           min,
           max,
           std::move(help),
-          [field](const P& p) { return p.*field; },
-          [field](P& p, double v) { p.*field = v; }};
+          [field](const P& p) { return double(field(const_cast<P&>(p))); },
+          [field](P& p, double v) { field(p) = static_cast<T>(v); }};
 }
 
-template <class P>
-Param<P> whole(std::string name, int P::*field, double min, double max, std::string help) {
-  return {std::move(name),
-          OptionKind::kWhole,
-          min,
-          max,
-          std::move(help),
-          [field](const P& p) { return double(p.*field); },
-          [field](P& p, double v) { p.*field = static_cast<int>(v); }};
+template <class P, class T>
+Param<P> number(std::string name, T P::*m, double min, double max, std::string help) {
+  return param<P>(std::move(name), min, max, std::move(help), [m](P& p) -> T& { return p.*m; });
+}
+template <class P, class T>
+Param<P> whole(std::string name, T P::*m, double min, double max, std::string help) {
+  static_assert(std::is_integral_v<T>, "a whole-number parameter is an integer field");
+  return number(std::move(name), m, min, max, std::move(help));
 }
 
 /// A field of a member struct of P (a MotionLimits, say).
 template <class P, class S>
-Param<P> nested(std::string name, S P::*outer, double S::*field, double min, double max, std::string help) {
-  return {std::move(name),
-          OptionKind::kNumber,
-          min,
-          max,
-          std::move(help),
-          [outer, field](const P& p) { return p.*outer.*field; },
-          [outer, field](P& p, double v) { p.*outer.*field = v; }};
+Param<P> nested(std::string name, S P::*outer, double S::*m, double min, double max, std::string help) {
+  return param<P>(std::move(name), min, max, std::move(help), [outer, m](P& p) -> double& { return p.*outer.*m; });
 }
 
 const std::vector<Param<DroneRacerParams>>& drone_params() {
