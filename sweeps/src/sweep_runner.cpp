@@ -70,6 +70,14 @@ json provenance(const SweepBuild& build) {
           {"host", gethostname(host, sizeof host - 1) == 0 ? host : "unknown"}};
 }
 
+/// `line` with the run's coordinates and where and when it ran, as every results line has them.
+json with_run(json line, const SweepSpec& spec, const SweepRun& r, const json& where, const std::string& started) {
+  line.update(coordinates(spec, r));
+  line.update(where);
+  line["started_utc"] = started;
+  return line;
+}
+
 /// One results line: the race's summary (as `run --json` prints it), its coordinates, and where and
 /// when it ran. A world the racer refuses is a result too: `refused` holds the reason.
 json race_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, const World& w, const json& where,
@@ -81,10 +89,7 @@ json race_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, con
     line = {
         {"world", w.name}, {"vehicle", to_string(racer.vehicle().kind())}, {"finished", false}, {"refused", e.what()}};
   }
-  line.update(coordinates(spec, r));
-  line.update(where);
-  line["started_utc"] = started;
-  return line;
+  return with_run(std::move(line), spec, r, where, started);
 }
 
 /// The line of a run whose race never gave one (`why`: its process crashed, say).
@@ -94,10 +99,7 @@ json lost_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, con
                {"vehicle", to_string(racer.vehicle().kind())},
                {"finished", false},
                {"refused", "racer '" + racer.name() + "' " + why}};
-  line.update(coordinates(spec, r));
-  line.update(where);
-  line["started_utc"] = started;
-  return line;
+  return with_run(std::move(line), spec, r, where, started);
 }
 
 /// Runs `race` in a child process (fork) and returns the line it writes back through a pipe; a
