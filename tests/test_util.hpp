@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <string>
 
 namespace vehsim::test {
@@ -38,8 +40,15 @@ inline std::string read_file(const std::string& path) {
 }
 
 /// A fresh directory under the system temp dir, unique per test.
+/// A directory of this process's own for `name`: emptied the first time the process asks for it
+/// (an earlier run whose process had the same id may have left files there), the same directory
+/// on later calls.
 inline std::filesystem::path scratch_dir(const std::string& name) {
+  static std::mutex mutex;
+  static std::set<std::string> made;
   auto dir = std::filesystem::temp_directory_path() / ("vehsim_test_" + name + "_" + std::to_string(::getpid()));
+  const std::lock_guard<std::mutex> hold(mutex);
+  if (made.insert(name).second) std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
 }
