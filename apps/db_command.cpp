@@ -10,22 +10,11 @@ namespace vehsim {
 
 int cmd_db_merge(const DbMergeArgs& a) {
   return with_flag_names({{"database", "--db"}, {"ompl_logs", "--ompl-logs"}}, [&] {
-    std::vector<ResultsFile> results;
-    for (const std::string& path : a.results) results.push_back(read_results_file(path));  // all checked first
-    // The logs first: a merge that fails after them takes them back, so nothing is left changed.
-    const std::vector<std::string> logs =
-        a.ompl_logs.empty() ? std::vector<std::string>{} : write_ompl_logs(results, a.ompl_logs);
-    MergeStats s;
-    try {
-      s = merge_results(results, a.db);
-    } catch (...) {
-      remove_files(logs);
-      throw;
-    }
+    const MergeStats s = merge_results(a.results, a.db, a.ompl_logs);
     std::cerr << "vehsim: " << a.db << ": " << s.added << " runs added, " << s.known << " already there (" << s.lines
               << " lines from " << a.results.size() << " files)\n";
     if (!a.ompl_logs.empty())
-      std::cerr << "vehsim: " << logs.size() << " OMPL benchmark logs in " << a.ompl_logs << "\n";
+      std::cerr << "vehsim: " << s.ompl_logs.size() << " OMPL benchmark logs in " << a.ompl_logs << "\n";
     return 0;
   });
 }

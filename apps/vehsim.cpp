@@ -51,13 +51,13 @@ void add_plugin_option(CLI::App* cmd, std::vector<std::string>& plugins) {
   cmd->add_option("--plugin", plugins, "Shared library that registers racers (repeatable)");
 }
 
-/// Seeds are whole numbers from 0 to 2^64 - 1, written as such: no sign, no wrapping.
+/// Seeds are whole numbers from 0 to kMaxSeed, written as such: no sign, no wrapping.
 CLI::Validator seed_check() {
   return CLI::Validator(
       [](std::string& text) {
         std::uint64_t v = 0;
-        if (!parse_number_exact(text, &v))
-          return "expected a whole number from 0 to 18446744073709551615, got '" + text + "'";
+        if (!parse_number_exact(text, &v) || v > kMaxSeed)
+          return "expected a whole number from 0 to " + std::to_string(kMaxSeed) + ", got '" + text + "'";
         return std::string();
       },
       "SEED");
@@ -117,10 +117,10 @@ int cmd_render(const std::string& world_path, const WorldOverrides& ov, const st
   SnapshotScene s;
   s.world = &w;
   s.goal_radius_m = w.goal_tolerance_m;
-  parse_trajectory_csv(read_input_file(csv), csv, s);
+  read_trajectory_csv(csv, s);
   std::optional<VehicleKind> kind = vehicle_kind(vehicle);  // --vehicle, when given
   if (!plan_path.empty()) {
-    const std::optional<VehicleKind> planned = parse_plan_json(read_input_file(plan_path), plan_path, s);
+    const std::optional<VehicleKind> planned = read_plan_json(plan_path, s);
     if (!kind) kind = planned;
   }
   s.vehicle = kind.value_or(VehicleKind::kDrone);

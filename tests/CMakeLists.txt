@@ -74,6 +74,13 @@ vehsim_test(test_misbehaviour LIBS vehsim_worlds nlohmann_json::nlohmann_json SO
 target_compile_definitions(test_misbehaviour PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
                                                      VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(test_misbehaviour vehsim vehsim_test_evil_plugin)
+vehsim_test(test_limits LIBS vehsim_worlds nlohmann_json::nlohmann_json SOURCES test_limits.cpp)
+target_compile_definitions(test_limits PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
+                                               VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+if(VEHSIM_SANITIZE)
+  target_compile_definitions(test_limits PRIVATE VEHSIM_SANITIZED)
+endif()
+add_dependencies(test_limits vehsim vehsim_test_evil_plugin)
 target_compile_definitions(test_plugins PRIVATE VEHSIM_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(test_plugins vehsim_test_good_plugin vehsim_test_no_entry_plugin vehsim_test_old_abi_plugin
                  vehsim_test_clash_plugin)

@@ -141,6 +141,9 @@ TEST(LapDb, BadResultsAreRefusedInOneLineLeavingTheDatabaseAsItWas) {
     EXPECT_EQ(r.status, 2) << c.name;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(path + ": field '" + c.field + "'"), std::string::npos) << r.err;
+    if (c.name == "other_outcome.jsonl") {  // the stored run came from the database, not this merge
+      EXPECT_NE(r.err.find("is in " + db + " with another outcome"), std::string::npos) << r.err;
+    }
     EXPECT_EQ(outcomes(db), before) << c.name << ": the good file's runs must not land either";
     const std::string fresh = (dir / ("new_" + c.name + ".sqlite")).string();
     EXPECT_EQ(vehsim_cmd("db merge " + path + " --db " + fresh).status, c.name == "other_outcome.jsonl" ? 0 : 2);
@@ -165,7 +168,10 @@ TEST(LapDb, AMergeIntoANewDatabaseThatFailsInItsTransactionLeavesNoFile) {
   const std::string db = (dir / "new.sqlite").string();
   const CommandRun r = vehsim_cmd("db merge " + a + " " + b + " --db " + db);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find(db), std::string::npos) << r.err;  // the error names the database asked for
+  // The conflict is between the two files: the error names the earlier line, not the database
+  // being made (nor the temporary it is made in).
+  EXPECT_NE(r.err.find("is at " + a + " line 1 with another outcome"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(".new-"), std::string::npos) << r.err;
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().extension() == ".jsonl", true) << "left behind: " << e.path();
   ASSERT_EQ(vehsim_cmd("db merge " + a + " --db " + db).status, 0);
@@ -259,3 +265,22 @@ TEST(LapDb, ReportDrawsLapTimesFinishRatePlanningAndTheRegressionView) {
 }
 
 }  // namespace
+
+TEST(LapDb, TheLargestSeedIsStoredAsTheNumberItIsAndALargerOneIsRefused) {
+  const Sweep& s = raced();
+  const fs::path dir = vehsim::test::scratch_dir("lap_db_seed");
+  std::string line;
+  std::getline(std::istringstream(vehsim::test::read_file(s.shard1)), line);
+  nlohmann::json j = nlohmann::json::parse(line);
+  j["seed"] = 9223372036854775807ull;  // 2^63 - 1, the largest
+  const std::string largest = vehsim::test::write_file(dir, "largest.jsonl", j.dump() + "\n");
+  const std::string db = (dir / "db.sqlite").string();
+  ASSERT_EQ(vehsim_cmd("db merge " + largest + " --db " + db).status, 0);
+  EXPECT_EQ(query(db, "SELECT seed FROM runs"), std::vector<std::string>{"9223372036854775807"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM runs WHERE seed > 0"), std::vector<std::string>{"1"});
+  j["seed"] = 9223372036854775808ull;
+  const std::string larger = vehsim::test::write_file(dir, "larger.jsonl", j.dump() + "\n");
+  const CommandRun r = vehsim_cmd("db merge " + larger + " --db " + db);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(larger + ": field 'line 1': \"seed\" is above 9223372036854775807"), std::string::npos) << r.err;
+}

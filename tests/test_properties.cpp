@@ -388,7 +388,7 @@ TEST(Properties, RandomTrajectoriesRoundTripExactlyThroughOutAndRender) {
     write_race_outputs(r, dir.string());
     const std::string csv = (dir / "trajectory.csv").string();
     SnapshotScene scene;
-    parse_trajectory_csv(read_input_file(csv), csv, scene);
+    read_trajectory_csv(csv, scene);
     ASSERT_EQ(scene.driven.size(), r.steps.size());
     std::size_t collision_points = 0;
     for (std::size_t n = 0; n < r.steps.size(); ++n) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <utility>
 
 namespace vehsim::test {
 
@@ -86,6 +88,21 @@ inline CommandRun run_command(const std::string& command) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   r.err = read_file(err_path);
   return r;
+}
+
+/// Runs `command` with /bin/sh, its output discarded; returns its exit status (-1 when killed)
+/// and the largest resident set it (or any process it waited for) reached, in MB.
+inline std::pair<int, double> peak_memory_mb(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string quiet = command + " >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", quiet.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int st = 0;
+  rusage u{};
+  wait4(pid, &st, 0, &u);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, u.ru_maxrss / 1024.0};
 }
 
 }  // namespace vehsim::test

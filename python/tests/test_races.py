@@ -174,3 +174,12 @@ def test_a_path_with_a_nul_character_is_refused(source_dir):
 
     with pytest.raises(ValueError, match="NUL"):
         vehsim.World.load(str(source_dir / "worlds" / "dd2438" / "terrainC.json") + "\0junk")
+
+
+def test_seeds_above_2_to_63_are_refused(terrain):
+    with pytest.raises(ValueError, match="seed"):
+        vehsim.race(terrain("C"), seed=2**63)
+    env = vehsim.Env(terrain("C"))
+    with pytest.raises(ValueError, match="seed"):
+        env.reset(seed=2**63)
+    assert vehsim.race(terrain("C"), seed=2**63 - 1).finished

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -37,24 +38,62 @@ json summary_object(const RaceResult& r) {
   return j;
 }
 
-json points(const Path2& p) {
-  json a = json::array();
-  for (const GroundPoint& q : p) a.push_back({q.x(), q.y()});
-  return a;
+/// Shortest decimal text that reads back as exactly `v`.
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  out.append(buf, end);
 }
 
-json plan_object(const RaceResult& r) {
-  json knots = json::array();
+/// `"key": [` then one row of numbers per line, `  ]`: a plan of a million points stays a file a
+/// reader can page through, where one number per line would not.
+template <class Rows>
+void append_rows(std::string& out, const char* key, const Rows& rows) {
+  out += "  \"";
+  out += key;
+  out += "\": [";
+  const char* sep = "\n    [";
+  for (const auto& row : rows) {
+    out += sep;
+    const char* comma = "";
+    for (const double v : row) {
+      out += comma;
+      append_number(out, v);
+      comma = ", ";
+    }
+    out += ']';
+    sep = ",\n    [";
+  }
+  out += rows.empty() ? "]" : "\n  ]";
+}
+
+std::vector<std::array<double, 2>> rows_of(const Path2& p) {
+  std::vector<std::array<double, 2>> rows;
+  rows.reserve(p.size());
+  for (const GroundPoint& q : p) rows.push_back({q.x(), q.y()});
+  return rows;
+}
+
+std::string plan_text(const RaceResult& r) {
+  std::vector<std::array<double, 7>> knots;
+  knots.reserve(r.trajectory.knots().size());
   for (const TrajectorySample& k : r.trajectory.knots())
     knots.push_back({k.t_s, k.p_m.x(), k.p_m.y(), k.v_mps.x(), k.v_mps.y(), k.a_mps2.x(), k.a_mps2.y()});
-  return json{{"frame", "ground plane (x, z), metres; trajectory rows: t_s, x, z, vx, vz, ax, az"},
-              {"world", r.world},
-              {"racer", r.racer},
-              {"vehicle", to_string(r.vehicle)},
-              {"path_length_m", r.path_length_m},
-              {"path", points(r.planned_path)},
-              {"racing_line", points(r.racing_line)},
-              {"trajectory", knots}};
+  const json head{{"frame", "ground plane (x, z), metres; trajectory rows: t_s, x, z, vx, vz, ax, az"},
+                  {"world", r.world},
+                  {"racer", r.racer},
+                  {"vehicle", to_string(r.vehicle)},
+                  {"path_length_m", r.path_length_m}};
+  std::string out = "{\n";
+  for (const char* key : {"frame", "world", "racer", "vehicle", "path_length_m"})
+    out += "  \"" + std::string(key) + "\": " + head[key].dump() + ",\n";
+  append_rows(out, "path", rows_of(r.planned_path));
+  out += ",\n";
+  append_rows(out, "racing_line", rows_of(r.racing_line));
+  out += ",\n";
+  append_rows(out, "trajectory", knots);
+  out += "\n}\n";
+  return out;
 }
 
 }  // namespace
@@ -127,18 +166,7 @@ RaceResult parse_summary_json(const std::string& text, const std::string& path) 
     }
   return r;
 }
-std::string plan_json(const RaceResult& r) { return plan_object(r).dump(2); }
-
-namespace {
-
-/// Shortest decimal text that reads back as exactly `v`.
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  out.append(buf, end);
-}
-
-}  // namespace
+std::string plan_json(const RaceResult& r) { return plan_text(r); }
 
 std::string trajectory_csv(const RaceResult& r) {
   std::string out = "t,x,y,z,vx,vy,vz,ax,ay,az,collisions,ground_y\n";
@@ -170,7 +198,7 @@ void write_race_outputs(const RaceResult& r, const std::string& dir) {
   // previous run untouched; then renamed into place, summary.json last.
   AtomicFile csv(dir + "/trajectory.csv"), plan(dir + "/plan.json"), summary(dir + "/summary.json");
   csv.write(trajectory_csv(r));
-  plan.write(plan_object(r).dump(2) + "\n");
+  plan.write(plan_text(r));
   summary.write(summary_object(r).dump(2) + "\n");
   for (AtomicFile* f : {&csv, &plan, &summary}) f->close();
   for (AtomicFile* f : {&csv, &plan, &summary}) f->commit();

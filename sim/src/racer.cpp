@@ -35,25 +35,45 @@ std::string printable(std::string_view name) {
   return out;
 }
 
+/// A racer's own message as one line of at most kMaxRacerMessageBytes: control characters
+/// escaped, the rest cut, so that no racer can make a refusal span lines or megabytes.
+std::string racer_message(std::string_view what) {
+  std::string out = printable(what.substr(0, kMaxRacerMessageBytes));
+  if (what.size() > kMaxRacerMessageBytes)
+    out += "... (" + std::to_string(what.size() - kMaxRacerMessageBytes) + " more bytes cut)";
+  return out;
+}
+
 /// Runs a part of the racer's own code (`what`, as "plan()"): anything it throws but an InputError
 /// or a PlanningFailed (which say what was wrong) becomes the race's refusal naming the racer, so
-/// that a racer that throws costs only its own race.
+/// that a racer that throws costs only its own race. Every message is cut to one short line.
 template <class F>
 auto guarded(const World& w, const Racer& racer, const char* what, F&& f) -> decltype(f()) {
   const auto failed = [&](const std::string& why) {
-    return InputError(w.source_path, "racer", "racer '" + racer.name() + "' failed in " + what + ": " + why);
+    return InputError(w.source_path, "racer",
+                      "racer '" + racer.name() + "' failed in " + what + ": " + racer_message(why));
   };
   try {
     return f();
-  } catch (const InputError&) {
-    throw;
-  } catch (const PlanningFailed&) {
-    throw;
+  } catch (const InputError& e) {
+    if (racer_message(e.problem()) == e.problem()) throw;
+    throw InputError(e.file(), e.field(), racer_message(e.problem()));
+  } catch (const PlanningFailed& e) {
+    if (racer_message(e.what()) == e.what()) throw;
+    throw PlanningFailed(e.status(), racer_message(e.what()));
   } catch (const std::exception& e) {
     throw failed(e.what());
   } catch (...) {
     throw failed("it threw something that is not a std::exception");
   }
+}
+
+/// The first of the plan's point lists that holds more than kMaxPlanPoints, named, or empty.
+std::string first_oversized(const RacePlan& plan) {
+  if (plan.path.size() > kMaxPlanPoints) return "path";
+  if (plan.racing_line.size() > kMaxPlanPoints) return "racing_line";
+  if (plan.trajectory.knots().size() > kMaxPlanPoints) return "trajectory";
+  return {};
 }
 
 /// The first point of the plan that is not finite, named ("racing_line[12]"), or empty.
@@ -144,6 +164,8 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, c
 
 std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {
   check_racer_params(opt, racer, "race options");
+  if (opt.seed > kMaxSeed)
+    throw InputError("race options", "seed", std::to_string(opt.seed) + " is above " + std::to_string(kMaxSeed));
   guarded(w, racer, "check()", [&] { racer.check(w); });
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<RacePlan> plan;
@@ -157,10 +179,14 @@ std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, con
   if (!plan) throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' returned no plan (null)");
   plan->planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (plan->status != PlannerStatus::kExactSolution) {
-    const std::string why = plan->failure.empty() ? to_string(plan->status) : plan->failure;
+    const std::string why = plan->failure.empty() ? to_string(plan->status) : racer_message(plan->failure);
     throw InputError(w.source_path, plan->status == PlannerStatus::kInvalidStart ? w.start_field : w.goal_field,
                      racer.name() + " planner failed: " + why);
   }
+  if (const std::string big = first_oversized(*plan); !big.empty())
+    throw InputError(w.source_path, "racer",
+                     "racer '" + racer.name() + "' planned more than " + std::to_string(kMaxPlanPoints) +
+                         " points in its " + big + ", the most a plan may hold");
   if (const std::string bad = first_non_finite(*plan); !bad.empty())
     throw InputError(w.source_path, "racer",
                      "racer '" + racer.name() + "' planned a point that is not finite (" + bad + ")");

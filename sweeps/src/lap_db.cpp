@@ -1,7 +1,10 @@
 #include "vehsim/sweeps/lap_db.hpp"
 
+#include "ompl_logs.hpp"
+
 #include "vehsim/core/error.hpp"
-#include "vehsim/core/output_file.hpp"
+#include "vehsim/core/input_file.hpp"
+#include "vehsim/sim/racer.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <fcntl.h>
@@ -18,7 +21,7 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <type_traits>
+#include <unordered_map>
 
 namespace vehsim {
 
@@ -62,6 +65,7 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
   r.text = text;
   r.run = whole_field(j, "run", path, field);
   r.seed = whole_field(j, "seed", path, field);
+  if (r.seed > kMaxSeed) throw InputError(path, field, "\"seed\" is above " + std::to_string(kMaxSeed));
   r.git_commit = text_field(j, "git_commit", path, field);
   r.world = text_field(j, "world_file", path, field);
   r.racer = text_field(j, "racer", path, field);
@@ -261,9 +265,13 @@ std::string outcome(const ResultRow& r) {
   return s.str();
 }
 
-/// Adds one row (and its options), or checks the stored one has the same outcome.
+/// Where this merge took each row it added from: database id -> (file, line).
+using MergedHere = std::unordered_map<long long, std::pair<const std::string*, std::size_t>>;
+
+/// Adds one row (and its options), or checks the stored one has the same outcome; a conflict names
+/// where the stored row came from (an earlier line of this merge, or the database).
 bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stored, const ResultRow& r,
-               const std::string& file) {
+               const std::string& file, MergedHere& merged_here) {
   insert.reset();
   insert.bind(1, r.git_commit).bind(2, r.world).bind(3, r.vehicle).bind(4, r.racer);
   insert.bind(5, static_cast<long long>(r.seed)).bind(6, r.options).bind(7, static_cast<long long>(r.finished));
@@ -274,6 +282,7 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
   insert.step();
   if (sqlite3_changes(db.handle()) == 1) {
     const long long id = sqlite3_last_insert_rowid(db.handle());
+    merged_here.emplace(id, std::pair{&file, r.line});
     for (const auto& [name, value] : r.option_values) {
       add_option.reset();
       add_option.bind(1, id).bind(2, name).bind(3, value).step();
@@ -289,12 +298,15 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
   if (!stored.is_null(1)) old.race_time_s = stored.number(1);
   if (!stored.is_null(2)) old.collisions = stored.whole(2);
   old.trajectory_hash = stored.text(3);
-  if (!same_outcome(old, r))
-    throw InputError(file, "line " + std::to_string(r.line),
-                     "the same race at commit " + r.git_commit + " is in " + db.path() + " with another outcome (" +
-                         outcome(old) + " there, " + outcome(r) +
-                         " here): a nondeterministic or uncommitted build, or another world under the same name");
-  return false;
+  if (same_outcome(old, r)) return false;
+  const auto here = merged_here.find(stored.whole(4));
+  const std::string where = here == merged_here.end()
+                                ? "is in " + db.path()
+                                : "is at " + *here->second.first + " line " + std::to_string(here->second.second);
+  throw InputError(file, "line " + std::to_string(r.line),
+                   "the same race at commit " + r.git_commit + " " + where + " with another outcome (" + outcome(old) +
+                       " there, " + outcome(r) +
+                       " here): a nondeterministic or uncommitted build, or another world under the same name");
 }
 
 }  // namespace
@@ -303,17 +315,18 @@ ResultRow parse_result_line(const std::string& text, std::size_t line, const std
   return parse_row(text, line, path);
 }
 
-ResultsFile read_results_file(const std::string& path) {
-  std::istringstream in(read_input_file(path));
-  ResultsFile file{path, {}};
-  std::size_t n = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    file.rows.push_back(parse_row(line, n, path));
-  }
-  return file;
+namespace {
+
+/// Calls `take(row)` for each line of the results file at `path` in order (blank lines skipped),
+/// holding one line at a time.
+template <class Take>
+void for_each_result(const std::string& path, Take&& take) {
+  LineReader in(path, kMaxResultLineBytes);
+  for (std::string line; in.next(line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos) take(parse_row(line, in.line_number(), path));
 }
+
+}  // namespace
 
 std::string racer_label(const std::string& racer, const std::string& options) {
   std::string label = racer;
@@ -325,29 +338,42 @@ std::string racer_label(const std::string& racer, const std::string& options) {
 
 namespace {
 
-/// The merge's one transaction on the database at `open_path` (errors name `db_path`).
-MergeStats merge_into(const std::vector<ResultsFile>& results, const std::string& open_path,
-                      const std::string& db_path) {
+/// The merge's one transaction on the database at `open_path` (errors name `db_path`). The OMPL
+/// logs (when `logs_dir` is given) are written before the commit and removed if it fails.
+MergeStats merge_into(const std::vector<std::string>& files, const std::string& open_path, const std::string& db_path,
+                      const std::string& logs_dir) {
   MergeStats stats;
-  {
-    Db db(open_path, true, "database", db_path);
-    db.begin();
-    prepare_schema(db, true);
-    Statement insert(db,
-                     "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
-                     "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
-                     "started_utc, sweep_run, result) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
-                     "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
-    Statement add_option(db, "INSERT INTO run_options VALUES (?,?,?)");
-    Statement stored(db,
-                     "SELECT finished, race_time_s, collisions, trajectory_hash FROM runs WHERE git_commit = ? AND "
-                     "world = ? AND racer = ? AND seed = ? AND options = ?");
-    for (const ResultsFile& f : results)
-      for (const ResultRow& r : f.rows) {
-        ++stats.lines;
-        (merge_row(db, insert, add_option, stored, r, f.path) ? stats.added : stats.known) += 1;
-      }
+  Db db(open_path, true, "database", db_path);
+  db.begin();
+  prepare_schema(db, true);
+  Statement insert(db,
+                   "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
+                   "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
+                   "started_utc, sweep_run, result) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
+                   "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
+  Statement add_option(db, "INSERT INTO run_options VALUES (?,?,?)");
+  Statement stored(db,
+                   "SELECT finished, race_time_s, collisions, trajectory_hash, id FROM runs WHERE git_commit = ? AND "
+                   "world = ? AND racer = ? AND seed = ? AND options = ?");
+  MergedHere merged_here;
+  OmplLogs logs;
+  for (const std::string& file : files) {
+    std::vector<ResultRow> rows;  // for the logs, without their text
+    for_each_result(file, [&](ResultRow r) {
+      ++stats.lines;
+      (merge_row(db, insert, add_option, stored, r, file, merged_here) ? stats.added : stats.known) += 1;
+      if (logs_dir.empty()) return;
+      r.text = std::string();
+      rows.push_back(std::move(r));
+    });
+    if (!logs_dir.empty()) add_ompl_logs(logs, file, rows, logs_dir);
+  }
+  stats.ompl_logs = write_ompl_logs(logs, logs_dir);
+  try {
     db.commit();
+  } catch (...) {
+    remove_files(stats.ompl_logs);
+    throw;
   }
   return stats;
 }
@@ -359,16 +385,18 @@ void remove_database_files(const std::string& path) {
 
 }  // namespace
 
-MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path) {
+MergeStats merge_results(const std::vector<std::string>& results_files, const std::string& db_path,
+                         const std::string& ompl_logs_dir) {
+  if (!ompl_logs_dir.empty()) check_ompl_log_names(results_files);
   std::error_code ec;
-  if (fs::exists(db_path, ec)) return merge_into(results, db_path, db_path);
+  if (fs::exists(db_path, ec)) return merge_into(results_files, db_path, db_path, ompl_logs_dir);
   // A new database is made whole beside its place and renamed into it, so that a failed merge, a
   // full disk or a kill leaves no database without its tables behind.
   const std::string fresh = db_path + ".new-" + std::to_string(::getpid());
   remove_database_files(fresh);
   MergeStats stats;
   try {
-    stats = merge_into(results, fresh, db_path);
+    stats = merge_into(results_files, fresh, db_path, ompl_logs_dir);
   } catch (...) {
     remove_database_files(fresh);
     throw;
@@ -376,124 +404,13 @@ MergeStats merge_results(const std::vector<ResultsFile>& results, const std::str
   if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, db_path.c_str(), RENAME_NOREPLACE) != 0) {
     const int err = errno;
     remove_database_files(fresh);
+    remove_files(stats.ompl_logs);
     // Another merge made the database meanwhile: merge into it as into any other.
-    if (err == EEXIST) return merge_results(results, db_path);
+    if (err == EEXIST) return merge_results(results_files, db_path, ompl_logs_dir);
     throw InputError(db_path, "database",
                      std::string("cannot move the new database into place: ") + std::strerror(err));
   }
   return stats;
-}
-
-// ---- OMPL benchmark logs ----
-
-namespace {
-
-/// A token without spaces, as the log's one-token fields (experiment name, host) need.
-std::string one_token(std::string s) {
-  for (char& c : s)
-    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
-  return s.empty() ? "unnamed" : s;
-}
-
-std::string log_number(const std::optional<double>& v) {
-  if (!v || !std::isfinite(*v)) return "";
-  char buf[32];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, *v).ptr);
-}
-
-using Runs = std::vector<const ResultRow*>;
-
-/// The runs grouped by `key_of(run)`, the groups in the order their first runs come.
-template <class KeyOf>
-std::vector<Runs> group_in_order(const Runs& runs, KeyOf&& key_of) {
-  std::vector<Runs> groups;
-  std::map<std::invoke_result_t<KeyOf, const ResultRow&>, std::size_t> index;
-  for (const ResultRow* r : runs) {
-    const auto [it, added] = index.emplace(key_of(*r), groups.size());
-    if (added) groups.emplace_back();
-    groups[it->second].push_back(r);
-  }
-  return groups;
-}
-
-/// One planner of a log: the runs of one racer with one option set.
-void write_planner(std::ostream& out, const Runs& runs) {
-  const ResultRow& first = *runs.front();
-  out << racer_label(first.racer, first.options) << "\n" << first.option_values.size() << " common properties\n";
-  for (const auto& [k, v] : first.option_values) out << k << " = " << log_number(v) << "\n";
-  static const char* const kProperties[] = {"time REAL",          "solved BOOLEAN",       "race_time REAL",
-                                            "collisions INTEGER", "solution_length REAL", "seed INTEGER",
-                                            "refused BOOLEAN"};
-  out << std::size(kProperties) << " properties for each run\n";
-  for (const char* prop : kProperties) out << prop << "\n";
-  out << runs.size() << " runs\n";
-  for (const ResultRow* r : runs) {
-    out << log_number(r->planning_time_s) << "; " << (r->finished ? 1 : 0) << "; " << log_number(r->race_time_s) << "; "
-        << (r->collisions ? std::to_string(*r->collisions) : "") << "; " << log_number(r->path_length_m) << "; "
-        << r->seed << "; " << (r->refused.empty() ? 0 : 1) << "; \n";
-  }
-  out << ".\n";
-}
-
-/// One experiment: the runs of one world in one results file.
-std::string experiment_log(const std::string& file, const std::string& world, const Runs& runs) {
-  const std::vector<Runs> planners = group_in_order(runs, [](const ResultRow& r) {
-    return std::pair{r.racer, r.options};
-  });
-  double total_s = 0;
-  for (const ResultRow* r : runs) total_s += r->planning_time_s.value_or(0);  // the measured work: planning
-  std::ostringstream out;
-  out << "vehsim version " << one_token(runs.front()->vehsim_version) << "\n";
-  out << "Experiment " << one_token(world) << "\n";
-  out << "Running on " << one_token(runs.front()->host) << "\n";
-  out << "Starting at " << runs.front()->started_utc << "\n";
-  out << "<<<|\nvehsim sweep results " << file << ", world " << world << ", commit " << runs.front()->git_commit
-      << "\n|>>>\n";
-  out << "0 is the random seed\n0 seconds per run\n0 MB per run\n";
-  out << log_number(total_s) << " seconds spent to collect the data\n";
-  out << planners.size() << " planners\n";
-  for (const Runs& p : planners) write_planner(out, p);
-  return out.str();
-}
-
-}  // namespace
-
-std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results, const std::string& dir) {
-  std::vector<std::pair<std::string, std::string>> logs;  // file, text: all made before any is written
-  std::set<std::string> stems;
-  for (const ResultsFile& f : results) {
-    const std::string stem = fs::path(f.path).stem().string();
-    if (!stems.insert(stem).second)
-      throw InputError(f.path, "ompl_logs",
-                       "another results file has the name " + stem + ": their logs would overwrite each other");
-    Runs rows;
-    for (const ResultRow& r : f.rows) rows.push_back(&r);
-    const std::vector<Runs> worlds = group_in_order(rows, [](const ResultRow& r) { return r.world; });
-    for (std::size_t k = 0; k < worlds.size(); ++k)
-      logs.emplace_back((fs::path(dir) / (stem + "." + std::to_string(k) + ".log")).string(),
-                        experiment_log(f.path, worlds[k].front()->world, worlds[k]));
-  }
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, "ompl_logs", "cannot create the directory");
-  std::vector<std::string> written;
-  try {
-    for (const auto& [path, text] : logs) {
-      AtomicFile out(path);
-      out.write(text);
-      out.commit();
-      written.push_back(path);
-    }
-  } catch (...) {
-    remove_files(written);
-    throw;
-  }
-  return written;
-}
-
-void remove_files(const std::vector<std::string>& paths) {
-  std::error_code ec;
-  for (const std::string& p : paths) fs::remove(p, ec);
 }
 
 // ---- Reading the database ----

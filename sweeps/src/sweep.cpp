@@ -86,6 +86,8 @@ std::vector<std::uint64_t> parse_seeds(const json& seeds, const std::string& pat
     const json& s = seeds[k];
     std::uint64_t lo = 0, hi = 0;
     parse_range(s, path, field, &lo, &hi);
+    if (hi > kMaxSeed)
+      throw InputError(path, field, "seeds go up to " + std::to_string(kMaxSeed) + ", got " + s.dump());
     if (hi - lo >= kMaxSweepRuns || out.size() + (hi - lo) >= kMaxSweepRuns)
       throw InputError(path, field, "more than " + std::to_string(kMaxSweepRuns) + " seeds");
     for (std::uint64_t v = lo;; ++v) {

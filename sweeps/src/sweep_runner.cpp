@@ -1,6 +1,7 @@
 #include "vehsim/sweeps/sweep_runner.hpp"
 
 #include "vehsim/core/error.hpp"
+#include "vehsim/core/input_file.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -185,8 +186,16 @@ struct ResultLines {
 ResultLines read_results(const std::string& path, const SweepSpec& spec,
                          const std::map<std::size_t, SweepRun>& wanted) {
   ResultLines out;
-  std::ifstream in(path);
-  for (std::string text; std::getline(in, text);) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return out;
+  LineReader in(path, kMaxResultLineBytes);
+  for (std::string text;;) {
+    try {
+      if (!in.next(text)) break;
+    } catch (const InputError&) {  // a line too long to be a result: its run is raced again
+      ++out.lines;
+      continue;
+    }
     ++out.lines;
     const json j = json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("run") || !j["run"].is_number_unsigned()) continue;

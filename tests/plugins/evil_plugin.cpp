@@ -23,7 +23,9 @@ enum class Fault {
   kInfCommand,
   kThrowInCommand,
   kCrashInPlan,
-  kExitInPlan
+  kExitInPlan,
+  kHugePlan,
+  kLongMessage
 };
 
 /// The built-in drone's tracking, but from the command for step kFaultStep + 1 on (the
@@ -57,8 +59,10 @@ class EvilRacer final : public Racer {
     if (fault_ == Fault::kThrowIntInPlan) throw 42;
     if (fault_ == Fault::kCrashInPlan) std::raise(SIGKILL);  // as a segfault would, without a sanitizer's report
     if (fault_ == Fault::kExitInPlan) std::exit(0);
+    if (fault_ == Fault::kLongMessage) throw std::runtime_error("a\nmessage " + std::string(10 << 20, 'x'));
     std::unique_ptr<RacePlan> plan = base_->plan(w, o);
     if (fault_ == Fault::kNanPlan) plan->racing_line.push_back({NAN, 1.0});
+    if (fault_ == Fault::kHugePlan) plan->path.resize(kMaxPlanPoints + 1, plan->path.back());
     return plan;
   }
   std::unique_ptr<Controller> controller(const World& w, const RacePlan& p) const override {
@@ -84,4 +88,6 @@ VEHSIM_PLUGIN(registry) {
   registry.add(std::make_shared<EvilRacer>("evil-throw-command", Fault::kThrowInCommand));
   registry.add(std::make_shared<EvilRacer>("evil-crash", Fault::kCrashInPlan));
   registry.add(std::make_shared<EvilRacer>("evil-exit", Fault::kExitInPlan));
+  registry.add(std::make_shared<EvilRacer>("evil-huge-plan", Fault::kHugePlan));
+  registry.add(std::make_shared<EvilRacer>("evil-long-message", Fault::kLongMessage));
 }

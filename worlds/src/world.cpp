@@ -16,26 +16,6 @@
 
 namespace vehsim {
 
-std::string read_input_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "file", "is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "file", "cannot open for reading");
-  std::string out;
-  constexpr std::size_t kChunk = 1 << 20;
-  std::vector<char> buf(kChunk);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    out.append(buf.data(), static_cast<std::size_t>(in.gcount()));
-    if (out.size() > kMaxInputFileBytes)
-      throw InputError(path, "file",
-                       "is larger than " + std::to_string(kMaxInputFileBytes >> 20) +
-                           " MB, the most vehsim reads from one input file");
-  }
-  if (in.bad()) throw InputError(path, "file", "read error");
-  return out;
-}
-
 GroundPoint TerrainGrid::cell_centre(int i, int j) const {
   return {x_low_m + dx_m() / 2 + dx_m() * i, z_low_m + dz_m() / 2 + dz_m() * j};
 }

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,6 +33,10 @@ std::optional<VehicleKind> vehicle_kind(std::string_view name);
 /// A vehicle's command for one step: DroneCommand for a drone, CarCommand for a car. A vehicle
 /// refuses (std::invalid_argument) the other kind.
 using Command = std::variant<DroneCommand, CarCommand>;
+
+/// Most points each of a plan's path, racing line and trajectory may hold (a point a metre over a
+/// 1000 km line); a plan over it is refused, which keeps plan.json under 300 MB.
+constexpr std::size_t kMaxPlanPoints = 1'000'000;
 
 /// What a racer's planning produced before the release. Racers may derive from it to carry more
 /// (a car's speed-profiled reference, say); the step loop and the outputs use these fields.

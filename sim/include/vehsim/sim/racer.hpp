@@ -32,9 +32,16 @@ struct OptionSpec {
   std::string help;
 };
 
+/// Largest seed, 2^63 - 1: the lap-time database stores seeds as SQLite's signed 64-bit
+/// integers, so every seed vehsim takes is stored and compared as the number it is.
+constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807ull;
+/// Longest message of a racer's (an exception's what(), a plan's failure) a refusal repeats;
+/// longer ones are cut, control characters escaped.
+constexpr std::size_t kMaxRacerMessageBytes = 1000;
+
 /// How one race is run; planner budgets for racers that plan by iterations.
 struct RaceOptions {
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;              ///< 0 to kMaxSeed
   bool collision_penalty = true;       ///< the course's: each collision halves the acceleration limit
   double give_up_s = rules::kGiveUpS;  ///< counted as did-not-finish
   long planner_iterations = 60000;     ///< deterministic budget (hard cap)

@@ -37,15 +37,11 @@ struct ResultRow {
   std::optional<long long> collisions;
 };
 
-/// A results file (`vehsim sweep --out`) read and checked.
-struct ResultsFile {
-  std::string path;
-  std::vector<ResultRow> rows;
-};
+/// Longest line a results file may have: a race's line is a few hundred bytes (a racer's message
+/// in it is cut to kMaxRacerMessageBytes), so a longer line is not a sweep result.
+constexpr std::size_t kMaxResultLineBytes = 1 << 20;
 
-/// @throws InputError naming the file and "line N" for a line that is not a sweep result.
-ResultsFile read_results_file(const std::string& path);
-/// One results line read and checked by the rules read_results_file() and a merge apply.
+/// One results line read and checked by the rules a merge applies.
 /// @throws InputError(path, "line N", ...) for a line that is not a sweep result.
 ResultRow parse_result_line(const std::string& text, std::size_t line, const std::string& path);
 
@@ -54,29 +50,27 @@ ResultRow parse_result_line(const std::string& text, std::size_t line, const std
 std::string racer_label(const std::string& racer, const std::string& options);
 
 struct MergeStats {
-  std::size_t lines = 0;  ///< read from the files
-  std::size_t added = 0;  ///< new rows
-  std::size_t known = 0;  ///< already in the database with the same outcome
+  std::size_t lines = 0;               ///< read from the files
+  std::size_t added = 0;               ///< new rows
+  std::size_t known = 0;               ///< already in the database with the same outcome
+  std::vector<std::string> ompl_logs;  ///< the OMPL benchmark logs written
 };
 
-/// Merges results files into the database at `db_path` (created with the schema when missing), in
-/// one transaction: a race already there (same commit, world, racer, seed and options) with the
-/// same outcome is left as it is, so merging a file again changes nothing.
-/// @throws InputError for a bad line, a database that is not a lap-time database, or a race whose
-/// outcome (finished, time, collisions, trajectory hash) differs from the stored one; the database
-/// is then as it was (a new one is removed).
-MergeStats merge_results(const std::vector<ResultsFile>& results, const std::string& db_path);
-
-/// Writes OMPL benchmark logs (the format ompl_benchmark_statistics reads, one experiment per
-/// file) into `dir`: one per results file and world, "<file stem>.<k>.log" with k the world's
-/// place in the file. Experiment: the world; planners: the racer with one option set each (the
-/// options as common properties); per run: time REAL (planning), solved BOOLEAN (finished),
-/// race_time REAL, collisions INTEGER, solution_length REAL (path, m), seed INTEGER, refused
-/// BOOLEAN. Returns the files written; on an error none is left. @throws InputError for `dir`,
-/// or for two results files of the same name.
-std::vector<std::string> write_ompl_logs(const std::vector<ResultsFile>& results, const std::string& dir);
-/// Removes the files (the logs of a merge that failed after them).
-void remove_files(const std::vector<std::string>& paths);
+/// Merges results files (`vehsim sweep --out`) into the database at `db_path` (created with the
+/// schema when missing), in one transaction: a race already there (same commit, world, racer,
+/// seed and options) with the same outcome is left as it is, so merging a file again changes
+/// nothing. The files are read a line at a time (each at most kMaxResultLineBytes), so a merge
+/// holds one line of them, not the files.
+///
+/// With `ompl_logs_dir`, also writes OMPL benchmark logs there (the format
+/// ompl_benchmark_statistics and Planner Arena read): one per results file and world,
+/// "<file stem>.<k>.log" with k the world's place in the file.
+/// @throws InputError for a bad line, a database that is not a lap-time database, a race whose
+/// outcome (finished, time, collisions, trajectory hash) differs from the stored one or from
+/// another line's, two results files of one name with logs, or a log directory that cannot be
+/// made; the database is then as it was (a new one is removed) and no log is left.
+MergeStats merge_results(const std::vector<std::string>& results_files, const std::string& db_path,
+                         const std::string& ompl_logs_dir = {});
 
 /// One race as the database holds it, for reports.
 struct StoredRun {

@@ -4,6 +4,7 @@
 
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/geometry.hpp"
+#include "vehsim/core/input_file.hpp"
 #include "vehsim/core/rules.hpp"
 
 #include <Eigen/Core>
@@ -50,8 +51,6 @@ struct HeightField {
 /// Largest heightfield vehsim takes: samples per side and in all (the latter 128 MB of heights).
 constexpr int kMaxHeightSamplesPerSide = 8193;
 constexpr long long kMaxHeightSamples = 1LL << 24;
-/// Largest file vehsim reads as input (a world, a heightfield text grid, a saved run, a baseline).
-constexpr unsigned long long kMaxInputFileBytes = 256ull << 20;
 /// Widest map vehsim takes, per side, and how far from the origin its edges may lie. Beyond these
 /// a world is refused when it loads (planning and proof rasters cover at most the race region in
 /// at most 4096 cells per side, so no map size makes a race allocate more than that).
@@ -59,11 +58,6 @@ constexpr double kMaxMapSideM = 100e3;
 constexpr double kMaxMapCoordinateM = 1e6;
 /// Most cells an occupancy grid may have (course terrains and MovingAI maps), 16 MB of flags.
 constexpr long long kMaxGridCells = 1LL << 24;
-
-/// The whole of an input file, at most kMaxInputFileBytes (read in chunks, so a device or a pipe
-/// that never ends is cut off there). @throws InputError(path, "file", ...) for a missing or
-/// unreadable file, a directory, or one over the limit.
-std::string read_input_file(const std::string& path);
 
 /// The course terrains of directory `dir`: its .json files (not its subdirectories'), sorted by
 /// name. @throws InputError(file, field, ...) when `dir` cannot be read or holds none.
