@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include "vehsim/core/error.hpp"
+#include "vehsim/core/output_file.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/options.hpp"
@@ -11,20 +12,57 @@
 
 namespace vehsim::cli {
 
-SnapshotOptions PictureOptions::parsed() const {
-  SnapshotOptions o;
-  o.view = view == "oblique" ? SnapshotView::kOblique : SnapshotView::kTop;
+namespace {
+
+/// --size as WxH, or the default when it is not given.
+void parse_size(const std::string& size, int default_w, int default_h, int* w, int* h) {
+  *w = default_w, *h = default_h;
+  if (size.empty()) return;
   char x = 0, tail = 0;
-  if (std::sscanf(size.c_str(), "%d%c%d%c", &o.width, &x, &o.height, &tail) != 3 || (x != 'x' && x != 'X') ||
-      !snapshot_size_ok(o.width, o.height))
+  if (std::sscanf(size.c_str(), "%d%c%d%c", w, &x, h, &tail) != 3 || (x != 'x' && x != 'X') ||
+      !snapshot_size_ok(*w, *h))
     throw InputError("(command line)", "--size",
                      "expected WxH with sides of " + std::to_string(kMinSnapshotSidePx) + " to " +
                          std::to_string(kMaxSnapshotSidePx) + " pixels, got '" + size + "'");
+}
+
+}  // namespace
+
+SnapshotOptions PictureOptions::parsed() const {
+  SnapshotOptions o;
+  if (view == "chase")
+    throw InputError("(command line)", "--view", "chase is a view of videos; a picture is top or oblique");
+  o.view = view == "oblique" ? SnapshotView::kOblique : SnapshotView::kTop;
+  parse_size(size, SnapshotOptions{}.width, SnapshotOptions{}.height, &o.width, &o.height);
+  return o;
+}
+
+VideoOptions PictureOptions::video() const {
+  VideoOptions o;
+  o.view = video_view(view).value_or(VideoView::kTop);
+  o.fps = fps;
+  o.speed = speed;
+  parse_size(size, VideoOptions{}.width_px, VideoOptions{}.height_px, &o.width_px, &o.height_px);
+  try {
+    check_video_options(o, "(command line)");
+  } catch (const InputError& e) {
+    throw InputError(e.file(), "--" + e.field(), e.problem());
+  }
   return o;
 }
 
 void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p) {
   write_png(render_snapshot(race_scene(w, r), p.parsed()), png);
+}
+
+void check_video_target(const std::string& path, const std::string& flag, const PictureOptions& p) {
+  p.video();
+  check_video_file(path, flag);
+  check_output_file(path, flag);
+}
+
+void write_race_video(const World& w, const RaceResult& r, const std::string& path, const PictureOptions& p) {
+  write_video({race_video_run(w, r)}, p.video(), path);
 }
 
 GroundPoint parse_xz(const std::string& text, const char* flag) {

@@ -4,6 +4,7 @@
 
 #include "vehsim/core/parallel.hpp"
 #include "vehsim/render/snapshot.hpp"
+#include "vehsim/render/video.hpp"
 #include "vehsim/sim/racer.hpp"
 
 #include <cstdint>
@@ -18,11 +19,16 @@ constexpr int kExitNotFinished = 3;
 constexpr int kExitRegression = 4;
 constexpr int kMaxJobs = 256;  // races a command may run at once
 
+/// --view and --size, shared by snapshots and videos, and a video's --fps and --speed.
 struct PictureOptions {
   std::string view = "top";
-  std::string size = "1600x1200";
-  /// @throws InputError naming --size for a size that is not WxH within the limits.
+  std::string size;  ///< WxH; empty: 1600x1200 for a snapshot, 1280x720 for a video
+  double fps = VideoOptions{}.fps, speed = VideoOptions{}.speed;
+  /// @throws InputError naming --size for a size that is not WxH within the limits, or --view
+  /// for the chase view (a view of videos only).
   SnapshotOptions parsed() const;
+  /// @throws InputError naming --size, --fps or --speed for a value out of its range.
+  VideoOptions video() const;
 };
 
 struct CommonOptions {
@@ -39,7 +45,7 @@ struct CommonOptions {
 
 struct RaceSelection {
   std::vector<std::string> worlds_dirs;  ///< --worlds, in order
-  std::string png_dir, check, write_baseline;
+  std::string png_dir, video_dir, check, write_baseline;
   std::vector<std::string> only;  ///< world names; empty: all
   std::vector<std::uint64_t> seeds;
   double tolerance = -1;       ///< < 0: the baseline's
@@ -48,6 +54,11 @@ struct RaceSelection {
 
 /// Draws the race's snapshot into `png`. @throws InputError for a bad --size or file.
 void write_snapshot(const World& w, const RaceResult& r, const std::string& png, const PictureOptions& p);
+/// Before any race: refuses a video file that is not .mp4 or .gif, or cannot be written, and bad
+/// video options. @throws InputError naming `flag` or the option.
+void check_video_target(const std::string& path, const std::string& flag, const PictureOptions& p);
+/// The race's video into `path`.
+void write_race_video(const World& w, const RaceResult& r, const std::string& path, const PictureOptions& p);
 /// "X,Z" in metres. @throws InputError naming `flag`.
 GroundPoint parse_xz(const std::string& text, const char* flag);
 /// The registered racer of that name; an unknown name is the --racer flag's error.

@@ -154,13 +154,14 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
   load_plugins(c.plugins);
   if (!sel.check.empty()) return check_baseline(sel, c);
   if (!sel.write_baseline.empty()) check_output_file(sel.write_baseline, "--write-baseline");
-  if (!sel.png_dir.empty()) {
-    pic.parsed();
-    check_output_dir(sel.png_dir, "--png-dir");
+  const auto make_dir = [](const std::string& dir, const char* flag) {
+    check_output_dir(dir, flag);
     std::error_code mk;
-    std::filesystem::create_directories(sel.png_dir, mk);
-    if (mk) throw InputError(sel.png_dir, "--png-dir", "cannot create directory (" + mk.message() + ")");
-  }
+    std::filesystem::create_directories(dir, mk);
+    if (mk) throw InputError(dir, flag, "cannot create directory (" + mk.message() + ")");
+  };
+  if (!sel.png_dir.empty()) pic.parsed(), make_dir(sel.png_dir, "--png-dir");
+  if (!sel.video_dir.empty()) pic.video(), make_dir(sel.video_dir, "--video-dir");
   std::vector<std::string> files = terrain_files(sel.worlds_dirs);
   if (!sel.only.empty())
     files.erase(std::remove_if(files.begin(), files.end(),
@@ -217,6 +218,9 @@ int cmd_race(const RaceSelection& sel, const CommonOptions& c, const PictureOpti
     baseline.runs.push_back(baseline_run(r));
     if (!sel.png_dir.empty())
       write_snapshot(*tasks[k].world, r, sel.png_dir + "/" + tasks[k].world->name + "_" + tasks[k].racer + ".png", pic);
+    if (!sel.video_dir.empty())
+      write_race_video(*tasks[k].world, r, sel.video_dir + "/" + tasks[k].world->name + "_" + tasks[k].racer + ".mp4",
+                       pic);
     if (tasks[k].seed == board.seed) board.results.push_back(std::move(r));
   }
   // Results go to stdout only once everything has raced and the baseline is written.

@@ -43,8 +43,13 @@ using namespace vehsim;
 using namespace vehsim::cli;
 
 void add_picture(CLI::App* cmd, PictureOptions& p) {
-  cmd->add_option("--view", p.view, "Snapshot view")->check(CLI::IsMember({"top", "oblique"}))->capture_default_str();
-  cmd->add_option("--size", p.size, "Snapshot size WxH in pixels")->capture_default_str();
+  cmd->add_option("--view", p.view, "View of pictures and videos: top, oblique, or chase (videos only)")
+      ->check(CLI::IsMember({"top", "oblique", "chase"}))
+      ->capture_default_str();
+  cmd->add_option("--size", p.size, "Size WxH in pixels (default: 1600x1200 for pictures, 1280x720 for videos)");
+  cmd->add_option("--fps", p.fps, "Video frames per second")->capture_default_str();
+  cmd->add_option("--speed", p.speed, "Video playback factor: 2 plays the race at twice real time")
+      ->capture_default_str();
 }
 
 void add_plugin_option(CLI::App* cmd, std::vector<std::string>& plugins) {
@@ -86,7 +91,7 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
 }
 
 int cmd_run(const std::string& world_path, const WorldOverrides& ov, const CommonOptions& c, const std::string& out,
-            const std::string& png, const PictureOptions& pic) {
+            const std::string& png, const std::string& video, const PictureOptions& pic) {
   load_plugins(c.plugins);
   const std::vector<std::string> racers = chosen_racers(c, {"drone"});
   if (racers.size() != 1) throw InputError("(command line)", "--racer", "run races one racer; use race for several");
@@ -94,9 +99,11 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
   // Every output target and picture option is checked before the race, not after it.
   if (!png.empty()) pic.parsed(), check_output_file(png, "--png");
   if (!out.empty()) check_output_dir(out, "--out");
+  if (!video.empty()) check_video_target(video, "--video", pic);
   const RaceResult r = race(w, racers.front(), c);
   if (!out.empty()) write_race_outputs(r, out);
   if (!png.empty()) write_snapshot(w, r, png, pic);
+  if (!video.empty()) write_race_video(w, r, video, pic);
   if (c.json) {
     std::cout << summary_json(r) << "\n";
   } else {
@@ -110,10 +117,12 @@ int cmd_run(const std::string& world_path, const WorldOverrides& ov, const Commo
 }
 
 int cmd_render(const std::string& world_path, const WorldOverrides& ov, const std::string& csv,
-               const std::string& plan_path, const std::string& png, std::string vehicle, const PictureOptions& pic) {
+               const std::string& plan_path, const std::string& png, const std::string& video, std::string vehicle,
+               const PictureOptions& pic) {
   const World w = load_world(world_path, ov);
-  pic.parsed();
-  check_output_file(png, "--png");
+  if (png.empty() && video.empty()) throw InputError("(command line)", "--png", "render needs --png or --video");
+  if (!png.empty()) pic.parsed(), check_output_file(png, "--png");
+  if (!video.empty()) check_video_target(video, "--video", pic);
   SnapshotScene s;
   s.world = &w;
   s.goal_radius_m = w.goal_tolerance_m;
@@ -127,7 +136,12 @@ int cmd_render(const std::string& world_path, const WorldOverrides& ov, const st
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s  %s  REPLAY %.2f S", w.name.c_str(), to_string(s.vehicle), s.driven.back().t_s);
   s.title = buf;
-  write_png(render_snapshot(s, pic.parsed()), png);
+  if (!png.empty()) write_png(render_snapshot(s, pic.parsed()), png);
+  if (!video.empty()) {
+    std::snprintf(buf, sizeof buf, "%s  %s  REPLAY", w.name.c_str(), to_string(s.vehicle));
+    s.title = buf;
+    write_video({VideoRun{s, to_string(s.vehicle), std::nullopt}}, pic.video(), video);
+  }
   return kExitFinished;
 }
 
@@ -154,12 +168,12 @@ int cmd_racers(const std::vector<std::string>& plugins, bool params) {
 /// Every subcommand's options, filled by CLI11.
 struct Cli {
   CommonOptions run_opt, race_opt;
-  std::string world_path, out_dir, start_text, goal_text, run_png;
+  std::string world_path, out_dir, start_text, goal_text, run_png, run_video;
   double goal_tol = 0, cell_size = 1.0;
   CLI::Option* tol_opt = nullptr;
   PictureOptions run_pic, race_pic, render_pic;
   RaceSelection sel;
-  std::string render_world, render_csv, render_plan, render_png, render_vehicle;
+  std::string render_world, render_csv, render_plan, render_png, render_video, render_vehicle;
   std::vector<std::string> racers_plugins;
   bool racers_params = false;
   SweepArgs sweep;
@@ -180,6 +194,7 @@ void add_run_command(CLI::App& app, Cli& o) {
   o.tol_opt = o.run->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
   o.run->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres")->capture_default_str();
   o.run->add_option("--png", o.run_png, "Write a snapshot of the run to this PNG file");
+  o.run->add_option("--video", o.run_video, "Write a video of the run to this file (.mp4: H.264; .gif)");
   add_picture(o.run, o.run_pic);
 }
 
@@ -190,6 +205,7 @@ void add_race_command(CLI::App& app, Cli& o) {
   r->add_option("--worlds", o.sel.worlds_dirs, "Directories of course terrains (repeatable)")->capture_default_str();
   r->add_option("--only", o.sel.only, "Race only these terrains (file names without .json)");
   r->add_option("--png-dir", o.sel.png_dir, "Write one snapshot per terrain and racer here");
+  r->add_option("--video-dir", o.sel.video_dir, "Write one video per terrain and racer here (WORLD_RACER.mp4)");
   r->add_option("--check", o.sel.check,
                 "Compare with a lap-time baseline; exit 4 on a regression (slower, collided, DNF)");
   r->add_option("--write-baseline", o.sel.write_baseline, "Record a lap-time baseline to this file");
@@ -204,11 +220,13 @@ void add_race_command(CLI::App& app, Cli& o) {
 }
 
 void add_render_command(CLI::App& app, Cli& o) {
-  CLI::App* r = o.render = app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to PNG");
+  CLI::App* r = o.render =
+      app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to a PNG or a video");
   r->add_option("--world", o.render_world, "Course terrain (.json) or MovingAI map (.map)")->required();
   r->add_option("--trajectory", o.render_csv, "trajectory.csv from run --out")->required();
   r->add_option("--plan", o.render_plan, "plan.json from run --out (draws the planned path)");
-  r->add_option("--png", o.render_png, "PNG file to write")->required();
+  r->add_option("--png", o.render_png, "PNG file to write");
+  r->add_option("--video", o.render_video, "Video file to write (.mp4: H.264; .gif)");
   r->add_option("--vehicle", o.render_vehicle, "drone or car (default: from the plan, else drone)")
       ->check(CLI::IsMember({"drone", "car"}));
   r->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres");
@@ -246,12 +264,13 @@ int dispatch(Cli& o) {
     if (!o.goal_text.empty()) ov.goal_m = parse_xz(o.goal_text, "--goal");
     if (*o.tol_opt) ov.goal_tolerance_m = o.goal_tol;
     ov.movingai_cell_size_m = o.cell_size;
-    return cmd_run(o.world_path, ov, o.run_opt, o.out_dir, o.run_png, o.run_pic);
+    return cmd_run(o.world_path, ov, o.run_opt, o.out_dir, o.run_png, o.run_video, o.run_pic);
   }
   if (*o.render) {
     WorldOverrides rov;
     rov.movingai_cell_size_m = o.cell_size;
-    return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_vehicle, o.render_pic);
+    return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_video, o.render_vehicle,
+                      o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);

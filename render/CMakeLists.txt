@@ -1,4 +1,5 @@
-# Off-screen snapshots and PNG files. Needs a world and a trajectory, nothing else.
+# Off-screen snapshots and PNG files, and videos encoded with FFmpeg's libraries (libavcodec,
+# libavformat, libswscale). Needs a world and a trajectory, nothing else.
 #
 # Backend: OSMesa (Debian 12's libosmesa6-dev) by default, or EGL on Mesa's surfaceless platform
 # (libegl-dev), which replaces it where Mesa no longer ships OSMesa (Mesa >= 25.1). Both render
@@ -9,9 +10,11 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 pkg_check_modules(GL IMPORTED_TARGET gl)
 find_package(PNG REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 vehsim_library(render src/snapshot.cpp src/offscreen_context.cpp src/png_io.cpp src/replay.cpp src/chart.cpp
-               src/race_snapshot.cpp)
-target_link_libraries(vehsim_render PUBLIC vehsim_worlds PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+               src/race_snapshot.cpp src/video.cpp src/video_encoder.cpp)
+target_link_libraries(vehsim_render PUBLIC vehsim_worlds PRIVATE PNG::PNG nlohmann_json::nlohmann_json
+                                                                 PkgConfig::FFMPEG)
 if(NOT VEHSIM_RENDER_BACKEND STREQUAL "egl" AND OSMESA_FOUND)
   target_link_libraries(vehsim_render PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(vehsim_render PRIVATE VEHSIM_RENDER_OSMESA)

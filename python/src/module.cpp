@@ -1,5 +1,6 @@
 // The vehsim Python extension: worlds, races, a step-by-step environment and snapshots, over the
 // C++ core. Physics steps and whole races run with the GIL released.
+#include "vehsim/core/output_file.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
@@ -367,6 +368,22 @@ PYBIND11_MODULE(_vehsim, m) {
         o.view = view == "top" ? SnapshotView::kTop : SnapshotView::kOblique;
         py::gil_scoped_release nogil;
         write_png(render_snapshot(race_scene(*w, r), o), png);
+      })
+      .def("video", [](const RaceResult& r, const WorldPtr& w, const std::string& path, const std::string& view,
+                       int width, int height, double fps, double speed) {
+        VideoOptions o;
+        const std::optional<VideoView> v = video_view(view);
+        if (!v) throw py::value_error("view: expected 'top', 'oblique' or 'chase'");
+        o.view = *v;
+        o.width_px = width;
+        o.height_px = height;
+        o.fps = fps;
+        o.speed = speed;
+        check_video_options(o, "(python)");
+        check_video_file(path, "path");
+        check_output_file(path, "path");
+        py::gil_scoped_release nogil;
+        write_video({race_video_run(*w, r)}, o, path);
       });
 
   m.def("race", &race, py::arg("world"), py::arg("vehicle") = "drone", py::arg("seed") = 1,

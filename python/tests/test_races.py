@@ -1,5 +1,6 @@
 """vehsim.race and vehsim.World from Python: the command line's numbers, its errors, plots."""
 import json
+import math
 import os
 import subprocess
 
@@ -102,6 +103,22 @@ def test_plots_and_snapshot_write_pngs(terrain, tmp_path):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000, name
     with pytest.raises(ValueError):
         r.snapshot(tmp_path / "x.png", view="sideways")
+
+
+def test_a_result_writes_a_video_and_refuses_bad_options(terrain, tmp_path):
+    r = vehsim.race(terrain("C"))
+    r.video(tmp_path / "c.mp4", view="chase", size=(320, 180), fps=10, speed=2)
+    data = (tmp_path / "c.mp4").read_bytes()
+    assert data[4:8] == b"ftyp" and len(data) > 2000
+    out = subprocess.run(["ffprobe", "-v", "error", "-count_packets", "-show_entries", "stream=nb_read_packets",
+                          "-of", "default=nw=1:nk=1", str(tmp_path / "c.mp4")], capture_output=True, text=True)
+    assert abs(int(out.stdout) - math.ceil(r.race_time_s * 10 / 2)) <= 1
+    for bad in (dict(view="sideways"), dict(fps=0), dict(size=(321, 180))):
+        with pytest.raises(ValueError):
+            r.video(tmp_path / "x.mp4", **bad)
+    with pytest.raises(ValueError, match=".mp4"):
+        r.video(tmp_path / "x.avi")
+    assert not (tmp_path / "x.mp4").exists() and not (tmp_path / "x.avi").exists()
 
 
 def test_a_python_controller_has_lap_time_baselines(terrain, source_dir, tmp_path):

@@ -58,6 +58,12 @@ class Result:
         """Renders the race to a PNG with the C++ renderer (view "top" or "oblique")."""
         self._core.snapshot(self._world, str(path), view, int(size[0]), int(size[1]))
 
+    def video(self, path, view="top", size=(1280, 720), fps=30, speed=1):
+        """Renders the race to a video: H.264 in MP4 for a path ending in .mp4, an animated GIF
+        for .gif. view: "top", "oblique" or "chase"; speed: playback factor (2 = twice real
+        time). The file is written whole or not at all."""
+        self._core.video(self._world, str(path), view, int(size[0]), int(size[1]), float(fps), float(speed))
+
     def write(self, directory):
         """Writes trajectory.csv, plan.json and summary.json, as `vehsim run --out`."""
         self._core.write_outputs(str(directory))

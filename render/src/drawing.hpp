@@ -31,7 +31,7 @@ constexpr Rgb kText{0.05, 0.05, 0.08};
 constexpr Rgb kContour{0.45, 0.40, 0.28};
 constexpr Rgb kShadow{0.35, 0.38, 0.33};  // a flying drone's track on the ground
 
-void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
+inline void colour(const Rgb& c, double shade = 1.0) { glColor3d(c.r * shade, c.g * shade, c.b * shade); }
 
 /// The ground's colour at `height_share` of the height range (0 lowest, 1 highest) lit by
 /// `lit` (1 for level ground; clamped to 0.6-1.1).
@@ -173,19 +173,17 @@ struct ObliqueCamera {
   }
 };
 
-inline ObliqueCamera oblique_camera(const World& w, int W, int H, double title_px) {
-  const TerrainGrid& g = w.grid;
-  const double span = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
-  const Eigen::Vector3d centre = ObliqueCamera::gl({0.5 * (g.x_low_m + g.x_high_m), 0.5 * (g.z_low_m + g.z_high_m)}, 0);
-  const Eigen::Vector3d eye = ObliqueCamera::gl(
-      {0.5 * (g.x_low_m + g.x_high_m) - 0.35 * span, 0.5 * (g.z_low_m + g.z_high_m) - 0.95 * span}, 0.75 * span);
+/// A perspective camera at `eye` looking at `centre` (GL space), with the principal point in the
+/// middle of the frame below a title band of `title_px`, seeing from `near` to `far` metres.
+inline ObliqueCamera look_at_camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& centre, int W, int H,
+                                    double title_px, double near, double far) {
   const Eigen::Vector3d f = (centre - eye).normalized(), s = f.cross(Eigen::Vector3d::UnitY()).normalized();
   const Eigen::Vector3d u = s.cross(f);
   ObliqueCamera cam;
   cam.view << s.x(), s.y(), s.z(), -s.dot(eye), u.x(), u.y(), u.z(), -u.dot(eye), -f.x(), -f.y(), -f.z(), f.dot(eye), 0,
       0, 0, 1;
   const double focal = 1.05 * std::min(W, H), cx = W / 2.0, cy = (title_px + H) / 2.0;
-  const double n = 0.05 * span, fa = 5 * span;
+  const double n = near, fa = far;
   const double l = -n * cx / focal, r = n * (W - cx) / focal, t = n * cy / focal, b = -n * (H - cy) / focal;
   cam.proj << 2 * n / (r - l), 0, (r + l) / (r - l), 0, 0, 2 * n / (t - b), (t + b) / (t - b), 0, 0, 0,
       -(fa + n) / (fa - n), -2 * fa * n / (fa - n), 0, 0, -1, 0;
@@ -194,6 +192,16 @@ inline ObliqueCamera oblique_camera(const World& w, int W, int H, double title_p
   cam.right_ground = GroundPoint(s.x(), -s.z()).normalized();
   cam.metres_per_px = (centre - eye).norm() / focal;
   return cam;
+}
+
+/// The oblique view: the whole map seen from its south-west, above.
+inline ObliqueCamera oblique_camera(const World& w, int W, int H, double title_px) {
+  const TerrainGrid& g = w.grid;
+  const double span = std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m);
+  const Eigen::Vector3d centre = ObliqueCamera::gl({0.5 * (g.x_low_m + g.x_high_m), 0.5 * (g.z_low_m + g.z_high_m)}, 0);
+  const Eigen::Vector3d eye = ObliqueCamera::gl(
+      {0.5 * (g.x_low_m + g.x_high_m) - 0.35 * span, 0.5 * (g.z_low_m + g.z_high_m) - 0.95 * span}, 0.75 * span);
+  return look_at_camera(eye, centre, W, H, title_px, 0.05 * span, 5 * span);
 }
 
 }  // namespace vehsim::detail

@@ -21,9 +21,21 @@ SnapshotScene race_scene(const World& w, const RaceResult& r) {
                         {st.p_m.x(), st.p_m.z()},
                         std::hypot(st.v_mps.x(), st.v_mps.z()),
                         std::atan2(st.v_mps.z(), st.v_mps.x()),
-                        st.p_m.y()});
+                        st.p_m.y(),
+                        st.collisions});
   for (const auto& c : r.collision_points_m) s.collisions_m.push_back({c.x(), c.z()});
   return s;
+}
+
+VideoRun race_video_run(const World& w, const RaceResult& r) {
+  VideoRun run{race_scene(w, r), r.racer, std::nullopt};
+  char title[160];
+  std::snprintf(title, sizeof title, "%s  %s  SEED %llu", r.world.c_str(), r.racer.c_str(),
+                static_cast<unsigned long long>(r.seed));
+  run.scene.title = title;
+  if (!r.racing_line.empty()) run.scene.planned_path = r.racing_line;  // the line the vehicle follows
+  if (r.finished) run.finish_s = r.race_time_s;
+  return run;
 }
 
 }  // namespace vehsim

@@ -43,7 +43,7 @@ class TrajectoryRows {
       throw InputError(path_, field, "expected the numbers t,x,y,z,vx,vy,vz,ax,ay,az,collisions");
     for (int k = 0; k < 10; ++k)
       if (!std::isfinite(v[k])) throw InputError(path_, field, "not a finite number");
-    s_.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4]), v[2]});
+    s_.driven.push_back({v[0], {v[1], v[3]}, std::hypot(v[4], v[6]), std::atan2(v[6], v[4]), v[2], collisions});
     if (collisions > last_collisions_) s_.collisions_m.push_back({v[1], v[3]});
     last_collisions_ = collisions;
   }

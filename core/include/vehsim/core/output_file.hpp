@@ -21,6 +21,9 @@ class AtomicFile {
 
   /// The open temporary, for writers that take a FILE* (libpng).
   std::FILE* stream() { return f_; }
+  /// The temporary's path, for writers that open a file by name (FFmpeg's muxers): close() the
+  /// stream first, then let the writer fill the file; commit() puts it in place.
+  const std::string& temp_path() const { return tmp_; }
   void write(std::string_view text);
   /// Flushes and closes the temporary. @throws InputError(path, "file", ...) on any error so far
   /// (a full device, say) or in these steps.

@@ -57,7 +57,8 @@ struct SnapshotScene {
     GroundPoint p_m;
     double speed_mps;
     double heading_rad;
-    double y_m = 0;  ///< height of the measured position; drawn at it in the oblique view of a heightfield
+    double y_m = 0;      ///< height of the measured position; drawn at it in the oblique view of a heightfield
+    int collisions = 0;  ///< wall contacts up to this sample
   };
   std::vector<Sample> driven;
   std::vector<GroundPoint> collisions_m;
