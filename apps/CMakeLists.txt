@@ -1,4 +1,4 @@
-add_executable(vehsim vehsim.cpp cli_common.cpp race_command.cpp sweep_command.cpp db_command.cpp)
+add_executable(vehsim vehsim.cpp cli_common.cpp race_command.cpp sweep_command.cpp db_command.cpp replay_command.cpp)
 target_link_libraries(vehsim PRIVATE vehsim_racers vehsim_sweeps vehsim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(vehsim PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438"
                                           VEHSIM_HEIGHTFIELD_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/heightfield")

@@ -4,6 +4,7 @@
 #include "cli_common.hpp"
 #include "db_command.hpp"
 #include "flag_errors.hpp"
+#include "replay_command.hpp"
 #include "sweep_command.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
@@ -180,8 +181,9 @@ struct Cli {
   std::vector<std::string> sweep_plugins;
   DbMergeArgs db_merge;
   DbReportArgs db_report;
+  ReplayArgs replay;
   CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
-  CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr;
+  CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr;
 };
 
 void add_run_command(CLI::App& app, Cli& o) {
@@ -257,6 +259,16 @@ void add_sweep_command(CLI::App& app, Cli& o) {
   add_plugin_option(s, o.sweep_plugins);
 }
 
+void add_replay_command(CLI::App& app, Cli& o) {
+  CLI::App* r = o.replay_cmd =
+      app.add_subcommand("replay", "Race saved runs against each other on one clock, as a video (a ghost replay)");
+  r->add_option("runs", o.replay.runs, "Directories written by vehsim run --out (two or more)")->required();
+  r->add_option("--world", o.replay.world, "The world they raced on")->required();
+  r->add_option("--video", o.replay.video, "Video file to write (.mp4: H.264; .gif)")->required();
+  r->add_option("--cell-size", o.replay.cell_size_m, "MovingAI cell size in metres")->capture_default_str();
+  add_picture(r, o.replay.pic);
+}
+
 int dispatch(Cli& o) {
   if (*o.run) {
     WorldOverrides ov;
@@ -273,6 +285,7 @@ int dispatch(Cli& o) {
                       o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
+  if (*o.replay_cmd) return cmd_replay(o.replay);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {
@@ -310,6 +323,7 @@ int main(int argc, char** argv) {
   add_racers_command(app, o);
   add_sweep_command(app, o);
   add_db_command(app, o);
+  add_replay_command(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -12,7 +12,7 @@ pkg_check_modules(GL IMPORTED_TARGET gl)
 find_package(PNG REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 vehsim_library(render src/snapshot.cpp src/offscreen_context.cpp src/png_io.cpp src/replay.cpp src/chart.cpp
-               src/race_snapshot.cpp src/video.cpp src/video_encoder.cpp)
+               src/race_snapshot.cpp src/video.cpp src/video_encoder.cpp src/ghost.cpp)
 target_link_libraries(vehsim_render PUBLIC vehsim_worlds PRIVATE PNG::PNG nlohmann_json::nlohmann_json
                                                                  PkgConfig::FFMPEG)
 if(NOT VEHSIM_RENDER_BACKEND STREQUAL "egl" AND OSMESA_FOUND)

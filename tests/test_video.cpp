@@ -182,3 +182,95 @@ TEST(Video, RaceWritesOneVideoPerWorldAndRacer) {
     EXPECT_EQ(probe(mp4, "codec_name"), "h264") << name;
   }
 }
+
+TEST(Video, GhostStandingsOrderTheRunsAndGiveTheGapInSecondsAndMetres) {
+  // Two runs up an open square from (50, 50) toward the goal at (50, 350): one at 10 m/s, one at
+  // 8 m/s. At time t the second is 2 t metres behind, where the first was 0.2 t seconds before.
+  const vehsim::World w = vehsim::test::open_square(350);
+  std::vector<vehsim::VideoRun> runs(2);
+  const double speed[2] = {10, 8};
+  for (int r = 0; r < 2; ++r) {
+    runs[r].scene.world = &w;
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = k * 0.02;
+      runs[r].scene.driven.push_back({t, {50, 50 + speed[r] * t}, speed[r], M_PI / 2});
+    }
+  }
+  const vehsim::GhostStandings standings(runs);
+  for (double t : {2.0, 5.0, 10.0, 15.0}) {
+    const std::vector<vehsim::Standing> s = standings.at(t);
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_EQ(s[0].run, 0u) << t;
+    EXPECT_EQ(s[1].run, 1u) << t;
+    EXPECT_EQ(s[0].gap_s, 0);
+    EXPECT_NEAR(s[0].progress_m, 10 * t, 0.03 * 10 * t) << t;
+    EXPECT_NEAR(s[1].gap_m, 2 * t, 0.03 * 10 * t) << t;
+    EXPECT_NEAR(s[1].gap_s, 0.2 * t, 0.03 * t) << t;
+  }
+  // The first to finish leads from then on, the other's gap its time behind at the line.
+  runs[0].finish_s = 29.0, runs[1].finish_s = 36.25;
+  const vehsim::GhostStandings done(runs);
+  const std::vector<vehsim::Standing> s = done.at(40);
+  EXPECT_TRUE(s[0].finished && s[1].finished);
+  EXPECT_EQ(s[0].run, 0u);
+  EXPECT_DOUBLE_EQ(s[1].gap_s, 7.25);
+}
+
+TEST(Video, AGhostReplayDrawsEachRunWhereItIsOnOneClock) {
+  const fs::path dir = vehsim::test::scratch_dir("video_ghost");
+  const std::string world = vehsim::test::world_path("A");  // wide enough for the runs to part
+  for (const char* v : {"drone", "car"})
+    ASSERT_EQ(run_vehsim("run --world " + world + " --vehicle " + v + " --out " + (dir / v).string()).status, 0);
+  const std::string mp4 = (dir / "ghost.mp4").string();
+  const CommandRun r = run_vehsim("replay " + (dir / "drone").string() + " " + (dir / "car").string() + " --world " +
+                                  world + " --video " + mp4 + " --size 640x360 --fps 10");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const vehsim::World w = vehsim::load_world(world);
+  vehsim::SnapshotScene runs[2];
+  double longest_s = 0;
+  for (int k = 0; k < 2; ++k) {
+    vehsim::read_trajectory_csv((dir / (k == 0 ? "drone" : "car") / "trajectory.csv").string(), runs[k]);
+    longest_s = std::max(longest_s, runs[k].driven.back().t_s);
+  }
+  EXPECT_NEAR(std::stol(probe(mp4, "nb_read_packets")), std::ceil(longest_s * 10), 1);
+  const vehsim::TopViewProjection top = vehsim::top_view_projection(w, 640, 360);
+  // The markers in the runs' colours (red, then blue), their trails lighter.
+  const auto red = [](const std::uint8_t* p) { return p[0] > 190 && p[1] < 70 && p[2] < 70; };
+  const auto blue = [](const std::uint8_t* p) { return p[2] > 190 && p[0] < 90 && p[1] < 130; };
+  // Looked for near where each should be (the goal, in red, and the leaderboard's swatches also
+  // wear the runs' colours), at times when neither is near the goal or the other.
+  constexpr double kWindowPx = 30;
+  double goal_col = 0, goal_row = 0;
+  top.to_pixel(w.goal_ground(), &goal_col, &goal_row);
+  int checked = 0;
+  for (long k = 20; k <= 240; k += 20) {
+    const vehsim::Image img = frame(mp4, k, dir);
+    double at[2][2];
+    for (int run = 0; run < 2; ++run)
+      top.to_pixel(position_at(runs[run], std::min(k / 10.0, runs[run].driven.back().t_s)), &at[run][0], &at[run][1]);
+    if (std::hypot(at[0][0] - at[1][0], at[0][1] - at[1][1]) < kWindowPx) continue;  // one covers the other
+    for (int run = 0; run < 2; ++run) {
+      const double col = at[run][0], row = at[run][1];
+      if (std::hypot(col - goal_col, row - goal_row) < 2 * kWindowPx) continue;
+      double sx = 0, sy = 0;
+      long n = 0;
+      for (int y = std::max(0, static_cast<int>(row - kWindowPx));
+           y < std::min(img.height, static_cast<int>(row + kWindowPx)); ++y)
+        for (int x = std::max(0, static_cast<int>(col - kWindowPx));
+             x < std::min(img.width, static_cast<int>(col + kWindowPx)); ++x)
+          if (run == 0 ? red(img.pixel(x, y)) : blue(img.pixel(x, y))) sx += x, sy += y, ++n;
+      ASSERT_GT(n, 0) << "frame " << k << " run " << run;
+      EXPECT_NEAR(sx / n + 0.5, col, 2.0) << "frame " << k << " run " << run;
+      EXPECT_NEAR(sy / n + 0.5, row, 2.0) << "frame " << k << " run " << run;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 4);
+  const std::string other = vehsim::test::world_path("C");
+  const CommandRun refused = run_vehsim("replay " + (dir / "drone").string() + " " + (dir / "car").string() +
+                                        " --world " + other + " --video " + (dir / "x.mp4").string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("field 'world': raced on terrainA; the replay's world is terrainC"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "x.mp4"));
+}

@@ -359,16 +359,17 @@ PYBIND11_MODULE(_vehsim, m) {
                                return plan_dict(p);
                              })
       .def("write_outputs", [](const RaceResult& r, const std::string& dir) { write_race_outputs(r, dir); })
-      .def("snapshot", [](const RaceResult& r, const WorldPtr& w, const std::string& png, const std::string& view,
-                          int width, int height) {
-        SnapshotOptions o;
-        o.width = width;
-        o.height = height;
-        if (view != "top" && view != "oblique") throw py::value_error("view: expected 'top' or 'oblique'");
-        o.view = view == "top" ? SnapshotView::kTop : SnapshotView::kOblique;
-        py::gil_scoped_release nogil;
-        write_png(render_snapshot(race_scene(*w, r), o), png);
-      })
+      .def("snapshot",
+           [](const RaceResult& r, const WorldPtr& w, const std::string& png, const std::string& view, int width,
+              int height) {
+             SnapshotOptions o;
+             o.width = width;
+             o.height = height;
+             if (view != "top" && view != "oblique") throw py::value_error("view: expected 'top' or 'oblique'");
+             o.view = view == "top" ? SnapshotView::kTop : SnapshotView::kOblique;
+             py::gil_scoped_release nogil;
+             write_png(render_snapshot(race_scene(*w, r), o), png);
+           })
       .def("video", [](const RaceResult& r, const WorldPtr& w, const std::string& path, const std::string& view,
                        int width, int height, double fps, double speed) {
         VideoOptions o;
@@ -386,6 +387,31 @@ PYBIND11_MODULE(_vehsim, m) {
         write_video({race_video_run(*w, r)}, o, path);
       });
 
+  m.def(
+      "replay",
+      [](const std::vector<const RaceResult*>& results, const WorldPtr& w, const std::vector<std::string>& labels,
+         const std::string& path, const std::string& view, int width, int height, double fps, double speed) {
+        VideoOptions o;
+        const std::optional<VideoView> v = video_view(view);
+        if (!v) throw py::value_error("view: expected 'top', 'oblique' or 'chase'");
+        o.view = *v, o.width_px = width, o.height_px = height, o.fps = fps, o.speed = speed;
+        check_video_options(o, "(python)");
+        check_video_file(path, "path");
+        check_output_file(path, "path");
+        if (results.size() != labels.size()) throw py::value_error("one label per result");
+        std::vector<VideoRun> runs;
+        for (std::size_t k = 0; k < results.size(); ++k) {
+          if (results[k]->world != w->name)
+            throw InputError("(python)", "results[" + std::to_string(k) + "]",
+                             "raced on " + results[k]->world + "; the replay's world is " + w->name);
+          runs.push_back(race_video_run(*w, *results[k]));
+          runs.back().label = labels[k];
+        }
+        py::gil_scoped_release nogil;
+        write_video(runs, o, path);
+      },
+      py::arg("results"), py::arg("world"), py::arg("labels"), py::arg("path"), py::arg("view"), py::arg("width"),
+      py::arg("height"), py::arg("fps"), py::arg("speed"));
   m.def("race", &race, py::arg("world"), py::arg("vehicle") = "drone", py::arg("seed") = 1,
         py::arg("racer") = py::none(), py::arg("controller") = py::none(), py::arg("collision_penalty") = true,
         py::arg("options") = std::map<std::string, double>{});

@@ -200,3 +200,14 @@ def test_seeds_above_2_to_63_are_refused(terrain):
     with pytest.raises(ValueError, match="seed"):
         env.reset(seed=2**63)
     assert vehsim.race(terrain("C"), seed=2**63 - 1).finished
+
+
+def test_a_ghost_replay_of_two_results_is_one_video_on_one_clock(terrain, tmp_path):
+    drone, car = vehsim.race(terrain("C")), vehsim.race(terrain("C"), vehicle="car")
+    vehsim.replay([drone, car], tmp_path / "ghost.mp4", size=(320, 180), fps=10)
+    out = subprocess.run(["ffprobe", "-v", "error", "-count_packets", "-show_entries", "stream=nb_read_packets",
+                          "-of", "default=nw=1:nk=1", str(tmp_path / "ghost.mp4")], capture_output=True, text=True)
+    assert abs(int(out.stdout) - math.ceil(max(drone.race_time_s, car.race_time_s) * 10)) <= 1
+    with pytest.raises(ValueError, match="raced on terrainA"):
+        vehsim.replay([drone, vehsim.race(terrain("A"))], tmp_path / "x.mp4")
+    assert not (tmp_path / "x.mp4").exists()

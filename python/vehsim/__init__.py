@@ -73,6 +73,23 @@ class Result:
         return "<vehsim.Result %s %s: %s, %d collisions>" % (self.world, self.racer, state, self.collisions)
 
 
+def replay(results, path, view="top", size=(1280, 720), fps=30, speed=1):
+    """A ghost replay: several races of one world drawn on one clock into a video (.mp4 or
+    .gif), each in its own colour and labelled by its racer or seed, whichever differs, with a
+    live leaderboard of the gaps to the leader."""
+    results = list(results)
+    if len(results) < 2:
+        raise ValueError("replay: give two or more results")
+    racers = {r.racer for r in results}
+    seeds = {r.seed for r in results}
+    labels = []
+    for k, r in enumerate(results):
+        parts = ([r.racer] if len(racers) > 1 else []) + (["SEED %d" % r.seed] if len(seeds) > 1 else [])
+        labels.append(" ".join(parts) or "RUN %d" % (k + 1))
+    _vehsim.replay([r._core for r in results], results[0]._world, labels, str(path), view, int(size[0]),
+                 int(size[1]), float(fps), float(speed))
+
+
 def _option_values(options):
     """{name: number or bool} as the core takes it (true/false as 1/0)."""
     return {str(k): float(v) for k, v in (options or {}).items()}

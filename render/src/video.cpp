@@ -71,7 +71,9 @@ constexpr Rgb kPanel{0.97, 0.97, 0.98};
 /// Run colours of a ghost replay, in order.
 constexpr Rgb kRunColours[] = {{0.90, 0.10, 0.05}, {0.15, 0.35, 0.95}, {0.10, 0.65, 0.20},
                                {0.95, 0.60, 0.05}, {0.55, 0.15, 0.75}, {0.00, 0.60, 0.70}};
-constexpr double kPlanShare = 0.45;        // the planned line, this share of its colour over the ground
+constexpr double kPlanShare = 0.45;
+constexpr double kGhostTrailShare = 0.55;  // a ghost's trail, this share of its colour over white        // the planned
+                                           // line, this share of its colour over the ground
 constexpr double kTrailWidthPx = 5;        // as in snapshots
 constexpr double kMarkerRadiusPx = 9;      // at least, at 1x
 constexpr double kFlashS = 0.6;            // a collision's ring grows this long where it happened
@@ -138,6 +140,7 @@ class VideoMaker {
         d_(base_, snap_, ss_),
         drawn_(runs.size()),
         end_s_(0) {
+    if (runs.size() > 1) standings_.emplace(runs);
     for (const VideoRun& r : runs) end_s_ = std::max(end_s_, r.scene.driven.back().t_s);
   }
 
@@ -216,7 +219,7 @@ class VideoMaker {
     }
     auto segment_to = [&](const GroundPoint& p, double y, double speed) {
       if (ghost()) {
-        colour(run_colour(i));
+        colour(mix(run_colour(i), Rgb{1, 1, 1}, kGhostTrailShare));  // lighter than the marker
       } else {
         double rgb[3];
         speed_colour(speed, d_.speed_scale_mps(), rgb);
@@ -270,7 +273,8 @@ class VideoMaker {
   }
 
   /// The vehicle where it is: the drone a disc, the car its body's rectangle along its heading,
-  /// each at least kMarkerRadiusPx across so that it shows at any map size.
+  /// each at least kMarkerRadiusPx across so that it shows at any map size, and centred on the
+  /// vehicle (no mark on one side), so that its middle is where the vehicle is.
   void draw_marker(const SnapshotScene& s, const RunState& now, const Rgb& fill) {
     double x, y;
     const SnapshotScene::Sample at{0, now.p, now.speed, now.heading, now.y, 0};
@@ -307,7 +311,6 @@ class VideoMaker {
     glEnd();
     colour(kMarkerRim);
     for (int k = 0; k < 4; ++k) d_.canvas().segment(cx[k], cy[k], cx[(k + 1) % 4], cy[(k + 1) % 4], rim);
-    d_.canvas().segment(x, y, 0.5 * (cx[0] + cx[1]), 0.5 * (cy[0] + cy[1]), rim);  // the heading
   }
 
   void draw_flashes(const SnapshotScene& s, double t) {
@@ -335,33 +338,37 @@ class VideoMaker {
     draw_text_right(buf, 0);
   }
 
-  /// Runs by progress, each with its gap to the leader.
+  /// The runs in race order, each with its gap to the leader, or its finish time once finished.
   void draw_leaderboard(double t) {
-    char buf[96];
+    char buf[128];
     std::snprintf(buf, sizeof buf, "T %6.2f S", t);
     draw_text_right(buf, 0);
     const double px = unit() / 2 * ss_, line = 10 * px, x0 = kPadPx * ss_, y0 = (kTitleBandPx + 6) * ss_;
     double width = 0;
-    std::vector<std::string> rows;
-    for (std::size_t i = 0; i < runs_.size(); ++i) {
-      const VideoRun& r = runs_[i];
-      if (r.finish_s && t >= *r.finish_s - 1e-9)
-        std::snprintf(buf, sizeof buf, "%s  FINISHED %.2f S", r.label.c_str(), *r.finish_s);
+    std::vector<std::pair<std::size_t, std::string>> rows;
+    const std::vector<Standing> order = standings_->at(t);
+    for (std::size_t place = 0; place < order.size(); ++place) {
+      const Standing& st = order[place];
+      const VideoRun& r = runs_[st.run];
+      if (st.finished)
+        std::snprintf(buf, sizeof buf, "%zu %s  FINISHED %.2f S", place + 1, r.label.c_str(), *r.finish_s);
+      else if (place == 0)
+        std::snprintf(buf, sizeof buf, "%zu %s  %.1f M/S", place + 1, r.label.c_str(), state_at(r.scene, t).speed);
       else
-        std::snprintf(buf, sizeof buf, "%s  %.1f M/S", r.label.c_str(), state_at(r.scene, t).speed);
-      rows.push_back(buf);
+        std::snprintf(buf, sizeof buf, "%zu %s  +%.2f S  +%.0f M", place + 1, r.label.c_str(), st.gap_s, st.gap_m);
+      rows.emplace_back(st.run, buf);
       width = std::max(width, Canvas::text_width(buf, px));
     }
     const double box_w = width + 12 * px + line, box_h = line * rows.size() + 4 * px;
     save(x0, y0, x0 + box_w, y0 + box_h);
     colour(kPanel);
     d_.canvas().rect(x0, y0, x0 + box_w, y0 + box_h);
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const double y = y0 + 2 * px + line * i;
-      colour(run_colour(i));
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const double y = y0 + 2 * px + line * k;
+      colour(run_colour(rows[k].first));
       d_.canvas().rect(x0 + 3 * px, y, x0 + 3 * px + 7 * px, y + 7 * px);
       colour(kText);
-      d_.canvas().text(x0 + 6 * px + line, y, rows[i], px);
+      d_.canvas().text(x0 + 6 * px + line, y, rows[k].second, px);
     }
   }
 
@@ -442,6 +449,7 @@ class VideoMaker {
   std::vector<SavedRect> saved_;
   GroundPoint chase_dir_{0, 1};
   double end_s_;
+  std::optional<GhostStandings> standings_;  ///< a ghost replay's
 };
 
 }  // namespace

@@ -45,6 +45,46 @@ struct VideoRun {
   std::optional<double> finish_s;  ///< when it finished; none for a run that did not
 };
 
+/// Where one run of a ghost replay stands at a time.
+struct Standing {
+  std::size_t run = 0;  ///< index into the runs
+  bool finished = false;
+  /// Way covered toward the goal: the start's path distance to the goal region (the shortest way
+  /// around the walls) less the vehicle's, metres; the whole distance once finished.
+  double progress_m = 0;
+  /// Behind the leader: how long ago the leader was as far as this run is now (for two finished
+  /// runs, the difference of their finish times), and the path distance between them. 0 for the
+  /// leader.
+  double gap_s = 0, gap_m = 0;
+};
+
+/// The standings of a ghost replay over its clock. Path distances to the goal come from a
+/// shortest-path field over a raster of the world (at most 512 cells a side, 16 neighbours a
+/// cell, within 3% of the true path distance in the open).
+class GhostStandings {
+ public:
+  /// @throws std::invalid_argument for no runs or runs of different worlds.
+  explicit GhostStandings(const std::vector<VideoRun>& runs);
+  /// The runs in race order at time t: the finished by finish time, then the others by progress.
+  std::vector<Standing> at(double t_s) const;
+  /// Path distance from p to the goal region, metres.
+  double to_goal_m(const GroundPoint& p) const;
+
+ private:
+  double progress_at(std::size_t run, double t_s) const;
+  /// When run `leader` first had made `progress_m`, seconds.
+  double time_reaching(std::size_t leader, double progress_m) const;
+
+  const std::vector<VideoRun>& runs_;
+  const World* world_;
+  double cell_m_ = 1, x0_ = 0, z0_ = 0;
+  int nx_ = 0, nz_ = 0;
+  std::vector<double> field_m_;  ///< path distance to the goal per raster node, infinity in walls
+  double start_m_ = 0;           ///< the start's
+  /// Per run and sample: the most progress made by that sample.
+  std::vector<std::vector<double>> best_progress_m_;
+};
+
 /// Frames of the runs written to `path` (".mp4": H.264; ".gif": animated GIF), streamed to the
 /// encoder a frame at a time and put in place whole (nothing is left on an error). One run is
 /// drawn with its trail in speed colours and a readout of time, speed and collisions; several
