@@ -103,11 +103,31 @@ class EglContext : public OffscreenContext {
 std::unique_ptr<OffscreenContext> OffscreenContext::create(int w, int h) { return std::make_unique<EglContext>(w, h); }
 #endif
 
+namespace {
+
+/// downsample() for ss = 2, the default, in one pass over each pair of rows (a video frame's
+/// most expensive step when done by the general loop).
+void downsample_2x2(const std::vector<std::uint8_t>& px, int W, int H, Image& img) {
+  for (int row = 0; row < img.height; ++row) {
+    const std::uint8_t* a = &px[static_cast<std::size_t>(H - 1 - 2 * row) * W * 4];
+    const std::uint8_t* b = a - static_cast<std::ptrdiff_t>(W) * 4;  // the next image row: GL's row below
+    std::uint8_t* dst = &img.rgb[static_cast<std::size_t>(row) * img.width * 3];
+    for (int col = 0; col < img.width; ++col, a += 8, b += 8, dst += 3)
+      for (int c = 0; c < 3; ++c) dst[c] = static_cast<std::uint8_t>((a[c] + a[c + 4] + b[c] + b[c + 4] + 2) >> 2);
+  }
+}
+
+}  // namespace
+
 Image downsample(const std::vector<std::uint8_t>& px, int W, int H, int ss, int width, int height) {
   Image img;
   img.width = width;
   img.height = height;
   img.rgb.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+  if (ss == 2 && W == 2 * width && H == 2 * height) {
+    downsample_2x2(px, W, H, img);
+    return img;
+  }
   std::vector<int> sum(static_cast<std::size_t>(img.width) * 3);
   for (int row = 0; row < img.height; ++row) {
     std::fill(sum.begin(), sum.end(), 0);
