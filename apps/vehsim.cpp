@@ -262,7 +262,10 @@ void add_sweep_command(CLI::App& app, Cli& o) {
 void add_replay_command(CLI::App& app, Cli& o) {
   CLI::App* r = o.replay_cmd =
       app.add_subcommand("replay", "Race saved runs against each other on one clock, as a video (a ghost replay)");
-  r->add_option("runs", o.replay.runs, "Directories written by vehsim run --out (two or more)")->required();
+  r->add_option("runs", o.replay.runs,
+                "Runs: directories of vehsim run --out, RESULTS.jsonl:LINE or DB.sqlite:ID (raced again)")
+      ->required();
+  add_plugin_option(r, o.replay.plugins);
   r->add_option("--world", o.replay.world, "The world they raced on")->required();
   r->add_option("--video", o.replay.video, "Video file to write (.mp4: H.264; .gif)")->required();
   r->add_option("--cell-size", o.replay.cell_size_m, "MovingAI cell size in metres")->capture_default_str();

@@ -7,10 +7,12 @@
 #include "vehsim/render/video.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -271,6 +273,37 @@ TEST(Video, AGhostReplayDrawsEachRunWhereItIsOnOneClock) {
                                         " --world " + other + " --video " + (dir / "x.mp4").string());
   EXPECT_EQ(refused.status, 2);
   EXPECT_NE(refused.err.find("field 'world': raced on terrainA; the replay's world is terrainC"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(dir / "x.mp4"));
+}
+
+TEST(Video, AGhostReplayRacesLinesOfASweepAndRunsOfTheDatabaseAgainCheckedByTheirHash) {
+  const fs::path dir = vehsim::test::scratch_dir("video_lines");
+  const std::string world = vehsim::test::world_path("C");
+  const std::string spec = vehsim::test::write_file(
+      dir, "spec.json", R"({"worlds": [")" + world + R"("], "racers": ["drone", "car"], "seeds": [1]})");
+  const std::string results = (dir / "results.jsonl").string(), db = (dir / "laps.sqlite").string();
+  ASSERT_EQ(run_vehsim("sweep " + spec + " --out " + results).status, 0);
+  ASSERT_EQ(run_vehsim("db merge " + results + " --db " + db).status, 0);
+  const std::string mp4 = (dir / "ghost.mp4").string();
+  const CommandRun r = run_vehsim("replay " + results + ":1 " + db + ":2 --world " + world + " --video " + mp4 +
+                                  " --size 320x180 --fps 10");
+  ASSERT_EQ(r.status, 0) << r.err;
+  double longest_s = 0;  // the longer of the two races, as the results say
+  std::istringstream lines(vehsim::test::read_file(results));
+  for (std::string l; std::getline(lines, l);)
+    longest_s = std::max(longest_s, nlohmann::json::parse(l)["race_time_s"].get<double>());
+  EXPECT_NEAR(std::stol(probe(mp4, "nb_read_packets")), std::ceil(longest_s * 10), 1);
+  // A line whose trajectory this build does not reproduce is refused, naming it.
+  std::string line = vehsim::test::read_file(results);
+  line = line.substr(0, line.find('\n'));
+  const std::size_t at = line.find("\"trajectory_hash\":\"") + 19;
+  line.replace(at, 16, "0000000000000000");
+  const std::string other = vehsim::test::write_file(dir, "other.jsonl", line + "\n");
+  const CommandRun refused =
+      run_vehsim("replay " + other + ":1 " + results + ":2 --world " + world + " --video " + (dir / "x.mp4").string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find(other + ": field 'line 1': raced again, the run's trajectory differs"), std::string::npos)
       << refused.err;
   EXPECT_FALSE(fs::exists(dir / "x.mp4"));
 }

@@ -303,6 +303,23 @@ WorldPtr load(const std::string& path, double cell_size, std::optional<std::pair
   return std::make_shared<const World>(load_world(path, ov));
 }
 
+/// A video's options from Python's arguments, checked with its file before anything is drawn.
+VideoOptions video_options(const std::string& path, const std::string& view, int width, int height, double fps,
+                           double speed) {
+  const std::optional<VideoView> v = video_view(view);
+  if (!v) throw py::value_error("view: expected 'top', 'oblique' or 'chase'");
+  VideoOptions o;
+  o.view = *v;
+  o.width_px = width;
+  o.height_px = height;
+  o.fps = fps;
+  o.speed = speed;
+  check_video_options(o, "(python)");
+  check_video_file(path, "path");
+  check_output_file(path, "path");
+  return o;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_vehsim, m) {
@@ -372,17 +389,7 @@ PYBIND11_MODULE(_vehsim, m) {
            })
       .def("video", [](const RaceResult& r, const WorldPtr& w, const std::string& path, const std::string& view,
                        int width, int height, double fps, double speed) {
-        VideoOptions o;
-        const std::optional<VideoView> v = video_view(view);
-        if (!v) throw py::value_error("view: expected 'top', 'oblique' or 'chase'");
-        o.view = *v;
-        o.width_px = width;
-        o.height_px = height;
-        o.fps = fps;
-        o.speed = speed;
-        check_video_options(o, "(python)");
-        check_video_file(path, "path");
-        check_output_file(path, "path");
+        const VideoOptions o = video_options(path, view, width, height, fps, speed);
         py::gil_scoped_release nogil;
         write_video({race_video_run(*w, r)}, o, path);
       });
@@ -391,13 +398,7 @@ PYBIND11_MODULE(_vehsim, m) {
       "replay",
       [](const std::vector<const RaceResult*>& results, const WorldPtr& w, const std::vector<std::string>& labels,
          const std::string& path, const std::string& view, int width, int height, double fps, double speed) {
-        VideoOptions o;
-        const std::optional<VideoView> v = video_view(view);
-        if (!v) throw py::value_error("view: expected 'top', 'oblique' or 'chase'");
-        o.view = *v, o.width_px = width, o.height_px = height, o.fps = fps, o.speed = speed;
-        check_video_options(o, "(python)");
-        check_video_file(path, "path");
-        check_output_file(path, "path");
+        const VideoOptions o = video_options(path, view, width, height, fps, speed);
         if (results.size() != labels.size()) throw py::value_error("one label per result");
         std::vector<VideoRun> runs;
         for (std::size_t k = 0; k < results.size(); ++k) {

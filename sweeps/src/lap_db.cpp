@@ -415,6 +415,17 @@ MergeStats merge_results(const std::vector<std::string>& results_files, const st
 
 // ---- Reading the database ----
 
+std::string stored_result_line(const std::string& db_path, long long id) {
+  std::error_code ec;
+  if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "database", "no such file");
+  Db db(db_path, false, "database");
+  prepare_schema(db, false);
+  Statement q(db, "SELECT result FROM runs WHERE id = ?");
+  q.bind(1, id);
+  if (!q.step()) db.refuse("no race with id " + std::to_string(id));
+  return q.text(0);
+}
+
 std::vector<StoredRun> read_lap_db(const std::string& db_path) {
   std::error_code ec;
   if (!fs::is_regular_file(db_path, ec)) throw InputError(db_path, "database", "no such file");

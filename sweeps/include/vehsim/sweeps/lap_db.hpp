@@ -82,6 +82,10 @@ struct StoredRun {
   long long collisions = 0;
 };
 
+/// The results line the database keeps for the race of that id (its `result` column).
+/// @throws InputError when `db_path` is not a lap-time database or holds no such race.
+std::string stored_result_line(const std::string& db_path, long long id);
+
 /// Every race in the database, ordered by commit, world, racer, options, seed.
 /// @throws InputError when `db_path` is not a lap-time database.
 std::vector<StoredRun> read_lap_db(const std::string& db_path);
