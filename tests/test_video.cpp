@@ -307,3 +307,46 @@ TEST(Video, AGhostReplayRacesLinesOfASweepAndRunsOfTheDatabaseAgainCheckedByThei
       << refused.err;
   EXPECT_FALSE(fs::exists(dir / "x.mp4"));
 }
+
+TEST(Video, GhostStandingsOfTwoRealRunsAgreeWithTheirTrajectories) {
+  // In an open square the path distance to the goal is the straight one, so the standings follow
+  // from the two trajectories alone.
+  const fs::path dir = vehsim::test::scratch_dir("video_standings");
+  const std::string world = vehsim::test::write_file(
+      dir, "open.json",
+      R"({"x_low": 0, "x_high": 400, "x_N": 2, "z_low": 0, "z_high": 400, "z_N": 2, "traversability": [[0, 0], [0, 0]],
+          "start_pos": {"x": 50, "y": 0, "z": 50}, "goal_pos": {"x": 300, "y": 0, "z": 330}})");
+  const vehsim::World w = vehsim::load_world(world);
+  std::vector<vehsim::VideoRun> runs(2);
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = (dir / (k == 0 ? "drone" : "car")).string();
+    ASSERT_EQ(run_vehsim("run --world " + world + " --vehicle " + (k == 0 ? "drone" : "car") + " --out " + out).status,
+              0);
+    runs[k].scene.world = &w;
+    vehsim::read_trajectory_csv(out + "/trajectory.csv", runs[k].scene);
+  }
+  const vehsim::GroundPoint goal = w.goal_ground();
+  const auto to_goal = [&](const vehsim::GroundPoint& p) {
+    return std::max(0.0, (p - goal).norm() - w.goal_tolerance_m);
+  };
+  const double whole = to_goal(w.start_ground());
+  const vehsim::GhostStandings standings(runs);
+  for (double t : {1.0, 3.0, 6.0, 9.0, 12.0}) {
+    double progress[2];
+    for (int k = 0; k < 2; ++k) progress[k] = whole - to_goal(position_at(runs[k].scene, t));
+    const int lead = progress[0] >= progress[1] ? 0 : 1;
+    const std::vector<vehsim::Standing> s = standings.at(t);
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_EQ(static_cast<int>(s[0].run), lead) << t;
+    EXPECT_NEAR(s[1].gap_m, progress[lead] - progress[1 - lead], 0.03 * whole) << t;
+    // When the leader was as far as the other is now, from the leader's own samples.
+    double then = 0;
+    for (const auto& q : runs[lead].scene.driven)
+      if (whole - to_goal(q.p_m) >= progress[1 - lead]) {
+        then = q.t_s;
+        break;
+      }
+    // Within the field's 3% of the way, which is as much of the leader's time to get there.
+    EXPECT_NEAR(s[1].gap_s, t - then, 0.03 * then + 0.02) << t;
+  }
+}
