@@ -1,0 +1,32 @@
+// The exact shortest path of a disc among axis-aligned walls, and the least time to fly a length
+// at a speed and acceleration limit: the parts of a certified lower bound on a race.
+#pragma once
+
+#include "vehsim/core/geometry.hpp"
+#include "vehsim/core/planning.hpp"
+
+#include <vector>
+
+namespace vehsim {
+
+/// A shortest path of a disc's centre: straight pieces and arcs, as a polyline (arcs sampled).
+struct DiscPath {
+  bool found = false;
+  double length_m = 0;  ///< exact: the straight pieces plus the arcs, to the goal region's edge
+  std::vector<GroundPoint> points;
+};
+
+/// The shortest path of a disc of `radius_m` from `start` into `goal` (the path ends where the
+/// centre enters the goal disc) among the walls, exact for the geometry: each wall grown by the
+/// radius is a box with rounded corners, and the path is found on the graph of the tangents
+/// between the corner circles, the start and the goal, and the arcs along the circles between
+/// them. Walls may touch and overlap; the map's edges are not walls. A start inside a grown wall
+/// gives found = false.
+DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, const GroundPoint& start,
+                            const GoalDisc& goal);
+
+/// Least time to cover `length_m` from rest with speed at most `max_speed_mps` and acceleration
+/// at most `max_accel_mps2`, turns free: full acceleration, then cruise.
+double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2);
+
+}  // namespace vehsim

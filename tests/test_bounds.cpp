@@ -1,0 +1,130 @@
+// The drone's certified lower bound: the exact shortest path of its disc among the walls, timed
+// at the limits from rest. Exact against closed forms, never above what a fine raster search
+// finds, and the course's published bounds on A-E.
+#include "test_util.hpp"
+#include "vehsim/core/drone.hpp"
+#include "vehsim/planners/shortest_disc_path.hpp"
+#include "vehsim/worlds/course_reference.hpp"
+#include "vehsim/worlds/race_checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <queue>
+#include <random>
+
+namespace {
+
+using vehsim::Box2;
+using vehsim::GoalDisc;
+using vehsim::GroundPoint;
+
+TEST(DiscBound, InAnEmptyWorldTheWayIsStraightAndTheTimeIsTheRampThenTheCruise) {
+  const vehsim::DiscPath p = vehsim::shortest_disc_path({}, 2.7, {0, 0}, GoalDisc{{100, 0}, 10});
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.length_m, 90, 1e-9);
+  EXPECT_NEAR(vehsim::least_time_s(90, 15, 15), 1 + (90 - 7.5) / 15, 1e-12);
+  EXPECT_NEAR(vehsim::least_time_s(6, 15, 15), std::sqrt(2 * 6 / 15.0), 1e-12);  // still accelerating
+}
+
+TEST(DiscBound, AroundOneWallItIsTwoTangentsTwoArcsAndTheWallsWidth) {
+  // A wall 10 m wide and 40 m tall between start and goal; the disc's centre goes over its top:
+  // tangent to the corner circle, around it, along the top r above it, around, tangent down.
+  const double r = 2;
+  const vehsim::DiscPath p = vehsim::shortest_disc_path({Box2{{-5, -20}, {5, 20}}}, r, {-50, 0}, GoalDisc{{50, 0}, 0});
+  ASSERT_TRUE(p.found);
+  const double d = std::hypot(45, 20);
+  const double climb = std::atan2(20, 45) + std::asin(r / d);  // the tangent's heading above level
+  EXPECT_NEAR(p.length_m, 2 * (std::sqrt(d * d - r * r) + r * climb) + 10, 1e-6);
+  for (const GroundPoint& q : p.points) {  // clear of the wall by the radius, everywhere
+    const double dx = std::max({-5 - q.x(), 0.0, q.x() - 5}), dz = std::max({-20 - q.y(), 0.0, q.y() - 20});
+    EXPECT_GE(std::hypot(dx, dz), r - 1e-6);
+  }
+}
+
+TEST(DiscBound, AStartInsideAGrownWallHasNoPath) {
+  EXPECT_FALSE(vehsim::shortest_disc_path({Box2{{0, 0}, {10, 10}}}, 2.7, {11, 5}, GoalDisc{{50, 50}, 5}).found);
+}
+
+/// The shortest 8-neighbour path over a raster of free cell centres, each step checked: a path
+/// the disc can take, so never shorter than the exact shortest one.
+double raster_path_m(const std::vector<Box2>& walls, double r, GroundPoint start, GoalDisc goal, double cell_m) {
+  const int n = static_cast<int>(std::ceil(200 / cell_m));
+  auto at = [&](int i, int j) { return GroundPoint(-100 + cell_m * i, -100 + cell_m * j); };
+  auto free = [&](const GroundPoint& p) {
+    for (const Box2& b : walls) {
+      const double dx = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
+      const double dz = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
+      if (std::hypot(dx, dz) < r) return false;
+    }
+    return true;
+  };
+  std::vector<double> dist(static_cast<std::size_t>(n) * n, INFINITY);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const int si = static_cast<int>(std::round((start.x() + 100) / cell_m)),
+            sj = static_cast<int>(std::round((start.y() + 100) / cell_m));
+  dist[si * n + sj] = (at(si, sj) - start).norm();
+  open.push({dist[si * n + sj], si * n + sj});
+  while (!open.empty()) {
+    const auto [d, k] = open.top();
+    open.pop();
+    if (d > dist[k]) continue;
+    const GroundPoint p = at(k / n, k % n);
+    if ((p - goal.centre_m).norm() <= goal.radius_m) return d;
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int i = k / n + di, j = k % n + dj;
+        if ((di == 0 && dj == 0) || i < 0 || j < 0 || i >= n || j >= n) continue;
+        const GroundPoint q = at(i, j);
+        if (!free(q) || !free(0.5 * (p + q))) continue;
+        const double nd = d + (q - p).norm();
+        if (nd < dist[i * n + j]) dist[i * n + j] = nd, open.push({nd, i * n + j});
+      }
+  }
+  return INFINITY;
+}
+
+TEST(DiscBound, OnRandomWorldsItIsNeverLongerThanARasterSearchsPath) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-80, 80), size(2, 30);
+  int compared = 0;
+  for (int world = 0; world < 60; ++world) {
+    std::vector<Box2> walls;
+    for (int k = 0; k < 8; ++k) {
+      const GroundPoint c(coord(rng), coord(rng));
+      const GroundPoint half(size(rng) / 2, size(rng) / 2);
+      walls.push_back({c - half, c + half});
+    }
+    const GroundPoint start(-90, coord(rng));
+    const GoalDisc goal{{90, coord(rng)}, 5};
+    const vehsim::DiscPath exact = vehsim::shortest_disc_path(walls, 2.0, start, goal);
+    const double raster = raster_path_m(walls, 2.0, start, goal, 1.0);
+    if (!exact.found) {
+      EXPECT_FALSE(std::isfinite(raster)) << "world " << world;
+      continue;
+    }
+    if (!std::isfinite(raster)) continue;  // the raster's cells can close a gap the disc fits through
+    EXPECT_LE(exact.length_m, raster + 1.5) << "world " << world;  // the raster starts a cell away
+    EXPECT_GE(exact.length_m, (goal.centre_m - start).norm() - goal.radius_m - 1e-9) << "world " << world;
+    ++compared;
+  }
+  EXPECT_GE(compared, 40);
+}
+
+TEST(DiscBound, OnTheCourseTerrainsItIsThePublishedBound) {
+  const vehsim::DroneParams drone;
+  for (const char* letter : {"A", "B", "C", "D", "E"}) {
+    const vehsim::World w = vehsim::load_world(vehsim::test::world_path(letter));
+    const GoalDisc goal{w.goal_ground(),
+                        vehsim::goal_radius_in_plane_m(w, vehsim::height_at_goal_m(w, vehsim::rules::kReleaseHeightM))};
+    const vehsim::DiscPath p = vehsim::shortest_disc_path(w.walls, drone.radius_m, w.start_ground(), goal);
+    ASSERT_TRUE(p.found) << letter;
+    const double bound_s = vehsim::least_time_s(p.length_m, drone.max_speed_mps, drone.max_accel_mps2);
+    const std::optional<vehsim::CourseReference> ref = vehsim::course_reference(w.name);
+    ASSERT_TRUE(ref) << letter;
+    EXPECT_NEAR(bound_s, ref->drone_lower_bound_s, 0.005 * ref->drone_lower_bound_s) << letter;
+  }
+}
+
+}  // namespace
