@@ -13,6 +13,7 @@
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/render/replay.hpp"
 #include "vehsim/sim/baseline.hpp"
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/options.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -183,7 +184,8 @@ struct Cli {
   DbReportArgs db_report;
   ReplayArgs replay;
   CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
-  CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr;
+  CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr, *bound_cmd = nullptr;
+  std::string bound_world, bound_vehicle;
 };
 
 void add_run_command(CLI::App& app, Cli& o) {
@@ -259,6 +261,28 @@ void add_sweep_command(CLI::App& app, Cli& o) {
   add_plugin_option(s, o.sweep_plugins);
 }
 
+/// `vehsim bound`: each vehicle's certified lower bound on the world, with what it assumes.
+int cmd_bound(const std::string& world_path, double cell_size_m, const std::string& vehicle) {
+  WorldOverrides ov;
+  ov.movingai_cell_size_m = cell_size_m;
+  const World w = load_world(world_path, ov);
+  for (const char* name : {"drone", "car"}) {
+    if (!vehicle.empty() && vehicle != name) continue;
+    const RaceBound b = race_bound(w, racer_named(name).vehicle());
+    std::cout << w.name << " " << name << ": "
+              << (b.lower_bound_s ? "lower bound " + fmt(*b.lower_bound_s) + " s (" + b.assumes + ")" : b.assumes)
+              << "\n";
+  }
+  return kExitFinished;
+}
+
+void add_bound_command(CLI::App& app, Cli& o) {
+  CLI::App* b = o.bound_cmd = app.add_subcommand("bound", "Print the certified lower bound on a world's race time");
+  b->add_option("--world", o.bound_world, "Course terrain (.json) or MovingAI map (.map)")->required();
+  b->add_option("--vehicle", o.bound_vehicle, "drone or car (default: both)")->check(CLI::IsMember({"drone", "car"}));
+  b->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres");
+}
+
 void add_replay_command(CLI::App& app, Cli& o) {
   CLI::App* r = o.replay_cmd =
       app.add_subcommand("replay", "Race saved runs against each other on one clock, as a video (a ghost replay)");
@@ -289,6 +313,7 @@ int dispatch(Cli& o) {
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.replay_cmd) return cmd_replay(o.replay);
+  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.cell_size, o.bound_vehicle);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {
@@ -327,6 +352,7 @@ int main(int argc, char** argv) {
   add_sweep_command(app, o);
   add_db_command(app, o);
   add_replay_command(app, o);
+  add_bound_command(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,13 +1,15 @@
-// The drone's certified lower bound: the exact shortest path of its disc among the walls, timed
-// at the limits from rest. Exact against closed forms, never above what a fine raster search
-// finds, and the course's published bounds on A-E.
+// Certified lower bounds: the exact shortest path of a vehicle's disc among the walls, timed at
+// the limits from rest (the drone) or by the car's own full-throttle run. Exact against closed
+// forms, never above what a fine raster search finds, the course's published drone bounds on
+// A-E, and never beaten by a built-in racer.
 #include "test_util.hpp"
 #include "vehsim/core/drone.hpp"
-#include "vehsim/planners/shortest_disc_path.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 #include "vehsim/worlds/race_checks.hpp"
+#include "vehsim/worlds/shortest_disc_path.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <queue>
@@ -128,3 +130,23 @@ TEST(DiscBound, OnTheCourseTerrainsItIsThePublishedBound) {
 }
 
 }  // namespace
+
+TEST(DiscBound, NoBuiltInRaceOfTheShippedWorldsBeatsItsBound) {
+  const vehsim::test::CommandRun r = vehsim::test::run_command(vehsim::test::command_line(VEHSIM_BIN, "race --json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json races = nlohmann::json::parse(r.out);
+  ASSERT_GE(races.size(), 16u);  // the course terrains and the heightfield worlds, drone and car
+  int bounded = 0;
+  for (const auto& race : races) {
+    const std::string what = race["world"].get<std::string>() + " " + race["racer"].get<std::string>();
+    if (race["lower_bound_s"].is_null()) {  // the car over a heightfield only
+      EXPECT_EQ(race["vehicle"], "car") << what;
+      EXPECT_TRUE(race["gap"].is_null()) << what;
+      continue;
+    }
+    EXPECT_GE(race["race_time_s"].get<double>(), race["lower_bound_s"].get<double>()) << what;
+    EXPECT_GE(race["gap"].get<double>(), 1.0) << what;
+    ++bounded;
+  }
+  EXPECT_GE(bounded, 13);  // every drone race and the car's on A-E
+}

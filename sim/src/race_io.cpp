@@ -33,7 +33,9 @@ json summary_object(const RaceResult& r) {
          {"climb_m", r.climb_m},
          {"min_ground_clearance_m", r.min_ground_clearance_m},
          {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
-         {"trajectory_hash", r.trajectory_hash}};
+         {"trajectory_hash", r.trajectory_hash},
+         {"lower_bound_s", r.lower_bound_s ? json(*r.lower_bound_s) : json(nullptr)},
+         {"gap", r.gap() ? json(*r.gap()) : json(nullptr)}};
   for (const Metric& m : r.metrics) j[m.name] = m.value;
   return j;
 }
@@ -158,6 +160,12 @@ RaceResult parse_summary_json(const std::string& text, const std::string& path) 
   r.min_ground_clearance_m = in.number("min_ground_clearance_m");
   in.whole("steps");
   r.trajectory_hash = in.text("trajectory_hash");
+  if (const auto it = j.find("lower_bound_s"); it != j.end() && !it->is_null()) {
+    if (!it->is_number()) throw InputError(path, "lower_bound_s", "expected a number or null, got " + it->dump());
+    r.lower_bound_s = it->get<double>();
+  }
+  if (const auto it = j.find("gap"); it != j.end() && !it->is_null() && !it->is_number())
+    throw InputError(path, "gap", "expected a number or null, got " + it->dump());
   const json known = summary_object(RaceResult{});
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.contains(it.key())) {

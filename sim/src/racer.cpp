@@ -1,5 +1,6 @@
 #include "vehsim/sim/racer.hpp"
 
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/options.hpp"
 
 #include <algorithm>
@@ -153,6 +154,7 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, C
   if (!plan.trajectory.empty()) so.expected_duration_s = plan.trajectory.duration_s();
   RaceResult r = drive(w, racer.vehicle(), controller, so);
   attach_plan(r, racer, plan, opt.seed);
+  r.lower_bound_s = race_bound(w, racer.vehicle()).lower_bound_s;
   return r;
 }
 

@@ -42,6 +42,14 @@ struct RaceResult {
   std::vector<Eigen::Vector3d> collision_points_m;
   std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"
   std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, 16 hex digits
+  /// A certified lower bound on any racer's time for this vehicle in this world (none where vehsim
+  /// computes none), vehsim/sim/bound.hpp.
+  std::optional<double> lower_bound_s;
+  /// race_time_s / lower_bound_s for a finished race with a bound, else none.
+  std::optional<double> gap() const {
+    if (!finished || !lower_bound_s || !(*lower_bound_s > 0)) return std::nullopt;
+    return race_time_s / *lower_bound_s;
+  }
 
   /// When the race ended for the vehicle: race_time_s, but for a vehicle that retired the time of
   /// its last recorded step.

@@ -1,4 +1,4 @@
-#include "vehsim/planners/shortest_disc_path.hpp"
+#include "vehsim/worlds/shortest_disc_path.hpp"
 
 #include <algorithm>
 #include <cmath>
