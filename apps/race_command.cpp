@@ -28,11 +28,13 @@ void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& result
   std::printf("%s race (%s), seed %llu (times in seconds; course times from the DD2438 results table)\n",
               racer.name().c_str(), to_string(racer.vehicle().kind()), static_cast<unsigned long long>(seed));
   if (car)
-    std::printf("%-*s %8s %6s %10s %7s %8s %9s %10s %8s %8s %8s %8s\n", name_w, "world", "time_s", "hits", "course_s",
-                "ratio", "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m", "climb_m", "clear_m");
+    std::printf("%-*s %8s %6s %10s %7s %8s %6s %8s %9s %10s %8s %8s %8s %8s\n", name_w, "world", "time_s", "hits",
+                "course_s", "ratio", "bound_s", "gap", "plan_ms", "path_m", "shortest_m", "rev_s", "min_r_m", "climb_m",
+                "clear_m");
   else
-    std::printf("%-*s %8s %6s %10s %7s %11s %8s %8s %9s %10s %8s %8s\n", name_w, "world", "time_s", "hits", "course_s",
-                "ratio", "achievable", "bound_s", "plan_ms", "path_m", "shortest_m", "climb_m", "clear_m");
+    std::printf("%-*s %8s %6s %10s %7s %11s %8s %6s %8s %9s %10s %8s %8s\n", name_w, "world", "time_s", "hits",
+                "course_s", "ratio", "achievable", "bound_s", "gap", "plan_ms", "path_m", "shortest_m", "climb_m",
+                "clear_m");
   // Totals over the worlds the course raced, beside the course's.
   double total = 0, total_course = 0;
   for (const RaceResult& r : results) {
@@ -43,16 +45,19 @@ void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& result
     // A race that did not finish has no time to compare: its ratio is "-".
     const std::string course_s = ref ? fmt(course) : "-";
     const std::string ratio = ref && r.finished ? fmt(r.race_time_s / course, "%.3f") : "-";
+    // The bound vehsim computes for this world and vehicle, and the race's gap to it.
+    const std::string bound = r.lower_bound_s ? fmt(*r.lower_bound_s) : "-";
+    const std::string gap = r.gap() ? fmt(*r.gap(), "%.3f") : "-";
     if (car)
-      std::printf("%-*s %8s %6d %10s %7s %8.1f %9.1f %10s %8.2f %8.2f %8.1f %8.2f\n", name_w, r.world.c_str(),
-                  time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(), r.planning_time_s * 1000,
-                  r.path_length_m, ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-",
+      std::printf("%-*s %8s %6d %10s %7s %8s %6s %8.1f %9.1f %10s %8.2f %8.2f %8.1f %8.2f\n", name_w, r.world.c_str(),
+                  time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(), bound.c_str(), gap.c_str(),
+                  r.planning_time_s * 1000, r.path_length_m, ref ? fmt(ref->car_shortest_path_m, "%.1f").c_str() : "-",
                   r.metric("reversing_s").value_or(NAN), r.metric("min_turn_radius_m").value_or(NAN), r.climb_m,
                   r.min_ground_clearance_m);
     else
-      std::printf("%-*s %8s %6d %10s %7s %11s %8s %8.1f %9.1f %10s %8.1f %8.2f\n", name_w, r.world.c_str(),
+      std::printf("%-*s %8s %6d %10s %7s %11s %8s %6s %8.1f %9.1f %10s %8.1f %8.2f\n", name_w, r.world.c_str(),
                   time.c_str(), r.collisions, course_s.c_str(), ratio.c_str(),
-                  ref ? fmt(ref->drone_achievable_s).c_str() : "-", ref ? fmt(ref->drone_lower_bound_s).c_str() : "-",
+                  ref ? fmt(ref->drone_achievable_s).c_str() : "-", bound.c_str(), gap.c_str(),
                   r.planning_time_s * 1000, r.path_length_m,
                   ref ? fmt(ref->drone_shortest_path_m, "%.1f").c_str() : "-", r.climb_m, r.min_ground_clearance_m);
   }

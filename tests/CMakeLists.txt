@@ -205,5 +205,5 @@ if(TARGET docs)
   add_test(NAME docs.doxygen COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target docs)
   set_tests_properties(docs.doxygen PROPERTIES LABELS docs TIMEOUT 300)
 endif()
-set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "VEHSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS docs
-                                            TIMEOUT 120)
+set_tests_properties(docs.pytest PROPERTIES ENVIRONMENT "VEHSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};VEHSIM_BIN=$<TARGET_FILE:vehsim>"
+                                            LABELS docs TIMEOUT 120)

@@ -64,10 +64,21 @@ def test_the_readme_results_table_is_the_lap_time_baseline():
         time = float(row["race time s"])
         if row["course best s"] not in ("", "–", "-"):
             assert row["race / best"] == f"{time / float(row['course best s']):.3f}", row
+        assert row["lower bound s"] == computed_bound(row["world"], row["vehicle"]), row
         if row["lower bound s"] not in ("", "–", "-"):
             bound = float(row["lower bound s"])
             assert bound <= time, row
             assert row["race / bound"] == f"{time / bound:.3f}", row
+
+
+def computed_bound(world, vehicle):
+    """What `vehsim bound` prints for the world (a course terrain or a heightfield world) and
+    vehicle, as the README writes it: seconds to two places, or "–" for none."""
+    folder = "dd2438" if (ROOT / "worlds" / "dd2438" / f"{world}.json").exists() else "heightfield"
+    out = subprocess.run([os.environ["VEHSIM_BIN"], "bound", "--world", str(ROOT / "worlds" / folder / f"{world}.json"),
+                          "--vehicle", vehicle], capture_output=True, text=True, check=True).stdout
+    m = re.search(r"lower bound ([0-9.]+) s", out)
+    return m.group(1) if m else "–"
 
 
 def test_the_readme_opens_with_the_two_commands():
