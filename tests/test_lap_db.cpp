@@ -96,7 +96,12 @@ TEST(LapDb, ShardsMergeIntoTheDatabaseOfTheWholeSweepAndMergingAgainChangesNothi
   ASSERT_EQ(rows.size(), 8u);
   EXPECT_EQ(outcomes(sharded), rows);
   // The schema's columns and the options one per row.
-  EXPECT_EQ(query(one, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"1"});
+  EXPECT_EQ(query(one, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"2"});
+  // Every race of terrain C has its bound, and none beats it.
+  EXPECT_EQ(query(one,
+                  "SELECT count(*) FROM runs WHERE lower_bound_s > 0 AND gap >= 1 AND "
+                  "abs(gap - race_time_s / lower_bound_s) < 1e-9"),
+            std::vector<std::string>{"8"});
   EXPECT_EQ(query(one, "SELECT count(*) FROM runs WHERE finished = 1 AND collisions = 0"),
             std::vector<std::string>{"8"});
   EXPECT_EQ(query(one, "SELECT DISTINCT options FROM runs ORDER BY options"),
@@ -245,7 +250,7 @@ TEST(LapDb, ReportDrawsLapTimesFinishRatePlanningAndTheRegressionView) {
   const CommandRun r =
       vehsim_cmd("db report " + db + " --png-dir " + out.string() + " --commit " + commit + " --baseline older");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* png : {"laptimes.png", "finish_rate.png", "planning_time.png", "regression.png"})
+  for (const char* png : {"laptimes.png", "finish_rate.png", "planning_time.png", "gap.png", "regression.png"})
     EXPECT_GT(fs::file_size(out / png), 1000u) << png;
   const std::string md = vehsim::test::read_file(out / "report.md");
   EXPECT_EQ(md, r.out);
@@ -283,4 +288,24 @@ TEST(LapDb, TheLargestSeedIsStoredAsTheNumberItIsAndALargerOneIsRefused) {
   const CommandRun r = vehsim_cmd("db merge " + larger + " --db " + db);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(larger + ": field 'line 1': \"seed\" is above 9223372036854775807"), std::string::npos) << r.err;
+}
+
+TEST(LapDb, ADatabaseOfSchemaOneGainsTheBoundColumnsFromItsResultsLines) {
+  const Sweep& s = raced();
+  const fs::path dir = vehsim::test::scratch_dir("lap_db_v1");
+  const std::string db = (dir / "old.sqlite").string();
+  ASSERT_EQ(vehsim_cmd("db merge " + s.shard1 + " --db " + db).status, 0);
+  {  // as schema 1 had it: no bound columns
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+    for (const char* sql : {"ALTER TABLE runs DROP COLUMN lower_bound_s", "ALTER TABLE runs DROP COLUMN gap",
+                            "UPDATE meta SET value = '1' WHERE key = 'schema_version'"})
+      EXPECT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+    sqlite3_close(h);
+  }
+  const CommandRun r = vehsim_cmd("db merge " + s.shard2 + " --db " + db);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(query(db, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"2"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM runs WHERE gap IS NULL"), std::vector<std::string>{"0"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM runs"), std::vector<std::string>{"8"});
 }

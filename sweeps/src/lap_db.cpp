@@ -89,6 +89,8 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
   r.race_time_s = number_field(j, "race_time_s", path, field);
   r.planning_time_s = number_field(j, "planning_time_s", path, field);
   r.path_length_m = number_field(j, "path_length_m", path, field);
+  r.lower_bound_s = number_field(j, "lower_bound_s", path, field);
+  r.gap = number_field(j, "gap", path, field);
   if (j.contains("collisions") && !j["collisions"].is_null()) {
     if (!j["collisions"].is_number_unsigned() || j["collisions"].get<std::uint64_t>() > kMaxCollisions)
       throw InputError(path, field, "\"collisions\" is not a whole number of at most 10^12");
@@ -219,12 +221,24 @@ CREATE TABLE IF NOT EXISTS runs (
   finished INTEGER NOT NULL, refused TEXT, race_time_s REAL, collisions INTEGER,
   planning_time_s REAL, path_length_m REAL, trajectory_hash TEXT,
   vehsim_version TEXT NOT NULL, host TEXT NOT NULL, started_utc TEXT NOT NULL, sweep_run INTEGER NOT NULL,
-  result TEXT NOT NULL,
+  result TEXT NOT NULL, lower_bound_s REAL, gap REAL,
   UNIQUE (git_commit, world, racer, seed, options));
 CREATE TABLE IF NOT EXISTS run_options (
   run_id INTEGER NOT NULL REFERENCES runs(id), name TEXT NOT NULL, value REAL NOT NULL,
   PRIMARY KEY (run_id, name));
 )";
+
+/// Schema 1 had no bound: its runs gain lower_bound_s and gap, from the results lines they keep
+/// (null for lines written before results carried them).
+void migrate_from_1(Db& db) {
+  db.exec("ALTER TABLE runs ADD COLUMN lower_bound_s REAL");
+  db.exec("ALTER TABLE runs ADD COLUMN gap REAL");
+  db.exec(
+      "UPDATE runs SET lower_bound_s = json_extract(result, '$.lower_bound_s'), gap = json_extract(result, '$.gap')");
+  Statement(db, "UPDATE meta SET value = ? WHERE key = 'schema_version'")
+      .bind(1, std::to_string(kLapDbSchemaVersion))
+      .step();
+}
 
 /// Creates the schema in an empty database (`create`; in the open transaction, so a merge that
 /// started beside another into a new file sees the other's schema), or checks an existing one is
@@ -242,6 +256,7 @@ void prepare_schema(Db& db, bool create) {
   if (has_meta.whole(0) == 0) db.refuse("not a vehsim lap-time database (no meta table)");
   Statement version(db, "SELECT value FROM meta WHERE key = 'schema_version'");
   if (!version.step()) db.refuse("not a vehsim lap-time database (no schema_version)");
+  if (version.text(0) == "1") return migrate_from_1(db);
   if (version.text(0) != std::to_string(kLapDbSchemaVersion))
     db.refuse("schema version '" + version.text(0) + "', this vehsim writes " + std::to_string(kLapDbSchemaVersion));
 }
@@ -278,7 +293,7 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
   insert.bind_text_or_null(8, r.refused).bind(9, r.race_time_s).bind(10, r.collisions);
   insert.bind(11, r.planning_time_s).bind(12, r.path_length_m).bind_text_or_null(13, r.trajectory_hash);
   insert.bind(14, r.vehsim_version).bind(15, r.host).bind(16, r.started_utc);
-  insert.bind(17, static_cast<long long>(r.run)).bind(18, r.text);
+  insert.bind(17, static_cast<long long>(r.run)).bind(18, r.text).bind(19, r.lower_bound_s).bind(20, r.gap);
   insert.step();
   if (sqlite3_changes(db.handle()) == 1) {
     const long long id = sqlite3_last_insert_rowid(db.handle());
@@ -346,11 +361,12 @@ MergeStats merge_into(const std::vector<std::string>& files, const std::string& 
   Db db(open_path, true, "database", db_path);
   db.begin();
   prepare_schema(db, true);
-  Statement insert(db,
-                   "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
-                   "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
-                   "started_utc, sweep_run, result) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
-                   "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
+  Statement insert(
+      db,
+      "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
+      "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
+      "started_utc, sweep_run, result, lower_bound_s, gap) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
+      "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
   Statement add_option(db, "INSERT INTO run_options VALUES (?,?,?)");
   Statement stored(db,
                    "SELECT finished, race_time_s, collisions, trajectory_hash, id FROM runs WHERE git_commit = ? AND "
@@ -433,11 +449,12 @@ std::vector<StoredRun> read_lap_db(const std::string& db_path) {
   prepare_schema(db, false);
   Statement q(db,
               "SELECT id, git_commit, world, racer, options, seed, finished, refused IS NOT NULL, race_time_s, "
-              "planning_time_s, collisions FROM runs ORDER BY git_commit, world, racer, options, seed");
+              "planning_time_s, collisions, gap FROM runs ORDER BY git_commit, world, racer, options, seed");
   std::vector<StoredRun> out;
   while (q.step())
     out.push_back({q.whole(0), q.text(1), q.text(2), q.text(3), q.text(4), static_cast<std::uint64_t>(q.whole(5)),
-                   q.whole(6) != 0, q.whole(7) != 0, q.number(8), q.number(9), q.whole(10)});
+                   q.whole(6) != 0, q.whole(7) != 0, q.number(8), q.number(9), q.whole(10),
+                   q.is_null(11) ? std::nullopt : std::optional<double>(q.number(11))});
   return out;
 }
 

@@ -26,7 +26,7 @@ struct Group {
   std::string racer;  ///< the racer, with its options when it has any
   std::size_t worlds = 0, runs = 0, finished = 0, refused = 0;
   long long collisions = 0;
-  std::vector<double> lap_s, planning_ms;
+  std::vector<double> lap_s, planning_ms, gap;
 };
 
 using GroupKey = std::pair<std::string, std::string>;
@@ -49,6 +49,7 @@ std::map<GroupKey, Group> groups_at(const std::vector<StoredRun>& runs, const st
     if (r.finished) {
       ++g.finished;
       g.lap_s.push_back(r.race_time_s);
+      if (r.gap) g.gap.push_back(*r.gap);
     }
     if (!r.refused) g.planning_ms.push_back(r.planning_time_s * 1e3);
   }
@@ -154,6 +155,10 @@ LapDbReport make_lap_db_report(const std::string& db_path, const std::string& co
   charts.emplace_back("planning_time.png",
                       render_box_chart(chart_of(groups, "PLANNING AT " + commit, "PLANNING MS",
                                                 [](const GroupKey&, const Group& g) { return g.planning_ms; })));
+  if (std::any_of(groups.begin(), groups.end(), [](const auto& kv) { return !kv.second.gap.empty(); }))
+    charts.emplace_back("gap.png",
+                        render_box_chart(chart_of(groups, "GAP TO THE LOWER BOUND AT " + commit, "RACE / BOUND",
+                                                  [](const GroupKey&, const Group& g) { return g.gap; })));
   if (!baseline_wanted.empty()) {
     charts.emplace_back("regression.png", render_bar_chart(chart_of(
                                               groups, "MEDIAN LAP TIME, " + commit + " AGAINST " + baseline_wanted,

@@ -15,15 +15,19 @@ namespace vehsim {
 ///   runs(id INTEGER PRIMARY KEY, git_commit TEXT, world TEXT, vehicle TEXT, racer TEXT,
 ///        seed INTEGER, options TEXT, finished INTEGER, refused TEXT, race_time_s REAL,
 ///        collisions INTEGER, planning_time_s REAL, path_length_m REAL, trajectory_hash TEXT,
-///        vehsim_version TEXT, host TEXT, started_utc TEXT, sweep_run INTEGER, result TEXT)
+///        vehsim_version TEXT, host TEXT, started_utc TEXT, sweep_run INTEGER, result TEXT,
+///        lower_bound_s REAL, gap REAL)
 ///     one row per race, unique on (git_commit, world, racer, seed, options); `world` is the
 ///     results' world_file (a MovingAI query adds "#<scenario file>:<line>"), `options` the option values as a JSON
 ///     object with sorted keys ("{}" for none), `finished` 0 or 1, `refused` the racer's reason
-///     (NULL when it raced), `result` the whole results line;
+///     (NULL when it raced), `result` the whole results line, `lower_bound_s` and `gap` the
+///     race's bound and race time over it (NULL where it has none);
 ///   run_options(run_id INTEGER, name TEXT, value REAL): the same option values, one per row
 ///     (true/false as 1/0), for SQL over them;
 ///   meta(key TEXT PRIMARY KEY, value TEXT): "schema_version" = kLapDbSchemaVersion.
-constexpr int kLapDbSchemaVersion = 1;
+/// A database of schema 1 (no bound) is brought to 2 when it is opened: its runs gain the two
+/// columns, filled from the results lines they keep.
+constexpr int kLapDbSchemaVersion = 2;
 
 /// One line of a results file, checked.
 struct ResultRow {
@@ -33,7 +37,7 @@ struct ResultRow {
   std::string git_commit, world, vehicle, racer, options, refused, trajectory_hash, vehsim_version, host, started_utc;
   std::vector<std::pair<std::string, double>> option_values;  ///< sorted by name; flags as 1/0
   bool finished = false;
-  std::optional<double> race_time_s, planning_time_s, path_length_m;
+  std::optional<double> race_time_s, planning_time_s, path_length_m, lower_bound_s, gap;
   std::optional<long long> collisions;
 };
 
@@ -80,6 +84,7 @@ struct StoredRun {
   bool finished = false, refused = false;
   double race_time_s = 0, planning_time_s = 0;
   long long collisions = 0;
+  std::optional<double> gap;  ///< race time over the lower bound, where it has one
 };
 
 /// The results line the database keeps for the race of that id (its `result` column).

@@ -14,8 +14,8 @@ namespace vehsim {
 struct LapDbReport {
   std::string commit;  ///< the commit reported
   std::string markdown;
-  /// File name and picture: laptimes.png, finish_rate.png, planning_time.png, and regression.png
-  /// against a baseline.
+  /// File name and picture: laptimes.png, finish_rate.png, planning_time.png, gap.png (race time
+  /// over the lower bound, for runs that have one), and regression.png against a baseline.
   std::vector<std::pair<std::string, Image>> charts;
 };
 
