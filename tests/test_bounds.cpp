@@ -150,3 +150,20 @@ TEST(DiscBound, NoBuiltInRaceOfTheShippedWorldsBeatsItsBound) {
   }
   EXPECT_GE(bounded, 13);  // every drone race and the car's on A-E
 }
+
+TEST(TimeSplit, ThePartsAddUpToTheRaceTimeForBothVehiclesAndAPluginRacer) {
+  const std::string plugin = std::string(VEHSIM_TEST_PLUGIN_DIR) + "/libvehsim_test_good_plugin.so";
+  for (const std::string racer : {"drone", "car", "test-soft-drone"}) {
+    const vehsim::test::CommandRun r = vehsim::test::run_command(vehsim::test::command_line(
+        VEHSIM_BIN,
+        "run --world " + vehsim::test::world_path("C") + " --plugin " + plugin + " --racer " + racer + " --json"));
+    ASSERT_EQ(r.status, 0) << racer << ": " << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j["time_tracking_s"].is_number()) << racer;
+    const double plan = j["time_plan_s"].is_number() ? j["time_plan_s"].get<double>() : 0.0;
+    EXPECT_NEAR(plan + j["time_tracking_s"].get<double>() + j["time_collisions_s"].get<double>(),
+                j["race_time_s"].get<double>(), 1e-12)
+        << racer;
+    EXPECT_EQ(j["time_collisions_s"].get<double>(), 0.0) << racer;  // no collisions
+  }
+}

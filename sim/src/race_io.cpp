@@ -35,7 +35,10 @@ json summary_object(const RaceResult& r) {
          {"steps", r.steps.empty() ? 0 : r.steps.size() - 1},
          {"trajectory_hash", r.trajectory_hash},
          {"lower_bound_s", r.lower_bound_s ? json(*r.lower_bound_s) : json(nullptr)},
-         {"gap", r.gap() ? json(*r.gap()) : json(nullptr)}};
+         {"gap", r.gap() ? json(*r.gap()) : json(nullptr)},
+         {"time_plan_s", r.time_split && r.time_split->plan_s ? json(*r.time_split->plan_s) : json(nullptr)},
+         {"time_tracking_s", r.time_split ? json(r.time_split->tracking_s) : json(nullptr)},
+         {"time_collisions_s", r.time_split ? json(r.time_split->collisions_s) : json(nullptr)}};
   for (const Metric& m : r.metrics) j[m.name] = m.value;
   return j;
 }
@@ -164,8 +167,17 @@ RaceResult parse_summary_json(const std::string& text, const std::string& path) 
     if (!it->is_number()) throw InputError(path, "lower_bound_s", "expected a number or null, got " + it->dump());
     r.lower_bound_s = it->get<double>();
   }
-  if (const auto it = j.find("gap"); it != j.end() && !it->is_null() && !it->is_number())
-    throw InputError(path, "gap", "expected a number or null, got " + it->dump());
+  for (const char* key : {"gap", "time_plan_s", "time_tracking_s", "time_collisions_s"})
+    if (const auto it = j.find(key); it != j.end() && !it->is_null() && !it->is_number())
+      throw InputError(path, key, "expected a number or null, got " + it->dump());
+  if (const auto it = j.find("time_tracking_s"); it != j.end() && it->is_number()) {
+    TimeSplit split;
+    split.tracking_s = it->get<double>();
+    if (const auto p = j.find("time_plan_s"); p != j.end() && p->is_number()) split.plan_s = p->get<double>();
+    if (const auto c = j.find("time_collisions_s"); c != j.end() && c->is_number())
+      split.collisions_s = c->get<double>();
+    r.time_split = split;
+  }
   const json known = summary_object(RaceResult{});
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.contains(it.key())) {

@@ -158,10 +158,39 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, C
   return r;
 }
 
-RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
+namespace {
+
+/// The plan raced by a controller of the racer's own making.
+RaceResult race_with_own_controller(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
   const std::unique_ptr<Controller> ctrl = guarded(w, racer, "controller()", [&] { return racer.controller(w, plan); });
   if (!ctrl) throw InputError(w.source_path, "racer", "racer '" + racer.name() + "' made no controller (null)");
   return guarded(w, racer, "its controller", [&] { return race_plan(w, racer, plan, *ctrl, opt); });
+}
+
+/// Where the finished race `r` spent its time. A race with collisions under the penalty is raced
+/// again without it (races are deterministic) to price them; none when that race does not finish.
+std::optional<TimeSplit> split_time(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt,
+                                    const RaceResult& r) {
+  if (!r.finished) return std::nullopt;
+  TimeSplit split;
+  if (!plan.trajectory.empty()) split.plan_s = plan.trajectory.duration_s();
+  if (r.collisions > 0 && opt.collision_penalty) {
+    RaceOptions free = opt;
+    free.collision_penalty = false;
+    const RaceResult without = race_with_own_controller(w, racer, plan, free);
+    if (!without.finished) return std::nullopt;
+    split.collisions_s = r.race_time_s - without.race_time_s;
+  }
+  split.tracking_s = r.race_time_s - split.plan_s.value_or(0) - split.collisions_s;
+  return split;
+}
+
+}  // namespace
+
+RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
+  RaceResult r = race_with_own_controller(w, racer, plan, opt);
+  r.time_split = split_time(w, racer, plan, opt, r);
+  return r;
 }
 
 std::unique_ptr<RacePlan> make_race_plan(const World& w, const Racer& racer, const RaceOptions& opt) {

@@ -17,6 +17,17 @@
 
 namespace vehsim {
 
+/// Where a finished race's time went, seconds; the three add up to its race time.
+struct TimeSplit {
+  /// The timed trajectory the racer planned (its duration); none when it planned none.
+  std::optional<double> plan_s;
+  /// What the tracking lost against the plan (negative: gained): the rest of the race time.
+  double tracking_s = 0;
+  /// What the collisions cost under the penalty: the race time less that of the same plan raced
+  /// without the penalty; 0 without collisions or without the penalty.
+  double collisions_s = 0;
+};
+
 /// A race's outcome. Frames and units as in vehsim/core/geometry.hpp.
 struct RaceResult {
   std::string world;  ///< the world's short name
@@ -45,6 +56,8 @@ struct RaceResult {
   /// A certified lower bound on any racer's time for this vehicle in this world (none where vehsim
   /// computes none), vehsim/sim/bound.hpp.
   std::optional<double> lower_bound_s;
+  /// Where the time went, for a finished race of a racer's plan (none for one stepped by hand).
+  std::optional<TimeSplit> time_split;
   /// race_time_s / lower_bound_s for a finished race with a bound, else none.
   std::optional<double> gap() const {
     if (!finished || !lower_bound_s || !(*lower_bound_s > 0)) return std::nullopt;
