@@ -17,17 +17,19 @@ namespace {
 constexpr double kTouchM = 1e-7;
 constexpr double kArcCheckRad = M_PI / 180;  // an arc is checked against the other walls every degree
 
-double distance_to_box(const GroundPoint& p, const Box2& b) {
+// Squared distances throughout: they are compared with the squared radius, and std::hypot's care
+// for overflow would cost most of the search.
+double squared_distance_to_box(const GroundPoint& p, const Box2& b) {
   const double dx = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
   const double dy = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
-  return std::hypot(dx, dy);
+  return dx * dx + dy * dy;
 }
 
-double distance_to_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
+double squared_distance_to_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
   const GroundPoint d = b - a;
   const double l2 = d.squaredNorm();
   const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).norm();
+  return (a + t * d - p).squaredNorm();
 }
 
 /// The segment meets the box (Liang-Barsky clipping).
@@ -48,12 +50,12 @@ bool segment_meets_box(const GroundPoint& a, const GroundPoint& b, const Box2& b
   return true;
 }
 
-double segment_box_distance(const GroundPoint& a, const GroundPoint& b, const Box2& box) {
+double squared_segment_box_distance(const GroundPoint& a, const GroundPoint& b, const Box2& box) {
   if (segment_meets_box(a, b, box)) return 0;
-  double d = std::min(distance_to_box(a, box), distance_to_box(b, box));
+  double d = std::min(squared_distance_to_box(a, box), squared_distance_to_box(b, box));
   for (const GroundPoint& c :
        {box.min_m, box.max_m, GroundPoint(box.min_m.x(), box.max_m.y()), GroundPoint(box.max_m.x(), box.min_m.y())})
-    d = std::min(d, distance_to_segment(c, a, b));
+    d = std::min(d, squared_distance_to_segment(c, a, b));
   return d;
 }
 
@@ -68,7 +70,7 @@ struct Circle {
 class TangentGraph {
  public:
   TangentGraph(const std::vector<Box2>& walls, double r, const GroundPoint& start, const GoalDisc& goal)
-      : walls_(walls), r_(r), goal_(goal) {
+      : walls_(walls), r_(r), reach2_((r - kTouchM) * (r - kTouchM)), goal_(goal) {
     make_circles();
     add_node(start, -1, 0);
   }
@@ -115,7 +117,7 @@ class TangentGraph {
 
   bool clear_point(const GroundPoint& p) const {
     for (const Box2& b : walls_)
-      if (distance_to_box(p, b) < r_ - kTouchM) return false;
+      if (squared_distance_to_box(p, b) < reach2_) return false;
     return true;
   }
   bool clear_segment(const GroundPoint& a, const GroundPoint& b) const {
@@ -123,7 +125,7 @@ class TangentGraph {
     const double lo_y = std::min(a.y(), b.y()) - r_, hi_y = std::max(a.y(), b.y()) + r_;
     for (const Box2& w : walls_) {
       if (w.max_m.x() < lo_x || w.min_m.x() > hi_x || w.max_m.y() < lo_y || w.min_m.y() > hi_y) continue;
-      if (segment_box_distance(a, b, w) < r_ - kTouchM) return false;
+      if (squared_segment_box_distance(a, b, w) < reach2_) return false;
     }
     return true;
   }
@@ -296,6 +298,7 @@ class TangentGraph {
 
   const std::vector<Box2>& walls_;
   const double r_;
+  const double reach2_;  ///< a wall nearer than this (squared) to a path's point blocks it
   const GoalDisc goal_;
   std::vector<Circle> circles_;
   std::vector<std::vector<int>> on_circle_;

@@ -11,7 +11,7 @@ namespace vehsim {
 
 /// Most walls a world may have for race_bound() to compute its bound (the tangent graph grows
 /// with their square); beyond, the bound is none.
-constexpr std::size_t kMaxBoundWalls = 600;
+constexpr std::size_t kMaxBoundWalls = 150;
 
 /// A race's lower bound and what it rests on.
 struct RaceBound {
