@@ -21,12 +21,26 @@ using vehsim::Box2;
 using vehsim::GoalDisc;
 using vehsim::GroundPoint;
 
-TEST(DiscBound, InAnEmptyWorldTheWayIsStraightAndTheTimeIsTheRampThenTheCruise) {
+TEST(DiscBound, InAnEmptyWorldTheWayIsStraightToTheGoalsEdge) {
   const vehsim::DiscPath p = vehsim::shortest_disc_path({}, 2.7, {0, 0}, GoalDisc{{100, 0}, 10});
   ASSERT_TRUE(p.found);
   EXPECT_NEAR(p.length_m, 90, 1e-9);
-  EXPECT_NEAR(vehsim::least_time_s(90, 15, 15), 1 + (90 - 7.5) / 15, 1e-12);
-  EXPECT_NEAR(vehsim::least_time_s(6, 15, 15), std::sqrt(2 * 6 / 15.0), 1e-12);  // still accelerating
+}
+
+TEST(DiscBound, TheLeastTimeIsTheStepsOfTheCourseDronesOwnUpdateAtFullAcceleration) {
+  // The course's update straight ahead from rest, full acceleration every step: the first step
+  // that has covered the length is the least time, whatever the length.
+  const vehsim::DroneParams d;
+  for (const double length : {0.5, 6.0, 7.65, 90.0, 352.8, 1000.0}) {
+    vehsim::DroneState s;
+    long steps = 0;
+    while (s.p_m.x() < length - 1e-9) {
+      s = vehsim::step_course_drone(s, {d.max_accel_mps2, 0}, d.max_accel_mps2, d.max_speed_mps, vehsim::rules::kStepS);
+      ++steps;
+    }
+    EXPECT_NEAR(vehsim::least_time_s(length, d.max_speed_mps, d.max_accel_mps2), steps * vehsim::rules::kStepS, 1e-12)
+        << length;
+  }
 }
 
 TEST(DiscBound, AroundOneWallItIsTwoTangentsTwoArcsAndTheWallsWidth) {

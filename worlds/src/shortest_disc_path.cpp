@@ -313,10 +313,20 @@ DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, con
   return TangentGraph(walls, radius_m, start, goal).solve();
 }
 
-double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2) {
-  const double ramp_m = max_speed_mps * max_speed_mps / (2 * max_accel_mps2);
-  if (length_m <= ramp_m) return std::sqrt(2 * length_m / max_accel_mps2);
-  return max_speed_mps / max_accel_mps2 + (length_m - ramp_m) / max_speed_mps;
+double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2, double step_s) {
+  // The speed after each step moves the vehicle (v += a dt, clipped; x += v dt), so k steps of
+  // full acceleration cover a dt^2 k (k + 1) / 2, half a step's more than a continuous ramp.
+  constexpr double kReachedM = 1e-9;
+  double v = 0, covered = 0;
+  long steps = 0;
+  while (v < max_speed_mps) {
+    if (covered >= length_m - kReachedM) return steps * step_s;
+    v = std::min(max_speed_mps, v + max_accel_mps2 * step_s);
+    covered += v * step_s;
+    ++steps;
+  }
+  if (covered >= length_m - kReachedM) return steps * step_s;
+  return (steps + std::ceil((length_m - covered - kReachedM) / (max_speed_mps * step_s))) * step_s;
 }
 
 }  // namespace vehsim

@@ -4,6 +4,7 @@
 
 #include "vehsim/core/geometry.hpp"
 #include "vehsim/core/planning.hpp"
+#include "vehsim/core/rules.hpp"
 
 #include <vector>
 
@@ -26,7 +27,9 @@ DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, con
                             const GoalDisc& goal);
 
 /// Least time to cover `length_m` from rest with speed at most `max_speed_mps` and acceleration
-/// at most `max_accel_mps2`, turns free: full acceleration, then cruise.
-double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2);
+/// at most `max_accel_mps2`, turns free, in steps of `step_s` of the course's update (v += a dt,
+/// clipped, then x += v dt): full acceleration, then cruise, to the first step that has covered
+/// the length. A whole number of steps; a race, which ends at a step, can be no faster.
+double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2, double step_s = rules::kStepS);
 
 }  // namespace vehsim
