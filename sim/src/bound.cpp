@@ -7,8 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -26,30 +24,28 @@ class FullThrottle final : public Controller {
 };
 
 /// Distance covered along the ground by each step of the vehicle's full-throttle run straight
-/// ahead from the release, on flat open ground, in Bullet: (time, distance) rows, time rising.
-/// Made once per vehicle (races are deterministic, so it is the same every time).
-const std::vector<std::pair<double, double>>& full_throttle_run(const Vehicle& v) {
-  static std::mutex mutex;
-  static std::map<const Vehicle*, std::vector<std::pair<double, double>>> runs;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto [it, added] = runs.try_emplace(&v);
-  if (!added) return it->second;
+/// ahead from the release, on flat open ground, in Bullet: (time, distance) rows, time rising,
+/// until it has covered `length_m` (at most kStraightRunM). Made afresh for each race, with no
+/// state shared between threads, so that a sweep that forks a race per run never inherits a
+/// lock held by another.
+std::vector<std::pair<double, double>> full_throttle_run(const Vehicle& v, double length_m) {
+  const double run_m = std::min(length_m, kStraightRunM) + 40;  // the race ends 10 m short of its goal
   char text[512];
   std::snprintf(text, sizeof text,
                 R"({"x_low": %g, "x_high": %g, "x_N": 1, "z_low": 0, "z_high": %g, "z_N": 1,
                     "start_pos": {"x": 0, "y": 0, "z": 10}, "goal_pos": {"x": 0, "y": 0, "z": %g},
                     "traversability": [[0.0]]})",
-                -kStraightHalfWidthM, kStraightHalfWidthM, kStraightRunM, kStraightRunM - 10);
+                -kStraightHalfWidthM, kStraightHalfWidthM, run_m + 20, run_m);
   const World straight = parse_course_terrain(text, "full_throttle_run.json");
   FullThrottle throttle;
   SimulationOptions so;
   so.collision_penalty = false;
   so.give_up_s = rules::kMaxGiveUpS;
   const RaceResult run = drive(straight, v, throttle, so);
+  std::vector<std::pair<double, double>> out;
   const Eigen::Vector3d& p0 = run.steps.front().p_m;
-  for (const StepRecord& s : run.steps)
-    it->second.push_back({s.t_s, std::hypot(s.p_m.x() - p0.x(), s.p_m.z() - p0.z())});
-  return it->second;
+  for (const StepRecord& s : run.steps) out.push_back({s.t_s, std::hypot(s.p_m.x() - p0.x(), s.p_m.z() - p0.z())});
+  return out;
 }
 
 /// When the run has covered `distance_m`, interpolated between steps; past its end, at the
@@ -87,7 +83,7 @@ RaceBound race_bound(const World& w, const Vehicle& v) {
   b.path_m = path.length_m;
   char buf[240];
   if (!drone) {
-    b.lower_bound_s = time_to_cover(full_throttle_run(v), path.length_m);
+    b.lower_bound_s = time_to_cover(full_throttle_run(v, path.length_m), path.length_m);
     std::snprintf(buf, sizeof buf,
                   "the exact shortest path of a %.2f m disc into the goal region (%.1f m), driven by the car's own "
                   "full-throttle run straight ahead from the release, in Bullet; turns and braking free",

@@ -25,7 +25,7 @@ struct RaceBound {
 /// - drone: from rest at the course drone's speed and acceleration limits, turns free; over a
 ///   heightfield its ground track bounds its 3D path;
 /// - car: by its own full-throttle run straight ahead from the release on flat ground, simulated
-///   in Bullet once per vehicle, turns and braking free; none over a heightfield, where a
+///   in Bullet for each race, turns and braking free; none over a heightfield, where a
 ///   downhill can beat that run.
 /// None for worlds of more than kMaxBoundWalls walls. Thread-safe.
 RaceBound race_bound(const World& world, const Vehicle& vehicle);
