@@ -8,6 +8,7 @@
 #include "vehsim/sweeps/lap_db.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -103,15 +104,83 @@ json lost_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, con
   return with_run(std::move(line), spec, r, where, started);
 }
 
-/// Runs `race` in a child process (fork) and returns the line it writes back through a pipe; a
-/// child that dies first (a signal, an exit without its line) gives `lost(why)` instead.
-std::string in_child(const std::function<std::string()>& race,
-                     const std::function<std::string(const std::string&)>& lost) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("sweep --isolate: pipe: ") + std::strerror(errno));
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("sweep --isolate: fork: ") + std::strerror(errno));
-  if (pid == 0) {
+/// Child processes racing one batch, each writing its line back through a pipe.
+///
+/// Every child is forked by the calling thread while it is the process's only thread: a fork copies
+/// only the thread that calls it, so a lock another thread held at that moment (the allocator's,
+/// say) would stay locked in the child for ever.
+class ChildBatch {
+ public:
+  /// Forks one child per k in [0, count), child k running race(k). @throws std::runtime_error when
+  /// a pipe or fork fails (children already forked are waited for).
+  ChildBatch(std::size_t count, const std::function<std::string(std::size_t)>& race) {
+    children_.reserve(count);
+    try {
+      for (std::size_t k = 0; k < count; ++k) fork_child(k, race);
+    } catch (...) {
+      end_all();
+      throw;
+    }
+  }
+  ~ChildBatch() { end_all(); }
+  ChildBatch(const ChildBatch&) = delete;
+  ChildBatch& operator=(const ChildBatch&) = delete;
+
+  /// Reads the children's lines as they come and calls done(k, line) as child k ends, in the
+  /// order they end; a child that dies first (a signal, an exit without its line) gives
+  /// lost(k, why) as its line.
+  void collect(const std::function<void(std::size_t, const std::string&)>& done,
+               const std::function<std::string(std::size_t, const std::string&)>& lost) {
+    for (;;) {
+      std::vector<pollfd> open;
+      std::vector<std::size_t> which;
+      for (std::size_t k = 0; k < children_.size(); ++k)
+        if (children_[k].fd >= 0) {
+          open.push_back({children_[k].fd, POLLIN, 0});
+          which.push_back(k);
+        }
+      if (open.empty()) return;
+      if (::poll(open.data(), open.size(), -1) < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("sweep --isolate: poll: ") + std::strerror(errno));
+      }
+      for (std::size_t i = 0; i < open.size(); ++i)
+        if (open[i].revents != 0 && !read_some(children_[which[i]])) done(which[i], finish(which[i], lost));
+    }
+  }
+
+ private:
+  struct Child {
+    pid_t pid = -1;
+    int fd = -1;
+    std::string text;
+  };
+
+  /// Closes the pipes still open (a child still writing gets SIGPIPE) and waits for their children.
+  void end_all() {
+    for (Child& c : children_)
+      if (c.fd >= 0) {
+        ::close(c.fd);
+        c.fd = -1;
+        wait_for(c.pid);
+      }
+  }
+
+  void fork_child(std::size_t k, const std::function<std::string(std::size_t)>& race) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error(std::string("sweep --isolate: pipe: ") + std::strerror(errno));
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      ::close(fds[0]);
+      ::close(fds[1]);
+      throw std::runtime_error(std::string("sweep --isolate: fork: ") + std::strerror(errno));
+    }
+    if (pid == 0) run_child(fds, [&] { return race(k); });
+    ::close(fds[1]);
+    children_.push_back({pid, fds[0], {}});
+  }
+
+  [[noreturn]] static void run_child(const int fds[2], const std::function<std::string()>& race) {
     ::close(fds[0]);
     std::string line;
     try {
@@ -126,23 +195,37 @@ std::string in_child(const std::function<std::string()>& race,
     }
     ::_exit(0);
   }
-  ::close(fds[1]);
-  std::string text;
-  char buf[65536];
-  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) != 0;) {
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
+
+  /// Appends what the child's pipe holds; false once it is at its end.
+  static bool read_some(Child& c) {
+    char buf[65536];
+    const ssize_t n = ::read(c.fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) return true;
+    if (n <= 0) return false;
+    c.text.append(buf, static_cast<std::size_t>(n));
+    return true;
   }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+
+  static int wait_for(pid_t pid) {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return status;
   }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !text.empty()) return text;
-  if (WIFSIGNALED(status))
-    return lost("crashed: signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
-  return lost("ended its process with status " + std::to_string(WEXITSTATUS(status)) + " before its result");
-}
+
+  std::string finish(std::size_t k, const std::function<std::string(std::size_t, const std::string&)>& lost) {
+    Child& c = children_[k];
+    ::close(c.fd);
+    c.fd = -1;
+    const int status = wait_for(c.pid);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !c.text.empty()) return c.text;
+    if (WIFSIGNALED(status))
+      return lost(k, "crashed: signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
+    return lost(k, "ended its process with status " + std::to_string(WEXITSTATUS(status)) + " before its result");
+  }
+
+  std::vector<Child> children_;
+};
 
 /// While a sweep races in this process, a racer that calls exit() ends it with status 2 and a
 /// line saying so, instead of status 0 and no results file.
@@ -335,19 +418,31 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
   for (std::size_t first = 0; first < todo.size(); first += batch) {
     const std::size_t count = std::min(batch, todo.size() - first);
     const std::string started = utc_now();
-    const std::vector<std::string> lines = parallel_map<std::string>(count, options.jobs, [&](std::size_t k) {
+    std::vector<std::string> lines(count);
+    auto race = [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
-      const Racer& racer = registry.get(r.racer);
       World scratch;
-      const World& w = worlds.world(r.world, scratch);
-      auto race = [&] { return race_line(spec, r, racer, w, where, started).dump(); };
-      auto lost = [&](const std::string& why) { return lost_line(spec, r, racer, w, where, started, why).dump(); };
-      const std::string line = options.isolate ? in_child(race, lost) : race();
+      return race_line(spec, r, registry.get(r.racer), worlds.world(r.world, scratch), where, started).dump();
+    };
+    auto keep = [&](std::size_t k, const std::string& line) {
       const std::lock_guard<std::mutex> hold(log_mutex);
       std::fputs((line + "\n").c_str(), log.get());
       std::fflush(log.get());
-      return line;
-    });
+      lines[k] = line;
+    };
+    if (options.isolate) {
+      auto lost = [&](std::size_t k, const std::string& why) {
+        const SweepRun& r = todo[first + k];
+        World scratch;
+        return lost_line(spec, r, registry.get(r.racer), worlds.world(r.world, scratch), where, started, why).dump();
+      };
+      ChildBatch(count, race).collect(keep, lost);
+    } else {
+      parallel_map<bool>(count, options.jobs, [&](std::size_t k) {
+        keep(k, race(k));
+        return true;
+      });
+    }
     for (std::size_t k = 0; k < count; ++k) done[todo[first + k].index] = lines[k];
     if (std::ferror(log.get()) != 0) throw InputError(partial, "file", "cannot write");
   }
