@@ -92,10 +92,12 @@ RaceOptions race_options(const CommonOptions& c) {
 }
 
 /// One race; its racer plans on `planner_threads` (0: the machine's).
-RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads) {
+RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads,
+                BoundCache* bounds) {
   const Racer& r = racer_named(racer);
   RaceOptions o = race_options(c);
   o.planner_threads = planner_threads;
+  o.bounds = bounds;
   for (const std::string& text : c.sets) set_option_text(o, r, text, "(command line)", "--set");
   return run_race(w, r, o);
 }

@@ -65,7 +65,9 @@ GroundPoint parse_xz(const std::string& text, const char* flag);
 const Racer& racer_named(const std::string& name);
 RaceOptions race_options(const CommonOptions& c);
 /// One race; its racer plans on `planner_threads` (0: the machine's). --set is applied here.
-RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0);
+/// One race of the named racer; `bounds` (optional) keeps its world's bound for the next races.
+RaceResult race(const World& w, const std::string& racer, const CommonOptions& c, int planner_threads = 0,
+                BoundCache* bounds = nullptr);
 void load_plugins(const std::vector<std::string>& plugins);
 /// The racers a command races: --racer, else --vehicle's built-in, else `fallback`.
 std::vector<std::string> chosen_racers(const CommonOptions& c, const std::vector<std::string>& fallback);

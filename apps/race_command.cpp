@@ -5,6 +5,7 @@
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/sim/baseline.hpp"
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 
@@ -76,11 +77,12 @@ struct RaceTask {
 /// threads go to the races first: a racer plans on its own threads only when races are fewer.
 std::vector<RaceResult> race_all(const std::vector<RaceTask>& tasks, const CommonOptions& c, int jobs) {
   const int planner_threads = std::max<int>(1, jobs / std::max<std::size_t>(1, tasks.size()));
+  BoundCache bounds;  // racers of one vehicle on one world share its bound
   return parallel_map<RaceResult>(tasks.size(), jobs, [&](std::size_t k) {
     const RaceTask& t = tasks[k];
     CommonOptions one = c;
     one.seed = t.seed;
-    return race(*t.world, t.racer, one, planner_threads);
+    return race(*t.world, t.racer, one, planner_threads, &bounds);
   });
 }
 

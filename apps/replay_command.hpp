@@ -13,8 +13,8 @@ struct ReplayArgs {
   /// DB.sqlite:ID (a race of the lap-time database); the last two are raced again.
   std::vector<std::string> runs;
   std::vector<std::string> plugins;  ///< for the racers of results lines
-  std::string world;              ///< the world they raced on
-  double cell_size_m = 1.0;       ///< for a MovingAI map
+  std::string world;                 ///< the world they raced on
+  double cell_size_m = 1.0;          ///< for a MovingAI map
   std::string video;
   cli::PictureOptions pic;
 };

@@ -186,6 +186,17 @@ struct Cli {
   CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
   CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr, *bound_cmd = nullptr;
   std::string bound_world, bound_vehicle;
+  CLI::Option* bound_tol_opt = nullptr;
+
+  /// The --start, --goal, --goal-tolerance and --cell-size that `run` and `bound` share.
+  WorldOverrides overrides(const CLI::Option* tolerance) const {
+    WorldOverrides ov;
+    if (!start_text.empty()) ov.start_m = parse_xz(start_text, "--start");
+    if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
+    if (tolerance && *tolerance) ov.goal_tolerance_m = goal_tol;
+    ov.movingai_cell_size_m = cell_size;
+    return ov;
+  }
 };
 
 void add_run_command(CLI::App& app, Cli& o) {
@@ -262,9 +273,7 @@ void add_sweep_command(CLI::App& app, Cli& o) {
 }
 
 /// `vehsim bound`: each vehicle's certified lower bound on the world, with what it assumes.
-int cmd_bound(const std::string& world_path, double cell_size_m, const std::string& vehicle) {
-  WorldOverrides ov;
-  ov.movingai_cell_size_m = cell_size_m;
+int cmd_bound(const std::string& world_path, const WorldOverrides& ov, const std::string& vehicle) {
   const World w = load_world(world_path, ov);
   for (const char* name : {"drone", "car"}) {
     if (!vehicle.empty() && vehicle != name) continue;
@@ -280,7 +289,10 @@ void add_bound_command(CLI::App& app, Cli& o) {
   CLI::App* b = o.bound_cmd = app.add_subcommand("bound", "Print the certified lower bound on a world's race time");
   b->add_option("--world", o.bound_world, "Course terrain (.json) or MovingAI map (.map)")->required();
   b->add_option("--vehicle", o.bound_vehicle, "drone or car (default: both)")->check(CLI::IsMember({"drone", "car"}));
-  b->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres");
+  b->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
+  b->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
+  o.bound_tol_opt = b->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
+  b->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres")->capture_default_str();
 }
 
 void add_replay_command(CLI::App& app, Cli& o) {
@@ -298,12 +310,7 @@ void add_replay_command(CLI::App& app, Cli& o) {
 
 int dispatch(Cli& o) {
   if (*o.run) {
-    WorldOverrides ov;
-    if (!o.start_text.empty()) ov.start_m = parse_xz(o.start_text, "--start");
-    if (!o.goal_text.empty()) ov.goal_m = parse_xz(o.goal_text, "--goal");
-    if (*o.tol_opt) ov.goal_tolerance_m = o.goal_tol;
-    ov.movingai_cell_size_m = o.cell_size;
-    return cmd_run(o.world_path, ov, o.run_opt, o.out_dir, o.run_png, o.run_video, o.run_pic);
+    return cmd_run(o.world_path, o.overrides(o.tol_opt), o.run_opt, o.out_dir, o.run_png, o.run_video, o.run_pic);
   }
   if (*o.render) {
     WorldOverrides rov;
@@ -313,7 +320,7 @@ int dispatch(Cli& o) {
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.replay_cmd) return cmd_replay(o.replay);
-  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.cell_size, o.bound_vehicle);
+  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt), o.bound_vehicle);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {

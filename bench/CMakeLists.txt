@@ -3,7 +3,8 @@
 add_custom_target(bench)
 add_executable(vehsim_bench EXCLUDE_FROM_ALL bench_races.cpp)
 target_link_libraries(vehsim_bench PRIVATE vehsim_racers vehsim_render benchmark::benchmark)
-target_compile_definitions(vehsim_bench PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
+target_compile_definitions(vehsim_bench PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438"
+                                               VEHSIM_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
 
 
 # Rivals from OMPL (Debian libompl-dev), where it is installed.

@@ -5,6 +5,7 @@
 #include "vehsim/planners/rrt_star.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/physics_world.hpp"
 
 #include <benchmark/benchmark.h>
@@ -171,8 +172,46 @@ void BM_BareBulletSphere(benchmark::State& state) {
   world.removeRigidBody(&body);
 }
 
+// The certified lower bound (race_bound()) of the drone (vehicle 0) or the car (1) on a terrain.
+void BM_RaceBound(benchmark::State& state) {
+  const World& w = terrain(static_cast<int>(state.range(0)));
+  const auto racer = state.range(1) == 0 ? make_drone_racer() : make_car_racer();
+  double bound_s = 0;
+  for (auto _ : state) bound_s = race_bound(w, racer->vehicle()).lower_bound_s.value_or(NAN);
+  state.counters["bound_s"] = bound_s;
+  state.SetLabel(w.name + " " + racer->name());
+}
+
+// The same on a 2 km MovingAI city map (8 m cells, 4 m goal tolerance): the longest queries of
+// Paris_1_256 (0) and Boston_0_256 (1) that the corpus's scenario files hold.
+void BM_RaceBoundCity(benchmark::State& state) {
+  static const char* const kMaps[] = {"Paris_1_256", "Boston_0_256"};
+  const std::string map = std::string(VEHSIM_CORPUS_DIR) + "/movingai/" + kMaps[state.range(0)] + ".map";
+  if (!std::filesystem::exists(map)) {
+    state.SkipWithError("no corpus");
+    return;
+  }
+  const std::vector<MovingAiScenario> queries = load_movingai_scenarios(map + ".scen");
+  const MovingAiScenario& q = *std::max_element(queries.begin(), queries.end(), [](const auto& a, const auto& b) {
+    return a.optimal_length_cells < b.optimal_length_cells;
+  });
+  WorldOverrides ov;
+  ov.movingai_cell_size_m = 8;
+  ov.start_m = q.start_m(8), ov.goal_m = q.goal_m(8), ov.goal_tolerance_m = 4;
+  const World w = load_world(map, ov);
+  const auto racer = state.range(1) == 0 ? make_drone_racer() : make_car_racer();
+  RaceBound b;
+  for (auto _ : state) b = race_bound(w, racer->vehicle());
+  state.counters["walls"] = static_cast<double>(w.walls.size());
+  state.counters["path_m"] = b.path_m;
+  state.counters["exact"] = b.path_exact ? 1 : 0;
+  state.SetLabel(w.name + " " + racer->name());
+}
+
 }  // namespace
 
+BENCHMARK(BM_RaceBound)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RaceBoundCity)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReachabilityProof)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);

@@ -1,6 +1,6 @@
 #include "car_limits.hpp"
 
-#include "open_ground.hpp"
+#include "vehsim/sim/bound.hpp"
 
 #include "vehsim/controllers/car.hpp"
 
@@ -30,7 +30,7 @@ constexpr double kReportSpeedsMps[] = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
 
 /// A flat world without walls, the car released at its centre heading +z.
 World open_world() {
-  return bench::open_ground(-kWorldHalfM, kWorldHalfM, -kWorldHalfM, kWorldHalfM, {0, 0},
+  return open_ground(-kWorldHalfM, kWorldHalfM, -kWorldHalfM, kWorldHalfM, {0, 0},
                             {kWorldHalfM - 20, kWorldHalfM - 20});
 }
 
@@ -93,7 +93,7 @@ void measure_straight(const Vehicle& car, const World& w, Limits& l) {
   so.collision_penalty = false;
   so.give_up_s = kThrottleRunS;
   so.stop_at_first_collision = true;  // the map's edge ends a run; none should reach it
-  bench::FullThrottle throttle;
+  FullThrottle throttle;
   const RaceResult run = drive(w, car, throttle, so);
   for (const StepRecord& s : run.steps) {
     const double v = ground_speed(s);

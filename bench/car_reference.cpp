@@ -28,7 +28,6 @@
 //                                     terrain's achievable path, coloured by its QSS speed, over the
 //                                     racer's line, as PNG_DIR/terrainX_car_reference.png)
 #include "car_limits.hpp"
-#include "open_ground.hpp"
 
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/planners/min_time_drive.hpp"

@@ -43,7 +43,7 @@ vehsim_test(test_hill_races LIBS vehsim_racers SOURCES test_hill_races.cpp)
 vehsim_test(test_sweep LIBS vehsim_racers vehsim_sweeps SOURCES test_sweep.cpp)
 vehsim_test(test_render LIBS vehsim_racers vehsim_render SOURCES test_render.cpp)
 vehsim_test(test_properties LIBS vehsim_racers vehsim_render SOURCES test_properties.cpp)
-vehsim_test(test_bounds LIBS vehsim_worlds SOURCES test_bounds.cpp)
+vehsim_test(test_bounds LIBS vehsim_racers SOURCES test_bounds.cpp)
 target_compile_definitions(test_bounds PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
                                                VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
 add_dependencies(test_bounds vehsim vehsim_test_good_plugin)

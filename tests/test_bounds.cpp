@@ -4,6 +4,9 @@
 // A-E, and never beaten by a built-in racer.
 #include "test_util.hpp"
 #include "vehsim/core/drone.hpp"
+#include "vehsim/racers/builtin.hpp"
+#include "vehsim/sim/bound.hpp"
+#include "vehsim/sim/racer.hpp"
 #include "vehsim/worlds/course_reference.hpp"
 #include "vehsim/worlds/race_checks.hpp"
 #include "vehsim/worlds/shortest_disc_path.hpp"
@@ -143,6 +146,142 @@ TEST(DiscBound, OnTheCourseTerrainsItIsThePublishedBound) {
   }
 }
 
+/// A city of `n` x `n` blocks, each of 2 x 2 touching boxes (so that a block's inner corners are
+/// not corners of the union), streets `street_m` wide between them, some blocks missing.
+std::vector<Box2> city(int n, double block_m, double street_m, std::mt19937& rng) {
+  std::vector<Box2> walls;
+  std::bernoulli_distribution missing(0.15);
+  const double half = block_m / 2;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (missing(rng)) continue;
+      const GroundPoint corner(i * (block_m + street_m), j * (block_m + street_m));
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) {
+          const GroundPoint lo = corner + GroundPoint(a * half, b * half);
+          walls.push_back({lo, lo + GroundPoint(half, half)});
+        }
+    }
+  return walls;
+}
+
+TEST(DiscBound, AmongManyWallsTheGrowingGraphFindsThePathOfTheGraphOverAllOfThem) {
+  std::mt19937 rng(3);
+  for (int world = 0; world < 6; ++world) {
+    const std::vector<Box2> walls = city(9, 20, 8 + world, rng);  // 4 boxes a block: up to 324 walls
+    const double far = 9 * (28 + world);
+    const GroundPoint start(-10, 5 + 7 * world);
+    const GoalDisc goal{{far + 5, far - 9 * world}, 4};
+    vehsim::DiscPathOptions one_graph;
+    one_graph.all_walls_at_once = walls.size();
+    vehsim::DiscPathOptions growing;
+    growing.all_walls_at_once = 0;
+    const vehsim::DiscPath all = vehsim::shortest_disc_path(walls, 2.7, start, goal, one_graph);
+    const vehsim::DiscPath grown = vehsim::shortest_disc_path(walls, 2.7, start, goal, growing);
+    ASSERT_TRUE(all.found) << "world " << world;
+    ASSERT_TRUE(grown.found) << "world " << world;
+    EXPECT_TRUE(grown.exact) << "world " << world;
+    EXPECT_NEAR(grown.length_m, all.length_m, 1e-9) << "world " << world;
+    // Cut short, the path is among fewer walls: no longer, and said to be inexact.
+    vehsim::DiscPathOptions small = growing;
+    small.max_graph_walls = 8;
+    const vehsim::DiscPath cut = vehsim::shortest_disc_path(walls, 2.7, start, goal, small);
+    ASSERT_TRUE(cut.found) << "world " << world;
+    EXPECT_FALSE(cut.exact) << "world " << world;
+    EXPECT_LE(cut.length_m, all.length_m + 1e-9) << "world " << world;
+  }
+}
+
+TEST(EnergyBound, FromRestWithoutADropItIsTheRampOfTheDriveAcceleration) {
+  vehsim::VehicleLimits m;
+  m.max_drive_accel_mps2 = 7, m.max_speed_mps = 1e9;
+  const double t = vehsim::least_time_by_energy_s(300, m, 0);
+  EXPECT_NEAR(t, std::sqrt(2 * 300 / 7.0) - vehsim::rules::kStepS, 1e-3);
+  EXPECT_LE(t, std::sqrt(2 * 300 / 7.0) - vehsim::rules::kStepS);  // never above the closed form
+}
+
+TEST(EnergyBound, ADropAddsItsSpeedAndTheCapHoldsItBack) {
+  vehsim::VehicleLimits m;
+  m.max_drive_accel_mps2 = 7, m.max_speed_mps = 1e9;
+  const double g = vehsim::rules::kGravityMps2, h = 20, a = 7, length = 300;
+  // v^2 = 2 g h + 2 a s: t = (sqrt(2 g h + 2 a L) - sqrt(2 g h)) / a.
+  const double closed = (std::sqrt(2 * g * h + 2 * a * length) - std::sqrt(2 * g * h)) / a;
+  EXPECT_NEAR(vehsim::least_time_by_energy_s(length, m, h), closed - vehsim::rules::kStepS, 1e-3);
+  m.max_speed_mps = 30;  // reached after (900 - 2 g h) / (2 a) m, then held
+  const double ramp_m = (900 - 2 * g * h) / (2 * a);
+  const double capped = (30 - std::sqrt(2 * g * h)) / a + (length - ramp_m) / 30;
+  EXPECT_NEAR(vehsim::least_time_by_energy_s(length, m, h), capped - vehsim::rules::kStepS, 1e-3);
+}
+
+TEST(EnergyBound, OnFlatGroundTheCarsOwnRunIsNeverFasterThanItsEnergyAllows) {
+  const auto car = vehsim::make_car_racer();
+  const vehsim::VehicleLimits m = car->vehicle().vehicle_limits();
+  const vehsim::StraightRun run = vehsim::full_throttle_run(car->vehicle(), 1500);
+  const double release_drop_m = vehsim::rules::kReleaseHeightM + 2 * m.centre_slack_m;
+  for (const double length : {5.0, 20.0, 100.0, 400.0, 1400.0})
+    EXPECT_GE(run.time_to_cover_s(length), vehsim::least_time_by_energy_s(length, m, release_drop_m)) << length;
+}
+
+TEST(BoundCache, ABoundIsComputedOncePerWorldAndVehicle) {
+  const auto drone = vehsim::make_drone_racer();
+  const auto car = vehsim::make_car_racer();
+  vehsim::World w = vehsim::load_world(vehsim::test::world_path("C"));
+  vehsim::BoundCache cache;
+  const vehsim::RaceBound first = cache.get(w, drone->vehicle());
+  EXPECT_EQ(cache.get(w, drone->vehicle()).lower_bound_s, first.lower_bound_s);
+  EXPECT_EQ(cache.computed(), 1u);
+  cache.get(w, car->vehicle());
+  EXPECT_EQ(cache.computed(), 2u);
+  w.walls.push_back({{-1000, -1000}, {-999, -999}});  // another world: computed afresh
+  cache.get(w, drone->vehicle());
+  EXPECT_EQ(cache.computed(), 3u);
+  EXPECT_EQ(vehsim::race_bound(w, drone->vehicle()).lower_bound_s, first.lower_bound_s);  // a wall far off
+}
+
+/// A course terrain of random size, cells (not square), offset and walls (border walls, then a
+/// few random blocks), with its start and goal in opposite corners.
+vehsim::World random_course_world(std::mt19937& rng) {
+  std::uniform_int_distribution<int> cells(12, 24), blocks(2, 6), pick(1, 1000);
+  std::uniform_real_distribution<double> cell_m(6, 14), offset(-200, 200);
+  const int nx = cells(rng), nz = cells(rng);
+  const double dx = cell_m(rng), dz = cell_m(rng), x0 = offset(rng), z0 = offset(rng);
+  std::vector<std::vector<int>> t(nx, std::vector<int>(nz, 0));
+  for (int i = 0; i < nx; ++i) t[i][0] = t[i][nz - 1] = 1;
+  for (int j = 0; j < nz; ++j) t[0][j] = t[nx - 1][j] = 1;
+  for (int b = blocks(rng); b > 0; --b) {
+    const int i = 3 + pick(rng) % (nx - 6), j = 3 + pick(rng) % (nz - 6);
+    for (int k = 0; k < 1 + pick(rng) % 4; ++k) t[i + (pick(rng) % 2)][j + k < nz - 3 ? j + k : j] = 1;
+  }
+  nlohmann::json doc = {{"x_low", x0}, {"x_high", x0 + nx * dx}, {"x_N", nx}, {"z_low", z0}, {"z_high", z0 + nz * dz},
+                        {"z_N", nz},   {"traversability", t}};
+  doc["start_pos"] = {{"x", x0 + 1.5 * dx}, {"y", 0}, {"z", z0 + 1.5 * dz}};
+  doc["goal_pos"] = {{"x", x0 + (nx - 1.5) * dx}, {"y", 0}, {"z", z0 + (nz - 1.5) * dz}};
+  return vehsim::parse_course_terrain(doc.dump(), "random.json");
+}
+
+TEST(DiscBound, OnRandomWorldsNoMinimumTimeFlightOfTheBuiltInDroneIsFasterThanItsBound) {
+  std::mt19937 rng(11);
+  const auto drone = vehsim::make_drone_racer();
+  int planned = 0;
+  for (int world = 0; world < 40; ++world) {
+    const vehsim::World w = random_course_world(rng);
+    vehsim::RaceOptions opt;
+    opt.planner_threads = 1;
+    std::unique_ptr<vehsim::RacePlan> plan;
+    try {
+      plan = vehsim::make_race_plan(w, *drone, opt);
+    } catch (const vehsim::InputError&) {
+      continue;  // a start in a wall, or no way
+    }
+    const vehsim::RaceBound b = vehsim::race_bound(w, drone->vehicle());
+    ASSERT_TRUE(b.lower_bound_s) << "world " << world;
+    ASSERT_FALSE(plan->trajectory.empty()) << "world " << world;
+    EXPECT_GE(plan->trajectory.duration_s(), *b.lower_bound_s - vehsim::rules::kStepS) << "world " << world;
+    ++planned;
+  }
+  EXPECT_GE(planned, 25);
+}
+
 }  // namespace
 
 TEST(DiscBound, NoBuiltInRaceOfTheShippedWorldsBeatsItsBound) {
@@ -150,19 +289,12 @@ TEST(DiscBound, NoBuiltInRaceOfTheShippedWorldsBeatsItsBound) {
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json races = nlohmann::json::parse(r.out);
   ASSERT_GE(races.size(), 16u);  // the course terrains and the heightfield worlds, drone and car
-  int bounded = 0;
   for (const auto& race : races) {
     const std::string what = race["world"].get<std::string>() + " " + race["racer"].get<std::string>();
-    if (race["lower_bound_s"].is_null()) {  // the car over a heightfield only
-      EXPECT_EQ(race["vehicle"], "car") << what;
-      EXPECT_TRUE(race["gap"].is_null()) << what;
-      continue;
-    }
+    ASSERT_TRUE(race["lower_bound_s"].is_number()) << what;  // every world and vehicle has one
     EXPECT_GE(race["race_time_s"].get<double>(), race["lower_bound_s"].get<double>()) << what;
     EXPECT_GE(race["gap"].get<double>(), 1.0) << what;
-    ++bounded;
   }
-  EXPECT_GE(bounded, 13);  // every drone race and the car's on A-E
 }
 
 TEST(TimeSplit, ThePartsAddUpToTheRaceTimeForBothVehiclesAndAPluginRacer) {

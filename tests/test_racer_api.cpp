@@ -1,6 +1,5 @@
 // The extension API a racer of one's own is written against: typed plans, failures by return
 // or exception, the race's start pose and goal region, poses on the ground plane.
-#include "../bench/open_ground.hpp"
 #include "race_util.hpp"
 #include "vehsim/sim/options.hpp"
 
@@ -59,7 +58,7 @@ class AimRacer final : public TypedRacer<AimPlan> {
 };
 
 /// An open 100 m square, start and goal 85 m apart.
-World open_world() { return bench::open_ground(0, 100, 0, 100, {20, 20}, {80, 80}); }
+World open_world() { return open_ground(0, 100, 0, 100, {20, 20}, {80, 80}); }
 
 }  // namespace
 

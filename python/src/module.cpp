@@ -4,6 +4,7 @@
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/race_snapshot.hpp"
 #include "vehsim/sim/baseline.hpp"
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/options.hpp"
 #include "vehsim/sim/plugin.hpp"
 #include "vehsim/sim/race_io.hpp"
@@ -95,7 +96,11 @@ const Racer& racer_named(const std::string& vehicle, const std::optional<std::st
 /// (vehsim/sim/options.hpp), checked as the command line's --set is.
 RaceOptions options_for(const Racer& racer, std::uint64_t seed, bool collision_penalty,
                         const std::map<std::string, double>& options) {
+  // One bound per world and vehicle for the session: the racers (and so their vehicles) are the
+  // registry's, which lives as long as the module.
+  static BoundCache bounds;
   RaceOptions o;
+  o.bounds = &bounds;
   o.seed = seed;
   o.collision_penalty = collision_penalty;
   for (const auto& [name, value] : options) set_option(o, racer, name, value, "(python)", "options");

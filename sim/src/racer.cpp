@@ -154,7 +154,8 @@ RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, C
   if (!plan.trajectory.empty()) so.expected_duration_s = plan.trajectory.duration_s();
   RaceResult r = drive(w, racer.vehicle(), controller, so);
   attach_plan(r, racer, plan, opt.seed);
-  r.lower_bound_s = race_bound(w, racer.vehicle()).lower_bound_s;
+  r.lower_bound_s = opt.bounds ? opt.bounds->get(w, racer.vehicle()).lower_bound_s
+                               : race_bound(w, racer.vehicle()).lower_bound_s;
   return r;
 }
 
@@ -188,8 +189,11 @@ std::optional<TimeSplit> split_time(const World& w, const Racer& racer, const Ra
 }  // namespace
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, const RaceOptions& opt) {
-  RaceResult r = race_with_own_controller(w, racer, plan, opt);
-  r.time_split = split_time(w, racer, plan, opt, r);
+  BoundCache own;  // the race and its re-race without the penalty share one bound
+  RaceOptions o = opt;
+  if (!o.bounds) o.bounds = &own;
+  RaceResult r = race_with_own_controller(w, racer, plan, o);
+  r.time_split = split_time(w, racer, plan, o, r);
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include "vehsim/core/input_file.hpp"
 #include "vehsim/core/output_file.hpp"
 #include "vehsim/core/parallel.hpp"
+#include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/race_io.hpp"
 #include "vehsim/sweeps/lap_db.hpp"
 
@@ -30,6 +31,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 
 namespace vehsim {
 
@@ -83,10 +85,12 @@ json with_run(json line, const SweepSpec& spec, const SweepRun& r, const json& w
 /// One results line: the race's summary (as `run --json` prints it), its coordinates, and where and
 /// when it ran. A world the racer refuses is a result too: `refused` holds the reason.
 json race_line(const SweepSpec& spec, const SweepRun& r, const Racer& racer, const World& w, const json& where,
-               const std::string& started) {
+               const std::string& started, BoundCache& bounds) {
   json line;
   try {
-    line = json::parse(summary_json(run_race(w, racer, sweep_race_options(r))));
+    RaceOptions options = sweep_race_options(r);
+    options.bounds = &bounds;
+    line = json::parse(summary_json(run_race(w, racer, options)));
   } catch (const InputError& e) {
     line = {
         {"world", w.name}, {"vehicle", to_string(racer.vehicle().kind())}, {"finished", false}, {"refused", e.what()}};
@@ -371,6 +375,21 @@ class LoadedWorlds {
   std::vector<const World*> file_of_;
 };
 
+/// Puts into `bounds` the lower bounds of the runs' worlds and racers, each computed once (on `jobs` threads) before
+/// the races, which isolated in child processes could not share them otherwise.
+void compute_bounds(const std::vector<SweepRun>& runs, const RacerRegistry& registry, const LoadedWorlds& worlds,
+                    int jobs, BoundCache& bounds) {
+  std::vector<const SweepRun*> firsts;  // one run of each world and vehicle
+  std::set<std::pair<std::size_t, const Vehicle*>> seen;
+  for (const SweepRun& r : runs)
+    if (seen.emplace(r.world, &registry.get(r.racer).vehicle()).second) firsts.push_back(&r);
+  parallel_map<bool>(firsts.size(), jobs, [&](std::size_t k) {
+    World scratch;
+    bounds.get(worlds.world(firsts[k]->world, scratch), registry.get(firsts[k]->racer).vehicle());
+    return true;
+  });
+}
+
 }  // namespace
 
 std::string sweep_run_json(const SweepSpec& spec, const SweepRun& run) { return coordinates(spec, run).dump(); }
@@ -411,6 +430,8 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
   if (!log) throw InputError(partial, "file", "cannot append");
   const json where = provenance(options.build);
   const RacingInto racing(partial);
+  BoundCache bounds;
+  compute_bounds(todo, registry, worlds, options.jobs, bounds);
   std::mutex log_mutex;
   // Batches of `jobs` races, each line written to the partial file as its race ends (a crash
   // loses only the races still running).
@@ -422,7 +443,7 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
     auto race = [&](std::size_t k) {
       const SweepRun& r = todo[first + k];
       World scratch;
-      return race_line(spec, r, registry.get(r.racer), worlds.world(r.world, scratch), where, started).dump();
+      return race_line(spec, r, registry.get(r.racer), worlds.world(r.world, scratch), where, started, bounds).dump();
     };
     auto keep = [&](std::size_t k, const std::string& line) {
       const std::lock_guard<std::mutex> hold(log_mutex);

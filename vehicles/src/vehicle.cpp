@@ -54,6 +54,12 @@ class DroneVehicle final : public Vehicle {
   VehicleKind kind() const override { return VehicleKind::kDrone; }
   double footprint_radius_m() const override { return p_.radius_m; }
   double ride_height_m() const override { return rules::kReleaseHeightM; }
+  VehicleLimits vehicle_limits() const override {
+    VehicleLimits m;
+    m.max_speed_mps = p_.max_speed_mps;
+    m.max_drive_accel_mps2 = p_.max_accel_mps2;
+    return m;
+  }
   std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {
     return std::make_unique<DroneBody>(physics, p_, w);
   }
@@ -138,6 +144,7 @@ class CarVehicle final : public Vehicle {
   double footprint_radius_m() const override { return p_.half_width_m(); }
   double ride_height_m() const override { return 0.0; }
   double max_grade() const override { return p_.max_grade(); }
+  VehicleLimits vehicle_limits() const override { return car_vehicle_limits(p_); }
   std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {
     return std::make_unique<CarBody>(physics, p_, w);
   }

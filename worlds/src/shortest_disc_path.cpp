@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 #include <set>
 #include <tuple>
@@ -15,6 +16,8 @@ namespace {
 /// which rounding puts a hair on either side. A path that cuts a wall by this much is only shorter,
 /// so the bound stays a bound.
 constexpr double kTouchM = 1e-7;
+/// A wall a path meets brings the walls this many radii around it into the graph with it.
+constexpr double kNeighbourRadii = 16;
 constexpr double kArcCheckRad = M_PI / 180;  // an arc is checked against the other walls every degree
 
 // Squared distances throughout: they are compared with the squared radius, and std::hypot's care
@@ -59,18 +62,132 @@ double squared_segment_box_distance(const GroundPoint& a, const GroundPoint& b, 
   return d;
 }
 
+/// Boxes sorted into the cells of a uniform grid, for the boxes near a point or a segment.
+class BoxIndex {
+ public:
+  /// `boxes` grown by `grow_m`; must outlive the index.
+  BoxIndex(const std::vector<Box2>& boxes, double grow_m) : boxes_(boxes), grow_(grow_m), stamp_(boxes.size(), 0) {
+    if (boxes.empty()) return;
+    lo_ = boxes[0].min_m, hi_ = boxes[0].max_m;
+    for (const Box2& b : boxes) lo_ = lo_.cwiseMin(b.min_m), hi_ = hi_.cwiseMax(b.max_m);
+    lo_.array() -= grow_, hi_.array() += grow_;
+    const GroundPoint span = hi_ - lo_;
+    // About one box a cell, and no more cells than kCellsPerBox times the boxes.
+    cell_ = std::max({std::sqrt(span.x() * span.y() / static_cast<double>(boxes.size())), 2 * grow_, 1e-6});
+    nx_ = std::max(1, static_cast<int>(std::min(4096.0, std::ceil(span.x() / cell_))));
+    ny_ = std::max(1, static_cast<int>(std::min(4096.0, std::ceil(span.y() / cell_))));
+    cells_.resize(static_cast<std::size_t>(nx_) * ny_);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      int x0, y0, x1, y1;
+      range(boxes[k].min_m.array() - grow_, boxes[k].max_m.array() + grow_, x0, y0, x1, y1);
+      for (int x = x0; x <= x1; ++x)
+        for (int y = y0; y <= y1; ++y) cells_[static_cast<std::size_t>(x) * ny_ + y].push_back(static_cast<int>(k));
+    }
+  }
+  double cell_m() const { return cell_; }
+  /// Calls f(k) once for each box k whose grown box meets [lo, hi]; stops early when f returns false.
+  template <class F>
+  bool each_near(const GroundPoint& lo, const GroundPoint& hi, F&& f) const {
+    new_query();
+    return visit(lo, hi, f);
+  }
+  /// Starts a query of several visit()s, in which each box is met once.
+  void new_query() const { ++round_; }
+  template <class F>
+  bool visit(const GroundPoint& lo, const GroundPoint& hi, F&& f) const {
+    if (boxes_.empty() || hi.x() < lo_.x() || lo.x() > hi_.x() || hi.y() < lo_.y() || lo.y() > hi_.y()) return true;
+    int x0, y0, x1, y1;
+    range(lo, hi, x0, y0, x1, y1);
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y)
+        for (const int k : cells_[static_cast<std::size_t>(x) * ny_ + y]) {
+          if (stamp_[k] == round_) continue;
+          stamp_[k] = round_;
+          if (!f(k)) return false;
+        }
+    return true;
+  }
+
+ private:
+  void range(const GroundPoint& lo, const GroundPoint& hi, int& x0, int& y0, int& x1, int& y1) const {
+    auto at = [&](double v, double origin, int n) {
+      return std::clamp(static_cast<int>(std::floor((v - origin) / cell_)), 0, n - 1);
+    };
+    x0 = at(lo.x(), lo_.x(), nx_), x1 = at(hi.x(), lo_.x(), nx_);
+    y0 = at(lo.y(), lo_.y(), ny_), y1 = at(hi.y(), lo_.y(), ny_);
+  }
+
+  const std::vector<Box2>& boxes_;
+  double grow_;
+  GroundPoint lo_{0, 0}, hi_{0, 0};
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+  mutable std::vector<unsigned> stamp_;
+  mutable unsigned round_ = 0;
+};
+
+/// Calls hit(k) for each box k nearer than sqrt(reach2) to the segment ab (the segment walked in
+/// pieces of about an index cell, so that a long one looks only at the cells along it); stops
+/// when hit returns false and returns whether no box was that near.
+template <class Hit>
+bool segment_clear_of(const std::vector<Box2>& boxes, const BoxIndex& index, const GroundPoint& a, const GroundPoint& b,
+                      double reach2, Hit&& hit) {
+  const int pieces = std::max(1, static_cast<int>(std::min(1e6, std::ceil((b - a).norm() / index.cell_m()))));
+  const double reach = std::sqrt(reach2);
+  bool clear = true;
+  index.new_query();
+  for (int i = 0; i < pieces; ++i) {
+    const GroundPoint p = a + (b - a) * (static_cast<double>(i) / pieces);
+    const GroundPoint q = i + 1 == pieces ? b : GroundPoint(a + (b - a) * (static_cast<double>(i + 1) / pieces));
+    const bool go_on = index.visit(p.cwiseMin(q), p.cwiseMax(q), [&](int k) {
+      // A segment that misses the box grown square by the reach is clear of it: the cheap test first.
+      const Box2 grown{boxes[k].min_m.array() - reach, boxes[k].max_m.array() + reach};
+      if (!segment_meets_box(a, b, grown) || squared_segment_box_distance(a, b, boxes[k]) >= reach2) return true;
+      clear = false;
+      return hit(k);
+    });
+    if (!go_on) return false;
+  }
+  return clear;
+}
+
 /// A corner circle: centred on a wall's corner, radius r, of which only the quarter facing away
 /// from the wall (angles [from, from + pi/2]) bounds the grown wall.
 struct Circle {
   GroundPoint centre;
   double from_rad;
+  GroundPoint facing;  ///< the quarter's middle direction, (+-1, +-1): a direction u is in it when both
+                       ///< of u's components have facing's signs
+};
+
+/// What a graph over some walls leaves the next graph, over those and more: adding walls only
+/// removes corner circles and tangents, so a tangent between two circles of the last graph is
+/// one of its clear tangents, checked against the added walls alone.
+struct GraphMemo {
+  std::map<std::tuple<double, double, int>, int> ids;  ///< each corner circle's id, for good
+  std::vector<char> was_circle;                        ///< by id: a circle of the last graph
+  struct Tangent {
+    int a, b;  ///< ids
+    GroundPoint ua, ub;
+  };
+  std::vector<Tangent> clear;  ///< the last graph's tangents between circles
 };
 
 /// The graph of tangent points and the search over it.
 class TangentGraph {
  public:
-  TangentGraph(const std::vector<Box2>& walls, double r, const GroundPoint& start, const GoalDisc& goal)
-      : walls_(walls), r_(r), reach2_((r - kTouchM) * (r - kTouchM)), goal_(goal) {
+  /// `memo` (optional) holds the last graph's of the same walls but `added`; it is updated.
+  TangentGraph(const std::vector<Box2>& walls, double r, const GroundPoint& start, const GoalDisc& goal,
+               GraphMemo* memo = nullptr, const std::vector<Box2>& added = {})
+      : walls_(walls),
+        index_(walls, r),
+        added_(added),
+        added_index_(added, r),
+        r_(r),
+        reach2_((r - kTouchM) * (r - kTouchM)),
+        goal_(goal),
+        memo_(memo) {
     make_circles();
     add_node(start, -1, 0);
   }
@@ -80,8 +197,7 @@ class TangentGraph {
     add_point_tangents(0, nodes_[0].p);
     add_goal_corners();
     for (std::size_t a = 0; a < circles_.size(); ++a) add_goal_tangents(a);
-    for (std::size_t a = 0; a < circles_.size(); ++a)
-      for (std::size_t b = a + 1; b < circles_.size(); ++b) add_bitangents(a, b);
+    add_all_bitangents();
     add_arcs();
     return search();
   }
@@ -108,26 +224,58 @@ class TangentGraph {
         if (clear_point(corners[k] + r_ * GroundPoint(std::cos(mid), std::sin(mid))) ||
             clear_point(corners[k] + r_ * GroundPoint(std::cos(from[k] + 0.01), std::sin(from[k] + 0.01))) ||
             clear_point(corners[k] +
-                        r_ * GroundPoint(std::cos(from[k] + M_PI / 2 - 0.01), std::sin(from[k] + M_PI / 2 - 0.01))))
-          circles_.push_back({corners[k], from[k]});
+                        r_ * GroundPoint(std::cos(from[k] + M_PI / 2 - 0.01), std::sin(from[k] + M_PI / 2 - 0.01)))) {
+          circles_.push_back(
+              {corners[k], from[k], GroundPoint(std::cos(mid) > 0 ? 1 : -1, std::sin(mid) > 0 ? 1 : -1)});
+          if (memo_) id_.push_back(memo_->ids.emplace(seen_key(corners[k], k), memo_->ids.size()).first->second);
+        }
       }
     }
     on_circle_.resize(circles_.size());
   }
+  static std::tuple<double, double, int> seen_key(const GroundPoint& p, int k) { return {p.x(), p.y(), k}; }
+
+  /// The tangents between every two circles; with a memo, between two circles of the last graph
+  /// only its clear ones, checked against the added walls.
+  void add_all_bitangents() {
+    std::vector<char> old(circles_.size(), 0);
+    if (memo_)
+      for (std::size_t c = 0; c < circles_.size(); ++c)
+        old[c] = static_cast<std::size_t>(id_[c]) < memo_->was_circle.size() && memo_->was_circle[id_[c]];
+    for (std::size_t a = 0; a < circles_.size(); ++a)
+      for (std::size_t b = a + 1; b < circles_.size(); ++b)
+        if (!old[a] || !old[b]) add_bitangents(a, b);
+    if (!memo_) return;
+    std::vector<int> at(memo_->ids.size(), -1);  // id -> circle
+    for (std::size_t c = 0; c < circles_.size(); ++c) at[id_[c]] = static_cast<int>(c);
+    for (const GraphMemo::Tangent& t : memo_->clear) {
+      const int a = at[t.a], b = at[t.b];
+      if (a < 0 || b < 0) continue;
+      const GroundPoint pa = circles_[a].centre + r_ * t.ua, pb = circles_[b].centre + r_ * t.ub;
+      if (clear_of_added(pa, pb)) link_tangent(a, b, t.ua, t.ub, pa, pb);
+    }
+    memo_->was_circle.assign(memo_->ids.size(), 0);
+    for (std::size_t c = 0; c < circles_.size(); ++c) memo_->was_circle[id_[c]] = 1;
+    memo_->clear = std::move(clear_);
+  }
+  bool clear_of_added(const GroundPoint& a, const GroundPoint& b) const {
+    for (const GroundPoint& p : {a, b})
+      if (!added_index_.each_near(p, p, [&](int k) { return squared_distance_to_box(p, added_[k]) >= reach2_; }))
+        return false;
+    return segment_clear_of(added_, added_index_, a, b, reach2_, [](int) { return false; });
+  }
+  void link_tangent(std::size_t a, std::size_t b, const GroundPoint& ua, const GroundPoint& ub, const GroundPoint& pa,
+                    const GroundPoint& pb) {
+    link(add_node(pa, static_cast<int>(a), std::atan2(ua.y(), ua.x())),
+         add_node(pb, static_cast<int>(b), std::atan2(ub.y(), ub.x())), (pb - pa).norm());
+    if (memo_) clear_.push_back({id_[a], id_[b], ua, ub});
+  }
 
   bool clear_point(const GroundPoint& p) const {
-    for (const Box2& b : walls_)
-      if (squared_distance_to_box(p, b) < reach2_) return false;
-    return true;
+    return index_.each_near(p, p, [&](int k) { return squared_distance_to_box(p, walls_[k]) >= reach2_; });
   }
   bool clear_segment(const GroundPoint& a, const GroundPoint& b) const {
-    const double lo_x = std::min(a.x(), b.x()) - r_, hi_x = std::max(a.x(), b.x()) + r_;
-    const double lo_y = std::min(a.y(), b.y()) - r_, hi_y = std::max(a.y(), b.y()) + r_;
-    for (const Box2& w : walls_) {
-      if (w.max_m.x() < lo_x || w.min_m.x() > hi_x || w.max_m.y() < lo_y || w.min_m.y() > hi_y) continue;
-      if (squared_segment_box_distance(a, b, w) < reach2_) return false;
-    }
-    return true;
+    return segment_clear_of(walls_, index_, a, b, reach2_, [](int) { return false; });
   }
   /// The angle of a point on circle c within its quarter, or a negative number when outside it.
   double quarter_angle(std::size_t c, double angle) const {
@@ -223,22 +371,31 @@ class TangentGraph {
   /// The four tangents common to circles a and b (two outer, two crossing between them).
   void add_bitangents(std::size_t a, std::size_t b) {
     const GroundPoint d = circles_[b].centre - circles_[a].centre;
-    const double dist = d.norm();
-    if (dist <= 0) return;
-    const double phi = std::atan2(d.y(), d.x());
-    auto pair = [&](double angle_a, double angle_b) {
-      if (quarter_angle(a, angle_a) < 0 || quarter_angle(b, angle_b) < 0) return;
-      const GroundPoint pa = on(a, angle_a), pb = on(b, angle_b);
+    const double dist2 = d.squaredNorm();
+    if (dist2 <= 0) return;
+    const double dist = std::sqrt(dist2);
+    const GroundPoint e = d / dist, n(-e.y(), e.x());
+    // ua, ub: unit directions from the centres to the tangent points (no trigonometry: this runs
+    // for every pair of circles).
+    auto pair = [&](const GroundPoint& ua, const GroundPoint& ub) {
+      if (!in_quarter(a, ua) || !in_quarter(b, ub)) return;
+      const GroundPoint pa = circles_[a].centre + r_ * ua, pb = circles_[b].centre + r_ * ub;
       if (!clear_point(pa) || !clear_point(pb) || !clear_segment(pa, pb)) return;
-      link(add_node(pa, static_cast<int>(a), angle_a), add_node(pb, static_cast<int>(b), angle_b), (pb - pa).norm());
+      link_tangent(a, b, ua, ub, pa, pb);
     };
-    pair(phi + M_PI / 2, phi + M_PI / 2);  // outer: both on the same side
-    pair(phi - M_PI / 2, phi - M_PI / 2);
+    pair(n, n);  // outer: both on the same side
+    pair(-n, -n);
     if (dist > 2 * r_) {
-      const double beta = std::acos(2 * r_ / dist);
-      pair(phi + beta, phi + beta + M_PI);  // crossing: mirror images through the midpoint
-      pair(phi - beta, phi - beta + M_PI);
+      const double c = 2 * r_ / dist, s = std::sqrt(1 - c * c);  // cos and sin of the crossing angle
+      const GroundPoint plus = c * e + s * n, minus = c * e - s * n;
+      pair(plus, -plus);  // crossing: mirror images through the midpoint
+      pair(minus, -minus);
     }
+  }
+  /// Whether direction u from circle c's centre points into its quarter.
+  bool in_quarter(std::size_t c, const GroundPoint& u) const {
+    constexpr double kEdge = 1e-12;  // the quarter's ends included, as quarter_angle() has them
+    return u.x() * circles_[c].facing.x() >= -kEdge && u.y() * circles_[c].facing.y() >= -kEdge;
   }
   /// Each circle's tangent points joined in order along its quarter, where the arc is clear.
   void add_arcs() {
@@ -281,7 +438,7 @@ class TangentGraph {
         if (d + e.cost < dist[e.to]) dist[e.to] = d + e.cost, parent[e.to] = k, open.push({dist[e.to], e.to});
     }
     if (best_node < 0) return {};
-    DiscPath out{true, best, {best_entry}};
+    DiscPath out{true, true, best, {best_entry}};
     for (int k = best_node; k >= 0; k = parent[k]) {
       const int up = parent[k];
       out.points.push_back(nodes_[k].p);
@@ -297,9 +454,15 @@ class TangentGraph {
   }
 
   const std::vector<Box2>& walls_;
+  const BoxIndex index_;
+  const std::vector<Box2>& added_;
+  const BoxIndex added_index_;
   const double r_;
   const double reach2_;  ///< a wall nearer than this (squared) to a path's point blocks it
   const GoalDisc goal_;
+  GraphMemo* memo_;
+  std::vector<int> id_;  ///< by circle: its id in the memo
+  std::vector<GraphMemo::Tangent> clear_;
   std::vector<Circle> circles_;
   std::vector<std::vector<int>> on_circle_;
   std::vector<Node> nodes_;
@@ -308,9 +471,55 @@ class TangentGraph {
 
 }  // namespace
 
+namespace {
+
+/// The walls not yet in the graph that the path's polyline comes nearer to than the radius.
+std::vector<int> walls_met(const DiscPath& path, const std::vector<Box2>& walls, const BoxIndex& index, double reach2,
+                           const std::vector<char>& in_graph) {
+  std::vector<char> met(walls.size(), 0);
+  std::vector<int> out;
+  for (std::size_t i = 1; i < path.points.size(); ++i)
+    segment_clear_of(walls, index, path.points[i - 1], path.points[i], reach2, [&](int k) {
+      if (!in_graph[k] && !met[k]) met[k] = 1, out.push_back(k);
+      return true;
+    });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
 DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, const GroundPoint& start,
-                            const GoalDisc& goal) {
-  return TangentGraph(walls, radius_m, start, goal).solve();
+                            const GoalDisc& goal, const DiscPathOptions& options) {
+  if (walls.size() <= options.all_walls_at_once) return TangentGraph(walls, radius_m, start, goal).solve();
+  const BoxIndex index(walls, radius_m);
+  const double reach2 = (radius_m - kTouchM) * (radius_m - kTouchM);
+  if (!index.each_near(start, start, [&](int k) { return squared_distance_to_box(start, walls[k]) >= reach2; }))
+    return {};
+  // A graph over some of the walls gives a path no longer than the shortest among all of them;
+  // the walls that path meets join the graph until it meets none (the path is then exact).
+  std::vector<char> in_graph(walls.size(), 0);
+  std::vector<Box2> some, added;
+  GraphMemo memo;
+  for (;;) {
+    DiscPath path = TangentGraph(some, radius_m, start, goal, &memo, added).solve();
+    added.clear();
+    if (!path.found) return path;
+    const std::vector<int> met = walls_met(path, walls, index, reach2, in_graph);
+    if (met.empty()) return path;
+    if (some.size() + met.size() > options.max_graph_walls) {
+      path.exact = false;
+      return path;
+    }
+    for (const int k : met) in_graph[k] = 1, some.push_back(walls[k]), added.push_back(walls[k]);
+    // The walls near each too: the walls of one block of the map come in at once, not a round each.
+    for (const int k : met)
+      index.each_near(walls[k].min_m.array() - kNeighbourRadii * radius_m,
+                      walls[k].max_m.array() + kNeighbourRadii * radius_m, [&](int j) {
+                        if (!in_graph[j]) in_graph[j] = 1, some.push_back(walls[j]), added.push_back(walls[j]);
+                        return true;
+                      });
+  }
 }
 
 double least_time_s(double length_m, double max_speed_mps, double max_accel_mps2, double step_s) {

@@ -453,4 +453,15 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
   }
 }
 
+World open_ground(double x_low, double x_high, double z_low, double z_high, const GroundPoint& start,
+                  const GroundPoint& goal) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                R"({"x_low": %.17g, "x_high": %.17g, "x_N": 1, "z_low": %.17g, "z_high": %.17g, "z_N": 1,
+                    "start_pos": {"x": %.17g, "y": 0, "z": %.17g}, "goal_pos": {"x": %.17g, "y": 0, "z": %.17g},
+                    "traversability": [[0.0]]})",
+                x_low, x_high, z_low, z_high, start.x(), start.y(), goal.x(), goal.y());
+  return parse_course_terrain(text, "open_ground.json");
+}
+
 }  // namespace vehsim

@@ -40,6 +40,8 @@ constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'807ull;
 constexpr std::size_t kMaxRacerMessageBytes = 1000;
 
 /// How one race is run; planner budgets for racers that plan by iterations.
+class BoundCache;
+
 struct RaceOptions {
   std::uint64_t seed = 1;              ///< 0 to kMaxSeed
   bool collision_penalty = true;       ///< the course's: each collision halves the acceleration limit
@@ -54,6 +56,9 @@ struct RaceOptions {
   /// The racer's tuning parameters by name (Racer::params()), over its defaults; checked before
   /// planning (an unknown name or a value out of range is refused).
   std::map<std::string, double> racer_params;
+  /// Where the race's lower bound is kept for the next races on the world (a sweep's cache,
+  /// say); none: it is computed for this race.
+  BoundCache* bounds = nullptr;
   SimulationOptions simulation() const { return {collision_penalty, give_up_s, false, 0}; }
   Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
 };

@@ -2,6 +2,8 @@
 // Parameters and frames: vehsim/core/car.hpp.
 #pragma once
 
+#include "vehsim/vehicles/vehicle.hpp"
+
 #include "vehsim/core/car.hpp"
 
 #include <Eigen/Core>
@@ -14,6 +16,11 @@ class btDiscreteDynamicsWorld;
 class btRigidBody;
 
 namespace vehsim {
+
+/// What bounds the car's motion whoever drives it (VehicleLimits): its top-speed cap, plus what one
+/// step's forces add before the next cap; its engine at full torque on every wheel's radius; the
+/// work its downforce may do net of its linear drag; gravity.
+VehicleLimits car_vehicle_limits(const CarParams& params);
 
 class BulletCar {
  public:

@@ -48,6 +48,26 @@ class StepMetric {
   virtual double value() const = 0;
 };
 
+/// The most a vehicle's own drive and its laws of motion can get out of it, whoever controls it:
+/// what a certified lower bound on a race rests on (race_bound()). Infinite where nothing is
+/// known, which leaves that bound out.
+struct VehicleLimits {
+  /// Speed the vehicle never exceeds at any step, m/s.
+  double max_speed_mps = std::numeric_limits<double>::infinity();
+  /// Drive acceleration: the vehicle's own propulsion (the drone's thrust, the car's engine at
+  /// full torque on every wheel) over its mass, m/s^2.
+  double max_drive_accel_mps2 = std::numeric_limits<double>::infinity();
+  /// Work a speed-proportional force may do on the motion, per kilogram, per m/s of speed and
+  /// per metre travelled (the car's downforce, pressing along the body, does work when the body
+  /// is tilted against its velocity), net of the linear drag it loses; 1/s.
+  double speed_work_per_s = 0;
+  /// Whether gravity moves the vehicle (the car rolls downhill; the drone holds its altitude).
+  bool moved_by_gravity = false;
+  /// How far the centre of mass may lie above the race's position at the release, and below
+  /// the lowest ground at any time, m (the drop gravity can turn into speed counts both).
+  double centre_slack_m = 0;
+};
+
 /// A kind of vehicle with its parameters. Immutable: spawn() and metrics() may be called from
 /// several threads at once.
 class Vehicle {
@@ -60,6 +80,8 @@ class Vehicle {
   /// Height of the race's measured position above the ground under start_pos while racing (the
   /// drone flies at its release height, the car's body origin rides near the ground).
   virtual double ride_height_m() const = 0;
+  /// What bounds its motion (nothing known by default).
+  virtual VehicleLimits vehicle_limits() const { return {}; }
   /// Steepest ground (rise over run) the vehicle can race over; unlimited for one that flies.
   virtual double max_grade() const { return std::numeric_limits<double>::infinity(); }
   /// Adds the vehicle at rest at the world's release pose: rules::kReleaseHeightM above

@@ -118,6 +118,10 @@ World load_course_terrain(const std::string& path);
 World load_movingai_map(const std::string& path, double cell_size_m);
 /// Parses course-terrain JSON text; `path` only labels errors.
 World parse_course_terrain(const std::string& text, const std::string& path);
+/// A flat world of one open cell over [x_low, x_high] x [z_low, z_high] without walls, with its
+/// start and goal on the ground: where a vehicle's limits are measured.
+World open_ground(double x_low, double x_high, double z_low, double z_high, const GroundPoint& start,
+                  const GroundPoint& goal);
 /// Parses MovingAI map text (octile format, `cell_size_m` metres per cell); `path` labels errors.
 World parse_movingai_map(const std::string& text, const std::string& path, double cell_size_m);
 
