@@ -23,7 +23,7 @@ inline void expect_corpus_races_clean(const std::function<RaceResult(const World
       if (r.finished) {
         EXPECT_TRUE(r.lower_bound_s) << e.path();
         if (r.lower_bound_s) {
-          EXPECT_GE(r.race_time_s, *r.lower_bound_s) << e.path();
+          EXPECT_GE(r.race_time_s + 1e-9, *r.lower_bound_s) << e.path();  // a race may be at its bound
         }
       }
       ++raced;

@@ -108,7 +108,7 @@ TEST(DiscBound, OnRandomWorldsItIsNeverLongerThanARasterSearchsPath) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> coord(-80, 80), size(2, 30);
   int compared = 0;
-  for (int world = 0; world < 60; ++world) {
+  for (int world = 0; world < 200; ++world) {
     std::vector<Box2> walls;
     for (int k = 0; k < 8; ++k) {
       const GroundPoint c(coord(rng), coord(rng));
@@ -128,7 +128,7 @@ TEST(DiscBound, OnRandomWorldsItIsNeverLongerThanARasterSearchsPath) {
     EXPECT_GE(exact.length_m, (goal.centre_m - start).norm() - goal.radius_m - 1e-9) << "world " << world;
     ++compared;
   }
-  EXPECT_GE(compared, 40);
+  EXPECT_GE(compared, 130);
 }
 
 TEST(DiscBound, OnTheCourseTerrainsItIsThePublishedBound) {
@@ -263,7 +263,7 @@ TEST(DiscBound, OnRandomWorldsNoMinimumTimeFlightOfTheBuiltInDroneIsFasterThanIt
   std::mt19937 rng(11);
   const auto drone = vehsim::make_drone_racer();
   int planned = 0;
-  for (int world = 0; world < 40; ++world) {
+  for (int world = 0; world < 100; ++world) {
     const vehsim::World w = random_course_world(rng);
     vehsim::RaceOptions opt;
     opt.planner_threads = 1;
@@ -279,7 +279,7 @@ TEST(DiscBound, OnRandomWorldsNoMinimumTimeFlightOfTheBuiltInDroneIsFasterThanIt
     EXPECT_GE(plan->trajectory.duration_s(), *b.lower_bound_s - vehsim::rules::kStepS) << "world " << world;
     ++planned;
   }
-  EXPECT_GE(planned, 25);
+  EXPECT_GE(planned, 60);
 }
 
 }  // namespace
@@ -306,6 +306,9 @@ TEST(TimeSplit, ThePartsAddUpToTheRaceTimeForBothVehiclesAndAPluginRacer) {
     ASSERT_EQ(r.status, 0) << racer << ": " << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     ASSERT_TRUE(j["time_tracking_s"].is_number()) << racer;
+    if (racer != "test-soft-drone") {
+      EXPECT_TRUE(j["time_plan_s"].is_number()) << racer;  // both built-in racers time their plans
+    }
     const double plan = j["time_plan_s"].is_number() ? j["time_plan_s"].get<double>() : 0.0;
     EXPECT_NEAR(plan + j["time_tracking_s"].get<double>() + j["time_collisions_s"].get<double>(),
                 j["race_time_s"].get<double>(), 1e-12)

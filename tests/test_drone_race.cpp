@@ -112,7 +112,7 @@ TEST(DroneRace, CorpusTerrainsFinishOrAreRejectedCleanly) {
   test::expect_corpus_races_clean([](const World& w) { return run_race(w, *make_drone_racer(), RaceOptions{}); });
 }
 
-TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
+TEST(DroneRace, MovingAiScenariosFinishNoFasterThanTheirBoundOrAreRefused) {
   // Benchmark scenarios (start and goal cells) on a real game map at 8 m per cell: every one
   // either races without collisions into the goal or is refused before planning.
   const std::string dir = std::string(VEHSIM_TEST_CORPUS) + "/movingai";
@@ -137,10 +137,13 @@ TEST(DroneRace, MovingAiScenariosFinishOrAreRefused) {
     try {
       const RaceResult r = run_race(world, *make_drone_racer(), RaceOptions{});
       EXPECT_EQ(r.collisions, 0) << line;
-      // Either at the goal, or (long routes) still flying when the 150 s are up.
-      if (r.finished)
+      // Either at the goal no faster than its bound, or (long routes) still flying when the 150 s
+      // are up.
+      ASSERT_TRUE(r.lower_bound_s) << line;
+      if (r.finished) {
+        EXPECT_GE(r.race_time_s + 1e-9, *r.lower_bound_s) << line;  // a straight flight is at its bound
         ++finished;
-      else
+      } else
         EXPECT_GT(r.path_length_m, 15.0 * 100) << line;
     } catch (const InputError& e) {
       ++refused;

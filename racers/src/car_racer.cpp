@@ -488,6 +488,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     if ((clean && r.race_time_s < c.best_s) || !c.solved) {
       if (clean) c.best_s = r.race_time_s, c.best_reference_s = reference_duration_s(trial.reference, p_.creep_mps);
       c.plan = trial;
+      c.plan.reference_s = reference_duration_s(trial.reference, p_.creep_mps);
       c.plan.verified = clean;
       c.plan.racing_line.clear();
       for (const CarReference& ref : trial.reference) c.plan.racing_line.push_back({ref.pose.x_m, ref.pose.z_m});

@@ -174,7 +174,7 @@ std::optional<TimeSplit> split_time(const World& w, const Racer& racer, const Ra
                                     const RaceResult& r) {
   if (!r.finished) return std::nullopt;
   TimeSplit split;
-  if (!plan.trajectory.empty()) split.plan_s = plan.trajectory.duration_s();
+  split.plan_s = plan.duration_s();
   if (r.collisions > 0 && opt.collision_penalty) {
     RaceOptions free = opt;
     free.collision_penalty = false;

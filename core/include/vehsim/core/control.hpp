@@ -51,6 +51,12 @@ struct RacePlan {
   Path2 racing_line;           ///< the curve the vehicle is meant to follow (may equal path)
   TimedTrajectory trajectory;  ///< timed reference along racing_line (may be empty)
   double planning_time_s = 0;  ///< wall clock, measured by the race
+  /// The plan's own duration from the release, when it is timed (the part of a race's time the
+  /// plan accounts for): the trajectory's by default, none without one.
+  virtual std::optional<double> duration_s() const {
+    if (trajectory.empty()) return std::nullopt;
+    return trajectory.duration_s();
+  }
 };
 
 /// The vehicle as a controller sees it after a physics step.

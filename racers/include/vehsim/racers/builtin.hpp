@@ -7,6 +7,7 @@
 #include "vehsim/sim/racer.hpp"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace vehsim {
@@ -32,6 +33,11 @@ struct CarRacePlan : RacePlan {
   double speed_scale = 1.0;  ///< of the speed profile that drove clean
   bool verified = false;     ///< a simulated run of it finished without touching a wall
   long expansions = 0;       ///< Hybrid A* expansions of the chosen route
+  double reference_s = 0;    ///< the reference's own duration along the line (0: not timed)
+  std::optional<double> duration_s() const override {
+    if (reference_s > 0) return reference_s;
+    return RacePlan::duration_s();
+  }
 };
 
 /// The car racer's verifying drives on a forward line of the rear axle of one's own, from rest.
