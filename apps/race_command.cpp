@@ -73,6 +73,15 @@ struct RaceTask {
   std::uint64_t seed;
 };
 
+/// A finished race faster than its certified lower bound means the bound or the simulation is
+/// wrong: `--check` counts it as a regression.
+void beats_bound(const RaceResult& r, Comparison& cmp) {
+  constexpr double kSameTimeS = 1e-9;  // a race may end exactly at its bound (a straight flight)
+  if (!r.finished || !r.lower_bound_s || r.race_time_s + kSameTimeS >= *r.lower_bound_s) return;
+  cmp.regression = true;
+  cmp.verdict += " UNDER ITS BOUND " + fmt(*r.lower_bound_s) + " s";
+}
+
 /// Races every task on `jobs` threads; results in task order, identical for any `jobs`. The
 /// threads go to the races first: a racer plans on its own threads only when races are fewer.
 std::vector<RaceResult> race_all(const std::vector<RaceTask>& tasks, const CommonOptions& c, int jobs) {
@@ -136,7 +145,8 @@ int check_baseline(const RaceSelection& sel, const CommonOptions& c) {
   for (std::size_t k = 0; k < chosen.size(); ++k) {
     const BaselineRun& old_run = *chosen[k];
     const BaselineRun now = baseline_run(results[k]);
-    const Comparison cmp = compare_run(old_run, now, tol);
+    Comparison cmp = compare_run(old_run, now, tol);
+    beats_bound(results[k], cmp);
     const double delta = old_run.race_time_s > 0 ? (now.race_time_s / old_run.race_time_s - 1) * 100 : 0.0;
     std::snprintf(line, sizeof line, "%-10s %-6s %5llu %9.2f %9.2f %+7.2f%%  %s\n", old_run.world.c_str(),
                   old_run.racer.c_str(), static_cast<unsigned long long>(old_run.seed), old_run.race_time_s,

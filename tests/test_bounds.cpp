@@ -282,6 +282,17 @@ TEST(DiscBound, OnRandomWorldsNoMinimumTimeFlightOfTheBuiltInDroneIsFasterThanIt
   EXPECT_GE(planned, 60);
 }
 
+TEST(DiscBound, OnTheCourseTerrainsTheCarsDiscPathIsThePublishedCarDistance) {
+  // The course's car distances, behind vehsim_car_bound's table: a 1.2 m disc, 10 m goal radius.
+  for (const char* letter : {"A", "B", "C", "D", "E"}) {
+    const vehsim::World w = vehsim::load_world(vehsim::test::world_path(letter));
+    const vehsim::DiscPath p =
+        vehsim::shortest_disc_path(w.walls, 1.2, w.start_ground(), GoalDisc{w.goal_ground(), 10.0});
+    ASSERT_TRUE(p.found) << letter;
+    EXPECT_NEAR(p.length_m, vehsim::course_reference(w.name)->car_shortest_path_m, 0.1) << letter;
+  }
+}
+
 }  // namespace
 
 TEST(DiscBound, NoBuiltInRaceOfTheShippedWorldsBeatsItsBound) {

@@ -204,3 +204,20 @@ TEST(Misbehaviour, WithoutIsolateARacerThatExitsEndsTheSweepWithStatusTwoKeeping
   ASSERT_EQ(kept.size(), 1u);  // the drone's run, written as it finished
   EXPECT_EQ(kept[0]["racer"], "drone");
 }
+
+TEST(Misbehaviour, AVehicleThatUnderstatesItsLimitsBeatsItsBoundAndRaceCheckCallsThatARegression) {
+  const auto dir = vehsim::test::scratch_dir("misbehaviour_understated");
+  const std::string worlds = std::filesystem::path(terrain_c()).parent_path().string();
+  const std::string race =
+      "race --racer evil-understated-limits --only terrainC --worlds " + worlds + " --plugin " + kPlugin;
+  const std::string baseline = (dir / "b.json").string();
+  const CommandRun written = run_vehsim(race + " --write-baseline " + baseline);
+  ASSERT_EQ(written.status, 0) << written.err;
+  const CommandRun checked = run_vehsim(race + " --check " + baseline);
+  EXPECT_EQ(checked.status, 4) << checked.out << checked.err;  // the same time, but under its bound
+  EXPECT_NE(checked.out.find("UNDER ITS BOUND"), std::string::npos) << checked.out;
+  const nlohmann::json j = nlohmann::json::parse(
+      run_vehsim("run --world " + terrain_c() + " --plugin " + kPlugin + " --racer evil-understated-limits --json")
+          .out);
+  EXPECT_LT(j["gap"].get<double>(), 1.0) << j.dump();
+}

@@ -76,6 +76,42 @@ class EvilRacer final : public Racer {
   std::shared_ptr<const Racer> base_ = make_drone_racer();
 };
 
+/// The built-in drone's vehicle, stating half its real limits: its races beat their "bound".
+class UnderstatedDrone final : public Vehicle {
+ public:
+  explicit UnderstatedDrone(const Vehicle& real) : real_(real) {}
+  VehicleKind kind() const override { return real_.kind(); }
+  double footprint_radius_m() const override { return real_.footprint_radius_m(); }
+  double ride_height_m() const override { return real_.ride_height_m(); }
+  VehicleLimits vehicle_limits() const override {
+    VehicleLimits m = real_.vehicle_limits();
+    m.max_speed_mps /= 2, m.max_drive_accel_mps2 /= 2;
+    return m;
+  }
+  std::unique_ptr<VehicleBody> spawn(btDiscreteDynamicsWorld& physics, const World& w) const override {
+    return real_.spawn(physics, w);
+  }
+
+ private:
+  const Vehicle& real_;
+};
+
+/// The built-in drone on a vehicle that understates its limits.
+class UnderstatingRacer final : public Racer {
+ public:
+  std::string name() const override { return "evil-understated-limits"; }
+  std::string description() const override { return "test: states half its drone's limits"; }
+  const Vehicle& vehicle() const override { return vehicle_; }
+  std::unique_ptr<RacePlan> plan(const World& w, const RaceOptions& o) const override { return base_->plan(w, o); }
+  std::unique_ptr<Controller> controller(const World& w, const RacePlan& p) const override {
+    return base_->controller(w, p);
+  }
+
+ private:
+  std::shared_ptr<const Racer> base_ = make_drone_racer();
+  UnderstatedDrone vehicle_{base_->vehicle()};
+};
+
 }  // namespace
 
 VEHSIM_PLUGIN(registry) {
@@ -90,4 +126,5 @@ VEHSIM_PLUGIN(registry) {
   registry.add(std::make_shared<EvilRacer>("evil-exit", Fault::kExitInPlan));
   registry.add(std::make_shared<EvilRacer>("evil-huge-plan", Fault::kHugePlan));
   registry.add(std::make_shared<EvilRacer>("evil-long-message", Fault::kLongMessage));
+  registry.add(std::make_shared<UnderstatingRacer>());
 }
