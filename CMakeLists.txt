@@ -47,6 +47,13 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)  # ROS map_server YAML files
+# netpbm, for map_server's PGM images (Debian's libnetpbm-dev has no CMake or pkg-config file).
+find_path(NETPBM_INCLUDE_DIR netpbm/pam.h REQUIRED)
+find_library(NETPBM_LIBRARY netpbm REQUIRED)
+add_library(netpbm UNKNOWN IMPORTED)
+set_target_properties(netpbm PROPERTIES IMPORTED_LOCATION ${NETPBM_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES
+                                                                           ${NETPBM_INCLUDE_DIR})
 # Double-precision Bullet, so the drone's physics matches the course's update to rounding.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 

@@ -187,17 +187,23 @@ struct Cli {
   CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr, *bound_cmd = nullptr;
   std::string bound_world, bound_vehicle;
   CLI::Option* bound_tol_opt = nullptr;
+  CLI::Option *run_cell_opt = nullptr, *bound_cell_opt = nullptr, *render_cell_opt = nullptr;
 
-  /// The --start, --goal, --goal-tolerance and --cell-size that `run` and `bound` share.
-  WorldOverrides overrides(const CLI::Option* tolerance) const {
+  /// The --start, --goal, --goal-tolerance and --cell-size that `run` and `bound` share; a
+  /// --cell-size given replaces a ROS map's resolution too.
+  WorldOverrides overrides(const CLI::Option* tolerance, const CLI::Option* cell) const {
     WorldOverrides ov;
     if (!start_text.empty()) ov.start_m = parse_xz(start_text, "--start");
     if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
     if (tolerance && *tolerance) ov.goal_tolerance_m = goal_tol;
     ov.movingai_cell_size_m = cell_size;
+    if (cell && *cell) ov.map_resolution_m = cell_size;
     return ov;
   }
 };
+
+constexpr const char* kCellSizeHelp =
+    "Metres per cell of a MovingAI map (default 1), or of a ROS map in place of its resolution";
 
 void add_run_command(CLI::App& app, Cli& o) {
   o.run = app.add_subcommand("run", "Run one race and report it");
@@ -207,7 +213,7 @@ void add_run_command(CLI::App& app, Cli& o) {
   o.run->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
   o.run->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
   o.tol_opt = o.run->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
-  o.run->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres")->capture_default_str();
+  o.run_cell_opt = o.run->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
   o.run->add_option("--png", o.run_png, "Write a snapshot of the run to this PNG file");
   o.run->add_option("--video", o.run_video, "Write a video of the run to this file (.mp4: H.264; .gif)");
   add_picture(o.run, o.run_pic);
@@ -244,7 +250,7 @@ void add_render_command(CLI::App& app, Cli& o) {
   r->add_option("--video", o.render_video, "Video file to write (.mp4: H.264; .gif)");
   r->add_option("--vehicle", o.render_vehicle, "drone or car (default: from the plan, else drone)")
       ->check(CLI::IsMember({"drone", "car"}));
-  r->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres");
+  o.render_cell_opt = r->add_option("--cell-size", o.cell_size, kCellSizeHelp);
   add_picture(r, o.render_pic);
 }
 
@@ -292,7 +298,7 @@ void add_bound_command(CLI::App& app, Cli& o) {
   b->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
   b->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
   o.bound_tol_opt = b->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
-  b->add_option("--cell-size", o.cell_size, "MovingAI cell size in metres")->capture_default_str();
+  o.bound_cell_opt = b->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
 }
 
 void add_replay_command(CLI::App& app, Cli& o) {
@@ -310,17 +316,16 @@ void add_replay_command(CLI::App& app, Cli& o) {
 
 int dispatch(Cli& o) {
   if (*o.run) {
-    return cmd_run(o.world_path, o.overrides(o.tol_opt), o.run_opt, o.out_dir, o.run_png, o.run_video, o.run_pic);
+    return cmd_run(o.world_path, o.overrides(o.tol_opt, o.run_cell_opt), o.run_opt, o.out_dir, o.run_png, o.run_video,
+                   o.run_pic);
   }
   if (*o.render) {
-    WorldOverrides rov;
-    rov.movingai_cell_size_m = o.cell_size;
-    return cmd_render(o.render_world, rov, o.render_csv, o.render_plan, o.render_png, o.render_video, o.render_vehicle,
-                      o.render_pic);
+    return cmd_render(o.render_world, o.overrides(nullptr, o.render_cell_opt), o.render_csv, o.render_plan,
+                      o.render_png, o.render_video, o.render_vehicle, o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.replay_cmd) return cmd_replay(o.replay);
-  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt), o.bound_vehicle);
+  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt, o.bound_cell_opt), o.bound_vehicle);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {

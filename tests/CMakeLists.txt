@@ -47,6 +47,9 @@ vehsim_test(test_bounds LIBS vehsim_racers SOURCES test_bounds.cpp)
 target_compile_definitions(test_bounds PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
                                                VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
 add_dependencies(test_bounds vehsim vehsim_test_good_plugin)
+vehsim_test(test_ros_map LIBS vehsim_worlds PNG::PNG SOURCES test_ros_map.cpp)
+target_compile_definitions(test_ros_map PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>")
+add_dependencies(test_ros_map vehsim)
 vehsim_test(test_video LIBS vehsim_render SOURCES test_video.cpp)
 target_compile_definitions(test_video PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>")
 add_dependencies(test_video vehsim)
@@ -178,8 +181,11 @@ elseif(VEHSIM_TEST_FUZZ)
   set(fuzz_seeds_trajectory_csv ${seeds}/trajectory_csv)
   set(fuzz_seeds_plan_json ${seeds}/plan_json)
   set(fuzz_seeds_baseline ${CMAKE_CURRENT_SOURCE_DIR}/regression)
+  set(fuzz_seeds_ros_map_yaml ${seeds}/ros_map_yaml)
+  set(fuzz_seeds_ros_map_pgm ${seeds}/ros_map_pgm)
+  set(fuzz_seeds_ros_map_png ${seeds}/heightfield_png)
   foreach(name course_terrain heightfield_png heightfield_text movingai_map movingai_scenarios trajectory_csv plan_json
-               baseline)
+               baseline ros_map_yaml ros_map_pgm ros_map_png)
     add_test(NAME fuzz.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz}/bin/fuzz_${name}
                      ${VEHSIM_FUZZ_SECONDS} ${fuzz}/work/${name} ${regressions}/${name} ${fuzz_seeds_${name}})

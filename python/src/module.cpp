@@ -296,12 +296,13 @@ class EnvCore {
   int last_collisions_ = 0;
 };
 
-WorldPtr load(const std::string& path, double cell_size, std::optional<std::pair<double, double>> start,
+WorldPtr load(const std::string& path, std::optional<double> cell_size, std::optional<std::pair<double, double>> start,
               std::optional<std::pair<double, double>> goal, std::optional<double> goal_tolerance) {
   // A C string ends at its first NUL: "terrainC.json\0junk" would open terrainC.json.
   if (path.find('\0') != std::string::npos) throw InputError("(python)", "path", "contains a NUL character");
   WorldOverrides ov;
-  ov.movingai_cell_size_m = cell_size;
+  ov.movingai_cell_size_m = cell_size.value_or(1.0);
+  ov.map_resolution_m = cell_size;  // a ROS map's resolution, when given
   if (start) ov.start_m = GroundPoint(start->first, start->second);
   if (goal) ov.goal_m = GroundPoint(goal->first, goal->second);
   ov.goal_tolerance_m = goal_tolerance;
@@ -340,7 +341,7 @@ PYBIND11_MODULE(_vehsim, m) {
   });
 
   py::class_<World, std::shared_ptr<World>>(m, "World")
-      .def_static("load", &load, py::arg("path"), py::arg("cell_size") = 1.0, py::arg("start") = py::none(),
+      .def_static("load", &load, py::arg("path"), py::arg("cell_size") = py::none(), py::arg("start") = py::none(),
                   py::arg("goal") = py::none(), py::arg("goal_tolerance") = py::none())
       .def_readonly("name", &World::name)
       .def_readonly("source_path", &World::source_path)

@@ -211,3 +211,16 @@ def test_a_ghost_replay_of_two_results_is_one_video_on_one_clock(terrain, tmp_pa
     with pytest.raises(ValueError, match="raced on terrainA"):
         vehsim.replay([drone, vehsim.race(terrain("A"))], tmp_path / "x.mp4")
     assert not (tmp_path / "x.mp4").exists()
+
+
+def test_a_ros_map_loads_at_its_resolution_or_at_a_cell_size(tmp_path):
+    rows = ["#####", "#...#", "#...#", "#####"]
+    (tmp_path / "m.pgm").write_bytes(b"P5\n5 4\n255\n" + bytes(0 if c == "#" else 254 for r in rows for c in r))
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    at_resolution = vehsim.World.load(str(tmp_path / "m.yaml"), start=(0.2, 3.0), goal=(0.6, 3.0))
+    assert at_resolution.bounds_m == (-1.0, 1.5, 2.0, 4.0)
+    scaled = vehsim.World.load(str(tmp_path / "m.yaml"), cell_size=2.0, start=(0, 10), goal=(2, 10))
+    assert scaled.bounds_m == (-4.0, 6.0, 8.0, 16.0)
+    with pytest.raises(ValueError, match="a ROS map has no start or goal"):
+        vehsim.World.load(str(tmp_path / "m.yaml"))

@@ -1,5 +1,7 @@
 #include "heightfield_io.hpp"
 
+#include "png_reader.hpp"
+
 #include <png.h>
 
 #include <algorithm>
@@ -52,20 +54,6 @@ void check_size(int columns, int rows, const std::string& file, const std::strin
                          std::to_string(kMaxHeightSamples) + " in all that vehsim takes");
 }
 
-/// libpng's classic reader, errors turned into a message (libpng reports them by longjmp).
-struct PngReader {
-  png_structp png = nullptr;
-  png_infop info = nullptr;
-  char message[256] = "";
-  ~PngReader() { png_destroy_read_struct(&png, info ? &info : nullptr, nullptr); }
-  static void on_error(png_structp p, png_const_charp msg) {
-    auto* self = static_cast<PngReader*>(png_get_error_ptr(p));
-    std::snprintf(self->message, sizeof self->message, "%s", msg);
-    png_longjmp(p, 1);
-  }
-  static void on_warning(png_structp, png_const_charp) {}
-};
-
 /// Reads the header and the rows of a greyscale PNG into `bytes`; false with `why` otherwise.
 /// Nothing here owns memory across the longjmp: `bytes` and `rows` belong to the caller.
 bool read_png_rows(PngReader& r, std::FILE* f, png_uint_32* w, png_uint_32* h, int* depth, int* colour,
@@ -97,9 +85,7 @@ Raster read_png_grey(const std::string& path, const std::string& field) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, field, "cannot open for reading");
   PngReader r;
-  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r, PngReader::on_error, PngReader::on_warning);
-  if (r.png) r.info = png_create_info_struct(r.png);
-  if (!r.png || !r.info) {
+  if (!r.create()) {
     std::fclose(f);
     throw InputError(path, field, "cannot set up the PNG reader");
   }

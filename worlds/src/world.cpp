@@ -1,7 +1,10 @@
 #include "vehsim/worlds/world.hpp"
 
+#include "grid_map.hpp"
+
 #include "heightfield_io.hpp"
 #include "vehsim/core/parse_number.hpp"
+#include "vehsim/worlds/ros_map.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -187,16 +190,6 @@ void check_map_side(double low, double high, char axis, const std::string& path,
     }
 }
 
-/// Refuses a grid of more than kMaxGridCells, before anything is allocated for it; `product`
-/// names the two counts as the file gives them ("x_N * z_N").
-void check_grid_cells(int a, int b, const std::string& path, const std::string& field, const std::string& product) {
-  const long long cells = static_cast<long long>(a) * b;
-  if (cells > kMaxGridCells)
-    throw InputError(
-        path, field,
-        product + " is " + std::to_string(cells) + " cells; at most " + std::to_string(kMaxGridCells) + " are taken");
-}
-
 /// On a flat world the ground is y = 0 and walls rise rules::kWallHeightM / 2 above it: a race
 /// starts and ends between the two.
 void check_level(double y_m, const std::string& path, const std::string& field) {
@@ -217,6 +210,16 @@ void check_inside(const World& w, const Eigen::Vector3d& p, const char* field) {
 }
 
 }  // namespace
+
+/// Refuses a grid of more than kMaxGridCells, before anything is allocated for it; `product`
+/// names the two counts as the file gives them ("x_N * z_N").
+void check_grid_cells(int a, int b, const std::string& path, const std::string& field, const std::string& product) {
+  const long long cells = static_cast<long long>(a) * b;
+  if (cells > kMaxGridCells)
+    throw InputError(
+        path, field,
+        product + " is " + std::to_string(cells) + " cells; at most " + std::to_string(kMaxGridCells) + " are taken");
+}
 
 static json parse_json_document(const std::string& text, const std::string& path) {
   // A key given twice in one object is refused: nlohmann would keep the last silently. Nesting
@@ -383,19 +386,7 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
   if (r != height)
     throw InputError(path, "map", "has " + std::to_string(r) + " rows, height is " + std::to_string(height));
 
-  World w;
-  w.source_path = path;
-  w.name = stem_of(path);
-  TerrainGrid& g = w.grid;
-  g.x_n = width;   // column c -> x
-  g.z_n = height;  // row r -> z
-  g.x_low_m = 0;
-  g.z_low_m = 0;
-  g.x_high_m = width * cell_size_m;
-  g.z_high_m = height * cell_size_m;
-  check_map_side(g.x_low_m, g.x_high_m, 'x', path, "cell_size_m", "cell_size_m");
-  check_map_side(g.z_low_m, g.z_high_m, 'z', path, "cell_size_m", "cell_size_m");
-  g.wall.assign(static_cast<std::size_t>(width) * height, 0);
+  std::vector<std::uint8_t> wall(static_cast<std::size_t>(width) * height, 0);
   for (int row = 0; row < height; ++row)
     for (int c = 0; c < width; ++c) {
       const char ch = rows[row][c];
@@ -407,24 +398,49 @@ World parse_movingai_map(const std::string& text, const std::string& path, doubl
       else
         throw InputError(path, "map row " + std::to_string(row),
                          std::string("unknown cell character '") + ch + "' at column " + std::to_string(c));
-      g.wall[static_cast<std::size_t>(c) * height + row] = blocked ? 1 : 0;
+      wall[static_cast<std::size_t>(c) * height + row] = blocked ? 1 : 0;  // row r -> z
     }
-  // No start or goal in the format: centre of the map until overridden.
-  w.start_m = {g.x_high_m / 2, 0, g.z_high_m / 2};
+  return grid_map_world(path, width, height, {0, 0}, cell_size_m, std::move(wall), "cell_size_m");
+}
+
+World grid_map_world(const std::string& path, int width, int height, const GroundPoint& low_m, double cell_m,
+                     std::vector<std::uint8_t> wall, const std::string& cell_field) {
+  World w;
+  w.source_path = path;
+  w.name = stem_of(path);
+  TerrainGrid& g = w.grid;
+  g.x_n = width;
+  g.z_n = height;
+  g.x_low_m = low_m.x();
+  g.z_low_m = low_m.y();
+  g.x_high_m = low_m.x() + width * cell_m;
+  g.z_high_m = low_m.y() + height * cell_m;
+  check_map_side(g.x_low_m, g.x_high_m, 'x', path, cell_field, cell_field);
+  check_map_side(g.z_low_m, g.z_high_m, 'z', path, cell_field, cell_field);
+  g.wall = std::move(wall);
+  // No start or goal in the formats: the centre of the map until overridden.
+  w.start_m = {(g.x_low_m + g.x_high_m) / 2, 0, (g.z_low_m + g.z_high_m) / 2};
   w.goal_m = w.start_m;
   finish_world(w);
   return w;
 }
 
 World load_world(const std::string& path, const WorldOverrides& o) {
-  World w = load_world_file(path, o.movingai_cell_size_m);
+  World w = load_world_file(path, o.movingai_cell_size_m, o.map_resolution_m);
   apply_world_overrides(w, path, o);
   return w;
 }
 
-World load_world_file(const std::string& path, double movingai_cell_size_m) {
-  return std::filesystem::path(path).extension() == ".map" ? load_movingai_map(path, movingai_cell_size_m)
-                                                           : load_course_terrain(path);
+World load_world_file(const std::string& path, double movingai_cell_size_m, std::optional<double> ros_resolution_m) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".map") return load_movingai_map(path, movingai_cell_size_m);
+  if (is_ros_map_file(path)) return load_ros_map(path, ros_resolution_m);
+  return load_course_terrain(path);
+}
+
+bool is_ros_map_file(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
 }
 
 void apply_world_overrides(World& w, const std::string& path, const WorldOverrides& o) {
@@ -437,9 +453,10 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
     w.goal_m = {o.goal_m->x(), w.goal_m.y(), o.goal_m->y()};
     w.goal_field = o.goal_field;
   }
-  if (ext == ".map" && (!o.start_m || !o.goal_m))
-    throw InputError(path, o.start_m ? o.goal_field : o.start_field,
-                     "a MovingAI map has no start or goal of its own: give both");
+  if ((ext == ".map" || is_ros_map_file(path)) && (!o.start_m || !o.goal_m))
+    throw InputError(
+        path, o.start_m ? o.goal_field : o.start_field,
+        std::string(ext == ".map" ? "a MovingAI map" : "a ROS map") + " has no start or goal of its own: give both");
   if (o.goal_tolerance_m) {
     if (!(*o.goal_tolerance_m > 0) || !std::isfinite(*o.goal_tolerance_m))
       throw InputError(path, "goal_tolerance_m", "must be a positive number of metres");

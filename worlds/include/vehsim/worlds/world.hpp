@@ -101,16 +101,22 @@ struct WorldOverrides {
   std::optional<GroundPoint> start_m, goal_m;
   std::optional<double> goal_tolerance_m;
   double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
+  /// A ROS map's metres per pixel in place of its YAML's resolution (none: the YAML's).
+  std::optional<double> map_resolution_m = std::nullopt;
   /// What errors about the overridden start and goal call them (the command line: its flags).
   std::string start_field = "start", goal_field = "goal";
   /// Whether apply_world_overrides would move anything (the cell size is read at loading).
   bool changes_world() const { return start_m || goal_m || goal_tolerance_m; }
 };
 
-/// Loads a course terrain (.json) or a MovingAI map (.map). Throws InputError on bad input.
+/// Loads a course terrain (.json), a MovingAI map (.map) or a ROS map_server map (.yaml, .yml;
+/// vehsim/worlds/ros_map.hpp). Throws InputError on bad input.
 World load_world(const std::string& path, const WorldOverrides& overrides = {});
-/// The world a file holds as it stands: a MovingAI map still without start and goal.
-World load_world_file(const std::string& path, double movingai_cell_size_m);
+/// The world a file holds as it stands: a MovingAI or ROS map still without start and goal.
+World load_world_file(const std::string& path, double movingai_cell_size_m,
+                      std::optional<double> ros_resolution_m = std::nullopt);
+/// Whether the file is a ROS map_server map, by its name (.yaml or .yml).
+bool is_ros_map_file(const std::string& path);
 /// Puts the overrides on a world loaded from `path` (load_world's second half).
 /// @throws InputError for a point off the map, a bad tolerance, a map left without start or goal.
 void apply_world_overrides(World& world, const std::string& path, const WorldOverrides& overrides);
