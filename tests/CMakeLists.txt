@@ -47,6 +47,7 @@ vehsim_test(test_bounds LIBS vehsim_racers SOURCES test_bounds.cpp)
 target_compile_definitions(test_bounds PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>"
                                                VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
 add_dependencies(test_bounds vehsim vehsim_test_good_plugin)
+vehsim_test(test_track LIBS vehsim_worlds SOURCES test_track.cpp)
 vehsim_test(test_ros_map LIBS vehsim_worlds PNG::PNG SOURCES test_ros_map.cpp)
 target_compile_definitions(test_ros_map PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>")
 add_dependencies(test_ros_map vehsim)
@@ -184,8 +185,9 @@ elseif(VEHSIM_TEST_FUZZ)
   set(fuzz_seeds_ros_map_yaml ${seeds}/ros_map_yaml)
   set(fuzz_seeds_ros_map_pgm ${seeds}/ros_map_pgm)
   set(fuzz_seeds_ros_map_png ${seeds}/heightfield_png)
+  set(fuzz_seeds_tum_track ${PROJECT_SOURCE_DIR}/worlds/circuits)
   foreach(name course_terrain heightfield_png heightfield_text movingai_map movingai_scenarios trajectory_csv plan_json
-               baseline ros_map_yaml ros_map_pgm ros_map_png)
+               baseline ros_map_yaml ros_map_pgm ros_map_png tum_track)
     add_test(NAME fuzz.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${fuzz}/bin/fuzz_${name}
                      ${VEHSIM_FUZZ_SECONDS} ${fuzz}/work/${name} ${regressions}/${name} ${fuzz_seeds_${name}})

@@ -2,7 +2,7 @@
 # VEHSIM_SANITIZE=address,undefined). tests/fuzz/run_fuzzer.sh runs one for a bounded time; the
 # test build runs them all as CTest tests labelled "fuzz".
 set(VEHSIM_FUZZERS course_terrain heightfield_png heightfield_text movingai_map movingai_scenarios trajectory_csv plan_json
-                   baseline ros_map_yaml ros_map_pgm ros_map_png)
+                   baseline ros_map_yaml ros_map_pgm ros_map_png tum_track)
 add_custom_target(vehsim_fuzzers)
 foreach(name ${VEHSIM_FUZZERS})
   add_executable(fuzz_${name} fuzz_${name}.cpp)
@@ -20,6 +20,6 @@ target_link_libraries(fuzz_movingai_scenarios PRIVATE vehsim_worlds)
 target_link_libraries(fuzz_trajectory_csv PRIVATE vehsim_render)
 target_link_libraries(fuzz_plan_json PRIVATE vehsim_render)
 target_link_libraries(fuzz_baseline PRIVATE vehsim_sim)
-foreach(name ros_map_yaml ros_map_pgm ros_map_png)
+foreach(name ros_map_yaml ros_map_pgm ros_map_png tum_track)
   target_link_libraries(fuzz_${name} PRIVATE vehsim_worlds)
 endforeach()

@@ -1,0 +1,264 @@
+// Circuits in the TUM racetrack database's format: parsing and its refusals, the track's
+// handedness, and lap timing (laps counted only forward, through every sector in order).
+#include "test_util.hpp"
+#include "vehsim/core/error.hpp"
+#include "vehsim/worlds/track.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using vehsim::GroundPoint;
+using vehsim::LapCounter;
+using vehsim::Track;
+
+/// A TUM track file of the closed curve c(u), u in [0, 1), at `n` points, `right` and `left` wide.
+std::string track_text(const std::function<GroundPoint(double)>& c, int n, double right = 5, double left = 5) {
+  std::string out = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
+  char row[160];
+  for (int k = 0; k < n; ++k) {
+    const GroundPoint p = c(static_cast<double>(k) / n);
+    std::snprintf(row, sizeof row, "%.9f,%.9f,%.3f,%.3f\n", p.x(), p.y(), right, left);
+    out += row;
+  }
+  return out;
+}
+
+/// An oval run counter-clockwise: straights of 100 m along y = -50 and y = 50, half circles of
+/// radius 50 at x = 0 and x = 100, starting at (50, -50) heading +x.
+GroundPoint oval(double u) {
+  const double straight = 100, r = 50, length = 2 * straight + 2 * M_PI * r;
+  double s = u * length;
+  if (s < straight / 2) return {50 + s, -r};
+  s -= straight / 2;
+  if (s < M_PI * r) return {100 + r * std::sin(s / r), -r * std::cos(s / r)};
+  s -= M_PI * r;
+  if (s < straight) return {100 - s, r};
+  s -= straight;
+  if (s < M_PI * r) return {-r * std::sin(s / r), r * std::cos(s / r)};
+  s -= M_PI * r;
+  return {s, -r};
+}
+
+/// A figure of eight (a lemniscate of Gerono, 200 m across each lobe) whose centre line crosses
+/// itself at the origin, starting at the right lobe's far end.
+GroundPoint eight(double u) {
+  const double t = M_PI / 2 + 2 * M_PI * u;
+  return {200 * std::sin(t), 200 * std::sin(t) * std::cos(t)};
+}
+
+/// Positions along the track's centre line every `step_m`, from arc length `from_m` to `to_m`
+/// (backward when to < from).
+std::vector<GroundPoint> along(const Track& t, double from_m, double to_m, double step_m) {
+  std::vector<double> at(t.points.size() + 1, 0);
+  for (std::size_t i = 0; i < t.points.size(); ++i)
+    at[i + 1] = at[i] + (t.points[(i + 1) % t.points.size()].centre_m - t.points[i].centre_m).norm();
+  auto point = [&](double s) {
+    s = std::fmod(std::fmod(s, t.length_m) + t.length_m, t.length_m);
+    const std::size_t i = std::upper_bound(at.begin(), at.end(), s) - at.begin() - 1;
+    const GroundPoint a = t.points[i].centre_m, b = t.points[(i + 1) % t.points.size()].centre_m;
+    return GroundPoint(a + (b - a) * ((s - at[i]) / (at[i + 1] - at[i])));
+  };
+  std::vector<GroundPoint> out;
+  const int steps = static_cast<int>(std::floor(std::abs(to_m - from_m) / step_m));
+  for (int k = 0; k <= steps; ++k) out.push_back(point(from_m + (to_m > from_m ? 1 : -1) * k * step_m));
+  return out;
+}
+
+/// Feeds the positions to `laps` as steps of 0.02 s, after `t0` steps; returns the step count.
+int drive(LapCounter& laps, const std::vector<GroundPoint>& path, int t0 = 0) {
+  int k = t0;
+  for (std::size_t i = 1; i < path.size(); ++i) laps.step(path[i - 1], path[i], ++k * 0.02);
+  return k;
+}
+
+TEST(Track, AnOvalKeepsItsLengthItsHandednessAndGatesInOrder) {
+  const Track t = vehsim::parse_tum_track(track_text(oval, 800, 4, 6), "oval.csv");
+  EXPECT_EQ(t.name, "oval");
+  EXPECT_NEAR(t.length_m, 200 + 2 * M_PI * 50, 0.1);
+  // Counter-clockwise: the left edge is inside, toward the centre (50, 0).
+  const GroundPoint centre(50, 0);
+  EXPECT_LT((t.left_edge(0) - centre).norm(), (t.right_edge(0) - centre).norm());
+  EXPECT_NEAR((t.left_edge(0) - t.points[0].centre_m).norm(), 6, 1e-9);
+  EXPECT_NEAR((t.right_edge(0) - t.points[0].centre_m).norm(), 4, 1e-9);
+  ASSERT_GE(t.gates.size(), 3u);  // the start/finish line and at least two sectors
+  EXPECT_EQ(t.gates[0].point, 0u);
+  for (std::size_t g = 1; g < t.gates.size(); ++g) EXPECT_GT(t.gates[g].at_m, t.gates[g - 1].at_m);
+}
+
+TEST(Track, LapsEndAtTheStepThatCrossesTheLineForward) {
+  const Track t = vehsim::parse_tum_track(track_text(oval, 800), "oval.csv");
+  LapCounter laps(t);
+  const double step_m = 0.4;  // 20 m/s at 0.02 s a step
+  drive(laps, along(t, 0, 3 * t.length_m - 1, step_m));
+  ASSERT_EQ(laps.laps(), 2u);
+  // The first step at or past the line's arc length ends each lap.
+  for (int k = 1; k <= 2; ++k)
+    EXPECT_NEAR(laps.lap_end_s()[k - 1], std::ceil(k * t.length_m / step_m) * 0.02, 1e-9) << k;
+  const std::vector<double> times = laps.lap_times_s();
+  EXPECT_NEAR(times[0] + times[1], laps.lap_end_s()[1], 1e-12);
+  EXPECT_EQ(laps.next_gate(), 0u);  // the third lap all but done: only the line is left
+}
+
+TEST(Track, RockingAcrossTheLineOrDrivingTheWrongWayCountsNoLap) {
+  const Track t = vehsim::parse_tum_track(track_text(oval, 800), "oval.csv");
+  {
+    LapCounter laps(t);  // 30 m on, 40 m back across the line, 50 m on across it again
+    int k = drive(laps, along(t, 0, 30, 0.4));
+    k = drive(laps, along(t, 30, -10, 0.4), k);
+    drive(laps, along(t, -10, 40, 0.4), k);
+    EXPECT_EQ(laps.laps(), 0u);
+    EXPECT_EQ(laps.next_gate(), 1u);  // back where it started
+  }
+  {
+    LapCounter laps(t);  // a whole lap backward
+    drive(laps, along(t, 0, -t.length_m - 20, 0.4));
+    EXPECT_EQ(laps.laps(), 0u);
+  }
+  {
+    LapCounter laps(t);  // a lap, then back across the line and over it again: still one lap
+    int k = drive(laps, along(t, 0, t.length_m + 5, 0.4));
+    k = drive(laps, along(t, t.length_m + 5, t.length_m - 5, 0.4), k);
+    drive(laps, along(t, t.length_m - 5, t.length_m + 30, 0.4), k);
+    EXPECT_EQ(laps.laps(), 1u);
+  }
+}
+
+TEST(Track, OnAFigureOfEightARacerThatTurnsTheWrongWayAtTheCrossingGetsNoLap) {
+  const Track t = vehsim::parse_tum_track(track_text(eight, 1200, 6, 6), "eight.csv");  // crosses itself: taken
+  {
+    LapCounter laps(t);
+    drive(laps, along(t, 0, t.length_m + 10, 0.4));
+    EXPECT_EQ(laps.laps(), 1u);
+  }
+  // Round the right lobe only: from the start to the crossing (a quarter of the way), then on
+  // the right lobe's other stretch (three quarters of the way) back to the start, three times.
+  LapCounter laps(t);
+  int k = 0;
+  for (int round = 0; round < 3; ++round) {
+    k = drive(laps, along(t, 0, t.length_m / 4, 0.4), k);
+    k = drive(laps, along(t, 3 * t.length_m / 4, t.length_m + 10, 0.4), k);
+  }
+  EXPECT_EQ(laps.laps(), 0u);
+}
+
+/// The one-line InputError that parsing `text` gives.
+std::string refusal(const std::string& text) {
+  try {
+    vehsim::parse_tum_track(text, "bad.csv");
+  } catch (const vehsim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_NE(what.find("bad.csv"), std::string::npos) << what;
+    return what;
+  }
+  ADD_FAILURE() << "taken";
+  return "";
+}
+
+TEST(Track, BadTracksAreRefusedInOneLineNamingTheRow) {
+  const std::string good = track_text(oval, 100);
+  EXPECT_NE(refusal(good + "1,2,3\n").find("row 102"), std::string::npos);
+  EXPECT_NE(refusal(good + "1,2,x,4\n").find("four numbers"), std::string::npos);
+  EXPECT_NE(refusal("0,0,5,5\n10,0,5,5\n").find("at least 4 points"), std::string::npos);
+  std::string negative = good;
+  negative.replace(negative.find(",5.000,5.000\n"), 13, ",-1.000,5.000\n");
+  EXPECT_NE(refusal(negative).find("w_tr_right_m must be above 0"), std::string::npos);
+  std::string zero = good;
+  zero.replace(zero.find(",5.000,5.000\n"), 13, ",5.000,0.000\n");
+  EXPECT_NE(refusal(zero).find("w_tr_left_m must be above 0"), std::string::npos);
+  std::string wide = good;
+  wide.replace(wide.find(",5.000,5.000\n"), 13, ",5.000,150.000\n");
+  EXPECT_NE(refusal(wide).find("w_tr_left_m is over 100 m"), std::string::npos);
+  EXPECT_NE(refusal("0,0,5,5\n50,0,5,5\n50,50,5,5\n2e6,0,5,5\n").find("beyond 1000 km"), std::string::npos);
+  EXPECT_NE(refusal("0,0,5,5\n50,0,5,5\n50,200,5,5\n0,50,5,5\n").find("row 3"), std::string::npos);  // 200 m on
+  // Open: three quarters of the oval.
+  EXPECT_NE(refusal(track_text([](double u) { return oval(0.75 * u); }, 100)).find("open"), std::string::npos);
+  // Folded: a hairpin whose two legs are 8 m apart, each 5 m wide to either side.
+  auto hairpin = [](double u) {
+    const double length = 2 * 300 + 2 * M_PI * 4;
+    double s = u * length;
+    if (s < 300) return GroundPoint(s, -4);
+    s -= 300;
+    if (s < M_PI * 4) return GroundPoint(300 + 4 * std::sin(s / 4), -4 * std::cos(s / 4));
+    s -= M_PI * 4;
+    if (s < 300) return GroundPoint(300 - s, 4);
+    s -= 300;
+    return GroundPoint(-4 * std::sin(s / 4), 4 * std::cos(s / 4));
+  };
+  const std::string folded = refusal(track_text(hairpin, 400));
+  EXPECT_NE(folded.find("folded onto itself"), std::string::npos) << folded;
+  EXPECT_NE(folded.find("row "), std::string::npos) << folded;
+  // The same hairpin 2 m wide to either side is a track.
+  EXPECT_NO_THROW(vehsim::parse_tum_track(track_text(hairpin, 400, 2, 2), "narrow.csv"));
+}
+
+}  // namespace
+
+namespace {
+
+std::filesystem::path circuits_dir() { return std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits"; }
+
+TEST(Track, TheShippedCircuitsAreWhatTheirReadmeSays) {
+  std::ifstream readme(circuits_dir() / "README.md");
+  std::string line;
+  int rows = 0;
+  while (std::getline(readme, line)) {
+    char name[64];
+    double length = 0, narrowest = 0;
+    std::size_t points = 0;
+    if (std::sscanf(line.c_str(), "| %63s | %lf m | %zu | %lf m |", name, &length, &points, &narrowest) != 4) continue;
+    const Track t = vehsim::load_tum_track((circuits_dir() / (std::string(name) + ".csv")).string());
+    char row[160];
+    double least = 1e9;
+    for (const vehsim::TrackPoint& p : t.points) least = std::min(least, p.left_m + p.right_m);
+    std::snprintf(row, sizeof row, "| %s | %.1f m | %zu | %.1f m |", t.name.c_str(), t.length_m, t.points.size(),
+                  least);
+    EXPECT_EQ(line.substr(0, std::strlen(row)), row);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+}
+
+TEST(Track, OnSuzukaALapCountsAndTakingTheCrossingToTheOtherStretchDoesNot) {
+  const Track t = vehsim::load_tum_track((circuits_dir() / "Suzuka.csv").string());
+  {
+    LapCounter laps(t);
+    drive(laps, along(t, 0, t.length_m + 5, 0.5));
+    EXPECT_EQ(laps.laps(), 1u);
+  }
+  // Where the centre line crosses itself: pieces i and j, far apart along it.
+  const std::size_t n = t.points.size();
+  std::vector<double> at(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    at[i + 1] = at[i] + (t.points[(i + 1) % n].centre_m - t.points[i].centre_m).norm();
+  std::size_t cross_i = 0, cross_j = 0;
+  auto meets = [](GroundPoint a, GroundPoint b, GroundPoint c, GroundPoint d) {
+    auto o = [](GroundPoint p, GroundPoint q, GroundPoint r) {
+      return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    };
+    return o(a, b, c) * o(a, b, d) < 0 && o(c, d, a) * o(c, d, b) < 0;
+  };
+  for (std::size_t i = 0; i < n && !cross_j; ++i)
+    for (std::size_t j = i + 20; j + 1 < n; ++j)
+      if (meets(t.points[i].centre_m, t.points[i + 1].centre_m, t.points[j].centre_m, t.points[j + 1].centre_m)) {
+        cross_i = i, cross_j = j;
+        break;
+      }
+  ASSERT_GT(cross_j, 0u) << "Suzuka's centre line should cross itself";
+  // Up to the crossing, then on along the other stretch from there: the loop between is cut.
+  LapCounter laps(t);
+  const int k = drive(laps, along(t, 0, at[cross_i], 0.5));
+  drive(laps, along(t, at[cross_j], t.length_m + 5, 0.5), k);
+  EXPECT_EQ(laps.laps(), 0u);
+}
+
+}  // namespace

@@ -1,0 +1,91 @@
+// Closed race tracks (circuits) in the TUM racetrack database's format, and the laps a vehicle
+// drives on them.
+#pragma once
+
+#include "vehsim/core/geometry.hpp"
+#include "vehsim/worlds/world.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace vehsim {
+
+/// One row of a track file: a centre-line point and the track's width to either side of it,
+/// right and left of the direction of travel.
+struct TrackPoint {
+  GroundPoint centre_m{0, 0};
+  double right_m = 0, left_m = 0;
+};
+
+/// A line across the track at one centre-line point, from its left edge to its right edge.
+/// Gate 0 is the start/finish line; the others, in order along the track, are the sector gates
+/// a lap must pass so that no shortcut counts.
+struct TrackGate {
+  std::size_t point = 0;
+  double at_m = 0;  ///< along the centre line from the start
+  GroundPoint left_m{0, 0}, right_m{0, 0};
+  GroundPoint forward{1, 0};  ///< unit direction of travel there
+};
+
+/// A closed track. The file's x is vehsim's x and its y is vehsim's z, so that a track keeps its
+/// handedness (the right width stays on the right of the direction of travel) and its picture.
+struct Track {
+  std::string name, source_path;
+  std::vector<TrackPoint> points;  ///< the centre line; the last point joins the first
+  double length_m = 0;             ///< of the closed centre line
+  std::vector<TrackGate> gates;    ///< gate 0 the start/finish line, then the sector gates
+
+  /// Unit direction of travel at point i (from its neighbours).
+  GroundPoint forward(std::size_t i) const;
+  GroundPoint left_edge(std::size_t i) const;
+  GroundPoint right_edge(std::size_t i) const;
+};
+
+/// Most centre-line points a track file may have (the database's longest track has 1401).
+constexpr std::size_t kMaxTrackPoints = 20000;
+/// Farthest apart two consecutive centre-line points may be, m (the database's are about 5 m).
+constexpr double kMaxTrackSpacingM = 100.0;
+/// Widest the track may be to either side of its centre line, m.
+constexpr double kMaxTrackSideWidthM = 100.0;
+/// Sector gates are about this far apart along the track, at least two of them.
+constexpr double kSectorSpacingM = 300.0;
+
+/// Parses a TUM racetrack-database file: optional '#' comment lines (its header
+/// `# x_m,y_m,w_tr_right_m,w_tr_left_m`), then rows of those four numbers, the centre line closed
+/// (its last point followed by its first). A centre line may cross itself (a figure of eight);
+/// its edges may overlap only there. `path` names the file in errors; the track's name is its
+/// stem. @throws InputError naming the row: a row not of four finite numbers, a width not above
+/// zero or over kMaxTrackSideWidthM, a point beyond kMaxMapCoordinateM, two points in one place
+/// or more than kMaxTrackSpacingM apart, fewer than 4 points or more than kMaxTrackPoints, a line whose
+/// end is far from its start (open), edges that overlap where the centre line does not cross
+/// (a track folded onto itself).
+Track parse_tum_track(const std::string& text, const std::string& path);
+Track load_tum_track(const std::string& path);
+
+/// Counts the laps of a vehicle from its position at each step: a lap ends at the step whose
+/// motion crosses the start/finish line forward after every sector gate in order since the last.
+/// A gate crossed backward undoes its passing, so rocking across a line gains nothing, and a
+/// gate the vehicle does not reach (a shortcut) leaves the lap unfinished.
+class LapCounter {
+ public:
+  /// The vehicle starts on the start/finish line (gate 0), facing along the track.
+  explicit LapCounter(const Track& track);
+  /// The vehicle moved from `from` to `to` in the step that ends at `t_s`; true when the step
+  /// ended a lap.
+  bool step(const GroundPoint& from, const GroundPoint& to, double t_s);
+  std::size_t laps() const { return lap_end_s_.size(); }
+  /// When each lap ended, from the start.
+  const std::vector<double>& lap_end_s() const { return lap_end_s_; }
+  /// Each lap's time: the first from the standing start, the others flying.
+  std::vector<double> lap_times_s() const;
+  /// The gate the vehicle must cross next (0: the start/finish line).
+  std::size_t next_gate() const;
+
+ private:
+  const Track& track_;
+  long passed_ = 0;  ///< gates passed in order since the start, less those crossed back
+  std::vector<double> lap_end_s_;
+};
+
+}  // namespace vehsim

@@ -1,0 +1,300 @@
+#include "vehsim/worlds/track.hpp"
+
+#include "vehsim/core/error.hpp"
+#include "vehsim/core/input_file.hpp"
+#include "vehsim/core/parse_number.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <sstream>
+
+namespace vehsim {
+
+namespace {
+
+/// A closing gap this many times the longest spacing elsewhere is an open centre line.
+constexpr double kOpenGapFactor = 3.0;
+/// Cross-sections this much further apart along the track than the track is wide are far: if
+/// they meet, the track overlaps itself there.
+constexpr double kFarWidths = 2.0;
+
+struct Row {
+  TrackPoint point;
+  std::size_t line = 0;
+};
+
+std::vector<Row> read_rows(const std::string& text, const std::string& path) {
+  std::vector<Row> rows;
+  std::istringstream in(text);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const std::string where = "row " + std::to_string(number);
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      cell.erase(0, cell.find_first_not_of(" \t"));
+      cell.erase(cell.find_last_not_of(" \t") + 1);
+      double x = 0;
+      if (!parse_number_exact(cell, &x) || !std::isfinite(x))
+        throw InputError(path, where, "expected x_m,y_m,w_tr_right_m,w_tr_left_m as four numbers");
+      v.push_back(x);
+    }
+    if (v.size() != 4) throw InputError(path, where, "expected x_m,y_m,w_tr_right_m,w_tr_left_m as four numbers");
+    if (!(v[2] > 0)) throw InputError(path, where, "w_tr_right_m must be above 0 m, got " + std::to_string(v[2]));
+    if (!(v[3] > 0)) throw InputError(path, where, "w_tr_left_m must be above 0 m, got " + std::to_string(v[3]));
+    for (int k = 2; k < 4; ++k)
+      if (v[k] > kMaxTrackSideWidthM)
+        throw InputError(path, where,
+                         std::string(k == 2 ? "w_tr_right_m" : "w_tr_left_m") + " is over " +
+                             std::to_string(static_cast<int>(kMaxTrackSideWidthM)) + " m");
+    if (std::abs(v[0]) > kMaxMapCoordinateM || std::abs(v[1]) > kMaxMapCoordinateM)
+      throw InputError(path, where, "the point lies beyond 1000 km from the origin");
+    if (rows.size() >= kMaxTrackPoints)
+      throw InputError(path, where, "more than " + std::to_string(kMaxTrackPoints) + " points");
+    rows.push_back({{{v[0], v[1]}, v[2], v[3]}, number});
+  }
+  return rows;
+}
+
+/// Refuses a centre line of fewer than 4 points, with two consecutive points in one place, or
+/// whose last point is far from its first (an open line).
+void check_closed(const std::vector<Row>& rows, const std::string& path) {
+  if (rows.size() < 4)
+    throw InputError(path, "rows", "a closed centre line needs at least 4 points, got " + std::to_string(rows.size()));
+  double longest = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double d = (rows[i].point.centre_m - rows[i - 1].point.centre_m).norm();
+    if (d == 0) throw InputError(path, "row " + std::to_string(rows[i].line), "the same point as the row before");
+    if (d > kMaxTrackSpacingM)
+      throw InputError(path, "row " + std::to_string(rows[i].line),
+                       "the point is " + std::to_string(d) + " m from the one before; at most " +
+                           std::to_string(static_cast<int>(kMaxTrackSpacingM)) + " m are taken");
+    longest = std::max(longest, d);
+  }
+  const double gap = (rows.front().point.centre_m - rows.back().point.centre_m).norm();
+  if (gap == 0)
+    throw InputError(path, "row " + std::to_string(rows.back().line),
+                     "the same point as the first row (the line closes by itself: leave the last point out)");
+  if (gap > kOpenGapFactor * longest) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "the centre line is open: its last point is %.1f m from its first, and its points are at most %.1f "
+                  "m apart elsewhere",
+                  gap, longest);
+    throw InputError(path, "row " + std::to_string(rows.back().line), what);
+  }
+}
+
+/// Whether segments ab and cd cross (or touch).
+bool segments_meet(const GroundPoint& a, const GroundPoint& b, const GroundPoint& c, const GroundPoint& d) {
+  auto orient = [](const GroundPoint& p, const GroundPoint& q, const GroundPoint& r) {
+    const double v = (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    return (v > 0) - (v < 0);
+  };
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4) return true;
+  auto on = [](const GroundPoint& p, const GroundPoint& q, const GroundPoint& r) {  // r on pq, collinear
+    return std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) && std::min(p.y(), q.y()) <= r.y() &&
+           r.y() <= std::max(p.y(), q.y());
+  };
+  return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) || (o4 == 0 && on(c, d, b));
+}
+
+/// The track's geometry for its checks: arc length and cross-section of each point.
+class TrackShape {
+ public:
+  explicit TrackShape(const Track& t) : t_(t), n_(t.points.size()), at_(n_, 0) {
+    for (std::size_t i = 1; i < n_; ++i) at_[i] = at_[i - 1] + (t.points[i].centre_m - t.points[i - 1].centre_m).norm();
+    for (std::size_t i = 0; i < n_; ++i) width_max_ = std::max(width_max_, t.points[i].left_m + t.points[i].right_m);
+    // Cells as large as the widest cross-section or the longest piece: a piece's box covers a
+    // few cells at most.
+    double longest = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      longest = std::max(longest, (t.points[(i + 1) % n_].centre_m - t.points[i].centre_m).norm());
+    cell_ = std::max({width_max_, longest, 1.0});
+    for (std::size_t i = 0; i < n_; ++i) {
+      const auto [lo, hi] = box(i);
+      for (long x = cell_of(lo.x()); x <= cell_of(hi.x()); ++x)
+        for (long y = cell_of(lo.y()); y <= cell_of(hi.y()); ++y) cells_[{x, y}].push_back(i);
+    }
+  }
+  double at(std::size_t i) const { return at_[i]; }
+  /// Distance along the closed line between points i and j, the shorter way round.
+  double apart_m(std::size_t i, std::size_t j) const {
+    const double d = std::abs(at_[i] - at_[j]);
+    return std::min(d, t_.length_m - d);
+  }
+  /// The first point j whose cross-section meets point i's though far along the track from it.
+  std::optional<std::size_t> far_section_meeting(std::size_t i) const {
+    const auto [lo, hi] = box(i);
+    for (long x = cell_of(lo.x()); x <= cell_of(hi.x()); ++x)
+      for (long y = cell_of(lo.y()); y <= cell_of(hi.y()); ++y) {
+        const auto it = cells_.find({x, y});
+        if (it == cells_.end()) continue;
+        for (const std::size_t j : it->second)
+          if (far(i, j) && section_meets_piece(i, j)) return j;
+      }
+    return std::nullopt;
+  }
+  /// Whether the centre line near point i crosses the centre line near point j.
+  bool centre_crosses_near(std::size_t i, std::size_t j) const {
+    const double reach = kFarWidths * width_max_;
+    std::vector<std::size_t> near_i, near_j;
+    for (std::size_t a = 0; a < n_; ++a) {
+      if (apart_m(a, i) <= reach) near_i.push_back(a);
+      if (apart_m(a, j) <= reach) near_j.push_back(a);
+    }
+    for (const std::size_t a : near_i)
+      for (const std::size_t b : near_j)
+        if (segments_meet(t_.points[a].centre_m, t_.points[(a + 1) % n_].centre_m, t_.points[b].centre_m,
+                          t_.points[(b + 1) % n_].centre_m))
+          return true;
+    return false;
+  }
+
+ private:
+  bool far(std::size_t i, std::size_t j) const {
+    const double wide = t_.points[i].left_m + t_.points[i].right_m + t_.points[j].left_m + t_.points[j].right_m;
+    return apart_m(i, j) > kFarWidths * wide;
+  }
+  /// Whether point i's cross-section meets the piece of track from point j to the next: its
+  /// cross-section or either edge.
+  bool section_meets_piece(std::size_t i, std::size_t j) const {
+    const std::size_t k = (j + 1) % n_;
+    const GroundPoint a = t_.left_edge(i), b = t_.right_edge(i);
+    return segments_meet(a, b, t_.left_edge(j), t_.right_edge(j)) ||
+           segments_meet(a, b, t_.left_edge(j), t_.left_edge(k)) ||
+           segments_meet(a, b, t_.right_edge(j), t_.right_edge(k));
+  }
+  /// The box around the piece of track from point i to the next.
+  std::pair<GroundPoint, GroundPoint> box(std::size_t i) const {
+    const std::size_t k = (i + 1) % n_;
+    GroundPoint lo = t_.left_edge(i), hi = lo;
+    for (const GroundPoint& p : {t_.right_edge(i), t_.left_edge(k), t_.right_edge(k)})
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    return {lo, hi};
+  }
+  long cell_of(double v) const { return static_cast<long>(std::floor(v / cell_)); }
+
+  const Track& t_;
+  std::size_t n_;
+  std::vector<double> at_;
+  double width_max_ = 0, cell_ = 1;
+  std::map<std::pair<long, long>, std::vector<std::size_t>> cells_;
+};
+
+/// Refuses edges that overlap where the centre line does not cross, naming both rows.
+void check_not_folded(const Track& t, const TrackShape& shape, const std::vector<Row>& rows) {
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    const std::optional<std::size_t> j = shape.far_section_meeting(i);
+    if (!j || shape.centre_crosses_near(i, *j)) continue;
+    throw InputError(t.source_path, "row " + std::to_string(rows[i].line),
+                     "the track's edges overlap those at row " + std::to_string(rows[*j].line) +
+                         " where its centre line does not cross (a track folded onto itself)");
+  }
+}
+
+TrackGate gate_at(const Track& t, const TrackShape& shape, std::size_t i) {
+  return {i, shape.at(i), t.left_edge(i), t.right_edge(i), t.forward(i)};
+}
+
+/// Gate 0 at the first point; sector gates evenly along the track, each moved on past any
+/// stretch where the track overlaps itself (a figure of eight's crossing), so that a gate is
+/// crossed only by the stretch it stands across.
+void place_gates(Track& t, const TrackShape& shape) {
+  const std::size_t n = t.points.size();
+  const int sectors = std::max(2, static_cast<int>(std::lround(t.length_m / kSectorSpacingM)));
+  t.gates = {gate_at(t, shape, 0)};
+  std::size_t i = 0;
+  for (int k = 1; k <= sectors; ++k) {
+    const double target = t.length_m * k / (sectors + 1);
+    while (i + 1 < n && shape.at(i) < target) ++i;
+    std::size_t g = i;
+    while (g + 1 < n && shape.far_section_meeting(g)) ++g;
+    if (g > t.gates.back().point) t.gates.push_back(gate_at(t, shape, g));
+  }
+}
+
+/// Which side of gate g's line p lies on: > 0 beyond it, along the direction of travel.
+double side_of(const TrackGate& g, const GroundPoint& p) { return (p - (g.left_m + g.right_m) / 2).dot(g.forward); }
+
+/// Whether the motion from `a` to `b` crosses gate g within its ends, and which way: +1 forward
+/// (from behind the line to on or beyond it), -1 backward, 0 not at all.
+int crossing(const TrackGate& g, const GroundPoint& a, const GroundPoint& b) {
+  const double sa = side_of(g, a), sb = side_of(g, b);
+  const int way = sa < 0 && sb >= 0 ? 1 : (sa >= 0 && sb < 0 ? -1 : 0);
+  if (way == 0) return 0;
+  const GroundPoint q = a + (b - a) * (sa / (sa - sb));
+  const GroundPoint across = g.left_m - g.right_m;
+  const double u = (q - g.right_m).dot(across) / across.squaredNorm();
+  return u >= 0 && u <= 1 ? way : 0;
+}
+
+}  // namespace
+
+GroundPoint Track::forward(std::size_t i) const {
+  const std::size_t n = points.size();
+  const GroundPoint d = points[(i + 1) % n].centre_m - points[(i + n - 1) % n].centre_m;
+  return d / d.norm();
+}
+GroundPoint Track::left_edge(std::size_t i) const {
+  const GroundPoint f = forward(i);
+  return points[i].centre_m + points[i].left_m * GroundPoint(-f.y(), f.x());
+}
+GroundPoint Track::right_edge(std::size_t i) const {
+  const GroundPoint f = forward(i);
+  return points[i].centre_m - points[i].right_m * GroundPoint(-f.y(), f.x());
+}
+
+Track parse_tum_track(const std::string& text, const std::string& path) {
+  const std::vector<Row> rows = read_rows(text, path);
+  check_closed(rows, path);
+  Track t;
+  t.source_path = path;
+  t.name = std::filesystem::path(path).stem().string();
+  for (const Row& r : rows) t.points.push_back(r.point);
+  for (std::size_t i = 0; i < t.points.size(); ++i)
+    t.length_m += (t.points[(i + 1) % t.points.size()].centre_m - t.points[i].centre_m).norm();
+  const TrackShape shape(t);
+  check_not_folded(t, shape, rows);
+  place_gates(t, shape);
+  return t;
+}
+
+Track load_tum_track(const std::string& path) { return parse_tum_track(read_input_file(path), path); }
+
+LapCounter::LapCounter(const Track& track) : track_(track) {}
+
+std::size_t LapCounter::next_gate() const {
+  const long g = static_cast<long>(track_.gates.size());
+  return static_cast<std::size_t>(((passed_ + 1) % g + g) % g);
+}
+
+bool LapCounter::step(const GroundPoint& from, const GroundPoint& to, double t_s) {
+  const long g = static_cast<long>(track_.gates.size());
+  if (crossing(track_.gates[next_gate()], from, to) > 0) {
+    ++passed_;
+    if (passed_ == g * static_cast<long>(lap_end_s_.size() + 1)) {
+      lap_end_s_.push_back(t_s);
+      return true;
+    }
+    return false;
+  }
+  const std::size_t last = static_cast<std::size_t>((passed_ % g + g) % g);
+  if (crossing(track_.gates[last], from, to) < 0) --passed_;
+  return false;
+}
+
+std::vector<double> LapCounter::lap_times_s() const {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < lap_end_s_.size(); ++k) out.push_back(lap_end_s_[k] - (k ? lap_end_s_[k - 1] : 0.0));
+  return out;
+}
+
+}  // namespace vehsim
