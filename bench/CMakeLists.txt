@@ -24,6 +24,11 @@ if(ompl_FOUND OR OMPL_FOUND)
   target_compile_definitions(vehsim_car_reference PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 endif()
 
+# Reference laps on circuits: QSS flying laps of given lines and the centre line, under the car's
+# limits measured in Bullet (car_limits.cpp).
+add_executable(vehsim_track_reference EXCLUDE_FROM_ALL track_reference.cpp car_limits.cpp)
+target_link_libraries(vehsim_track_reference PRIVATE vehsim_racers)
+
 # Drone path quality over the MovingAI corpus against a reference shortest path.
 add_executable(vehsim_corpus_paths EXCLUDE_FROM_ALL corpus_paths.cpp reference_path.cpp)
 target_link_libraries(vehsim_corpus_paths PRIVATE vehsim_racers)
@@ -35,7 +40,7 @@ target_link_libraries(vehsim_car_bound PRIVATE vehsim_racers)
 target_compile_definitions(vehsim_car_bound PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438")
 
 
-foreach(t vehsim_bench vehsim_bench_ompl vehsim_car_reference vehsim_corpus_paths vehsim_car_bound)
+foreach(t vehsim_bench vehsim_bench_ompl vehsim_car_reference vehsim_corpus_paths vehsim_car_bound vehsim_track_reference)
   if(TARGET ${t})
     add_dependencies(bench ${t})
   endif()

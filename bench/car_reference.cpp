@@ -31,6 +31,7 @@
 
 #include "vehsim/controllers/car.hpp"
 #include "vehsim/planners/min_time_drive.hpp"
+#include "vehsim/planners/qss.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/render/snapshot.hpp"
@@ -74,66 +75,27 @@ constexpr double kHeadFromM = 0.5;
 constexpr double kPosePeriodS = 2.0;      // the pictures draw the car's outline this often
 constexpr double kLeastTabledMps2 = 0.1;  // an envelope's limit where a table has nothing (no bin)
 
-/// The grip left for driving or braking with `lateral` of the lateral limit in use (ellipse).
-double share_left(double lateral_mps2, double limit_mps2) {
-  const double r = limit_mps2 > 0 ? lateral_mps2 / limit_mps2 : 1.0;
-  return std::sqrt(std::max(0.0, 1.0 - r * r));
-}
-
-/// The fastest speed the lateral limit allows on a curvature (the table is by speed, so the
-/// greatest v with v^2 * curvature <= lateral(v)).
-double corner_speed(const Limits& l, double curvature) {
-  if (curvature < 1e-9) return l.top_mps;
-  double best = 0;
-  for (double v = 0.25; v <= l.top_mps; v += 0.25)
-    if (v * v * curvature <= l.lateral_mps2.at(v)) best = v;
-  return best;
+/// The measured limits as the QSS profile takes them.
+QssLimits qss_limits(const Limits& l) {
+  return {[&l](double v) { return l.drive_mps2.at(v); }, [&l](double v) { return l.brake_mps2.at(v); },
+          [&l](double v) { return l.lateral_mps2.at(v); }, l.top_mps};
 }
 
 /// Curvature at each point of `p` from the circle through it and the points kCurvatureBaseM
 /// either side.
 std::vector<double> circle_curvature(const std::vector<GroundPoint>& p) {
-  const std::size_t n = p.size();
-  const auto base = static_cast<std::size_t>(kCurvatureBaseM / kLineSpacingM);
-  std::vector<double> k(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t a = i >= base ? i - base : 0, b = std::min(n - 1, i + base);
-    const double la = (p[i] - p[a]).norm(), lb = (p[b] - p[i]).norm(), lc = (p[b] - p[a]).norm();
-    const double cross = std::abs((p[i] - p[a]).x() * (p[b] - p[a]).y() - (p[i] - p[a]).y() * (p[b] - p[a]).x());
-    k[i] = la * lb * lc > 1e-12 ? 2 * cross / (la * lb * lc) : 0;
-  }
-  return k;
+  return vehsim::circle_curvature(p, static_cast<std::size_t>(kCurvatureBaseM / kLineSpacingM), false);
 }
 
 /// QSS speeds along the body centre's line, from rest (after the release) to its end; the car
 /// stops where the reference changes direction.
 std::vector<double> qss_speeds(const Limits& l, const std::vector<GroundPoint>& p, const std::vector<bool>& cusp) {
-  const std::size_t n = p.size();
-  const std::vector<double> curvature = circle_curvature(p);
-  std::vector<double> ds(n, 0), vmax(n), v(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0) ds[i] = (p[i] - p[i - 1]).norm();
-    vmax[i] = cusp[i] ? 0 : corner_speed(l, curvature[i]);
-    v[i] = vmax[i];
-  }
-  v[0] = 0;
-  auto grip = [&](std::size_t i, double speed, const BySpeed& along) {
-    const double lateral = speed * speed * curvature[i];
-    return along.at(speed) * share_left(lateral, l.lateral_mps2.at(speed));
-  };
-  for (std::size_t i = 1; i < n; ++i)
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2 * grip(i - 1, v[i - 1], l.drive_mps2) * ds[i]));
-  for (std::size_t i = n - 1; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * grip(i + 1, v[i + 1], l.brake_mps2) * ds[i + 1]));
-  return v;
+  return vehsim::qss_speeds(p, circle_curvature(p), qss_limits(l), cusp, false);
 }
 
 /// The time of each point along the line at the speeds v, from 0.
 std::vector<double> times_along(const std::vector<GroundPoint>& p, const std::vector<double>& v) {
-  std::vector<double> t(p.size(), 0.0);
-  for (std::size_t i = 1; i < p.size(); ++i)
-    t[i] = t[i - 1] + 2 * (p[i] - p[i - 1]).norm() / std::max(v[i] + v[i - 1], 1e-3);
-  return t;
+  return qss_times(p, v, false);
 }
 
 /// QSS time along the body centre's line, the release included.
