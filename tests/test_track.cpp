@@ -262,3 +262,42 @@ TEST(Track, OnSuzukaALapCountsAndTakingTheCrossingToTheOtherStretchDoesNot) {
 }
 
 }  // namespace
+
+namespace {
+
+/// How far the points of a line stray outside the track, the widths taken on their sides
+/// (`flipped`: the right width on the left).
+double outside_m(const Track& t, const std::vector<GroundPoint>& line, bool flipped) {
+  double worst = 0;
+  for (const GroundPoint& q : line) {
+    std::size_t i = 0;
+    for (std::size_t k = 1; k < t.points.size(); ++k)
+      if ((t.points[k].centre_m - q).squaredNorm() < (t.points[i].centre_m - q).squaredNorm()) i = k;
+    const GroundPoint f = t.forward(i);
+    const double lateral = (q - t.points[i].centre_m).dot(GroundPoint(-f.y(), f.x()));  // + to the left
+    const double left = flipped ? t.points[i].right_m : t.points[i].left_m;
+    const double right = flipped ? t.points[i].left_m : t.points[i].right_m;
+    worst = std::max({worst, lateral - left, -right - lateral});
+  }
+  return worst;
+}
+
+TEST(Track, TheDatabasesRaceLineLiesInsideEachShippedTrackWithItsWidthsOnTheirSides) {
+  double worst_flipped = 0;
+  for (const char* name : {"Monza", "Suzuka", "Norisring"}) {
+    const Track t = vehsim::load_tum_track((circuits_dir() / (std::string(name) + ".csv")).string());
+    std::ifstream in(circuits_dir() / (std::string(name) + "_raceline.csv"));
+    std::vector<GroundPoint> line;
+    std::string text;
+    while (std::getline(in, text)) {
+      double x = 0, y = 0;
+      if (text[0] != '#' && std::sscanf(text.c_str(), "%lf,%lf", &x, &y) == 2) line.emplace_back(x, y);
+    }
+    ASSERT_GT(line.size(), 100u) << name;
+    EXPECT_LT(outside_m(t, line, false), 0.05) << name;  // the right width on the right of travel
+    worst_flipped = std::max(worst_flipped, outside_m(t, line, true));
+  }
+  EXPECT_GT(worst_flipped, 0.5);  // the other way round, Norisring's race line leaves the track
+}
+
+}  // namespace
