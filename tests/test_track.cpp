@@ -282,6 +282,17 @@ double outside_m(const Track& t, const std::vector<GroundPoint>& line, bool flip
   return worst;
 }
 
+TEST(Track, ACircuitGivenAsAWorldIsRefusedInOneLineSayingWhatVehsimDoesWithIt) {
+  const std::string path = (circuits_dir() / "Monza.csv").string();
+  try {
+    vehsim::load_world_file(path, 1.0);
+    ADD_FAILURE() << "raced";
+  } catch (const vehsim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a circuit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Monza.csv"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Track, TheDatabasesRaceLineLiesInsideEachShippedTrackWithItsWidthsOnTheirSides) {
   double worst_flipped = 0;
   for (const char* name : {"Monza", "Suzuka", "Norisring"}) {

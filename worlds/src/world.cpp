@@ -5,6 +5,7 @@
 #include "heightfield_io.hpp"
 #include "vehsim/core/parse_number.hpp"
 #include "vehsim/worlds/ros_map.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -435,6 +436,12 @@ World load_world_file(const std::string& path, double movingai_cell_size_m, std:
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".map") return load_movingai_map(path, movingai_cell_size_m);
   if (is_ros_map_file(path)) return load_ros_map(path, ros_resolution_m);
+  if (ext == ".csv") {
+    load_tum_track(path);  // a bad track is refused for what is wrong with it
+    throw InputError(path, "world",
+                     "a circuit (a TUM track file): vehsim reads it and times laps and reference lines on it "
+                     "(docs/circuits.md), but races only from a start to a goal");
+  }
   return load_course_terrain(path);
 }
 
