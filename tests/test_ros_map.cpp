@@ -151,6 +151,15 @@ TEST(RosMap, TheOriginPlacesTheLowerLeftPixelAndACellSizeScalesItWithTheResoluti
   EXPECT_NEAR(small.grid.x_low_m, -0.2, 1e-12);
   EXPECT_NEAR(small.grid.z_low_m, -0.1, 1e-12);
   EXPECT_NEAR(small.grid.x_high_m, -0.2 + 9 * 0.05, 1e-12);
+  std::string tiny_text = yaml("m.pgm", "", 1.0, "[1.0, 0.0, 0.0]");
+  tiny_text.replace(tiny_text.find("resolution: 1.000000"), 20, "resolution: 1e-300");
+  const std::string tiny = vehsim::test::write_file(dir, "tiny.yaml", tiny_text);
+  try {  // --cell-size 1e9 over 1e-300: the origin scaled past any number
+    vehsim::load_world_file(tiny, 1.0, 1e9);
+    ADD_FAILURE() << "taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("origin"), std::string::npos) << e.what();
+  }
   const World scaled = vehsim::load_world_file(path, 1.0, 8.0);  // --cell-size 8: 160 times larger
   EXPECT_NEAR(scaled.grid.x_low_m, -32, 1e-9);
   EXPECT_NEAR(scaled.grid.z_low_m, -16, 1e-9);

@@ -197,6 +197,12 @@ TEST(Track, BadTracksAreRefusedInOneLineNamingTheRow) {
   const std::string folded = refusal(track_text(hairpin, 400));
   EXPECT_NE(folded.find("folded onto itself"), std::string::npos) << folded;
   EXPECT_NE(folded.find("row "), std::string::npos) << folded;
+  // Folded the same, with one row far wider than the rest.
+  std::string one_wide = track_text(hairpin, 400);
+  one_wide.replace(one_wide.find(",5.000,5.000\n"), 13, ",30.000,30.000\n");
+  EXPECT_NE(refusal(one_wide).find("folded onto itself"), std::string::npos);
+  // A line that turns straight back: the points either side of one are in one place.
+  EXPECT_NE(refusal("0,0,1,1\n10,0,1,1\n0,0,1,1\n0,10,1,1\n").find("turns straight back"), std::string::npos);
   // The same hairpin 2 m wide to either side is a track.
   EXPECT_NO_THROW(vehsim::parse_tum_track(track_text(hairpin, 400, 2, 2), "narrow.csv"));
 }

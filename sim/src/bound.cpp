@@ -48,7 +48,7 @@ void time_flight(const World& w, const VehicleLimits& m, RaceBound& b) {
 void time_drive(const World& w, const Vehicle& v, const VehicleLimits& m, RaceBound& b) {
   char buf[320];
   if (!w.has_heightfield || w.ground.flat()) {
-    b.lower_bound_s = full_throttle_run(v, b.path_m).time_to_cover_s(b.path_m);
+    b.lower_bound_s = full_throttle_run(v, b.path_m).time_to_cover_s(b.path_m, m.max_speed_mps);
     b.assumes +=
         ", driven by the car's own full-throttle run straight ahead from the release, in Bullet; turns "
         "and braking free";
@@ -71,7 +71,7 @@ void mix(std::uint64_t& h, double x) { mix(h, &x, sizeof x); }
 
 }  // namespace
 
-double StraightRun::time_to_cover_s(double length_m) const {
+double StraightRun::time_to_cover_s(double length_m, double max_speed_mps) const {
   double top_mps = 0;
   for (std::size_t k = 1; k < t_s.size(); ++k) {
     const double d0 = distance_m[k - 1], d1 = distance_m[k];
@@ -79,7 +79,7 @@ double StraightRun::time_to_cover_s(double length_m) const {
     if (d1 >= length_m) return t_s[k - 1] + (t_s[k] - t_s[k - 1]) * (length_m - d0) / std::max(d1 - d0, 1e-12);
   }
   if (t_s.empty()) return 0;
-  return t_s.back() + (length_m - distance_m.back()) / std::max(top_mps, 1e-9);
+  return t_s.back() + (length_m - distance_m.back()) / std::max({top_mps, max_speed_mps, 1e-9});
 }
 
 StraightRun full_throttle_run(const Vehicle& v, double length_m) {
@@ -167,7 +167,7 @@ RaceBound BoundCache::get(const World& w, const Vehicle& v) {
   RaceBound b = race_bound(w, v);
   const std::lock_guard<std::mutex> hold(mutex_);
   ++computed_;
-  if (bounds_.size() >= kMaxCachedBounds) bounds_.clear();
+  if (bounds_.size() >= max_bounds_) bounds_.clear();
   return bounds_.emplace(key, std::move(b)).first->second;
 }
 

@@ -179,7 +179,10 @@ class ChildBatch {
       ::close(fds[1]);
       throw std::runtime_error(std::string("sweep --isolate: fork: ") + std::strerror(errno));
     }
-    if (pid == 0) run_child(fds, [&] { return race(k); });
+    if (pid == 0) {
+      for (const Child& c : children_) ::close(c.fd);  // the siblings' pipes are theirs alone
+      run_child(fds, [&] { return race(k); });
+    }
     ::close(fds[1]);
     children_.push_back({pid, fds[0], {}});
   }
@@ -375,8 +378,8 @@ class LoadedWorlds {
   std::vector<const World*> file_of_;
 };
 
-/// Puts into `bounds` the lower bounds of the runs' worlds and racers, each computed once (on `jobs` threads) before
-/// the races, which isolated in child processes could not share them otherwise.
+/// Puts into `bounds` the lower bounds of the runs' worlds and racers, each computed once (on
+/// `jobs` threads) before the races.
 void compute_bounds(const std::vector<SweepRun>& runs, const RacerRegistry& registry, const LoadedWorlds& worlds,
                     int jobs, BoundCache& bounds) {
   std::vector<const SweepRun*> firsts;  // one run of each world and vehicle
@@ -385,7 +388,10 @@ void compute_bounds(const std::vector<SweepRun>& runs, const RacerRegistry& regi
     if (seen.emplace(r.world, &registry.get(r.racer).vehicle()).second) firsts.push_back(&r);
   parallel_map<bool>(firsts.size(), jobs, [&](std::size_t k) {
     World scratch;
-    bounds.get(worlds.world(firsts[k]->world, scratch), registry.get(firsts[k]->racer).vehicle());
+    try {
+      bounds.get(worlds.world(firsts[k]->world, scratch), registry.get(firsts[k]->racer).vehicle());
+    } catch (...) {  // a vehicle that fails here fails in its own race, which says so on its line
+    }
     return true;
   });
 }
@@ -430,8 +436,10 @@ bool race_sweep(const SweepSpec& spec, const std::vector<SweepRun>& runs, const 
   if (!log) throw InputError(partial, "file", "cannot append");
   const json where = provenance(options.build);
   const RacingInto racing(partial);
-  BoundCache bounds;
-  compute_bounds(todo, registry, worlds, options.jobs, bounds);
+  // Each world's bound once, before the races; isolated races compute their own, since a
+  // vehicle's code that crashes must cost only its own runs.
+  BoundCache bounds(todo.size());
+  if (!options.isolate) compute_bounds(todo, registry, worlds, options.jobs, bounds);
   std::mutex log_mutex;
   // Batches of `jobs` races, each line written to the partial file as its race ends (a crash
   // loses only the races still running).

@@ -258,15 +258,17 @@ void BulletCar::move(const CarCommand& in, double dt) {
 
 VehicleLimits car_vehicle_limits(const CarParams& p) {
   VehicleLimits m;
-  m.max_drive_accel_mps2 = p.full_torque_nm / 4 * (2 / p.front_wheel_radius_m + 2 / p.rear_wheel_radius_m) / p.mass_kg;
+  // Each wheel's drive at most: a quarter of the full torque forward, the reverse torque backward.
+  const double wheel_torque_nm = std::max(p.full_torque_nm / 4, p.reverse_torque_nm);
+  m.max_drive_accel_mps2 = wheel_torque_nm * (2 / p.front_wheel_radius_m + 2 / p.rear_wheel_radius_m) / p.mass_kg;
   // Bullet's damping scales the velocity by (1 - d)^dt each step: a drag of -ln(1 - d) v per kg.
   const double drag_per_s = -std::log(1 - p.linear_drag);
   const double downforce_per_s = p.downforce_n_per_mps / p.mass_kg;
   m.speed_work_per_s = std::max(0.0, downforce_per_s - drag_per_s);
   // The cap holds at each move(); the step after it adds at most the engine, gravity, the
-  // downforce and the strongest suspension push.
+  // downforce and the strongest push of the four wheels' suspension.
   const double step_accel_mps2 =
-      m.max_drive_accel_mps2 + rules::kGravityMps2 * (1 + kMaxSuspensionForceG) + downforce_per_s * p.top_speed_mps;
+      m.max_drive_accel_mps2 + rules::kGravityMps2 * (1 + 4 * kMaxSuspensionForceG) + downforce_per_s * p.top_speed_mps;
   m.max_speed_mps = p.top_speed_mps + step_accel_mps2 * rules::kStepS;
   m.moved_by_gravity = true;
   // The centre of mass is centre_of_mass_y_m above the body origin, and below the chassis box

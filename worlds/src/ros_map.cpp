@@ -286,7 +286,10 @@ World load_ros_map(const std::string& yaml_path, std::optional<double> resolutio
       wall[static_cast<std::size_t>(c) * h + (h - 1 - row)] =
           ros_pixel_free(map, img.grey[static_cast<std::size_t>(row) * w + c]) ? 0 : 1;
   const double cell_m = resolution_m.value_or(map.resolution_m);
-  return grid_map_world(yaml_path, w, h, map.origin_m * (cell_m / map.resolution_m), cell_m, std::move(wall),
+  const GroundPoint origin_m = map.origin_m * (cell_m / map.resolution_m);
+  if (!origin_m.allFinite())
+    throw InputError(yaml_path, "origin", "scaled by the cell size over the resolution, it is not a finite number");
+  return grid_map_world(yaml_path, w, h, origin_m, cell_m, std::move(wall),
                         resolution_m ? "cell_size_m" : "resolution");
 }
 

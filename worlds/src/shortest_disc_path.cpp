@@ -85,6 +85,10 @@ class BoxIndex {
     }
   }
   double cell_m() const { return cell_; }
+  /// Whether [lo, hi] meets the grown boxes' extent at all.
+  bool overlaps(const GroundPoint& lo, const GroundPoint& hi) const {
+    return !boxes_.empty() && hi.x() >= lo_.x() && lo.x() <= hi_.x() && hi.y() >= lo_.y() && lo.y() <= hi_.y();
+  }
   /// Calls f(k) once for each box k whose grown box meets [lo, hi]; stops early when f returns false.
   template <class F>
   bool each_near(const GroundPoint& lo, const GroundPoint& hi, F&& f) const {
@@ -133,6 +137,7 @@ class BoxIndex {
 template <class Hit>
 bool segment_clear_of(const std::vector<Box2>& boxes, const BoxIndex& index, const GroundPoint& a, const GroundPoint& b,
                       double reach2, Hit&& hit) {
+  if (!index.overlaps(a.cwiseMin(b), a.cwiseMax(b))) return true;
   const int pieces = std::max(1, static_cast<int>(std::min(1e6, std::ceil((b - a).norm() / index.cell_m()))));
   const double reach = std::sqrt(reach2);
   bool clear = true;
@@ -501,13 +506,13 @@ DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, con
   std::vector<char> in_graph(walls.size(), 0);
   std::vector<Box2> some, added;
   GraphMemo memo;
-  for (;;) {
+  for (std::size_t round = 0;; ++round) {
     DiscPath path = TangentGraph(some, radius_m, start, goal, &memo, added).solve();
     added.clear();
     if (!path.found) return path;
     const std::vector<int> met = walls_met(path, walls, index, reach2, in_graph);
     if (met.empty()) return path;
-    if (some.size() + met.size() > options.max_graph_walls) {
+    if (some.size() + met.size() > options.max_graph_walls || round + 1 >= options.max_rounds) {
       path.exact = false;
       return path;
     }

@@ -77,6 +77,14 @@ void check_closed(const std::vector<Row>& rows, const std::string& path) {
                            std::to_string(static_cast<int>(kMaxTrackSpacingM)) + " m are taken");
     longest = std::max(longest, d);
   }
+  // A point's direction of travel runs from the point before it to the one after.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const GroundPoint before = rows[(i + rows.size() - 1) % rows.size()].point.centre_m;
+    const GroundPoint after = rows[(i + 1) % rows.size()].point.centre_m;
+    if ((after - before).norm() < 1e-6 * longest)
+      throw InputError(path, "row " + std::to_string(rows[i].line),
+                       "the line turns straight back here (the points either side are in one place)");
+  }
   const double gap = (rows.front().point.centre_m - rows.back().point.centre_m).norm();
   if (gap == 0)
     throw InputError(path, "row " + std::to_string(rows.back().line),
@@ -144,7 +152,7 @@ class TrackShape {
   }
   /// Whether the centre line near point i crosses the centre line near point j.
   bool centre_crosses_near(std::size_t i, std::size_t j) const {
-    const double reach = kFarWidths * width_max_;
+    const double reach = kFarWidths * (width(i) + width(j));
     std::vector<std::size_t> near_i, near_j;
     for (std::size_t a = 0; a < n_; ++a) {
       if (apart_m(a, i) <= reach) near_i.push_back(a);
@@ -152,17 +160,15 @@ class TrackShape {
     }
     for (const std::size_t a : near_i)
       for (const std::size_t b : near_j)
-        if (segments_meet(t_.points[a].centre_m, t_.points[(a + 1) % n_].centre_m, t_.points[b].centre_m,
-                          t_.points[(b + 1) % n_].centre_m))
+        if (far(a, b) && segments_meet(t_.points[a].centre_m, t_.points[(a + 1) % n_].centre_m, t_.points[b].centre_m,
+                                       t_.points[(b + 1) % n_].centre_m))
           return true;
     return false;
   }
 
  private:
-  bool far(std::size_t i, std::size_t j) const {
-    const double wide = t_.points[i].left_m + t_.points[i].right_m + t_.points[j].left_m + t_.points[j].right_m;
-    return apart_m(i, j) > kFarWidths * wide;
-  }
+  double width(std::size_t i) const { return t_.points[i].left_m + t_.points[i].right_m; }
+  bool far(std::size_t i, std::size_t j) const { return apart_m(i, j) > kFarWidths * (width(i) + width(j)); }
   /// Whether point i's cross-section meets the piece of track from point j to the next: its
   /// cross-section or either edge.
   bool section_meets_piece(std::size_t i, std::size_t j) const {

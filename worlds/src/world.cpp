@@ -179,13 +179,13 @@ Eigen::Vector3d point_field(const json& obj, const char* key, const std::string&
 void check_map_side(double low, double high, char axis, const std::string& path, const std::string& low_field,
                     const std::string& high_field) {
   char what[200];
-  if (high - low > kMaxMapSideM) {
+  if (!(high - low <= kMaxMapSideM)) {  // a NaN side is refused too
     std::snprintf(what, sizeof what, "the map is %.0f m across in %c; vehsim takes at most %.0f m per side", high - low,
                   axis, kMaxMapSideM);
     throw InputError(path, high_field, what);
   }
   for (const double v : {low, high})
-    if (std::abs(v) > kMaxMapCoordinateM) {
+    if (!(std::abs(v) <= kMaxMapCoordinateM)) {
       std::snprintf(what, sizeof what, "%g m lies beyond %.0f m from the origin", v, kMaxMapCoordinateM);
       throw InputError(path, v == low ? low_field : high_field, what);
     }

@@ -5,6 +5,7 @@
 #include "vehsim/vehicles/vehicle.hpp"
 #include "vehsim/worlds/world.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -45,8 +46,9 @@ class FullThrottle final : public Controller {
 struct StraightRun {
   std::vector<double> t_s, distance_m;  ///< per step from the release, time rising
   /// When the run has covered `length_m`, interpolated between steps; past its end, at the
-  /// fastest speed it reached (a car at top speed goes no faster on flat ground).
-  double time_to_cover_s(double length_m) const;
+  /// fastest speed it reached or `max_speed_mps`, whichever is faster (a car still gaining speed
+  /// at the run's end gains no more than its cap allows).
+  double time_to_cover_s(double length_m, double max_speed_mps = 0) const;
 };
 
 /// Longest run full_throttle_run() drives, m: long past the course car's top speed.
@@ -68,10 +70,11 @@ double least_time_by_energy_s(double length_m, const VehicleLimits& limits, doub
 /// start, goal, ground); a vehicle by its address, so the vehicles given must outlive the
 /// cache. Thread-safe: two threads asking for one new bound at once both compute it, and
 /// neither waits on the other (a forked child never inherits a wait). Holds at most
-/// kMaxCachedBounds bounds, forgetting all when full.
+/// `max_bounds` bounds, forgetting all when full.
 class BoundCache {
  public:
   static constexpr std::size_t kMaxCachedBounds = 4096;
+  explicit BoundCache(std::size_t max_bounds = kMaxCachedBounds) : max_bounds_(std::max<std::size_t>(1, max_bounds)) {}
   /// race_bound(world, vehicle), computed at the first call for the pair.
   RaceBound get(const World& world, const Vehicle& vehicle);
   /// Bounds computed so far (not found in the cache).
@@ -81,6 +84,7 @@ class BoundCache {
   using Key = std::pair<std::uint64_t, const Vehicle*>;
   mutable std::mutex mutex_;
   std::map<Key, RaceBound> bounds_;
+  std::size_t max_bounds_;
   std::size_t computed_ = 0;
 };
 

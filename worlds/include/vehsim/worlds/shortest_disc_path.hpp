@@ -28,6 +28,8 @@ struct DiscPathOptions {
   /// other wall, or until it would hold more walls than this: then the path (exact = false) is
   /// the shortest among those walls, no longer than the true one, and the bound still holds.
   std::size_t max_graph_walls = 3000;
+  /// At most this many graphs are searched, each over more walls than the last; then, as above.
+  std::size_t max_rounds = 40;
 };
 
 /// The shortest path of a disc of `radius_m` from `start` into `goal` (the path ends where the
