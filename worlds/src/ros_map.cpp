@@ -125,6 +125,13 @@ GreyImage read_pgm(const std::string& path) {
   (void)started;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, "image", "cannot open for reading");
+  // Only PGM's magic numbers reach netpbm: its other formats' headers (PAM's) leak on an error.
+  char magic[2] = {0, 0};
+  if (std::fread(magic, 1, 2, f) != 2 || magic[0] != 'P' || (magic[1] != '2' && magic[1] != '5')) {
+    std::fclose(f);
+    throw InputError(path, "image", "not an 8-bit greyscale PGM (P2 or P5, maxval at most 255)");
+  }
+  std::rewind(f);
   struct pam pam {};
   g_netpbm_message[0] = '\0';
   if (!read_pgm_header(f, &pam)) {
