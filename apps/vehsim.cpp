@@ -188,32 +188,40 @@ struct Cli {
   std::string bound_world, bound_vehicle;
   CLI::Option* bound_tol_opt = nullptr;
   CLI::Option *run_cell_opt = nullptr, *bound_cell_opt = nullptr, *render_cell_opt = nullptr;
+  int laps = 1;
+  CLI::Option *run_laps_opt = nullptr, *bound_laps_opt = nullptr, *render_laps_opt = nullptr;
 
-  /// The --start, --goal, --goal-tolerance and --cell-size that `run` and `bound` share; a
-  /// --cell-size given replaces a ROS map's resolution too.
-  WorldOverrides overrides(const CLI::Option* tolerance, const CLI::Option* cell) const {
+  /// The --start, --goal, --goal-tolerance, --cell-size and --laps that `run` and `bound` share;
+  /// a --cell-size given replaces a ROS map's resolution too.
+  WorldOverrides overrides(const CLI::Option* tolerance, const CLI::Option* cell, const CLI::Option* laps_opt) const {
     WorldOverrides ov;
     if (!start_text.empty()) ov.start_m = parse_xz(start_text, "--start");
     if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
     if (tolerance && *tolerance) ov.goal_tolerance_m = goal_tol;
     ov.movingai_cell_size_m = cell_size;
     if (cell && *cell) ov.map_resolution_m = cell_size;
+    if (laps_opt && *laps_opt) ov.laps = laps;
     return ov;
   }
 };
 
+constexpr const char* kLapsHelp = "Laps of a circuit (a TUM track file, .csv; default 1)";
 constexpr const char* kCellSizeHelp =
     "Metres per cell of a MovingAI map (default 1), or of a ROS map in place of its resolution";
 
 void add_run_command(CLI::App& app, Cli& o) {
   o.run = app.add_subcommand("run", "Run one race and report it");
-  o.run->add_option("--world", o.world_path, "Course terrain (.json) or MovingAI map (.map)")->required();
+  o.run
+      ->add_option("--world", o.world_path,
+                   "Course terrain (.json), MovingAI map (.map), ROS map (.yaml) or circuit (.csv)")
+      ->required();
   add_common(o.run, o.run_opt);
   o.run->add_option("--out", o.out_dir, "Write trajectory.csv, plan.json and summary.json here");
   o.run->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
   o.run->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
   o.tol_opt = o.run->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
   o.run_cell_opt = o.run->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
+  o.run_laps_opt = o.run->add_option("--laps", o.laps, kLapsHelp);
   o.run->add_option("--png", o.run_png, "Write a snapshot of the run to this PNG file");
   o.run->add_option("--video", o.run_video, "Write a video of the run to this file (.mp4: H.264; .gif)");
   add_picture(o.run, o.run_pic);
@@ -243,7 +251,9 @@ void add_race_command(CLI::App& app, Cli& o) {
 void add_render_command(CLI::App& app, Cli& o) {
   CLI::App* r = o.render =
       app.add_subcommand("render", "Render a saved run (trajectory.csv, plan.json) to a PNG or a video");
-  r->add_option("--world", o.render_world, "Course terrain (.json) or MovingAI map (.map)")->required();
+  r->add_option("--world", o.render_world,
+                "Course terrain (.json), MovingAI map (.map), ROS map (.yaml) or circuit (.csv)")
+      ->required();
   r->add_option("--trajectory", o.render_csv, "trajectory.csv from run --out")->required();
   r->add_option("--plan", o.render_plan, "plan.json from run --out (draws the planned path)");
   r->add_option("--png", o.render_png, "PNG file to write");
@@ -251,6 +261,7 @@ void add_render_command(CLI::App& app, Cli& o) {
   r->add_option("--vehicle", o.render_vehicle, "drone or car (default: from the plan, else drone)")
       ->check(CLI::IsMember({"drone", "car"}));
   o.render_cell_opt = r->add_option("--cell-size", o.cell_size, kCellSizeHelp);
+  o.render_laps_opt = r->add_option("--laps", o.laps, kLapsHelp);
   add_picture(r, o.render_pic);
 }
 
@@ -293,12 +304,15 @@ int cmd_bound(const std::string& world_path, const WorldOverrides& ov, const std
 
 void add_bound_command(CLI::App& app, Cli& o) {
   CLI::App* b = o.bound_cmd = app.add_subcommand("bound", "Print the certified lower bound on a world's race time");
-  b->add_option("--world", o.bound_world, "Course terrain (.json) or MovingAI map (.map)")->required();
+  b->add_option("--world", o.bound_world,
+                "Course terrain (.json), MovingAI map (.map), ROS map (.yaml) or circuit (.csv)")
+      ->required();
   b->add_option("--vehicle", o.bound_vehicle, "drone or car (default: both)")->check(CLI::IsMember({"drone", "car"}));
   b->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
   b->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
   o.bound_tol_opt = b->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
   o.bound_cell_opt = b->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
+  o.bound_laps_opt = b->add_option("--laps", o.laps, kLapsHelp);
 }
 
 void add_replay_command(CLI::App& app, Cli& o) {
@@ -316,16 +330,17 @@ void add_replay_command(CLI::App& app, Cli& o) {
 
 int dispatch(Cli& o) {
   if (*o.run) {
-    return cmd_run(o.world_path, o.overrides(o.tol_opt, o.run_cell_opt), o.run_opt, o.out_dir, o.run_png, o.run_video,
-                   o.run_pic);
+    return cmd_run(o.world_path, o.overrides(o.tol_opt, o.run_cell_opt, o.run_laps_opt), o.run_opt, o.out_dir,
+                   o.run_png, o.run_video, o.run_pic);
   }
   if (*o.render) {
-    return cmd_render(o.render_world, o.overrides(nullptr, o.render_cell_opt), o.render_csv, o.render_plan,
-                      o.render_png, o.render_video, o.render_vehicle, o.render_pic);
+    return cmd_render(o.render_world, o.overrides(nullptr, o.render_cell_opt, o.render_laps_opt), o.render_csv,
+                      o.render_plan, o.render_png, o.render_video, o.render_vehicle, o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
   if (*o.replay_cmd) return cmd_replay(o.replay);
-  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt, o.bound_cell_opt), o.bound_vehicle);
+  if (*o.bound_cmd)
+    return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt, o.bound_cell_opt, o.bound_laps_opt), o.bound_vehicle);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {

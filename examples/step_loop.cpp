@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       return 3;
     }
     const auto controller = racer->controller(world, *plan);
-    vehsim::Simulation sim(world, racer->vehicle(), options.simulation());
+    vehsim::Simulation sim(world, racer->vehicle(), options.simulation(world));
     while (!sim.done()) {
       const vehsim::Observation& o = sim.step(controller->command(sim.observation()));
       if (o.step % vehsim::rules::kStepHz == 0)

@@ -48,6 +48,7 @@ target_compile_definitions(test_bounds PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>
                                                VEHSIM_TEST_PLUGIN_DIR="$<TARGET_FILE_DIR:vehsim_test_good_plugin>")
 add_dependencies(test_bounds vehsim vehsim_test_good_plugin)
 vehsim_test(test_track LIBS vehsim_worlds SOURCES test_track.cpp)
+vehsim_test(test_circuits LIBS vehsim_racers SOURCES test_circuits.cpp)
 vehsim_test(test_qss LIBS vehsim_planners SOURCES test_qss.cpp)
 vehsim_test(test_ros_map LIBS vehsim_worlds PNG::PNG SOURCES test_ros_map.cpp)
 target_compile_definitions(test_ros_map PRIVATE VEHSIM_BIN="$<TARGET_FILE:vehsim>")

@@ -30,7 +30,7 @@ TEST(Simulation, AHandWrittenStepLoopReproducesTheRace) {
   const RaceResult raced = run_race(w, *racer, opt);
   const auto plan = racer->plan(w, opt);
   const auto ctrl = racer->controller(w, *plan);
-  Simulation sim(w, racer->vehicle(), opt.simulation());
+  Simulation sim(w, racer->vehicle(), opt.simulation(w));
   long steps = 0;
   while (!sim.done()) {
     const Observation& o = sim.step(ctrl->command(sim.observation()));

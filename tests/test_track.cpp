@@ -1,6 +1,7 @@
 // Circuits in the TUM racetrack database's format: parsing and its refusals, the track's
 // handedness, and lap timing (laps counted only forward, through every sector in order).
 #include "test_util.hpp"
+#include "track_util.hpp"
 #include "vehsim/core/error.hpp"
 #include "vehsim/worlds/track.hpp"
 
@@ -19,41 +20,9 @@ namespace {
 using vehsim::GroundPoint;
 using vehsim::LapCounter;
 using vehsim::Track;
-
-/// A TUM track file of the closed curve c(u), u in [0, 1), at `n` points, `right` and `left` wide.
-std::string track_text(const std::function<GroundPoint(double)>& c, int n, double right = 5, double left = 5) {
-  std::string out = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
-  char row[160];
-  for (int k = 0; k < n; ++k) {
-    const GroundPoint p = c(static_cast<double>(k) / n);
-    std::snprintf(row, sizeof row, "%.9f,%.9f,%.3f,%.3f\n", p.x(), p.y(), right, left);
-    out += row;
-  }
-  return out;
-}
-
-/// An oval run counter-clockwise: straights of 100 m along y = -50 and y = 50, half circles of
-/// radius 50 at x = 0 and x = 100, starting at (50, -50) heading +x.
-GroundPoint oval(double u) {
-  const double straight = 100, r = 50, length = 2 * straight + 2 * M_PI * r;
-  double s = u * length;
-  if (s < straight / 2) return {50 + s, -r};
-  s -= straight / 2;
-  if (s < M_PI * r) return {100 + r * std::sin(s / r), -r * std::cos(s / r)};
-  s -= M_PI * r;
-  if (s < straight) return {100 - s, r};
-  s -= straight;
-  if (s < M_PI * r) return {-r * std::sin(s / r), r * std::cos(s / r)};
-  s -= M_PI * r;
-  return {s, -r};
-}
-
-/// A figure of eight (a lemniscate of Gerono, 200 m across each lobe) whose centre line crosses
-/// itself at the origin, starting at the right lobe's far end.
-GroundPoint eight(double u) {
-  const double t = M_PI / 2 + 2 * M_PI * u;
-  return {200 * std::sin(t), 200 * std::sin(t) * std::cos(t)};
-}
+using vehsim::test::eight;
+using vehsim::test::oval;
+using vehsim::test::track_text;
 
 /// Positions along the track's centre line every `step_m`, from arc length `from_m` to `to_m`
 /// (backward when to < from).
@@ -288,14 +257,37 @@ double outside_m(const Track& t, const std::vector<GroundPoint>& line, bool flip
   return worst;
 }
 
-TEST(Track, ACircuitGivenAsAWorldIsRefusedInOneLineSayingWhatVehsimDoesWithIt) {
-  const std::string path = (circuits_dir() / "Monza.csv").string();
-  try {
-    vehsim::load_world_file(path, 1.0);
-    ADD_FAILURE() << "raced";
-  } catch (const vehsim::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("a circuit"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("Monza.csv"), std::string::npos) << e.what();
+TEST(Track, ACircuitGivenAsAWorldIsAWorldOfItsLapsNamedByItsFileStartingAlongTheTrack) {
+  const vehsim::World w = vehsim::load_world_file((circuits_dir() / "Monza.csv").string(), 1.0, std::nullopt, 3);
+  ASSERT_TRUE(w.is_circuit());
+  EXPECT_EQ(w.name, "Monza");
+  EXPECT_EQ(w.laps, 3);
+  EXPECT_TRUE(w.walls.empty());
+  const GroundPoint f = w.track->forward(0);
+  EXPECT_NEAR(std::cos(w.start_heading_rad), f.x(), 1e-12);
+  EXPECT_NEAR(std::sin(w.start_heading_rad), f.y(), 1e-12);
+  EXPECT_EQ(w.start_ground(), w.track->points[0].centre_m);
+}
+
+TEST(Track, BarriersRunAlongBothEdgesOutwardAndOpenOnlyWhereTheTrackOverlapsItself) {
+  const Track o = vehsim::parse_tum_track(track_text(oval, 200), "oval.csv");
+  ASSERT_EQ(o.barriers.size(), 2 * o.points.size());  // nothing overlaps on an oval
+  // Distance from the oval's centre line: straights along y = +-50 for x in [0, 100], half
+  // circles of radius 50 about (0, 0) and (100, 0).
+  auto off_centre_m = [](const GroundPoint& p) {
+    if (p.x() >= 0 && p.x() <= 100) return std::abs(std::abs(p.y()) - 50);
+    return std::abs((p - GroundPoint(p.x() < 0 ? 0 : 100, 0)).norm() - 50);
+  };
+  for (const vehsim::TrackBarrier& b : o.barriers) {
+    const GroundPoint mid = 0.5 * (b.a_m + b.b_m);
+    EXPECT_NEAR(off_centre_m(mid), 5, 0.05);                            // 5 m either side, the chord's sag aside
+    EXPECT_GT(off_centre_m(mid + 0.1 * b.outward), off_centre_m(mid));  // standing away from the track
+  }
+  const Track e = vehsim::parse_tum_track(track_text(eight, 400), "eight.csv");
+  EXPECT_LT(e.barriers.size(), 2 * e.points.size());
+  for (const vehsim::TrackBarrier& b : e.barriers) {
+    const GroundPoint mid = 0.5 * (b.a_m + b.b_m);
+    EXPECT_GT(mid.norm(), 4.0) << "a barrier stands across the crossing at " << mid.transpose();
   }
 }
 

@@ -222,7 +222,7 @@ class EnvCore {
     {
       py::gil_scoped_release nogil;
       plan_ = make_race_plan(*world_, *racer_, opt_);
-      sim_ = std::make_unique<Simulation>(*world_, racer_->vehicle(), opt_.simulation());
+      sim_ = std::make_unique<Simulation>(*world_, racer_->vehicle(), opt_.simulation(*world_));
     }
     progress_.reset(plan_->racing_line.empty() ? &plan_->path : &plan_->racing_line);
     last_progress_ = progress_.update(ground(sim_->observation()));

@@ -1,6 +1,7 @@
 // The built-in car racer: Hybrid A*, smoothed stretches, speed profile, verified by driving.
 #include "vehsim/core/geometry.hpp"
 #include "vehsim/core/parallel.hpp"
+#include "vehsim/planners/closed_line.hpp"
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/racers/builtin.hpp"
@@ -260,6 +261,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
       own.racer_params.clear();
       return CarRacer(with_params(p_, opt.racer_params)).plan_for(w, own);
     }
+    if (w.is_circuit()) return std::make_unique<CarRacePlan>(circuit_plan(w, opt));
     const HybridAStarParams searches[] = {coarse_search(), HybridAStarParams{}};
     const int threads = opt.planner_threads > 0 ? opt.planner_threads : hardware_jobs();
     std::vector<RouteLines> lines = parallel_map<RouteLines>(
@@ -308,6 +310,15 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
       c.plan.failure = undrivable_reason(c.drives, "the line");
     }
     return std::move(c.plan);
+  }
+
+  /// A circuit's race: the laps of its minimum-curvature line, driven as line_plan() drives one.
+  CarRacePlan circuit_plan(const World& w, const RaceOptions& opt) const {
+    const CircuitLineParams& c = p_.circuit;
+    const Path2 loop = circuit_loop(*w.track, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m);
+    CarRacePlan plan =
+        line_plan(w, opt, shifted_along_tangent(laps_line(loop, w.laps, c.run_through_m), p_.vehicle.rear_wheel_z_m));
+    return plan;
   }
 
   std::unique_ptr<Controller> controller_for(const World&, const CarRacePlan& plan) const override {
@@ -472,7 +483,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   /// stops at the first such scale).
   bool keep_if_faster(const World& w, const RaceOptions& opt, CarRacePlan& trial, Route& c,
                       std::optional<GroundPoint>& hit) const {
-    SimulationOptions so = opt.simulation();
+    SimulationOptions so = opt.simulation(w);
     so.stop_at_first_collision = true;
     so.give_up_s = std::min(
         {so.give_up_s, c.best_s, c.to_beat_s,

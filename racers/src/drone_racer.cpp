@@ -1,6 +1,7 @@
 // The built-in drone racer: RRT* path, racing line, speed profile, exact-model rollouts, then the
 // minimum-time flight under the exact model.
 #include "vehsim/controllers/drone.hpp"
+#include "vehsim/planners/closed_line.hpp"
 #include "vehsim/planners/exact_flight.hpp"
 #include "vehsim/planners/planner.hpp"
 #include "vehsim/planners/trajectory.hpp"
@@ -114,6 +115,7 @@ class DroneRacer final : public Racer {
       own.racer_params.clear();
       return DroneRacer(with_params(p_, opt.racer_params)).plan(w, own);
     }
+    if (w.is_circuit()) return circuit_plan(w, opt);
     auto plan = std::make_unique<DroneRacePlan>();
     // A passage narrower than the drone plus the planning margin is retried with a thin margin.
     for (const double margin_m : {p_.plan_margin_m, p_.thin_plan_margin_m}) {
@@ -135,6 +137,35 @@ class DroneRacer final : public Racer {
   }
 
  private:
+  /// A circuit's race: the laps of its minimum-curvature line, flown in Bullet at falling shares
+  /// of the acceleration limit; the first flight that finishes the laps clean is the plan.
+  std::unique_ptr<RacePlan> circuit_plan(const World& w, const RaceOptions& opt) const {
+    auto plan = std::make_unique<DroneRacePlan>();
+    const CircuitLineParams& c = p_.circuit;
+    const Path2 line =
+        laps_line(circuit_loop(*w.track, p_.vehicle.radius_m + c.margin_m, c.spacing_m), w.laps, c.run_through_m);
+    plan->path = plan->racing_line = line;
+    plan->path_length_m = path_length_m(line);
+    SimulationOptions so = opt.simulation(w);
+    so.stop_at_first_collision = true;
+    for (const double share : p_.circuit_accel_shares) {
+      TimedTrajectory traj = time_line(w, line, share);
+      so.expected_duration_s = traj.duration_s();
+      DroneTrackingController ctrl(&traj, p_.vehicle.max_accel_mps2);
+      const RaceResult r = drive(w, *vehicle_, ctrl, so);
+      if (!r.finished || r.collisions > 0) continue;
+      plan->trajectory = std::move(traj);
+      plan->predicted_time_s = r.race_time_s;
+      plan->rollout_clear = true;
+      plan->status = PlannerStatus::kExactSolution;
+      return plan;
+    }
+    plan->status = PlannerStatus::kNotDrivable;
+    plan->failure = "no flight of the circuit's line finished its laps without touching a barrier, down to " +
+                    std::to_string(p_.circuit_accel_shares.back()) + " of the acceleration limit";
+    return plan;
+  }
+
   /// The release altitude.
   double altitude_m(const World& w) const { return w.start_m.y() + vehicle_->ride_height_m(); }
   /// Lowest altitude the plan flies at over ground point p (heightfield worlds).

@@ -71,6 +71,11 @@ const std::vector<Param<DroneRacerParams>>& drone_params() {
       number("exact_ground_margin_m", &P::exact_ground_margin_m, 0, 20,
              "heightfield: the minimum-time flight's height above the ground"),
       number("tight_line_margin_m", &P::tight_line_margin_m, 0, 10, "the best line tried again this close to walls"),
+      nested("circuit_margin_m", &P::circuit, &CircuitLineParams::margin_m, 0, 20,
+             "a circuit line's room to the edges"),
+      nested("circuit_spacing_m", &P::circuit, &CircuitLineParams::spacing_m, 0.1, 10, "a circuit line's spacing"),
+      nested("circuit_run_through_m", &P::circuit, &CircuitLineParams::run_through_m, 0, 500,
+             "a circuit line's run past the last finish"),
   };
   return params;
 }
@@ -90,6 +95,11 @@ const std::vector<Param<CarRacerParams>>& car_params() {
       number("slow_back_m", &P::slow_back_m, 0, 1000, "a slow-down starts this far behind the touch"),
       number("slow_ahead_m", &P::slow_ahead_m, 0, 1000, "and ends this far ahead of it"),
       number("slow_share", &P::slow_share, 0.01, 1, "the slowed speeds' share of the reference's"),
+      nested("circuit_margin_m", &P::circuit, &CircuitLineParams::margin_m, 0, 20,
+             "a circuit line's room to the edges beyond the car's sides"),
+      nested("circuit_spacing_m", &P::circuit, &CircuitLineParams::spacing_m, 0.1, 10, "a circuit line's spacing"),
+      nested("circuit_run_through_m", &P::circuit, &CircuitLineParams::run_through_m, 0, 500,
+             "a circuit line's run past the last finish"),
       number("profile_baseline_m", &P::profile_baseline_m, 0.1, 100, "the ground's grade read over +- this"),
       number("verify_overrun_factor", &P::verify_overrun_factor, 1, 100,
              "a verifying drive may take this times its reference's duration..."),

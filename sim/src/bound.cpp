@@ -4,6 +4,7 @@
 #include "vehsim/sim/racer.hpp"
 #include "vehsim/sim/simulation.hpp"
 #include "vehsim/worlds/shortest_disc_path.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -61,6 +62,21 @@ void time_drive(const World& w, const Vehicle& v, const VehicleLimits& m, RaceBo
                 "ground could give it, under its %.1f m/s cap; turns, braking, drag and the climbs free",
                 m.max_drive_accel_mps2, drop_m, m.max_speed_mps);
   b.assumes += buf;
+}
+
+/// The shortest path of the vehicle's disc from the start into the goal region, into b;
+/// false (with b saying why) where there is none.
+bool shortest_path_bound(const World& w, const Vehicle& v, RaceBound& b) {
+  const RaceRegion region = race_region(w, v);
+  const DiscPath path = shortest_disc_path(w.walls, v.footprint_radius_m(), region.start.position(), region.goal);
+  if (!path.found) {
+    b.assumes = "no bound: no way for the vehicle's disc from the start into the goal region";
+    return false;
+  }
+  b.path_m = path.length_m;
+  b.path_exact = path.exact;
+  b.assumes = disc_path_words(v, path);
+  return true;
 }
 
 void mix(std::uint64_t& h, const void* data, std::size_t n) {
@@ -128,15 +144,16 @@ RaceBound race_bound(const World& w, const Vehicle& v) {
     b.assumes = "no bound: the vehicle states no limits to its speed and acceleration";
     return b;
   }
-  const RaceRegion region = race_region(w, v);
-  const DiscPath path = shortest_disc_path(w.walls, v.footprint_radius_m(), region.start.position(), region.goal);
-  if (!path.found) {
-    b.assumes = "no bound: no way for the vehicle's disc from the start into the goal region";
+  if (w.is_circuit()) {
+    b.path_m = least_laps_distance_m(*w.track, w.laps);
+    b.path_exact = false;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the %d laps' chain of least distances between the %zu gates in order (%.1f m)",
+                  w.laps, w.track->gates.size(), b.path_m);
+    b.assumes = buf;
+  } else if (!shortest_path_bound(w, v, b)) {
     return b;
   }
-  b.path_m = path.length_m;
-  b.path_exact = path.exact;
-  b.assumes = disc_path_words(v, path);
   if (m.moved_by_gravity)
     time_drive(w, v, m, b);
   else
@@ -155,6 +172,11 @@ std::uint64_t bound_fingerprint(const World& w) {
   mix(h, w.ground.max_height_m());
   mix(h, ground_height_m(w, w.goal_ground()));
   mix(h, static_cast<double>(w.walls.size()));
+  if (w.is_circuit()) {
+    for (const TrackGate& g : w.track->gates)
+      for (const double x : {g.left_m.x(), g.left_m.y(), g.right_m.x(), g.right_m.y()}) mix(h, x);
+    mix(h, static_cast<double>(w.laps));
+  }
   return h;
 }
 

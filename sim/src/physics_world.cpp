@@ -3,7 +3,10 @@
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <btBulletDynamicsCommon.h>
 
+#include "vehsim/worlds/track.hpp"
+
 #include <algorithm>
+#include <cmath>
 
 namespace vehsim {
 
@@ -13,6 +16,10 @@ constexpr int kGroundTag = 2;  // and of the ground
 // Wall boxes reach this far above their drawn top (WallSpan), so no vehicle crosses a wall by
 // climbing: walls are infinitely tall for a flying drone.
 constexpr double kWallShaftM = 1000.0;
+// A circuit's barriers are boxes this thick standing outside its edges, each this much longer
+// than its piece of edge so that neighbours meet at a corner.
+constexpr double kBarrierThicknessM = 0.5;
+constexpr double kBarrierOverlapM = 0.05;
 // Bullet's default pools hold 4096 contact manifolds and collision algorithms, zeroed at every
 // world's construction (a race touches a few); beyond a pool Bullet allocates from the heap.
 constexpr int kCollisionPoolSize = 64;
@@ -75,6 +82,12 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
                         0.5 * (w.grid.z_low_m + w.grid.z_high_m)));
   m.add_static(m.ground_shape.get(), t)->setUserIndex(kGroundTag);
 
+  add_walls(w);
+  if (w.is_circuit()) add_barriers(*w.track);
+}
+
+void PhysicsWorld::add_walls(const World& w) {
+  Impl& m = *impl_;
   // Walls: one static box per merged rectangle, over its vertical span.
   for (std::size_t k = 0; k < w.walls.size(); ++k) {
     const Box2& b = w.walls[k];
@@ -83,6 +96,28 @@ PhysicsWorld::PhysicsWorld(const World& w) : impl_(std::make_unique<Impl>()) {
     auto shape = std::make_unique<btBoxShape>(btVector3(half.x(), 0.5 * (top_m - bottom_m), half.y()));
     btTransform bt;
     bt.setIdentity();
+    bt.setOrigin(btVector3(c.x(), 0.5 * (bottom_m + top_m), c.y()));
+    btRigidBody* wall = m.add_static(shape.get(), bt);
+    wall->setUserIndex(kWallTag);
+    walls_.push_back(wall);
+    m.box_shapes.push_back(std::move(shape));
+  }
+}
+
+void PhysicsWorld::add_barriers(const Track& track) {
+  Impl& m = *impl_;
+  const WallSpan span;
+  const double bottom_m = span.bottom_m, top_m = span.top_m + kWallShaftM;
+  for (const TrackBarrier& b : track.barriers) {
+    const GroundPoint along = b.b_m - b.a_m;
+    const GroundPoint c = 0.5 * (b.a_m + b.b_m) + 0.5 * kBarrierThicknessM * b.outward;
+    auto shape = std::make_unique<btBoxShape>(
+        btVector3(0.5 * along.norm() + kBarrierOverlapM, 0.5 * (top_m - bottom_m), 0.5 * kBarrierThicknessM));
+    // The box's local x runs along the edge: a turn about +y taking +x to (along.x, along.y)
+    // on the ground, whose y is vehsim's z (a turn by -atan2 about +y, y up).
+    btTransform bt;
+    bt.setIdentity();
+    bt.setRotation(btQuaternion(btVector3(0, 1, 0), -std::atan2(along.y(), along.x())));
     bt.setOrigin(btVector3(c.x(), 0.5 * (bottom_m + top_m), c.y()));
     btRigidBody* wall = m.add_static(shape.get(), bt);
     wall->setUserIndex(kWallTag);

@@ -1,6 +1,7 @@
 #include "vehsim/sim/race_io.hpp"
 
 #include "vehsim/core/output_file.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,11 @@ json summary_object(const RaceResult& r) {
          {"time_plan_s", r.time_split && r.time_split->plan_s ? json(*r.time_split->plan_s) : json(nullptr)},
          {"time_tracking_s", r.time_split ? json(r.time_split->tracking_s) : json(nullptr)},
          {"time_collisions_s", r.time_split ? json(r.time_split->collisions_s) : json(nullptr)}};
+  if (r.laps > 0) {
+    j["laps"] = r.laps;
+    j["lap_times_s"] = r.lap_times_s;
+    j["best_lap_s"] = r.best_lap_s() ? json(*r.best_lap_s()) : json(nullptr);
+  }
   for (const Metric& m : r.metrics) j[m.name] = m.value;
   return j;
 }
@@ -139,6 +145,30 @@ class SummaryReader {
 
 }  // namespace
 
+/// A circuit race's laps: the laps asked, each lap's time, and the best of them (which must be
+/// the least). A race from a start to a goal has none of the three.
+void read_laps(const json& j, const std::string& path, RaceResult& r) {
+  const auto laps = j.find("laps");
+  const auto times = j.find("lap_times_s");
+  const auto best = j.find("best_lap_s");
+  if (laps == j.end() && times == j.end() && best == j.end()) return;
+  if (laps == j.end() || times == j.end() || best == j.end())
+    throw InputError(path, laps == j.end() ? "laps" : (times == j.end() ? "lap_times_s" : "best_lap_s"),
+                     "missing: a circuit race gives laps, lap_times_s and best_lap_s");
+  if (!laps->is_number_unsigned() || laps->get<std::uint64_t>() < 1 || laps->get<std::uint64_t>() > kMaxLaps)
+    throw InputError(path, "laps", "expected a whole number from 1 to " + std::to_string(kMaxLaps));
+  r.laps = laps->get<int>();
+  if (!times->is_array() || times->size() > static_cast<std::size_t>(r.laps))
+    throw InputError(path, "lap_times_s", "expected an array of at most `laps` numbers");
+  for (const json& t : *times) {
+    if (!t.is_number() || !(t.get<double>() > 0)) throw InputError(path, "lap_times_s", "expected positive numbers");
+    r.lap_times_s.push_back(t.get<double>());
+  }
+  const bool consistent =
+      r.best_lap_s() ? best->is_number() && best->get<double>() == *r.best_lap_s() : best->is_null();
+  if (!consistent) throw InputError(path, "best_lap_s", "must be the least of lap_times_s (null: no lap)");
+}
+
 RaceResult parse_summary_json(const std::string& text, const std::string& path) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw InputError(path, "(document)", "expected a JSON object");
@@ -178,7 +208,10 @@ RaceResult parse_summary_json(const std::string& text, const std::string& path) 
       split.collisions_s = c->get<double>();
     r.time_split = split;
   }
-  const json known = summary_object(RaceResult{});
+  read_laps(j, path, r);
+  RaceResult circuit;
+  circuit.laps = 1;
+  const json known = summary_object(circuit);
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.contains(it.key())) {
       if (!it->is_number()) throw InputError(path, it.key(), "expected a number (a metric), got " + it->dump());

@@ -2,6 +2,7 @@
 
 #include "vehsim/sim/bound.hpp"
 #include "vehsim/sim/options.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -138,6 +139,12 @@ RaceRegion race_region(const World& w, const Vehicle& v) {
           {w.goal_ground(), goal_radius_in_plane_m(w, height_at_goal_m(w, v.ride_height_m()))}};
 }
 
+SimulationOptions RaceOptions::simulation(const World& world) const {
+  SimulationOptions so{collision_penalty, give_up_s, false, 0};
+  if (world.is_circuit()) so.give_up_s = std::max(give_up_s, circuit_give_up_s(*world.track, world.laps));
+  return so;
+}
+
 void attach_plan(RaceResult& r, const Racer& racer, const RacePlan& plan, std::uint64_t seed) {
   r.racer = racer.name();
   r.seed = seed;
@@ -150,12 +157,12 @@ void attach_plan(RaceResult& r, const Racer& racer, const RacePlan& plan, std::u
 
 RaceResult race_plan(const World& w, const Racer& racer, const RacePlan& plan, Controller& controller,
                      const RaceOptions& opt) {
-  SimulationOptions so = opt.simulation();
+  SimulationOptions so = opt.simulation(w);
   if (!plan.trajectory.empty()) so.expected_duration_s = plan.trajectory.duration_s();
   RaceResult r = drive(w, racer.vehicle(), controller, so);
   attach_plan(r, racer, plan, opt.seed);
-  r.lower_bound_s = opt.bounds ? opt.bounds->get(w, racer.vehicle()).lower_bound_s
-                               : race_bound(w, racer.vehicle()).lower_bound_s;
+  r.lower_bound_s =
+      opt.bounds ? opt.bounds->get(w, racer.vehicle()).lower_bound_s : race_bound(w, racer.vehicle()).lower_bound_s;
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include "vehsim/sim/physics_world.hpp"
 #include "vehsim/worlds/ground.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <btBulletDynamicsCommon.h>
 
@@ -71,6 +72,8 @@ struct Simulation::Impl {
   RaceResult result;
   StepHash hash;  // of result.steps, as they are recorded
   Observation obs;
+  std::optional<LapCounter> laps;  // a circuit's
+  long lap_start_step = 0;
   long max_steps;
   double climb_anchor_m;  // the lowest altitude since the last counted rise, or its highest while rising
   bool rising = false;
@@ -85,6 +88,10 @@ struct Simulation::Impl {
         max_steps(static_cast<long>(std::floor(o.give_up_s / rules::kStepS + 1e-9))) {
     result.world = w.name;
     result.vehicle = v.kind();
+    if (w.is_circuit()) {
+      laps.emplace(*w.track);
+      result.laps = w.laps;
+    }
     body->observe(obs);
     if (o.expected_duration_s > 0)
       result.steps.reserve(static_cast<std::size_t>(std::min(o.expected_duration_s, o.give_up_s) / rules::kStepS) + 2);
@@ -110,8 +117,10 @@ struct Simulation::Impl {
     return fresh;
   }
 
-  /// Appends the step, updates the maxima and tests the 3D goal tolerance.
+  /// Appends the step, updates the maxima and tests the finish: the 3D goal tolerance, or on a
+  /// circuit the laps' end.
   void record(const Eigen::Vector3d& v_before) {
+    const Eigen::Vector3d p_before = result.steps.back().p_m;
     StepRecord rec;
     rec.t_s = obs.time_s;
     rec.p_m = obs.position_m;
@@ -124,7 +133,14 @@ struct Simulation::Impl {
     update_ground_figures(rec.p_m.y());
     result.max_speed_mps = std::max(result.max_speed_mps, rec.v_mps.norm());
     result.max_accel_mps2 = std::max(result.max_accel_mps2, rec.a_mps2.norm());
-    if ((rec.p_m - world.goal_m).norm() < world.goal_tolerance_m) {
+    if (laps) {
+      if (laps->step({p_before.x(), p_before.z()}, {rec.p_m.x(), rec.p_m.z()}, rec.t_s)) {
+        // Counted in steps, so that each lap's time is a whole number of steps exactly.
+        result.lap_times_s.push_back(rules::time_after(obs.step - lap_start_step));
+        lap_start_step = obs.step;
+        if (static_cast<int>(laps->laps()) >= world.laps) result.finished = true, result.race_time_s = rec.t_s;
+      }
+    } else if ((rec.p_m - world.goal_m).norm() < world.goal_tolerance_m) {
       result.finished = true;
       result.race_time_s = rec.t_s;
     }

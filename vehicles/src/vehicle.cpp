@@ -71,7 +71,7 @@ class DroneVehicle final : public Vehicle {
 class CarBody final : public VehicleBody {
  public:
   CarBody(btDiscreteDynamicsWorld& physics, const CarParams& p, const World& w)
-      : car_(physics, p, release_point(w), kReleaseHeadingRad) {}
+      : car_(physics, p, release_point(w), w.start_heading_rad) {}
   void apply(const Command& c) override {
     const auto* cmd = std::get_if<CarCommand>(&c);
     if (!cmd) throw std::invalid_argument("a car takes a CarCommand, got a DroneCommand");

@@ -4,6 +4,7 @@
 #include "vehsim/worlds/free_space_grid.hpp"
 #include "vehsim/worlds/ground.hpp"
 #include "vehsim/worlds/region.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,8 +37,24 @@ double height_at_goal_m(const World& w, double ride_height_m) {
   return (w.has_heightfield ? w.goal_m.y() : w.start_m.y()) + ride_height_m;
 }
 
+namespace {
+
+/// A circuit is raced on its track: refuses one narrower than the vehicle at some point.
+void check_circuit_width(const World& w, double radius_m, const std::string& vehicle) {
+  for (const TrackPoint& p : w.track->points)
+    if (p.left_m + p.right_m < 2 * radius_m) {
+      char what[320];
+      std::snprintf(what, sizeof what, "the track is %.2f m wide at %s, narrower than the %s (%.2f m across)",
+                    p.left_m + p.right_m, fmt_point(p.centre_m).c_str(), vehicle.c_str(), 2 * radius_m);
+      throw InputError(w.source_path, "row " + std::to_string(p.row), what);
+    }
+}
+
+}  // namespace
+
 void check_race_input(const World& w, double radius_m, double altitude_m, const std::string& vehicle,
                       double max_grade) {
+  if (w.is_circuit()) return check_circuit_width(w, radius_m, vehicle);
   const GroundPoint s = w.start_ground();
   const TerrainGrid& g = w.grid;
   char what[320];

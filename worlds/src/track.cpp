@@ -16,6 +16,12 @@ namespace vehsim {
 
 namespace {
 
+/// A barrier piece whose midpoint lies this far inside another piece of the track is covered
+/// by it, and left out.
+constexpr double kCoverInsetM = 0.05;
+/// A circuit world's map reaches this far beyond the track's edges, in cells of this size.
+constexpr double kCircuitMapPadM = 20.0;
+constexpr double kCircuitCellM = 5.0;
 /// A closing gap this many times the longest spacing elsewhere is an open centre line.
 constexpr double kOpenGapFactor = 3.0;
 /// Cross-sections this much further apart along the track than the track is wide are far: if
@@ -57,7 +63,7 @@ std::vector<Row> read_rows(const std::string& text, const std::string& path) {
       throw InputError(path, where, "the point lies beyond 1000 km from the origin");
     if (rows.size() >= kMaxTrackPoints)
       throw InputError(path, where, "more than " + std::to_string(kMaxTrackPoints) + " points");
-    rows.push_back({{{v[0], v[1]}, v[2], v[3]}, number});
+    rows.push_back({{{v[0], v[1]}, v[2], v[3], number}, number});
   }
   return rows;
 }
@@ -150,6 +156,18 @@ class TrackShape {
       }
     return std::nullopt;
   }
+  /// Whether p lies inside the piece of track from point j to the next for some piece j at least
+  /// two pieces from piece i (whose edge p is on), by more than kCoverInsetM.
+  bool covered_by_other_piece(const GroundPoint& p, std::size_t i) const {
+    const auto it = cells_.find({cell_of(p.x()), cell_of(p.y())});
+    if (it == cells_.end()) return false;
+    for (const std::size_t j : it->second) {
+      const std::size_t d = (j + n_ - i) % n_;
+      if (d <= 1 || d >= n_ - 1) continue;
+      if (inside_piece(p, j)) return true;
+    }
+    return false;
+  }
   /// Whether the centre line near point i crosses the centre line near point j.
   bool centre_crosses_near(std::size_t i, std::size_t j) const {
     const double reach = kFarWidths * (width(i) + width(j));
@@ -177,6 +195,25 @@ class TrackShape {
     return segments_meet(a, b, t_.left_edge(j), t_.right_edge(j)) ||
            segments_meet(a, b, t_.left_edge(j), t_.left_edge(k)) ||
            segments_meet(a, b, t_.right_edge(j), t_.right_edge(k));
+  }
+  /// Whether p lies inside the quadrilateral of piece j (its edges and cross-sections) by more
+  /// than kCoverInsetM from each of its sides (crossing number; a piece may be a bow tie).
+  bool inside_piece(const GroundPoint& p, std::size_t j) const {
+    const std::size_t k = (j + 1) % n_;
+    const GroundPoint q[4] = {t_.left_edge(j), t_.left_edge(k), t_.right_edge(k), t_.right_edge(j)};
+    bool inside = false;
+    for (int a = 0, b = 3; a < 4; b = a++) {
+      if (distance_to_segment(p, q[a], q[b]) < kCoverInsetM) return false;
+      if ((q[a].y() > p.y()) != (q[b].y() > p.y()) &&
+          p.x() < (q[b].x() - q[a].x()) * (p.y() - q[a].y()) / (q[b].y() - q[a].y()) + q[a].x())
+        inside = !inside;
+    }
+    return inside;
+  }
+  static double distance_to_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
+    const GroundPoint d = b - a;
+    const double t = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
+    return (a + t * d - p).norm();
   }
   /// The box around the piece of track from point i to the next.
   std::pair<GroundPoint, GroundPoint> box(std::size_t i) const {
@@ -227,6 +264,22 @@ void place_gates(Track& t, const TrackShape& shape) {
   }
 }
 
+/// Both edges piece by piece, each left out where its midpoint lies inside another piece.
+void place_barriers(Track& t, const TrackShape& shape) {
+  const std::size_t n = t.points.size();
+  t.barriers.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = (i + 1) % n;
+    const GroundPoint f = t.points[k].centre_m - t.points[i].centre_m;
+    const GroundPoint left_normal = GroundPoint(-f.y(), f.x()).normalized();
+    const TrackBarrier edges[2] = {{t.left_edge(i), t.left_edge(k), left_normal},
+                                   {t.right_edge(i), t.right_edge(k), -left_normal}};
+    for (const TrackBarrier& b : edges)
+      if ((b.b_m - b.a_m).norm() > 0 && !shape.covered_by_other_piece(0.5 * (b.a_m + b.b_m), i))
+        t.barriers.push_back(b);
+  }
+}
+
 /// Which side of gate g's line p lies on: > 0 beyond it, along the direction of travel.
 double side_of(const TrackGate& g, const GroundPoint& p) { return (p - (g.left_m + g.right_m) / 2).dot(g.forward); }
 
@@ -270,7 +323,65 @@ Track parse_tum_track(const std::string& text, const std::string& path) {
   const TrackShape shape(t);
   check_not_folded(t, shape, rows);
   place_gates(t, shape);
+  place_barriers(t, shape);
   return t;
+}
+
+double least_laps_distance_m(const Track& track, int laps) {
+  auto point_to_segment = [](const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
+    const GroundPoint d = b - a;
+    const double t = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
+    return (a + t * d - p).norm();
+  };
+  double lap_m = 0;
+  const std::size_t n = track.gates.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const TrackGate &g = track.gates[k], &h = track.gates[(k + 1) % n];
+    if (segments_meet(g.left_m, g.right_m, h.left_m, h.right_m)) continue;
+    lap_m +=
+        std::min({point_to_segment(g.left_m, h.left_m, h.right_m), point_to_segment(g.right_m, h.left_m, h.right_m),
+                  point_to_segment(h.left_m, g.left_m, g.right_m), point_to_segment(h.right_m, g.left_m, g.right_m)});
+  }
+  return laps * lap_m;
+}
+
+double circuit_give_up_s(const Track& track, int laps) {
+  return std::clamp(laps * track.length_m / kCircuitGiveUpSpeedMps, rules::kGiveUpS, rules::kMaxGiveUpS);
+}
+
+World circuit_world(std::shared_ptr<const Track> track, int laps) {
+  const Track& t = *track;
+  if (laps < 1 || laps > kMaxLaps)
+    throw InputError(t.source_path, "laps",
+                     "must be from 1 to " + std::to_string(kMaxLaps) + ", got " + std::to_string(laps));
+  if (laps * t.length_m / kCircuitGiveUpSpeedMps > rules::kMaxGiveUpS)
+    throw InputError(t.source_path, "laps",
+                     std::to_string(laps) + " laps of " + std::to_string(static_cast<long>(t.length_m)) +
+                         " m are more than an hour at " + std::to_string(static_cast<int>(kCircuitGiveUpSpeedMps)) +
+                         " m/s, the longest race vehsim runs");
+  World w;
+  w.name = t.name;
+  w.source_path = t.source_path;
+  GroundPoint lo = t.points[0].centre_m, hi = lo;
+  for (std::size_t i = 0; i < t.points.size(); ++i)
+    for (const GroundPoint& p : {t.left_edge(i), t.right_edge(i)}) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  lo.array() -= kCircuitMapPadM;
+  hi.array() += kCircuitMapPadM;
+  TerrainGrid& g = w.grid;
+  g.x_n = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / kCircuitCellM)));
+  g.z_n = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / kCircuitCellM)));
+  g.x_low_m = lo.x(), g.z_low_m = lo.y();
+  g.x_high_m = lo.x() + g.x_n * kCircuitCellM, g.z_high_m = lo.y() + g.z_n * kCircuitCellM;
+  g.wall.assign(static_cast<std::size_t>(g.x_n) * g.z_n, 0);
+  w.start_m = {t.points[0].centre_m.x(), 0, t.points[0].centre_m.y()};
+  w.goal_m = w.start_m;
+  const GroundPoint f = t.forward(0);
+  w.start_heading_rad = std::atan2(f.y(), f.x());
+  w.start_field = w.goal_field = "row 1";
+  w.track = std::move(track);
+  w.laps = laps;
+  finish_world(w);
+  return w;
 }
 
 Track load_tum_track(const std::string& path) { return parse_tum_track(read_input_file(path), path); }

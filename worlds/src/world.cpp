@@ -427,21 +427,17 @@ World grid_map_world(const std::string& path, int width, int height, const Groun
 }
 
 World load_world(const std::string& path, const WorldOverrides& o) {
-  World w = load_world_file(path, o.movingai_cell_size_m, o.map_resolution_m);
+  World w = load_world_file(path, o.movingai_cell_size_m, o.map_resolution_m, o.laps.value_or(1));
   apply_world_overrides(w, path, o);
   return w;
 }
 
-World load_world_file(const std::string& path, double movingai_cell_size_m, std::optional<double> ros_resolution_m) {
+World load_world_file(const std::string& path, double movingai_cell_size_m, std::optional<double> ros_resolution_m,
+                      int laps) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".map") return load_movingai_map(path, movingai_cell_size_m);
   if (is_ros_map_file(path)) return load_ros_map(path, ros_resolution_m);
-  if (ext == ".csv") {
-    load_tum_track(path);  // a bad track is refused for what is wrong with it
-    throw InputError(path, "world",
-                     "a circuit (a TUM track file): vehsim reads it and times laps and reference lines on it "
-                     "(docs/circuits.md), but races only from a start to a goal");
-  }
+  if (ext == ".csv") return circuit_world(std::make_shared<const Track>(load_tum_track(path)), laps);
   return load_course_terrain(path);
 }
 
@@ -452,6 +448,10 @@ bool is_ros_map_file(const std::string& path) {
 
 void apply_world_overrides(World& w, const std::string& path, const WorldOverrides& o) {
   const std::string ext = std::filesystem::path(path).extension().string();
+  if (w.is_circuit() && (o.start_m || o.goal_m))
+    throw InputError(path, o.start_m ? o.start_field : o.goal_field,
+                     "a circuit starts and finishes on its first centre-line point: it takes no start or goal");
+  if (!w.is_circuit() && o.laps) throw InputError(path, "laps", "only a circuit (a TUM track file) is raced for laps");
   if (o.start_m) {
     w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
     w.start_field = o.start_field;

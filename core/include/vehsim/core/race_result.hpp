@@ -52,6 +52,11 @@ struct RaceResult {
   std::vector<StepRecord> steps;  ///< the release (t = 0) and every physics step after it
   std::vector<Eigen::Vector3d> collision_points_m;
   std::vector<Metric> metrics;  ///< the vehicle's own figures, e.g. a car's "reversing_s"
+  /// A circuit's laps asked (0: a race from a start to a goal), and the time of each lap driven,
+  /// the first from the standing start, the others flying; they add up to race_time_s once
+  /// finished.
+  int laps = 0;
+  std::vector<double> lap_times_s;
   std::string trajectory_hash;  ///< FNV-1a 64 of every recorded number, 16 hex digits
   /// A certified lower bound on any racer's time for this vehicle in this world (none where vehsim
   /// computes none), vehsim/sim/bound.hpp.
@@ -62,6 +67,14 @@ struct RaceResult {
   std::optional<double> gap() const {
     if (!finished || !lower_bound_s || !(*lower_bound_s > 0)) return std::nullopt;
     return race_time_s / *lower_bound_s;
+  }
+
+  /// The fastest lap driven, if any.
+  std::optional<double> best_lap_s() const {
+    if (lap_times_s.empty()) return std::nullopt;
+    double best = lap_times_s[0];
+    for (const double t : lap_times_s) best = t < best ? t : best;
+    return best;
   }
 
   /// When the race ended for the vehicle: race_time_s, but for a vehicle that retired the time of

@@ -15,6 +15,15 @@
 
 namespace vehsim {
 
+/// A racer's line on a circuit: the minimum-curvature closed line, `margin_m` beyond the
+/// vehicle's footprint from both edges, sampled every `spacing_m`, raced `run_through_m` on past
+/// the last finish.
+struct CircuitLineParams {
+  double margin_m = 1.0;
+  double spacing_m = 1.0;
+  double run_through_m = 50.0;
+};
+
 /// One racing line the drone racer tries: the smoothing stiffness (0: the path itself), the
 /// share of the acceleration limit its speed profile may use, and the clearance beyond the
 /// radius it is smoothed at (negative: the planning margin times smooth_share, verified at
@@ -56,6 +65,10 @@ struct DroneRacerParams {
   /// wide) from 0.25 m moves, each down to 2 cm moves or 6000 trial timings.
   std::vector<MinimumTimeParams> reshape_passes = {{4.0, 8.0, 1.0, 0.02, 6000, 100'000'000},
                                                    {2.0, 4.0, 0.25, 0.02, 6000, 100'000'000}};
+  /// On a circuit: the line, and the shares of the acceleration limit its profile is flown at in
+  /// Bullet, highest first, until a flight finishes the laps without touching a barrier.
+  CircuitLineParams circuit{};
+  std::vector<double> circuit_accel_shares = {0.97, 0.93, 0.88, 0.8, 0.7, 0.55, 0.4};
 };
 
 /// How the car racer smooths a route's stretch before driving it.
@@ -106,6 +119,8 @@ struct CarRacerParams {
                                              {CarSmoothing::kRearAxle, 1.0},
                                              {CarSmoothing::kNone, 0.0}};
   CarTrackingParams tracking;  ///< the pure-pursuit and speed controller that drives the lines
+  /// On a circuit: the line, driven at the speed scales above (the margin from the car's sides).
+  CircuitLineParams circuit{};
 };
 
 /// The scalars of each struct by name, with their defaults, ranges and help.

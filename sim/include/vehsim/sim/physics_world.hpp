@@ -14,6 +14,10 @@ class btDiscreteDynamicsWorld;
 
 namespace vehsim {
 
+struct Track;
+
+/// The static world: the ground, the wall boxes, and a circuit's barriers (boxes standing
+/// outside its edges).
 class PhysicsWorld {
  public:
   explicit PhysicsWorld(const World& world);
@@ -30,6 +34,8 @@ class PhysicsWorld {
   std::set<const btCollisionObject*> obstacles_touching(const btCollisionObject* body) const;
 
  private:
+  void add_walls(const World& world);
+  void add_barriers(const Track& track);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<const btCollisionObject*> walls_;

@@ -59,7 +59,9 @@ struct RaceOptions {
   /// Where the race's lower bound is kept for the next races on the world (a sweep's cache,
   /// say); none: it is computed for this race.
   BoundCache* bounds = nullptr;
-  SimulationOptions simulation() const { return {collision_penalty, give_up_s, false, 0}; }
+  /// The simulation of a race of `world`: a circuit's give-up time scales with its laps
+  /// (circuit_give_up_s), never below give_up_s.
+  SimulationOptions simulation(const World& world) const;
   Termination planner_budget() const { return {planner_iterations, planner_time_s, planner_iterations_after_solution}; }
 };
 

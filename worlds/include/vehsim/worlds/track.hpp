@@ -6,6 +6,7 @@
 #include "vehsim/worlds/world.hpp"
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace vehsim {
 struct TrackPoint {
   GroundPoint centre_m{0, 0};
   double right_m = 0, left_m = 0;
+  std::size_t row = 0;  ///< the file's line it was read from (1-based), for errors
 };
 
 /// A line across the track at one centre-line point, from its left edge to its right edge.
@@ -28,6 +30,12 @@ struct TrackGate {
   GroundPoint forward{1, 0};  ///< unit direction of travel there
 };
 
+/// A barrier along one of the track's edges: the edge from `a_m` to `b_m`, the wall standing on
+/// the side `outward` (a unit vector) points to, away from the track.
+struct TrackBarrier {
+  GroundPoint a_m{0, 0}, b_m{0, 0}, outward{0, 1};
+};
+
 /// A closed track. The file's x is vehsim's x and its y is vehsim's z, so that a track keeps its
 /// handedness (the right width stays on the right of the direction of travel) and its picture.
 struct Track {
@@ -35,6 +43,9 @@ struct Track {
   std::vector<TrackPoint> points;  ///< the centre line; the last point joins the first
   double length_m = 0;             ///< of the closed centre line
   std::vector<TrackGate> gates;    ///< gate 0 the start/finish line, then the sector gates
+  /// Both edges, piece by piece, left out where another stretch of the track covers them (where
+  /// the track overlaps itself, and the inside of a corner tighter than its width).
+  std::vector<TrackBarrier> barriers;
 
   /// Unit direction of travel at point i (from its neighbours).
   GroundPoint forward(std::size_t i) const;
@@ -62,6 +73,27 @@ constexpr double kSectorSpacingM = 300.0;
 /// (a track folded onto itself).
 Track parse_tum_track(const std::string& text, const std::string& path);
 Track load_tum_track(const std::string& path);
+
+/// Most laps a race may be run for.
+constexpr int kMaxLaps = 100;
+/// A circuit race gives up at its laps' centre-line distance at this mean speed (at least the
+/// course's 150 s, at most rules::kMaxGiveUpS): the longest race a circuit takes is its laps at
+/// this speed within that hour.
+constexpr double kCircuitGiveUpSpeedMps = 10.0;
+/// The give-up time of `laps` laps of `track` (kCircuitGiveUpSpeedMps).
+double circuit_give_up_s(const Track& track, int laps);
+
+/// The world of a race of `laps` laps on `track`: flat open ground over the track's extent, the
+/// barriers its walls, the start on the first centre-line point facing along the track (the
+/// goal there too: the race ends at the laps' end, not at the goal). The name is the track's.
+/// @throws InputError naming the track's file: laps not in [1, kMaxLaps], or more laps than
+/// the give-up time allows at kCircuitGiveUpSpeedMps.
+World circuit_world(std::shared_ptr<const Track> track, int laps);
+
+/// The least distance a vehicle's position travels in `laps` laps of `track` from the start:
+/// it crosses every gate in order each lap, so the laps are at least the gates' chain of
+/// least distances from each one to the next, whatever the barriers.
+double least_laps_distance_m(const Track& track, int laps);
 
 /// Counts the laps of a vehicle from its position at each step: a lap ends at the step whose
 /// motion crosses the start/finish line forward after every sector gate in order since the last.

@@ -9,7 +9,9 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +77,8 @@ struct WallSpan {
   double bottom_m = -rules::kWallHeightM / 2, top_m = rules::kWallHeightM / 2;
 };
 
+struct Track;  // vehsim/worlds/track.hpp
+
 /// Everything a race needs to know about the place it runs in. Immutable once loaded.
 struct World {
   std::string name;         ///< short name, e.g. "terrainA"
@@ -91,6 +95,14 @@ struct World {
   double goal_tolerance_m = rules::kGoalToleranceM;  ///< 3D distance that ends the race
   /// Where start and goal came from, for error messages ("start_pos" or "--start").
   std::string start_field = "start_pos", goal_field = "goal_pos";
+  /// Heading of the vehicle at the release, radians from +x toward +z (+z: the course's).
+  double start_heading_rad = M_PI / 2;
+  /// A circuit's track (vehsim/worlds/track.hpp): its barriers are walls too, and the race ends
+  /// after `laps` laps instead of at the goal. None for a race from a start to a goal.
+  std::shared_ptr<const Track> track;
+  int laps = 0;
+
+  bool is_circuit() const { return track != nullptr; }
 
   GroundPoint start_ground() const { return {start_m.x(), start_m.z()}; }
   GroundPoint goal_ground() const { return {goal_m.x(), goal_m.z()}; }
@@ -103,18 +115,22 @@ struct WorldOverrides {
   double movingai_cell_size_m = 1.0;  ///< MovingAI maps carry no scale of their own
   /// A ROS map's metres per pixel in place of its YAML's resolution (none: the YAML's).
   std::optional<double> map_resolution_m = std::nullopt;
+  /// Laps of a circuit (a TUM track file); none: one.
+  std::optional<int> laps = std::nullopt;
   /// What errors about the overridden start and goal call them (the command line: its flags).
   std::string start_field = "start", goal_field = "goal";
   /// Whether apply_world_overrides would move anything (the cell size is read at loading).
   bool changes_world() const { return start_m || goal_m || goal_tolerance_m; }
 };
 
-/// Loads a course terrain (.json), a MovingAI map (.map) or a ROS map_server map (.yaml, .yml;
-/// vehsim/worlds/ros_map.hpp). Throws InputError on bad input.
+/// Loads a course terrain (.json), a MovingAI map (.map), a ROS map_server map (.yaml, .yml;
+/// vehsim/worlds/ros_map.hpp) or a circuit (a TUM track file, .csv; vehsim/worlds/track.hpp).
+/// Throws InputError on bad input.
 World load_world(const std::string& path, const WorldOverrides& overrides = {});
-/// The world a file holds as it stands: a MovingAI or ROS map still without start and goal.
+/// The world a file holds as it stands: a MovingAI or ROS map still without start and goal, a
+/// circuit of `laps` laps.
 World load_world_file(const std::string& path, double movingai_cell_size_m,
-                      std::optional<double> ros_resolution_m = std::nullopt);
+                      std::optional<double> ros_resolution_m = std::nullopt, int laps = 1);
 /// Whether the file is a ROS map_server map, by its name (.yaml or .yml).
 bool is_ros_map_file(const std::string& path);
 /// Puts the overrides on a world loaded from `path` (load_world's second half).
