@@ -1,7 +1,8 @@
 add_executable(vehsim vehsim.cpp cli_common.cpp race_command.cpp sweep_command.cpp db_command.cpp replay_command.cpp)
 target_link_libraries(vehsim PRIVATE vehsim_racers vehsim_sweeps vehsim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(vehsim PRIVATE VEHSIM_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/dd2438"
-                                          VEHSIM_HEIGHTFIELD_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/heightfield")
+                                          VEHSIM_HEIGHTFIELD_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/heightfield"
+                                          VEHSIM_CIRCUIT_WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds/circuits")
 # The sweep results name the build: the project version and the commit it was built from (the
 # header is regenerated at every build, rewritten only when HEAD moved).
 set(VEHSIM_GIT_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/vehsim_git_commit.hpp)

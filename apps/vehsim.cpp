@@ -38,6 +38,9 @@
 #ifndef VEHSIM_HEIGHTFIELD_WORLDS_DIR
 #define VEHSIM_HEIGHTFIELD_WORLDS_DIR "worlds/heightfield"
 #endif
+#ifndef VEHSIM_CIRCUIT_WORLDS_DIR
+#define VEHSIM_CIRCUIT_WORLDS_DIR "worlds/circuits"
+#endif
 
 namespace {
 
@@ -228,10 +231,12 @@ void add_run_command(CLI::App& app, Cli& o) {
 }
 
 void add_race_command(CLI::App& app, Cli& o) {
-  o.sel.worlds_dirs = {VEHSIM_WORLDS_DIR, VEHSIM_HEIGHTFIELD_WORLDS_DIR};
+  o.sel.worlds_dirs = {VEHSIM_WORLDS_DIR, VEHSIM_HEIGHTFIELD_WORLDS_DIR, VEHSIM_CIRCUIT_WORLDS_DIR};
   CLI::App* r = o.race = app.add_subcommand("race", "Race every terrain in a directory and print a leaderboard");
   add_common(r, o.race_opt);
-  r->add_option("--worlds", o.sel.worlds_dirs, "Directories of course terrains (repeatable)")->capture_default_str();
+  r->add_option("--worlds", o.sel.worlds_dirs,
+                "Directories of worlds (.json files: course terrains, circuits; repeatable)")
+      ->capture_default_str();
   r->add_option("--only", o.sel.only, "Race only these terrains (file names without .json)");
   r->add_option("--png-dir", o.sel.png_dir, "Write one snapshot per terrain and racer here");
   r->add_option("--video-dir", o.sel.video_dir, "Write one video per terrain and racer here (WORLD_RACER.mp4)");

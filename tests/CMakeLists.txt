@@ -112,7 +112,7 @@ endif()
 # Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
 # baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.
 set(VEHSIM_BASELINE "${CMAKE_CURRENT_SOURCE_DIR}/regression/laptimes.json")
-foreach(world terrainA terrainB terrainC terrainD terrainE limits terrainA_hills wm_hills)
+foreach(world terrainA terrainB terrainC terrainD terrainE limits terrainA_hills wm_hills Monza Suzuka Norisring)
   foreach(vehicle drone car)
     add_test(NAME regression.${world}.${vehicle}
              COMMAND vehsim race --vehicle ${vehicle} --only ${world} --check ${VEHSIM_BASELINE})

@@ -124,21 +124,62 @@ TEST(Cli, CarRunReportsTurnRadiusAndReversing) {
   EXPECT_EQ(j["finished"], true);
 }
 
+std::string circuit(const std::string& name) {
+  return (std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits" / name).string();
+}
+
+TEST(Cli, ATrackFileIsAWorldRacedForTheLapsAskedWithEachLapInTheJson) {
+  const CliRun r = run_vehsim("run --world " + circuit("Norisring.csv") + " --vehicle car --laps 3 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["world"], "Norisring");
+  EXPECT_EQ(j["laps"], 3);
+  ASSERT_EQ(j["lap_times_s"].size(), 3u);
+  double total = 0, best = 1e9;
+  for (const auto& t : j["lap_times_s"]) total += t.get<double>(), best = std::min(best, t.get<double>());
+  EXPECT_NEAR(total, j["race_time_s"].get<double>(), 1e-9);
+  EXPECT_EQ(j["best_lap_s"].get<double>(), best);
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_GT(j["lower_bound_s"].get<double>(), 0);
+  EXPECT_LE(j["lower_bound_s"].get<double>(), j["race_time_s"].get<double>());
+}
+
+TEST(Cli, LapsAreRefusedOffACircuitAndAStartOrGoalOnOne) {
+  const std::pair<std::string, const char*> cases[] = {
+      {"run --world " + terrain("A") + " --laps 2", "laps"},
+      {"run --world " + circuit("Monza.csv") + " --laps 0", "laps"},
+      {"run --world " + circuit("Monza.csv") + " --laps 7", "more than an hour"},
+      {"run --world " + circuit("Monza.csv") + " --start 0,0", "--start"},
+      {"run --world " + circuit("Monza.csv") + " --goal 0,0", "--goal"}};
+  for (const auto& [args, field] : cases) {
+    const CliRun r = run_vehsim(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(field), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
 TEST(Cli, RaceWithoutVehicleRacesBothOnEveryShippedWorld) {
-  // The five course terrains and the three heightfield worlds.
+  // The five course terrains, the three heightfield worlds and the three circuits (2 laps each).
   const CliRun r = run_vehsim("race --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j.size(), 16u);
-  int cars = 0, hills = 0;
+  ASSERT_EQ(j.size(), 22u);
+  int cars = 0, hills = 0, circuits = 0;
   for (const auto& e : j) {
     cars += e["vehicle"] == "car";
     hills += e["climb_m"].get<double>() > 0.5;  // raced in 3D over the hills
     EXPECT_TRUE(e["finished"].get<bool>()) << e.dump();
     EXPECT_EQ(e["collisions"], 0) << e.dump();
+    if (e.contains("laps")) {
+      ++circuits;
+      EXPECT_EQ(e["laps"], 2) << e.dump();
+      EXPECT_EQ(e["lap_times_s"].size(), 2u) << e.dump();
+    }
   }
-  EXPECT_EQ(cars, 8);
+  EXPECT_EQ(cars, 11);
   EXPECT_EQ(hills, 6);
+  EXPECT_EQ(circuits, 6);
 }
 
 TEST(Cli, SnapshotsFromRunAndFromSavedFiles) {

@@ -258,7 +258,9 @@ double outside_m(const Track& t, const std::vector<GroundPoint>& line, bool flip
 }
 
 TEST(Track, ACircuitGivenAsAWorldIsAWorldOfItsLapsNamedByItsFileStartingAlongTheTrack) {
-  const vehsim::World w = vehsim::load_world_file((circuits_dir() / "Monza.csv").string(), 1.0, std::nullopt, 3);
+  vehsim::WorldOverrides three_laps;
+  three_laps.laps = 3;
+  const vehsim::World w = vehsim::load_world((circuits_dir() / "Monza.csv").string(), three_laps);
   ASSERT_TRUE(w.is_circuit());
   EXPECT_EQ(w.name, "Monza");
   EXPECT_EQ(w.laps, 3);
@@ -267,6 +269,34 @@ TEST(Track, ACircuitGivenAsAWorldIsAWorldOfItsLapsNamedByItsFileStartingAlongThe
   EXPECT_NEAR(std::cos(w.start_heading_rad), f.x(), 1e-12);
   EXPECT_NEAR(std::sin(w.start_heading_rad), f.y(), 1e-12);
   EXPECT_EQ(w.start_ground(), w.track->points[0].centre_m);
+  // The shipped world file names the track and its laps; --laps replaces them, the name stays.
+  const vehsim::World file = vehsim::load_world((circuits_dir() / "Monza.json").string());
+  EXPECT_EQ(file.name, "Monza");
+  EXPECT_EQ(file.laps, 2);
+  EXPECT_EQ(file.track->points.size(), w.track->points.size());
+  EXPECT_EQ(vehsim::load_world((circuits_dir() / "Monza.json").string(), three_laps).laps, 3);
+}
+
+TEST(Track, ABadCircuitWorldFileIsRefusedInOneLineNamingTheField) {
+  const auto dir = vehsim::test::scratch_dir("circuit_json");
+  vehsim::test::write_file(dir, "oval.csv", track_text(oval, 200));
+  const std::pair<const char*, const char*> cases[] = {{R"({"track": "oval.csv", "laps": 0})", "laps"},
+                                                       {R"({"track": "oval.csv", "laps": 1.5})", "laps"},
+                                                       {R"({"track": "oval.csv", "walls": []})", "walls"},
+                                                       {R"({"track": 3})", "track"},
+                                                       {R"({"track": "oval.map"})", "track"},
+                                                       {R"({"track": "missing.csv"})", "missing.csv"}};
+  for (const auto& [text, field] : cases) {
+    const std::string path = vehsim::test::write_file(dir, "w.json", text);
+    try {
+      vehsim::load_world(path);
+      ADD_FAILURE() << text;
+    } catch (const vehsim::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << text << ": " << e.what();
+    }
+  }
+  const std::string good = vehsim::test::write_file(dir, "w.json", R"({"track": "oval.csv", "laps": 4})");
+  EXPECT_EQ(vehsim::load_world(good).laps, 4);
 }
 
 TEST(Track, BarriersRunAlongBothEdgesOutwardAndOpenOnlyWhereTheTrackOverlapsItself) {

@@ -312,13 +312,15 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     return std::move(c.plan);
   }
 
-  /// A circuit's race: the laps of its minimum-curvature line, driven as line_plan() drives one.
+  /// A circuit's race: the laps of its minimum-curvature line, driven as line_plan() drives one
+  /// with the circuit's top speed.
   CarRacePlan circuit_plan(const World& w, const RaceOptions& opt) const {
     const CircuitLineParams& c = p_.circuit;
     const Path2 loop = circuit_loop(*w.track, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m);
-    CarRacePlan plan =
-        line_plan(w, opt, shifted_along_tangent(laps_line(loop, w.laps, c.run_through_m), p_.vehicle.rear_wheel_z_m));
-    return plan;
+    const Path2 rear = shifted_along_tangent(laps_line(loop, w.laps, c.run_through_m), p_.vehicle.rear_wheel_z_m);
+    CarRacerParams fast = p_;
+    fast.forward_limits.max_speed_mps = p_.circuit_max_speed_mps;
+    return CarRacer(fast).line_plan(w, opt, rear);
   }
 
   std::unique_ptr<Controller> controller_for(const World&, const CarRacePlan& plan) const override {

@@ -97,6 +97,7 @@ const std::vector<Param<CarRacerParams>>& car_params() {
       number("slow_share", &P::slow_share, 0.01, 1, "the slowed speeds' share of the reference's"),
       nested("circuit_margin_m", &P::circuit, &CircuitLineParams::margin_m, 0, 20,
              "a circuit line's room to the edges beyond the car's sides"),
+      number("circuit_max_speed_mps", &P::circuit_max_speed_mps, 0.1, 200, "the profile's top speed on a circuit"),
       nested("circuit_spacing_m", &P::circuit, &CircuitLineParams::spacing_m, 0.1, 10, "a circuit line's spacing"),
       nested("circuit_run_through_m", &P::circuit, &CircuitLineParams::run_through_m, 0, 500,
              "a circuit line's run past the last finish"),

@@ -22,6 +22,7 @@ constexpr Rgb kBackground{0.93, 0.94, 0.96};
 constexpr Rgb kGround{0.80, 0.86, 0.72};
 constexpr Rgb kGridLine{0.70, 0.76, 0.62};
 constexpr Rgb kWall{0.30, 0.31, 0.35};
+constexpr Rgb kTrack{0.66, 0.67, 0.70};  ///< a circuit's surface
 constexpr Rgb kStart{0.10, 0.70, 0.20};
 constexpr Rgb kGoal{0.85, 0.10, 0.10};
 constexpr Rgb kPlan{0.15, 0.35, 0.95};

@@ -1,5 +1,6 @@
 #include "vehsim/render/race_snapshot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,10 +10,20 @@ SnapshotScene race_scene(const World& w, const RaceResult& r) {
   SnapshotScene s;
   s.world = &w;
   const char* outcome = r.finished ? "FINISHED IN" : !r.retired.empty() ? "RETIRED AT" : "DNF AT";
-  char title[160];
-  std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.racer.c_str(), outcome,
-                r.end_time_s(), r.collisions);
+  char title[200];
+  if (r.laps > 0 && r.finished)
+    std::snprintf(title, sizeof title, "%s  %s  %d LAPS IN %.2f S  BEST LAP %.2f S  %d COLLISIONS", r.world.c_str(),
+                  r.racer.c_str(), r.laps, r.race_time_s, *r.best_lap_s(), r.collisions);
+  else if (r.laps > 0)
+    std::snprintf(title, sizeof title, "%s  %s  %s %.2f S ON LAP %zu OF %d  %d COLLISIONS", r.world.c_str(),
+                  r.racer.c_str(), outcome, r.end_time_s(), std::min<std::size_t>(r.lap_times_s.size() + 1, r.laps),
+                  r.laps, r.collisions);
+  else
+    std::snprintf(title, sizeof title, "%s  %s  %s %.2f S  %d COLLISIONS", r.world.c_str(), r.racer.c_str(), outcome,
+                  r.end_time_s(), r.collisions);
   s.title = title;
+  s.laps = r.laps;
+  for (const double lap : r.lap_times_s) s.lap_end_s.push_back((s.lap_end_s.empty() ? 0.0 : s.lap_end_s.back()) + lap);
   s.vehicle = r.vehicle;
   s.goal_radius_m = w.goal_tolerance_m;
   s.planned_path = r.planned_path;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "drawing.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <GL/gl.h>
 #include <Eigen/Geometry>
@@ -16,7 +17,8 @@ namespace vehsim::detail {
 
 constexpr int kCircleSegments = 96;  // polyline circles on the ground
 constexpr int kDotSegments = 48;
-constexpr double kLineLiftM = 0.2;  // lines float just above the ground in the oblique view
+constexpr double kLineLiftM = 0.2;      // lines float just above the ground in the oblique view
+constexpr double kBarrierLinePx = 2.0;  // a circuit's barriers and start/finish line
 constexpr double kGridSpacingM = 10.0;
 constexpr int kLegendSteps = 100;
 constexpr double kMaxContours = 25;      // contour lines across the height range, at most
@@ -60,7 +62,10 @@ class SceneDrawer {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     enter_view();
     draw_ground();
-    draw_grid();
+    if (w_.is_circuit())
+      draw_track();  // a circuit's map cells are only its extent: no grid
+    else
+      draw_grid();
     if (!w_.ground.flat()) draw_contours();
     draw_walls();
   }
@@ -372,6 +377,21 @@ class SceneDrawer {
              px);
   }
 
+  /// A circuit: its surface piece by piece, its barriers, and the start/finish line.
+  void draw_track() const {
+    const Track& t = *w_.track;
+    const std::size_t n = t.points.size();
+    colour(kTrack);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = (i + 1) % n;
+      quad(t.left_edge(i), t.left_edge(k), t.right_edge(k), t.right_edge(i), 0.0);
+    }
+    colour(kWall);
+    for (const TrackBarrier& b : t.barriers) line(b.a_m, b.b_m, kLineLiftM, kBarrierLinePx);
+    colour(kText);
+    line(t.gates[0].left_m, t.gates[0].right_m, kLineLiftM, kBarrierLinePx);
+  }
+
   /// Tops in the top view; boxes with lit sides in the oblique view.
   void draw_walls() const {
     for (std::size_t k = 0; k < w_.walls.size(); ++k) {
@@ -401,7 +421,7 @@ class SceneDrawer {
   /// Goal tolerance circle, planned path, and the driven trajectory coloured by speed.
   void draw_paths() const {
     colour(kGoal);
-    circle_m(w_.goal_ground(), scene_.goal_radius_m, kLineLiftM, 3.0, true);
+    if (!w_.is_circuit()) circle_m(w_.goal_ground(), scene_.goal_radius_m, kLineLiftM, 3.0, true);
     colour(kPlan);
     const auto& plan = scene_.planned_path;
     for (std::size_t k = 1; k < plan.size(); ++k)

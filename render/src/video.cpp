@@ -330,11 +330,13 @@ class VideoMaker {
   void draw_readout(double t) {
     const VideoRun& run = runs_.front();
     const RunState now = state_at(run.scene, t);
-    char buf[96];
+    char buf[128], lap[32] = "";
+    const SnapshotScene& s = run.scene;
+    if (s.laps > 0) std::snprintf(lap, sizeof lap, "LAP %d/%d   ", s.lap_at(t), s.laps);
     if (run.finish_s && t >= *run.finish_s - 1e-9)
       std::snprintf(buf, sizeof buf, "FINISHED %.2f S   %d COLLISIONS", *run.finish_s, now.collisions);
     else
-      std::snprintf(buf, sizeof buf, "T %6.2f S   %5.1f M/S   %d COLLISIONS", t, now.speed, now.collisions);
+      std::snprintf(buf, sizeof buf, "%sT %6.2f S   %5.1f M/S   %d COLLISIONS", lap, t, now.speed, now.collisions);
     draw_text_right(buf, 0);
   }
 

@@ -262,9 +262,35 @@ std::vector<std::string> terrain_files_in(const std::string& dir, const std::str
   return found;
 }
 
+/// A circuit world file: {"track": "Monza.csv", "laps": 2}, the track file relative to the
+/// world file's directory, laps 1 unless given. The world is named by its own file.
+World parse_circuit_json(const json& doc, const std::string& path) {
+  for (auto it = doc.begin(); it != doc.end(); ++it)
+    if (it.key() != "track" && it.key() != "laps")
+      throw InputError(path, it.key(), "unknown key: a circuit world gives \"track\" and \"laps\" only");
+  const json& track = doc.at("track");
+  if (!track.is_string() || track.get<std::string>().empty())
+    throw InputError(path, "track", "expected the track file's name (a TUM track file, .csv)");
+  int laps = 1;
+  if (const auto it = doc.find("laps"); it != doc.end()) {
+    if (!it->is_number_integer()) throw InputError(path, "laps", "expected a whole number, got " + it->dump());
+    const long long n = it->get<long long>();
+    if (n < 1 || n > kMaxLaps)
+      throw InputError(path, "laps", "must be from 1 to " + std::to_string(kMaxLaps) + ", got " + it->dump());
+    laps = static_cast<int>(n);
+  }
+  std::filesystem::path file = track.get<std::string>();
+  if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
+  if (file.extension() != ".csv") throw InputError(path, "track", "expected a TUM track file (.csv)");
+  World w = circuit_world(std::make_shared<const Track>(load_tum_track(file.string())), laps);
+  w.name = stem_of(path);
+  return w;
+}
+
 World parse_course_terrain(const std::string& text, const std::string& path) {
   const json doc = parse_json_document(text, path);
   if (!doc.is_object()) throw InputError(path, "(document)", "expected a JSON object");
+  if (doc.contains("track")) return parse_circuit_json(doc, path);
 
   World w;
   w.source_path = path;
@@ -427,17 +453,16 @@ World grid_map_world(const std::string& path, int width, int height, const Groun
 }
 
 World load_world(const std::string& path, const WorldOverrides& o) {
-  World w = load_world_file(path, o.movingai_cell_size_m, o.map_resolution_m, o.laps.value_or(1));
+  World w = load_world_file(path, o.movingai_cell_size_m, o.map_resolution_m);
   apply_world_overrides(w, path, o);
   return w;
 }
 
-World load_world_file(const std::string& path, double movingai_cell_size_m, std::optional<double> ros_resolution_m,
-                      int laps) {
+World load_world_file(const std::string& path, double movingai_cell_size_m, std::optional<double> ros_resolution_m) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".map") return load_movingai_map(path, movingai_cell_size_m);
   if (is_ros_map_file(path)) return load_ros_map(path, ros_resolution_m);
-  if (ext == ".csv") return circuit_world(std::make_shared<const Track>(load_tum_track(path)), laps);
+  if (ext == ".csv") return circuit_world(std::make_shared<const Track>(load_tum_track(path)), 1);
   return load_course_terrain(path);
 }
 
@@ -452,6 +477,11 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
     throw InputError(path, o.start_m ? o.start_field : o.goal_field,
                      "a circuit starts and finishes on its first centre-line point: it takes no start or goal");
   if (!w.is_circuit() && o.laps) throw InputError(path, "laps", "only a circuit (a TUM track file) is raced for laps");
+  if (w.is_circuit() && o.laps) {  // a new world of those laps, under the file's name
+    std::string name = w.name;
+    w = circuit_world(w.track, *o.laps);
+    w.name = std::move(name);
+  }
   if (o.start_m) {
     w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};
     w.start_field = o.start_field;

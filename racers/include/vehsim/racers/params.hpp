@@ -119,8 +119,10 @@ struct CarRacerParams {
                                              {CarSmoothing::kRearAxle, 1.0},
                                              {CarSmoothing::kNone, 0.0}};
   CarTrackingParams tracking;  ///< the pure-pursuit and speed controller that drives the lines
-  /// On a circuit: the line, driven at the speed scales above (the margin from the car's sides).
+  /// On a circuit: the line, driven at the speed scales above (the margin from the car's sides),
+  /// its profile's top speed the car's own (a circuit's straights are long enough to reach it).
   CircuitLineParams circuit{};
+  double circuit_max_speed_mps = 67.0;
 };
 
 /// The scalars of each struct by name, with their defaults, ranges and help.

@@ -63,6 +63,16 @@ struct SnapshotScene {
   std::vector<Sample> driven;
   std::vector<GroundPoint> collisions_m;
   double pose_every_s = 3.0;  ///< vehicle outline drawn this often along the driven trajectory
+  /// A circuit race's laps asked, and when each lap driven ended (from the start).
+  int laps = 0;
+  std::vector<double> lap_end_s;
+  /// The lap under way at time t (1-based, at most `laps`); 0 for a race without laps.
+  int lap_at(double t_s) const {
+    if (laps == 0) return 0;
+    int k = 1;
+    for (const double end : lap_end_s) k += t_s >= end ? 1 : 0;
+    return k < laps ? k : laps;
+  }
 };
 
 /// Maps ground points to pixels of the top view of `options` (what the tests probe).

@@ -124,13 +124,13 @@ struct WorldOverrides {
 };
 
 /// Loads a course terrain (.json), a MovingAI map (.map), a ROS map_server map (.yaml, .yml;
-/// vehsim/worlds/ros_map.hpp) or a circuit (a TUM track file, .csv; vehsim/worlds/track.hpp).
-/// Throws InputError on bad input.
+/// vehsim/worlds/ros_map.hpp) or a circuit: a TUM track file (.csv; vehsim/worlds/track.hpp) or
+/// a world file naming one ({"track": "Monza.csv", "laps": 2}). Throws InputError on bad input.
 World load_world(const std::string& path, const WorldOverrides& overrides = {});
 /// The world a file holds as it stands: a MovingAI or ROS map still without start and goal, a
-/// circuit of `laps` laps.
+/// track file's circuit of one lap.
 World load_world_file(const std::string& path, double movingai_cell_size_m,
-                      std::optional<double> ros_resolution_m = std::nullopt, int laps = 1);
+                      std::optional<double> ros_resolution_m = std::nullopt);
 /// Whether the file is a ROS map_server map, by its name (.yaml or .yml).
 bool is_ros_map_file(const std::string& path);
 /// Puts the overrides on a world loaded from `path` (load_world's second half).
