@@ -96,7 +96,7 @@ TEST(LapDb, ShardsMergeIntoTheDatabaseOfTheWholeSweepAndMergingAgainChangesNothi
   ASSERT_EQ(rows.size(), 8u);
   EXPECT_EQ(outcomes(sharded), rows);
   // The schema's columns and the options one per row.
-  EXPECT_EQ(query(one, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"2"});
+  EXPECT_EQ(query(one, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"3"});
   // Every race of terrain C has its bound, and none beats it.
   EXPECT_EQ(query(one,
                   "SELECT count(*) FROM runs WHERE lower_bound_s > 0 AND gap >= 1 AND "
@@ -290,22 +290,66 @@ TEST(LapDb, TheLargestSeedIsStoredAsTheNumberItIsAndALargerOneIsRefused) {
   EXPECT_NE(r.err.find(larger + ": field 'line 1': \"seed\" is above 9223372036854775807"), std::string::npos) << r.err;
 }
 
+/// A sweep of both racers over a circuit world of two laps (Norisring), merged into `db`.
+std::string circuit_sweep_db(const fs::path& dir) {
+  const std::string circuit = (fs::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits" / "Norisring.json").string();
+  const std::string spec = vehsim::test::write_file(
+      dir, "spec.json", "{\"worlds\": [\"" + circuit + "\"], \"racers\": [\"drone\", \"car\"], \"seeds\": [1]}");
+  const std::string out = (dir / "laps.jsonl").string(), db = (dir / "laps.sqlite").string();
+  fs::remove(out), fs::remove(db);
+  EXPECT_EQ(vehsim_cmd("sweep " + spec + " --out " + out + " --jobs 2").status, 0);
+  EXPECT_EQ(vehsim_cmd("db merge " + out + " --db " + db).status, 0);
+  return db;
+}
+
+TEST(LapDb, ACircuitSweepStoresEachRunsLapsAndBestLap) {
+  const std::string db = circuit_sweep_db(vehsim::test::scratch_dir("lap_db_laps"));
+  EXPECT_EQ(query(db, "SELECT racer, laps FROM runs ORDER BY racer"), (std::vector<std::string>{"car|2", "drone|2"}));
+  // Two laps each, adding up to the race; the best lap is the least.
+  EXPECT_EQ(query(db,
+                  "SELECT count(*) FROM runs WHERE abs(race_time_s - (SELECT sum(time_s) FROM lap_times WHERE run_id = "
+                  "runs.id)) < 1e-9 AND best_lap_s = (SELECT min(time_s) FROM lap_times WHERE run_id = runs.id)"),
+            std::vector<std::string>{"2"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM lap_times"), std::vector<std::string>{"4"});
+}
+
+TEST(LapDb, ADatabaseOfSchemaTwoGainsTheLapsFromItsResultsLines) {
+  const fs::path dir = vehsim::test::scratch_dir("lap_db_v2");
+  const std::string db = circuit_sweep_db(dir);
+  {  // as schema 2 had it: no laps
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+    for (const char* sql :
+         {"DROP TABLE lap_times", "ALTER TABLE runs DROP COLUMN laps", "ALTER TABLE runs DROP COLUMN best_lap_s",
+          "UPDATE meta SET value = '2' WHERE key = 'schema_version'"})
+      EXPECT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+    sqlite3_close(h);
+  }
+  const CommandRun r = vehsim_cmd("db merge " + (dir / "laps.jsonl").string() + " --db " + db);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(query(db, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"3"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM lap_times"), std::vector<std::string>{"4"});
+  EXPECT_EQ(query(db, "SELECT count(*) FROM runs WHERE laps = 2 AND best_lap_s > 0"), std::vector<std::string>{"2"});
+}
+
 TEST(LapDb, ADatabaseOfSchemaOneGainsTheBoundColumnsFromItsResultsLines) {
   const Sweep& s = raced();
   const fs::path dir = vehsim::test::scratch_dir("lap_db_v1");
   const std::string db = (dir / "old.sqlite").string();
   ASSERT_EQ(vehsim_cmd("db merge " + s.shard1 + " --db " + db).status, 0);
-  {  // as schema 1 had it: no bound columns
+  {  // as schema 1 had it: no bound columns (and none of schema 3's laps)
     sqlite3* h = nullptr;
     ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-    for (const char* sql : {"ALTER TABLE runs DROP COLUMN lower_bound_s", "ALTER TABLE runs DROP COLUMN gap",
-                            "UPDATE meta SET value = '1' WHERE key = 'schema_version'"})
+    for (const char* sql :
+         {"ALTER TABLE runs DROP COLUMN lower_bound_s", "ALTER TABLE runs DROP COLUMN gap", "DROP TABLE lap_times",
+          "ALTER TABLE runs DROP COLUMN laps", "ALTER TABLE runs DROP COLUMN best_lap_s",
+          "UPDATE meta SET value = '1' WHERE key = 'schema_version'"})
       EXPECT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
     sqlite3_close(h);
   }
   const CommandRun r = vehsim_cmd("db merge " + s.shard2 + " --db " + db);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(query(db, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"2"});
+  EXPECT_EQ(query(db, "SELECT value FROM meta WHERE key = 'schema_version'"), std::vector<std::string>{"3"});
   EXPECT_EQ(query(db, "SELECT count(*) FROM runs WHERE gap IS NULL"), std::vector<std::string>{"0"});
   EXPECT_EQ(query(db, "SELECT count(*) FROM runs"), std::vector<std::string>{"8"});
 }

@@ -297,7 +297,8 @@ class EnvCore {
 };
 
 WorldPtr load(const std::string& path, std::optional<double> cell_size, std::optional<std::pair<double, double>> start,
-              std::optional<std::pair<double, double>> goal, std::optional<double> goal_tolerance) {
+              std::optional<std::pair<double, double>> goal, std::optional<double> goal_tolerance,
+              std::optional<int> laps) {
   // A C string ends at its first NUL: "terrainC.json\0junk" would open terrainC.json.
   if (path.find('\0') != std::string::npos) throw InputError("(python)", "path", "contains a NUL character");
   WorldOverrides ov;
@@ -306,6 +307,7 @@ WorldPtr load(const std::string& path, std::optional<double> cell_size, std::opt
   if (start) ov.start_m = GroundPoint(start->first, start->second);
   if (goal) ov.goal_m = GroundPoint(goal->first, goal->second);
   ov.goal_tolerance_m = goal_tolerance;
+  ov.laps = laps;  // a circuit's
   return std::make_shared<const World>(load_world(path, ov));
 }
 
@@ -342,8 +344,9 @@ PYBIND11_MODULE(_vehsim, m) {
 
   py::class_<World, std::shared_ptr<World>>(m, "World")
       .def_static("load", &load, py::arg("path"), py::arg("cell_size") = py::none(), py::arg("start") = py::none(),
-                  py::arg("goal") = py::none(), py::arg("goal_tolerance") = py::none())
+                  py::arg("goal") = py::none(), py::arg("goal_tolerance") = py::none(), py::arg("laps") = py::none())
       .def_readonly("name", &World::name)
+      .def_readonly("laps", &World::laps)
       .def_readonly("source_path", &World::source_path)
       .def_readonly("has_heightfield", &World::has_heightfield)
       .def_readonly("goal_tolerance_m", &World::goal_tolerance_m)

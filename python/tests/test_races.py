@@ -224,3 +224,16 @@ def test_a_ros_map_loads_at_its_resolution_or_at_a_cell_size(tmp_path):
     assert scaled.bounds_m == (-4.0, 6.0, 8.0, 16.0)
     with pytest.raises(ValueError, match="a ROS map has no start or goal"):
         vehsim.World.load(str(tmp_path / "m.yaml"))
+
+
+def test_a_circuit_is_raced_for_its_laps_with_each_lap_on_the_result(source_dir):
+    track = str(source_dir / "worlds" / "circuits" / "Norisring.csv")
+    w = vehsim.World.load(track, laps=2)
+    assert w.name == "Norisring" and w.laps == 2
+    r = vehsim.race(w, "car")
+    assert r.finished and r.collisions == 0
+    assert r.laps == 2 and len(r.lap_times_s) == 2
+    assert abs(sum(r.lap_times_s) - r.race_time_s) < 1e-9
+    assert r.best_lap_s == min(r.lap_times_s)
+    with pytest.raises(vehsim.InputError, match="laps"):
+        vehsim.World.load(track, laps=0)

@@ -5,6 +5,7 @@
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/input_file.hpp"
 #include "vehsim/sim/racer.hpp"
+#include "vehsim/worlds/track.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <fcntl.h>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -54,6 +56,29 @@ std::optional<double> number_field(const json& j, const char* key, const std::st
   if (!j.contains(key) || j[key].is_null()) return std::nullopt;
   if (!j[key].is_number()) throw InputError(path, field, std::string("\"") + key + "\" is not a number");
   return j[key].get<double>();
+}
+
+/// The laps of a circuit race's line: "laps" (1 to kMaxLaps), "lap_times_s" (at most that many
+/// positive numbers) and "best_lap_s" (their least, or null), all three or none.
+void read_laps(const json& j, const std::string& path, const std::string& field, ResultRow& r) {
+  const bool any = j.contains("laps") || j.contains("lap_times_s") || j.contains("best_lap_s");
+  if (!any) return;
+  if (!j.contains("laps") || !j["laps"].is_number_unsigned() || j["laps"].get<std::uint64_t>() < 1 ||
+      j["laps"].get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxLaps))
+    throw InputError(path, field, "\"laps\" is missing or not a whole number from 1 to " + std::to_string(kMaxLaps));
+  r.laps = j["laps"].get<long long>();
+  if (!j.contains("lap_times_s") || !j["lap_times_s"].is_array() ||
+      j["lap_times_s"].size() > static_cast<std::size_t>(*r.laps))
+    throw InputError(path, field, "\"lap_times_s\" is missing or not an array of at most \"laps\" numbers");
+  for (const json& t : j["lap_times_s"]) {
+    if (!t.is_number() || !(t.get<double>() > 0))
+      throw InputError(path, field, "\"lap_times_s\" holds something not a positive number");
+    r.lap_times_s.push_back(t.get<double>());
+  }
+  if (!r.lap_times_s.empty()) r.best_lap_s = *std::min_element(r.lap_times_s.begin(), r.lap_times_s.end());
+  const json best = j.value("best_lap_s", json());
+  if (r.best_lap_s ? !(best.is_number() && best.get<double>() == *r.best_lap_s) : !best.is_null())
+    throw InputError(path, field, "\"best_lap_s\" is not the least of \"lap_times_s\" (null: no lap)");
 }
 
 ResultRow parse_row(const std::string& text, std::size_t line, const std::string& path) {
@@ -98,6 +123,7 @@ ResultRow parse_row(const std::string& text, std::size_t line, const std::string
   }
   if (r.refused.empty() && (!r.race_time_s || !r.collisions))
     throw InputError(path, field, "a raced run without race_time_s or collisions");
+  read_laps(j, path, field, r);
   return r;
 }
 
@@ -221,12 +247,36 @@ CREATE TABLE IF NOT EXISTS runs (
   finished INTEGER NOT NULL, refused TEXT, race_time_s REAL, collisions INTEGER,
   planning_time_s REAL, path_length_m REAL, trajectory_hash TEXT,
   vehsim_version TEXT NOT NULL, host TEXT NOT NULL, started_utc TEXT NOT NULL, sweep_run INTEGER NOT NULL,
-  result TEXT NOT NULL, lower_bound_s REAL, gap REAL,
+  result TEXT NOT NULL, lower_bound_s REAL, gap REAL, laps INTEGER, best_lap_s REAL,
   UNIQUE (git_commit, world, racer, seed, options));
 CREATE TABLE IF NOT EXISTS run_options (
   run_id INTEGER NOT NULL REFERENCES runs(id), name TEXT NOT NULL, value REAL NOT NULL,
   PRIMARY KEY (run_id, name));
+CREATE TABLE IF NOT EXISTS lap_times (
+  run_id INTEGER NOT NULL REFERENCES runs(id), lap INTEGER NOT NULL, time_s REAL NOT NULL,
+  PRIMARY KEY (run_id, lap));
 )";
+
+void set_schema_version(Db& db) {
+  Statement(db, "UPDATE meta SET value = ? WHERE key = 'schema_version'")
+      .bind(1, std::to_string(kLapDbSchemaVersion))
+      .step();
+}
+
+/// Schema 2 had no laps: its runs gain laps and best_lap_s, and lap_times its laps, from the
+/// results lines they keep (none for lines of races that were not on circuits).
+void migrate_from_2(Db& db) {
+  db.exec("ALTER TABLE runs ADD COLUMN laps INTEGER");
+  db.exec("ALTER TABLE runs ADD COLUMN best_lap_s REAL");
+  db.exec(
+      "CREATE TABLE lap_times (run_id INTEGER NOT NULL REFERENCES runs(id), lap INTEGER NOT NULL, time_s REAL NOT "
+      "NULL, PRIMARY KEY (run_id, lap))");
+  db.exec("UPDATE runs SET laps = json_extract(result, '$.laps'), best_lap_s = json_extract(result, '$.best_lap_s')");
+  db.exec(
+      "INSERT INTO lap_times SELECT runs.id, lap.key + 1, lap.value FROM runs, json_each(runs.result, "
+      "'$.lap_times_s') AS lap");
+  set_schema_version(db);
+}
 
 /// Schema 1 had no bound: its runs gain lower_bound_s and gap, from the results lines they keep
 /// (null for lines written before results carried them).
@@ -235,9 +285,7 @@ void migrate_from_1(Db& db) {
   db.exec("ALTER TABLE runs ADD COLUMN gap REAL");
   db.exec(
       "UPDATE runs SET lower_bound_s = json_extract(result, '$.lower_bound_s'), gap = json_extract(result, '$.gap')");
-  Statement(db, "UPDATE meta SET value = ? WHERE key = 'schema_version'")
-      .bind(1, std::to_string(kLapDbSchemaVersion))
-      .step();
+  migrate_from_2(db);
 }
 
 /// Creates the schema in an empty database (`create`; in the open transaction, so a merge that
@@ -257,6 +305,7 @@ void prepare_schema(Db& db, bool create) {
   Statement version(db, "SELECT value FROM meta WHERE key = 'schema_version'");
   if (!version.step()) db.refuse("not a vehsim lap-time database (no schema_version)");
   if (version.text(0) == "1") return migrate_from_1(db);
+  if (version.text(0) == "2") return migrate_from_2(db);
   if (version.text(0) != std::to_string(kLapDbSchemaVersion))
     db.refuse("schema version '" + version.text(0) + "', this vehsim writes " + std::to_string(kLapDbSchemaVersion));
 }
@@ -285,8 +334,8 @@ using MergedHere = std::unordered_map<long long, std::pair<const std::string*, s
 
 /// Adds one row (and its options), or checks the stored one has the same outcome; a conflict names
 /// where the stored row came from (an earlier line of this merge, or the database).
-bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stored, const ResultRow& r,
-               const std::string& file, MergedHere& merged_here) {
+bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& add_lap, Statement& stored,
+               const ResultRow& r, const std::string& file, MergedHere& merged_here) {
   insert.reset();
   insert.bind(1, r.git_commit).bind(2, r.world).bind(3, r.vehicle).bind(4, r.racer);
   insert.bind(5, static_cast<long long>(r.seed)).bind(6, r.options).bind(7, static_cast<long long>(r.finished));
@@ -294,6 +343,7 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
   insert.bind(11, r.planning_time_s).bind(12, r.path_length_m).bind_text_or_null(13, r.trajectory_hash);
   insert.bind(14, r.vehsim_version).bind(15, r.host).bind(16, r.started_utc);
   insert.bind(17, static_cast<long long>(r.run)).bind(18, r.text).bind(19, r.lower_bound_s).bind(20, r.gap);
+  insert.bind(21, r.laps).bind(22, r.best_lap_s);
   insert.step();
   if (sqlite3_changes(db.handle()) == 1) {
     const long long id = sqlite3_last_insert_rowid(db.handle());
@@ -301,6 +351,10 @@ bool merge_row(Db& db, Statement& insert, Statement& add_option, Statement& stor
     for (const auto& [name, value] : r.option_values) {
       add_option.reset();
       add_option.bind(1, id).bind(2, name).bind(3, value).step();
+    }
+    for (std::size_t k = 0; k < r.lap_times_s.size(); ++k) {
+      add_lap.reset();
+      add_lap.bind(1, id).bind(2, static_cast<long long>(k + 1)).bind(3, r.lap_times_s[k]).step();
     }
     return true;
   }
@@ -361,13 +415,14 @@ MergeStats merge_into(const std::vector<std::string>& files, const std::string& 
   Db db(open_path, true, "database", db_path);
   db.begin();
   prepare_schema(db, true);
-  Statement insert(
-      db,
-      "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
-      "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
-      "started_utc, sweep_run, result, lower_bound_s, gap) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
-      "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
+  Statement insert(db,
+                   "INSERT INTO runs (git_commit, world, vehicle, racer, seed, options, finished, refused, "
+                   "race_time_s, collisions, planning_time_s, path_length_m, trajectory_hash, vehsim_version, host, "
+                   "started_utc, sweep_run, result, lower_bound_s, gap, laps, best_lap_s) VALUES "
+                   "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
+                   "ON CONFLICT (git_commit, world, racer, seed, options) DO NOTHING");
   Statement add_option(db, "INSERT INTO run_options VALUES (?,?,?)");
+  Statement add_lap(db, "INSERT INTO lap_times VALUES (?,?,?)");
   Statement stored(db,
                    "SELECT finished, race_time_s, collisions, trajectory_hash, id FROM runs WHERE git_commit = ? AND "
                    "world = ? AND racer = ? AND seed = ? AND options = ?");
@@ -377,7 +432,7 @@ MergeStats merge_into(const std::vector<std::string>& files, const std::string& 
     std::vector<ResultRow> rows;  // for the logs, without their text
     for_each_result(file, [&](ResultRow r) {
       ++stats.lines;
-      (merge_row(db, insert, add_option, stored, r, file, merged_here) ? stats.added : stats.known) += 1;
+      (merge_row(db, insert, add_option, add_lap, stored, r, file, merged_here) ? stats.added : stats.known) += 1;
       if (logs_dir.empty()) return;
       r.text = std::string();
       rows.push_back(std::move(r));

@@ -27,7 +27,7 @@ namespace vehsim {
 ///   meta(key TEXT PRIMARY KEY, value TEXT): "schema_version" = kLapDbSchemaVersion.
 /// A database of schema 1 (no bound) is brought to 2 when it is opened: its runs gain the two
 /// columns, filled from the results lines they keep.
-constexpr int kLapDbSchemaVersion = 2;
+constexpr int kLapDbSchemaVersion = 3;
 
 /// One line of a results file, checked.
 struct ResultRow {
@@ -39,6 +39,10 @@ struct ResultRow {
   bool finished = false;
   std::optional<double> race_time_s, planning_time_s, path_length_m, lower_bound_s, gap;
   std::optional<long long> collisions;
+  /// A circuit race's laps asked, each lap's time, and the best lap (none off a circuit).
+  std::optional<long long> laps;
+  std::vector<double> lap_times_s;
+  std::optional<double> best_lap_s;
 };
 
 /// Longest line a results file may have: a race's line is a few hundred bytes (a racer's message
