@@ -22,6 +22,20 @@ namespace vehsim::cli {
 
 namespace {
 
+/// The circuits' laps under the leaderboard: each lap's time, the first from the standing start.
+void print_laps(const std::vector<RaceResult>& results, int name_w) {
+  bool header = false;
+  for (const RaceResult& r : results) {
+    if (r.laps == 0) continue;
+    if (!header)
+      std::printf("\n%-*s %5s %10s  %s\n", name_w, "circuit", "laps", "best_lap_s", "lap_times_s"), header = true;
+    const std::optional<double> best = r.best_lap_s();
+    std::printf("%-*s %5d %10s ", name_w, r.world.c_str(), r.laps, best ? fmt(*best).c_str() : "-");
+    for (const double t : r.lap_times_s) std::printf(" %s", fmt(t).c_str());
+    std::printf("\n");
+  }
+}
+
 void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& results, std::uint64_t seed) {
   const bool car = racer.vehicle().kind() == VehicleKind::kCar;
   int name_w = 10;
@@ -64,6 +78,7 @@ void print_leaderboard(const Racer& racer, const std::vector<RaceResult>& result
   }
   if (total_course > 0)
     std::printf("%-*s %8.2f %6s %10s\n", name_w, "course total", total, "", fmt(total_course).c_str());
+  print_laps(results, name_w);
 }
 
 /// One race of a race command: a racer on a loaded world with a seed.

@@ -72,9 +72,9 @@ def test_the_readme_results_table_is_the_lap_time_baseline():
 
 
 def computed_bound(world, vehicle):
-    """What `vehsim bound` prints for the world (a course terrain or a heightfield world) and
-    vehicle, as the README writes it: seconds to two places, or "–" for none."""
-    folder = "dd2438" if (ROOT / "worlds" / "dd2438" / f"{world}.json").exists() else "heightfield"
+    """What `vehsim bound` prints for the world (a course terrain, a heightfield world or a
+    circuit) and vehicle, as the README writes it: seconds to two places, or "–" for none."""
+    folder = next(f for f in ("dd2438", "heightfield", "circuits") if (ROOT / "worlds" / f / f"{world}.json").exists())
     out = subprocess.run([os.environ["VEHSIM_BIN"], "bound", "--world", str(ROOT / "worlds" / folder / f"{world}.json"),
                           "--vehicle", vehicle], capture_output=True, text=True, check=True).stdout
     m = re.search(r"lower bound ([0-9.]+) s", out)
