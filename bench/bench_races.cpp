@@ -19,8 +19,16 @@ using namespace vehsim;
 
 namespace {
 
-// The course's five terrains, then a heightfield world.
-const char* const kTerrains[] = {"terrainA", "terrainB", "terrainC", "terrainD", "terrainE", "../heightfield/wm_hills"};
+// The course's five terrains, then a heightfield world, then two circuits of 2 laps (the shortest
+// track and a 5.8 km one).
+const char* const kTerrains[] = {"terrainA",
+                                 "terrainB",
+                                 "terrainC",
+                                 "terrainD",
+                                 "terrainE",
+                                 "../heightfield/wm_hills",
+                                 "../circuits/Norisring",
+                                 "../circuits/Monza"};
 
 const World& terrain(int index) {
   static std::map<int, World> cache;
@@ -133,8 +141,14 @@ void BM_CarSim(benchmark::State& state) {
   const auto racer = make_car_racer();
   const auto plan = racer->plan(w, opt);
   double simulated_s = 0;
-  for (auto _ : state) simulated_s += race_plan(w, *racer, *plan, opt).race_time_s;
+  long steps = 0;
+  for (auto _ : state) {
+    const RaceResult r = race_plan(w, *racer, *plan, opt);
+    simulated_s += r.race_time_s;
+    steps += static_cast<long>(r.steps.size()) - 1;
+  }
   state.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.SetLabel(w.name);
 }
 
@@ -213,15 +227,15 @@ void BM_RaceBoundCity(benchmark::State& state) {
 BENCHMARK(BM_RaceBound)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RaceBoundCity)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RrtStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DronePlan)->DenseRange(0, 4)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReachabilityProof)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HybridAStar)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CarPlan)->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CarPlan)->ArgsProduct({{0, 1, 2, 3, 4, 6, 7}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 // The bare sphere right before the two simulations, so that the ratios to it compare steps
 // taken within a few seconds of each other (this machine's speed drifts over minutes).
 BENCHMARK(BM_BareBulletSphere)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DroneSim)->DenseRange(0, 4)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CarSim)->DenseRange(0, 4)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Snapshot)
     ->Args({0, 0})
     ->Args({1, 0})

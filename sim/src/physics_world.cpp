@@ -20,6 +20,9 @@ constexpr double kWallShaftM = 1000.0;
 // than its piece of edge so that neighbours meet at a corner.
 constexpr double kBarrierThicknessM = 0.5;
 constexpr double kBarrierOverlapM = 0.05;
+// Barrier pieces per static body (a compound of their boxes): 32 pieces are about 80 m of one
+// track's two edges.
+constexpr std::size_t kBarrierPiecesPerBody = 32;
 // Bullet's default pools hold 4096 contact manifolds and collision algorithms, zeroed at every
 // world's construction (a race touches a few); beyond a pool Bullet allocates from the heap.
 constexpr int kCollisionPoolSize = 64;
@@ -41,6 +44,7 @@ struct PhysicsWorld::Impl {
   std::vector<double> heights;  // the heightfield shape reads this in place
   std::unique_ptr<btHeightfieldTerrainShape> ground_shape;
   std::vector<std::unique_ptr<btBoxShape>> box_shapes;
+  std::vector<std::unique_ptr<btCompoundShape>> compound_shapes;
   std::vector<std::unique_ptr<btRigidBody>> objects;
 
   /// Static bodies are rigid bodies of zero mass: the raycast vehicle's wheels only see those.
@@ -108,21 +112,32 @@ void PhysicsWorld::add_barriers(const Track& track) {
   Impl& m = *impl_;
   const WallSpan span;
   const double bottom_m = span.bottom_m, top_m = span.top_m + kWallShaftM;
-  for (const TrackBarrier& b : track.barriers) {
-    const GroundPoint along = b.b_m - b.a_m;
-    const GroundPoint c = 0.5 * (b.a_m + b.b_m) + 0.5 * kBarrierThicknessM * b.outward;
-    auto shape = std::make_unique<btBoxShape>(
-        btVector3(0.5 * along.norm() + kBarrierOverlapM, 0.5 * (top_m - bottom_m), 0.5 * kBarrierThicknessM));
-    // The box's local x runs along the edge: a turn about +y taking +x to (along.x, along.y)
-    // on the ground, whose y is vehsim's z (a turn by -atan2 about +y, y up).
-    btTransform bt;
-    bt.setIdentity();
-    bt.setRotation(btQuaternion(btVector3(0, 1, 0), -std::atan2(along.y(), along.x())));
-    bt.setOrigin(btVector3(c.x(), 0.5 * (bottom_m + top_m), c.y()));
-    btRigidBody* wall = m.add_static(shape.get(), bt);
+  // Neighbouring pieces go into one static body, a compound of their boxes: a world's step costs
+  // a little for every body it holds, and a track has thousands of pieces.
+  for (std::size_t first = 0; first < track.barriers.size(); first += kBarrierPiecesPerBody) {
+    auto compound = std::make_unique<btCompoundShape>();
+    const std::size_t last = std::min(track.barriers.size(), first + kBarrierPiecesPerBody);
+    for (std::size_t k = first; k < last; ++k) {
+      const TrackBarrier& b = track.barriers[k];
+      const GroundPoint along = b.b_m - b.a_m;
+      const GroundPoint c = 0.5 * (b.a_m + b.b_m) + 0.5 * kBarrierThicknessM * b.outward;
+      auto box = std::make_unique<btBoxShape>(
+          btVector3(0.5 * along.norm() + kBarrierOverlapM, 0.5 * (top_m - bottom_m), 0.5 * kBarrierThicknessM));
+      // The box's local x runs along the edge: a turn about +y taking +x to (along.x, along.y)
+      // on the ground, whose y is vehsim's z (a turn by -atan2 about +y, y up).
+      btTransform bt;
+      bt.setIdentity();
+      bt.setRotation(btQuaternion(btVector3(0, 1, 0), -std::atan2(along.y(), along.x())));
+      bt.setOrigin(btVector3(c.x(), 0.5 * (bottom_m + top_m), c.y()));
+      compound->addChildShape(bt, box.get());
+      m.box_shapes.push_back(std::move(box));
+    }
+    btTransform origin;
+    origin.setIdentity();
+    btRigidBody* wall = m.add_static(compound.get(), origin);
     wall->setUserIndex(kWallTag);
     walls_.push_back(wall);
-    m.box_shapes.push_back(std::move(shape));
+    m.compound_shapes.push_back(std::move(compound));
   }
 }
 
