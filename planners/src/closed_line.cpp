@@ -26,20 +26,26 @@ struct Quadratic {
   Eigen::VectorXd g;
 };
 
-Quadratic second_difference_quadratic(const std::vector<CorridorSection>& s) {
+/// Adds weight * |sum_a w[a] p[idx[a]]|^2 to the quadratic's triplets and linear term.
+template <std::size_t K>
+void add_difference(const std::vector<CorridorSection>& s, const int (&idx)[K], const double (&w)[K], double weight,
+                    std::vector<Eigen::Triplet<double>>& t, Eigen::VectorXd& g) {
+  GroundPoint r{0, 0};
+  for (std::size_t a = 0; a < K; ++a) r += w[a] * s[idx[a]].centre_m;
+  for (std::size_t a = 0; a < K; ++a) {
+    const GroundPoint ca = weight * w[a] * s[idx[a]].left;
+    g[idx[a]] += ca.dot(r);
+    for (std::size_t b = 0; b < K; ++b) t.emplace_back(idx[a], idx[b], ca.dot(w[b] * s[idx[b]].left));
+  }
+}
+
+Quadratic second_difference_quadratic(const std::vector<CorridorSection>& s, double length_weight) {
   const int n = static_cast<int>(s.size());
   std::vector<Eigen::Triplet<double>> t;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) {
-    const int idx[3] = {(i + n - 1) % n, i, (i + 1) % n};
-    const double w[3] = {1, -2, 1};
-    GroundPoint r{0, 0};
-    for (int a = 0; a < 3; ++a) r += w[a] * s[idx[a]].centre_m;
-    for (int a = 0; a < 3; ++a) {
-      const GroundPoint ca = w[a] * s[idx[a]].left;
-      g[idx[a]] += ca.dot(r);
-      for (int b = 0; b < 3; ++b) t.emplace_back(idx[a], idx[b], ca.dot(w[b] * s[idx[b]].left));
-    }
+    add_difference(s, {(i + n - 1) % n, i, (i + 1) % n}, {1.0, -2.0, 1.0}, 1.0, t, g);
+    if (length_weight > 0) add_difference(s, {i, (i + 1) % n}, {-1.0, 1.0}, length_weight, t, g);
   }
   for (int i = 0; i < n; ++i) t.emplace_back(i, i, kRidge);
   Quadratic q{Sparse(n, n), g};
@@ -93,7 +99,7 @@ MinCurvatureLine min_curvature_line(const std::vector<CorridorSection>& s, const
   a[0] = std::clamp(params.first_offset_m, lo[0], hi[0]);
   pinned[0] = true;
   for (int i = 0; i < n; ++i) held[i] = pinned[i];
-  const Quadratic q = second_difference_quadratic(s);
+  const Quadratic q = second_difference_quadratic(s, params.length_weight);
 
   MinCurvatureLine out;
   for (; out.steps < params.max_steps; ++out.steps) {
@@ -169,8 +175,10 @@ std::vector<CorridorSection> track_corridor(const Track& track, double reach_m) 
   return out;
 }
 
-Path2 circuit_loop(const Track& track, double reach_m, double spacing_m) {
-  return closed_spline(min_curvature_line(track_corridor(track, reach_m)).points, spacing_m);
+Path2 circuit_loop(const Track& track, double reach_m, double spacing_m, double length_weight) {
+  MinCurvatureParams p;
+  p.length_weight = length_weight;
+  return closed_spline(min_curvature_line(track_corridor(track, reach_m), p).points, spacing_m);
 }
 
 Path2 laps_line(const Path2& loop, int laps, double run_through_m) {

@@ -313,13 +313,13 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   }
 
   /// A circuit's race: the laps of its minimum-curvature line, driven as line_plan() drives one
-  /// with the circuit's top speed.
+  /// with the circuit's profile.
   CarRacePlan circuit_plan(const World& w, const RaceOptions& opt) const {
     const CircuitLineParams& c = p_.circuit;
-    const Path2 loop = circuit_loop(*w.track, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m);
+    const Path2 loop = circuit_loop(*w.track, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m, c.length_weight);
     const Path2 rear = shifted_along_tangent(laps_line(loop, w.laps, c.run_through_m), p_.vehicle.rear_wheel_z_m);
     CarRacerParams fast = p_;
-    fast.forward_limits.max_speed_mps = p_.circuit_max_speed_mps;
+    fast.forward_limits = p_.circuit_limits;
     return CarRacer(fast).line_plan(w, opt, rear);
   }
 

@@ -23,6 +23,9 @@ struct MinCurvatureParams {
   /// Section 0's offset is held here (0: the line passes through its centre), so that a line
   /// raced from a standing start on that point begins on it.
   double first_offset_m = 0;
+  /// Weight of the summed squared lengths of the pieces beside the squared second differences:
+  /// above 0, the line shortens where it can (a line driven flat out wants the shortest way).
+  double length_weight = 0;
   /// Most active-set steps (each adds or drops one bound); the line found by then is returned.
   int max_steps = 20000;
 };
@@ -54,7 +57,8 @@ std::vector<CorridorSection> track_corridor(const Track& track, double reach_m);
 
 /// The closed minimum-curvature line through track_corridor(track, reach_m), through the start
 /// (the first centre-line point), sampled about every `spacing_m`; its first point is the start.
-Path2 circuit_loop(const Track& track, double reach_m, double spacing_m);
+/// `length_weight` as MinCurvatureParams's.
+Path2 circuit_loop(const Track& track, double reach_m, double spacing_m, double length_weight = 0);
 
 /// The line of a race of `laps` laps round `loop` from its first point, run on `run_through_m`
 /// past the last finish so that the vehicle crosses it at speed.

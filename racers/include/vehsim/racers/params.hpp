@@ -20,6 +20,7 @@ namespace vehsim {
 /// the last finish.
 struct CircuitLineParams {
   double margin_m = 1.0;
+  double length_weight = 0;  ///< MinCurvatureParams::length_weight
   double spacing_m = 1.0;
   double run_through_m = 50.0;
 };
@@ -120,9 +121,13 @@ struct CarRacerParams {
                                              {CarSmoothing::kNone, 0.0}};
   CarTrackingParams tracking;  ///< the pure-pursuit and speed controller that drives the lines
   /// On a circuit: the line, driven at the speed scales above (the margin from the car's sides),
-  /// its profile's top speed the car's own (a circuit's straights are long enough to reach it).
+  /// with a profile of its own. Its top speed is above the car's (67.06 m/s), so that the
+  /// tracker holds full throttle along a straight; it corners and brakes harder than on the
+  /// course terrains, whose passages are narrower (its lateral limit is a target the tracker
+  /// falls short of in a corner, and every drive is verified clean). Tuned on the TUM database's
+  /// 25 tracks (bench/CIRCUITS.md).
   CircuitLineParams circuit{};
-  double circuit_max_speed_mps = 67.0;
+  MotionLimits circuit_limits{70.0, 50.0, 5.0, 9.0};
 };
 
 /// The scalars of each struct by name, with their defaults, ranges and help.
