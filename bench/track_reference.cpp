@@ -80,7 +80,7 @@ struct RacedLap {
 RacedLap raced_lap(const std::shared_ptr<const Track>& track) {
   const CarRacerParams p;
   RacedLap out;
-  out.line = circuit_loop(*track, p.vehicle.half_width_m() + p.circuit.margin_m, p.circuit.spacing_m);
+  out.line = circuit_loop(*track, {}, p.vehicle.half_width_m() + p.circuit.margin_m, p.circuit.spacing_m);
   const RaceResult r = run_race(circuit_world(track, 2), *make_car_racer(p), {});
   out.clean = r.finished && r.collisions == 0 && r.lap_times_s.size() == 2;
   if (out.clean) out.flying_lap_s = r.lap_times_s[1];

@@ -28,8 +28,7 @@ std::shared_ptr<const Track> oval_track(double width_m = 6) {
 }
 
 std::shared_ptr<const Track> shipped(const std::string& name) {
-  const auto dir = std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits";
-  return std::make_shared<const Track>(vehsim::load_tum_track((dir / (name + ".csv")).string()));
+  return std::make_shared<const Track>(vehsim::load_tum_track(vehsim::test::circuit_path(name + ".csv")));
 }
 
 /// Least distance from any point of `line` (closed) to any barrier of the track.
@@ -64,7 +63,7 @@ void expect_line_closes_smoothly_inside(const Track& t, double reach_m, const st
   SCOPED_TRACE(what);
   const vehsim::MinCurvatureLine opt = vehsim::min_curvature_line(vehsim::track_corridor(t, reach_m));
   EXPECT_TRUE(opt.converged) << opt.steps << " steps";
-  const Path2 loop = vehsim::circuit_loop(t, reach_m, 1.0);
+  const Path2 loop = vehsim::circuit_loop(t, {}, reach_m, 1.0);
   ASSERT_GT(loop.size(), 100u);
   EXPECT_LT((loop.front() - t.points[0].centre_m).norm(), 1e-9) << "the line starts on the start";
   // Position: the closing gap is a sample spacing like the others.
@@ -181,6 +180,52 @@ TEST(Circuits, ATrackNarrowerThanTheVehicleIsRefusedNamingTheRowAndWhere) {
     EXPECT_NE(what.find("narrower than the drone"), std::string::npos) << what;
   }
   EXPECT_NO_THROW(vehsim::make_car_racer()->check(w));
+}
+
+/// A circuit world file over the oval (10 m either side) with `walls` (JSON) on it.
+World oval_with_walls(const std::string& name, const std::string& walls) {
+  const auto dir = vehsim::test::scratch_dir("circuit_walls");
+  vehsim::test::write_file(dir, "oval.csv", vehsim::test::track_text(vehsim::test::oval, 200, 10, 10));
+  return vehsim::load_world(
+      vehsim::test::write_file(dir, name + ".json", R"({"track": "oval.csv", "laps": 2, "walls": )" + walls + "}"));
+}
+
+TEST(Circuits, WallsOnTheTrackStandInBulletAndBothRacersPassThemClean) {
+  // The outer 8 m of the back straight's 20 are walled off over 20 m (it runs along z = 50).
+  const World w = oval_with_walls("chicane", R"([{"x_low": 40, "x_high": 60, "z_low": 52, "z_high": 61}])");
+  ASSERT_EQ(w.walls.size(), 1u);
+  for (const auto& racer : {vehsim::make_drone_racer(), vehsim::make_car_racer()}) {
+    SCOPED_TRACE(racer->name());
+    const vehsim::RaceResult r = vehsim::run_race(w, *racer, {});
+    expect_laps(r, 2);
+    for (const vehsim::StepRecord& st : r.steps) {  // past the wall on the open side
+      if (st.p_m.x() > 40 && st.p_m.x() < 60 && st.p_m.z() > 0) {
+        EXPECT_LT(st.p_m.z(), 52);
+      }
+    }
+  }
+  // Without the wall the car's line takes the outside there.
+  const World open = oval_with_walls("open", "[]");
+  const vehsim::RaceResult free = vehsim::run_race(open, *vehsim::make_car_racer(), {});
+  double outermost = 0;
+  for (const vehsim::StepRecord& st : free.steps)
+    if (st.p_m.x() > 40 && st.p_m.x() < 60 && st.p_m.z() > 0) outermost = std::max(outermost, st.p_m.z());
+  EXPECT_GT(outermost, 52);
+}
+
+TEST(Circuits, WallsThatCloseTheTrackOrStandOnTheStartAreRefusedNamingTheWall) {
+  const World closed = oval_with_walls("closed", R"([{"x_low": 1, "x_high": 2, "z_low": 80, "z_high": 90},
+                                                     {"x_low": 40, "x_high": 41, "z_low": 30, "z_high": 70}])");
+  try {
+    vehsim::run_race(closed, *vehsim::make_car_racer(), {});
+    ADD_FAILURE() << "raced";
+  } catch (const vehsim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("closed.json: field 'walls[1]'"), std::string::npos) << what;
+    EXPECT_NE(what.find("no way across"), std::string::npos) << what;
+  }
+  const World start = oval_with_walls("start", R"([{"x_low": 49, "x_high": 51, "z_low": -51, "z_high": -49}])");
+  EXPECT_THROW(vehsim::run_race(start, *vehsim::make_drone_racer(), {}), vehsim::InputError);
 }
 
 TEST(Circuits, LapsOutsideTheirRangeAreRefusedNamingTheTrack) {

@@ -124,12 +124,9 @@ TEST(Cli, CarRunReportsTurnRadiusAndReversing) {
   EXPECT_EQ(j["finished"], true);
 }
 
-std::string circuit(const std::string& name) {
-  return (std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits" / name).string();
-}
-
 TEST(Cli, ATrackFileIsAWorldRacedForTheLapsAskedWithEachLapInTheJson) {
-  const CliRun r = run_vehsim("run --world " + circuit("Norisring.csv") + " --vehicle car --laps 3 --json");
+  const CliRun r =
+      run_vehsim("run --world " + vehsim::test::circuit_path("Norisring.csv") + " --vehicle car --laps 3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["world"], "Norisring");
@@ -147,10 +144,10 @@ TEST(Cli, ATrackFileIsAWorldRacedForTheLapsAskedWithEachLapInTheJson) {
 TEST(Cli, LapsAreRefusedOffACircuitAndAStartOrGoalOnOne) {
   const std::pair<std::string, const char*> cases[] = {
       {"run --world " + terrain("A") + " --laps 2", "laps"},
-      {"run --world " + circuit("Monza.csv") + " --laps 0", "laps"},
-      {"run --world " + circuit("Monza.csv") + " --laps 7", "more than an hour"},
-      {"run --world " + circuit("Monza.csv") + " --start 0,0", "--start"},
-      {"run --world " + circuit("Monza.csv") + " --goal 0,0", "--goal"}};
+      {"run --world " + vehsim::test::circuit_path("Monza.csv") + " --laps 0", "laps"},
+      {"run --world " + vehsim::test::circuit_path("Monza.csv") + " --laps 7", "more than an hour"},
+      {"run --world " + vehsim::test::circuit_path("Monza.csv") + " --start 0,0", "--start"},
+      {"run --world " + vehsim::test::circuit_path("Monza.csv") + " --goal 0,0", "--goal"}};
   for (const auto& [args, field] : cases) {
     const CliRun r = run_vehsim(args);
     EXPECT_EQ(r.status, 2) << args;

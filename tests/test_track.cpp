@@ -180,7 +180,7 @@ TEST(Track, BadTracksAreRefusedInOneLineNamingTheRow) {
 
 namespace {
 
-std::filesystem::path circuits_dir() { return std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits"; }
+std::filesystem::path circuits_dir() { return std::filesystem::path(vehsim::test::circuit_path("")); }
 
 TEST(Track, TheShippedCircuitsAreWhatTheirReadmeSays) {
   std::ifstream readme(circuits_dir() / "README.md");
@@ -280,12 +280,16 @@ TEST(Track, ACircuitGivenAsAWorldIsAWorldOfItsLapsNamedByItsFileStartingAlongThe
 TEST(Track, ABadCircuitWorldFileIsRefusedInOneLineNamingTheField) {
   const auto dir = vehsim::test::scratch_dir("circuit_json");
   vehsim::test::write_file(dir, "oval.csv", track_text(oval, 200));
-  const std::pair<const char*, const char*> cases[] = {{R"({"track": "oval.csv", "laps": 0})", "laps"},
-                                                       {R"({"track": "oval.csv", "laps": 1.5})", "laps"},
-                                                       {R"({"track": "oval.csv", "walls": []})", "walls"},
-                                                       {R"({"track": 3})", "track"},
-                                                       {R"({"track": "oval.map"})", "track"},
-                                                       {R"({"track": "missing.csv"})", "missing.csv"}};
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"track": "oval.csv", "laps": 0})", "laps"},
+      {R"({"track": "oval.csv", "laps": 1.5})", "laps"},
+      {R"({"track": "oval.csv", "walls": 3})", "walls"},
+      {R"({"track": "oval.csv", "walls": [{"x_low": 1}]})", "walls[0]"},
+      {R"({"track": "oval.csv", "walls": [{"x_low": 2, "x_high": 1, "z_low": 0, "z_high": 1}]})", "walls[0]"},
+      {R"({"track": "oval.csv", "pits": []})", "pits"},
+      {R"({"track": 3})", "track"},
+      {R"({"track": "oval.map"})", "track"},
+      {R"({"track": "missing.csv"})", "missing.csv"}};
   for (const auto& [text, field] : cases) {
     const std::string path = vehsim::test::write_file(dir, "w.json", text);
     try {

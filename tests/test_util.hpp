@@ -28,6 +28,11 @@ inline std::string world_path(const std::string& letter) {
   return path;
 }
 
+/// A file of the shipped circuits, worlds/circuits/NAME ("Monza.csv").
+inline std::string circuit_path(const std::string& name) {
+  return (std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "circuits" / name).string();
+}
+
 /// `program args`, as one shell command line.
 inline std::string command_line(const char* program, const std::string& args) {
   std::string line = program;

@@ -164,21 +164,22 @@ Path2 closed_spline(const Path2& p, double spacing_m) {
   return out;
 }
 
-std::vector<CorridorSection> track_corridor(const Track& track, double reach_m) {
+std::vector<CorridorSection> track_corridor(const Track& track, double reach_m, const std::vector<Box2>& walls) {
   std::vector<CorridorSection> out;
   out.reserve(track.points.size());
   for (std::size_t i = 0; i < track.points.size(); ++i) {
-    const TrackPoint& p = track.points[i];
     const GroundPoint f = track.forward(i);
-    out.push_back({p.centre_m, {-f.y(), f.x()}, p.right_m - reach_m, p.left_m - reach_m});
+    const SectionRoom room = section_room(track, i, reach_m, walls);
+    out.push_back({track.points[i].centre_m, {-f.y(), f.x()}, room.right_m, room.left_m});
   }
   return out;
 }
 
-Path2 circuit_loop(const Track& track, double reach_m, double spacing_m, double length_weight) {
+Path2 circuit_loop(const Track& track, const std::vector<Box2>& walls, double reach_m, double spacing_m,
+                   double length_weight) {
   MinCurvatureParams p;
   p.length_weight = length_weight;
-  return closed_spline(min_curvature_line(track_corridor(track, reach_m), p).points, spacing_m);
+  return closed_spline(min_curvature_line(track_corridor(track, reach_m, walls), p).points, spacing_m);
 }
 
 Path2 laps_line(const Path2& loop, int laps, double run_through_m) {

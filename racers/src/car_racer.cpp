@@ -316,7 +316,8 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
   /// with the circuit's profile.
   CarRacePlan circuit_plan(const World& w, const RaceOptions& opt) const {
     const CircuitLineParams& c = p_.circuit;
-    const Path2 loop = circuit_loop(*w.track, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m, c.length_weight);
+    const Path2 loop =
+        circuit_loop(*w.track, w.walls, p_.vehicle.half_width_m() + c.margin_m, c.spacing_m, c.length_weight);
     const Path2 rear = shifted_along_tangent(laps_line(loop, w.laps, c.run_through_m), p_.vehicle.rear_wheel_z_m);
     CarRacerParams fast = p_;
     fast.forward_limits = p_.circuit_limits;

@@ -142,8 +142,9 @@ class DroneRacer final : public Racer {
   std::unique_ptr<RacePlan> circuit_plan(const World& w, const RaceOptions& opt) const {
     auto plan = std::make_unique<DroneRacePlan>();
     const CircuitLineParams& c = p_.circuit;
-    const Path2 line = laps_line(circuit_loop(*w.track, p_.vehicle.radius_m + c.margin_m, c.spacing_m, c.length_weight),
-                                 w.laps, c.run_through_m);
+    const Path2 line =
+        laps_line(circuit_loop(*w.track, w.walls, p_.vehicle.radius_m + c.margin_m, c.spacing_m, c.length_weight),
+                  w.laps, c.run_through_m);
     plan->path = plan->racing_line = line;
     plan->path_length_m = path_length_m(line);
     SimulationOptions so = opt.simulation(w);

@@ -39,15 +39,31 @@ double height_at_goal_m(const World& w, double ride_height_m) {
 
 namespace {
 
-/// A circuit is raced on its track: refuses one narrower than the vehicle at some point.
+/// A circuit is raced on its track: refuses one narrower than the vehicle at some point, and
+/// walls that leave the vehicle no way past them.
 void check_circuit_width(const World& w, double radius_m, const std::string& vehicle) {
-  for (const TrackPoint& p : w.track->points)
+  const Track& t = *w.track;
+  char what[320];
+  if (!w.walls.empty() && !WallClearance(w, radius_m).point_free(w.start_ground())) {
+    std::snprintf(what, sizeof what, "a wall stands within the %s's %.2f m of the start %s", vehicle.c_str(), radius_m,
+                  fmt_point(w.start_ground()).c_str());
+    throw InputError(w.source_path, "walls", what);
+  }
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    const TrackPoint& p = t.points[i];
     if (p.left_m + p.right_m < 2 * radius_m) {
-      char what[320];
       std::snprintf(what, sizeof what, "the track is %.2f m wide at %s, narrower than the %s (%.2f m across)",
                     p.left_m + p.right_m, fmt_point(p.centre_m).c_str(), vehicle.c_str(), 2 * radius_m);
-      throw InputError(w.source_path, "row " + std::to_string(p.row), what);
+      throw InputError(t.source_path, "row " + std::to_string(p.row), what);
     }
+    if (w.walls.empty()) continue;
+    const SectionRoom room = section_room(t, i, radius_m, w.walls);
+    if (room.blocked && room.wall < w.walls.size()) {
+      std::snprintf(what, sizeof what, "the walls leave the %s no way across the track at %s (row %zu)",
+                    vehicle.c_str(), fmt_point(p.centre_m).c_str(), p.row);
+      throw InputError(w.source_path, "walls[" + std::to_string(room.wall) + "]", what);
+    }
+  }
 }
 
 }  // namespace

@@ -327,6 +327,48 @@ Track parse_tum_track(const std::string& text, const std::string& path) {
   return t;
 }
 
+SectionRoom section_room(const Track& t, std::size_t i, double reach_m, const std::vector<Box2>& walls) {
+  const std::size_t n = t.points.size();
+  const TrackPoint& p = t.points[i];
+  const GroundPoint f = t.forward(i), left(-f.y(), f.x());
+  SectionRoom room{p.right_m - reach_m, p.left_m - reach_m, false, walls.size()};
+  // Offsets along the section run from -right (lo) to +left (hi); each wall cuts an interval out.
+  std::vector<std::pair<double, double>> cuts;
+  const double grow = reach_m + 0.5 * std::max((t.points[(i + 1) % n].centre_m - p.centre_m).norm(),
+                                               (p.centre_m - t.points[(i + n - 1) % n].centre_m).norm());
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    double lo = -room.right_m, hi = room.left_m;  // the slab method, on the grown box
+    bool meets = true;
+    for (int a = 0; a < 2 && meets; ++a) {
+      const double o = p.centre_m[a], d = left[a];
+      const double b0 = walls[k].min_m[a] - grow, b1 = walls[k].max_m[a] + grow;
+      if (std::abs(d) < 1e-12) {
+        meets = o >= b0 && o <= b1;
+        continue;
+      }
+      const double t0 = std::min((b0 - o) / d, (b1 - o) / d), t1 = std::max((b0 - o) / d, (b1 - o) / d);
+      lo = std::max(lo, t0), hi = std::min(hi, t1);
+      meets = lo <= hi;
+    }
+    if (meets) {
+      cuts.emplace_back(lo, hi);
+      if (room.wall == walls.size()) room.wall = k;
+    }
+  }
+  // The widest stretch of [-right, left] that no cut covers.
+  std::sort(cuts.begin(), cuts.end());
+  double best_lo = 0, best_hi = -1, from = -room.right_m;
+  for (const auto& [lo, hi] : cuts) {
+    if (lo - from > best_hi - best_lo) best_lo = from, best_hi = lo;
+    from = std::max(from, hi);
+  }
+  if (room.left_m - from > best_hi - best_lo) best_lo = from, best_hi = room.left_m;
+  room.blocked = !(best_hi > best_lo);
+  if (!cuts.empty() && !room.blocked) room.right_m = -best_lo, room.left_m = best_hi;
+  if (cuts.empty()) room.blocked = room.right_m + room.left_m < 0;
+  return room;
+}
+
 double least_laps_distance_m(const Track& track, int laps) {
   auto point_to_segment = [](const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
     const GroundPoint d = b - a;

@@ -262,12 +262,37 @@ std::vector<std::string> terrain_files_in(const std::string& dir, const std::str
   return found;
 }
 
-/// A circuit world file: {"track": "Monza.csv", "laps": 2}, the track file relative to the
-/// world file's directory, laps 1 unless given. The world is named by its own file.
+/// A circuit world file's extra walls: boxes {"x_low", "x_high", "z_low", "z_high"} on the track.
+std::vector<Box2> circuit_walls(const json& walls, const std::string& path) {
+  if (!walls.is_array()) throw InputError(path, "walls", "expected an array of boxes");
+  if (walls.size() > kMaxCircuitWalls)
+    throw InputError(path, "walls", "more than " + std::to_string(kMaxCircuitWalls) + " boxes");
+  std::vector<Box2> out;
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const std::string field = "walls[" + std::to_string(k) + "]";
+    const json& b = walls[k];
+    if (!b.is_object() || b.size() != 4)
+      throw InputError(path, field, "expected a box {\"x_low\", \"x_high\", \"z_low\", \"z_high\"}");
+    Box2 box;
+    box.min_m = {number_field(b, "x_low", path, field + ".x_low"), number_field(b, "z_low", path, field + ".z_low")};
+    box.max_m = {number_field(b, "x_high", path, field + ".x_high"),
+                 number_field(b, "z_high", path, field + ".z_high")};
+    if (!(box.max_m.x() > box.min_m.x()) || !(box.max_m.y() > box.min_m.y()))
+      throw InputError(path, field, "x_high and z_high must be greater than x_low and z_low");
+    if (box.min_m.cwiseAbs().maxCoeff() > kMaxMapCoordinateM || box.max_m.cwiseAbs().maxCoeff() > kMaxMapCoordinateM)
+      throw InputError(path, field, "the box lies beyond 1000 km from the origin");
+    out.push_back(box);
+  }
+  return out;
+}
+
+/// A circuit world file: {"track": "Monza.csv", "laps": 2, "walls": [...]}, the track file
+/// relative to the world file's directory, laps 1 unless given, walls none unless given. The
+/// world is named by its own file.
 World parse_circuit_json(const json& doc, const std::string& path) {
   for (auto it = doc.begin(); it != doc.end(); ++it)
-    if (it.key() != "track" && it.key() != "laps")
-      throw InputError(path, it.key(), "unknown key: a circuit world gives \"track\" and \"laps\" only");
+    if (it.key() != "track" && it.key() != "laps" && it.key() != "walls")
+      throw InputError(path, it.key(), "unknown key: a circuit world gives \"track\", \"laps\" and \"walls\" only");
   const json& track = doc.at("track");
   if (!track.is_string() || track.get<std::string>().empty())
     throw InputError(path, "track", "expected the track file's name (a TUM track file, .csv)");
@@ -284,6 +309,11 @@ World parse_circuit_json(const json& doc, const std::string& path) {
   if (file.extension() != ".csv") throw InputError(path, "track", "expected a TUM track file (.csv)");
   World w = circuit_world(std::make_shared<const Track>(load_tum_track(file.string())), laps);
   w.name = stem_of(path);
+  w.source_path = path;  // the track's own errors name the track file
+  if (const auto it = doc.find("walls"); it != doc.end()) {
+    w.walls = circuit_walls(*it, path);
+    w.wall_spans.assign(w.walls.size(), WallSpan{});
+  }
   return w;
 }
 
@@ -477,10 +507,12 @@ void apply_world_overrides(World& w, const std::string& path, const WorldOverrid
     throw InputError(path, o.start_m ? o.start_field : o.goal_field,
                      "a circuit starts and finishes on its first centre-line point: it takes no start or goal");
   if (!w.is_circuit() && o.laps) throw InputError(path, "laps", "only a circuit (a TUM track file) is raced for laps");
-  if (w.is_circuit() && o.laps) {  // a new world of those laps, under the file's name
-    std::string name = w.name;
-    w = circuit_world(w.track, *o.laps);
-    w.name = std::move(name);
+  if (w.is_circuit() && o.laps) {  // a new world of those laps, with the file's name and walls
+    World laps = circuit_world(w.track, *o.laps);
+    laps.name = std::move(w.name);
+    laps.walls = std::move(w.walls);
+    laps.wall_spans = std::move(w.wall_spans);
+    w = std::move(laps);
   }
   if (o.start_m) {
     w.start_m = {o.start_m->x(), w.start_m.y(), o.start_m->y()};

@@ -50,15 +50,16 @@ MinCurvatureLine min_curvature_line(const std::vector<CorridorSection>& sections
 /// the last sample lies short of it (the line closes to it).
 Path2 closed_spline(const Path2& points, double spacing_m);
 
-/// A circuit's corridor: the track's cross-sections at its centre-line points, each narrowed by
-/// `reach_m` on both sides, where a vehicle's measured position may pass with its footprint
-/// `reach_m` from the edges.
-std::vector<CorridorSection> track_corridor(const Track& track, double reach_m);
+/// A circuit's corridor: the track's cross-sections at its centre-line points, where a vehicle's
+/// measured position may pass with its footprint `reach_m` from the edges and from the walls
+/// standing on the track (section_room(), vehsim/worlds/track.hpp).
+std::vector<CorridorSection> track_corridor(const Track& track, double reach_m, const std::vector<Box2>& walls = {});
 
-/// The closed minimum-curvature line through track_corridor(track, reach_m), through the start
-/// (the first centre-line point), sampled about every `spacing_m`; its first point is the start.
-/// `length_weight` as MinCurvatureParams's.
-Path2 circuit_loop(const Track& track, double reach_m, double spacing_m, double length_weight = 0);
+/// The closed minimum-curvature line through track_corridor(track, reach_m, walls), through the
+/// start (the first centre-line point), sampled about every `spacing_m`; its first point is the
+/// start. `length_weight` as MinCurvatureParams's.
+Path2 circuit_loop(const Track& track, const std::vector<Box2>& walls, double reach_m, double spacing_m,
+                   double length_weight = 0);
 
 /// The line of a race of `laps` laps round `loop` from its first point, run on `run_through_m`
 /// past the last finish so that the vehicle crosses it at speed.

@@ -76,6 +76,22 @@ Track load_tum_track(const std::string& path);
 
 /// Most laps a race may be run for.
 constexpr int kMaxLaps = 100;
+/// Most extra walls a circuit world file may stand on its track.
+constexpr std::size_t kMaxCircuitWalls = 10000;
+
+/// Where on cross-section i of a track a vehicle's measured position may pass: from `right_m`
+/// right of the centre line to `left_m` left of it (negative: across the centre), keeping
+/// `reach_m` from both edges and from every wall box. Where walls stand across the section, the
+/// widest stretch left between them is taken; `blocked` when none is left, `wall` then the
+/// first wall on the section (or walls.size() when the track alone is too narrow).
+struct SectionRoom {
+  double right_m = 0, left_m = 0;
+  bool blocked = false;
+  std::size_t wall = 0;
+};
+/// Walls are grown by `reach_m` and by half the distance to the neighbouring sections, so that a
+/// wall between two sections narrows both.
+SectionRoom section_room(const Track& track, std::size_t i, double reach_m, const std::vector<Box2>& walls);
 /// A circuit race gives up at its laps' centre-line distance at this mean speed (at least the
 /// course's 150 s, at most rules::kMaxGiveUpS): the longest race a circuit takes is its laps at
 /// this speed within that hour.
