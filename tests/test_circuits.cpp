@@ -129,6 +129,9 @@ TEST(Circuits, BothRacersFinishTheirLapsOnAnOvalWithoutTouchingABarrier) {
     SCOPED_TRACE(racer->name());
     const vehsim::RaceResult r = vehsim::run_race(w, *racer, {});
     expect_laps(r, 3);
+    // The speed profile is periodic after the standing lap: the flying laps repeat in Bullet to
+    // a few steps.
+    EXPECT_NEAR(r.lap_times_s[2], r.lap_times_s[1], 5 * vehsim::rules::kStepS);
     // The race's JSON carries the laps, and reads back as they were.
     const vehsim::RaceResult back = vehsim::parse_summary_json(vehsim::summary_json(r), "summary.json");
     EXPECT_EQ(back.laps, 3);

@@ -5,6 +5,7 @@
 #include "vehsim/render/replay.hpp"
 #include "vehsim/render/snapshot.hpp"
 #include "vehsim/render/video.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -216,6 +217,43 @@ TEST(Video, GhostStandingsOrderTheRunsAndGiveTheGapInSecondsAndMetres) {
   EXPECT_TRUE(s[0].finished && s[1].finished);
   EXPECT_EQ(s[0].run, 0u);
   EXPECT_DOUBLE_EQ(s[1].gap_s, 7.25);
+}
+
+TEST(Video, OnACircuitGhostStandingsGoByTheWayAlongTheTrackLapAfterLap) {
+  // Two runs round the shipped Norisring's centre line, at 30 and 25 m/s, for 2 laps.
+  vehsim::WorldOverrides two;
+  two.laps = 2;
+  const vehsim::World w = vehsim::load_world(vehsim::test::circuit_path("Norisring.csv"), two);
+  const vehsim::Track& track = *w.track;
+  // The point `s_m` along the closed centre line.
+  const std::size_t n = track.points.size();
+  auto on_centre = [&](double s_m) {
+    s_m = std::fmod(s_m, track.length_m);
+    for (std::size_t i = 0;; ++i) {
+      const vehsim::GroundPoint a = track.points[i % n].centre_m, b = track.points[(i + 1) % n].centre_m;
+      const double piece = (b - a).norm();
+      if (s_m <= piece || i + 1 >= n) return vehsim::GroundPoint(a + std::min(1.0, s_m / piece) * (b - a));
+      s_m -= piece;
+    }
+  };
+  std::vector<vehsim::VideoRun> runs(2);
+  const double speed[2] = {30, 25};
+  for (int r = 0; r < 2; ++r) {
+    runs[r].scene.world = &w;
+    runs[r].scene.laps = 2;
+    for (int k = 0; k <= 10000; ++k) {
+      const double t = k * 0.02, s = speed[r] * t;
+      runs[r].scene.driven.push_back({t, on_centre(s), speed[r], 0});
+      if (runs[r].scene.lap_end_s.empty() && s >= track.length_m) runs[r].scene.lap_end_s.push_back(t);
+    }
+  }
+  const vehsim::GhostStandings standings(runs);
+  for (const double t : {10.0, 60.0, 80.0, 100.0, 150.0}) {  // the faster laps at 77 s, the slower at 92 s
+    const std::vector<vehsim::Standing> s = standings.at(t);
+    EXPECT_EQ(s[0].run, 0u) << t;
+    EXPECT_NEAR(s[0].progress_m, std::min(30 * t, 2 * track.length_m), 3.0) << t;
+    EXPECT_NEAR(s[1].gap_m, std::min(30 * t, 2 * track.length_m) - 25 * t, 6.0) << t;
+  }
 }
 
 TEST(Video, AGhostReplayDrawsEachRunWhereItIsOnOneClock) {

@@ -1,4 +1,5 @@
 #include "vehsim/render/video.hpp"
+#include "vehsim/worlds/track.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,9 @@ namespace {
 
 constexpr int kMaxFieldCells = 512;      // per side of the distance raster
 constexpr double kMinFieldCellM = 0.25;  // finer than this says nothing more about a race
+// On a circuit a run's nearest centre-line point is looked for this many points either side of
+// the last one (a database track's points are 5 m apart; a step covers at most 2 m).
+constexpr std::size_t kLapSearchPoints = 8;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The 16 steps of the field's neighbourhood: the 8 neighbours and the 8 knight's moves, whose
@@ -27,6 +31,43 @@ GhostStandings::GhostStandings(const std::vector<VideoRun>& runs) : runs_(runs) 
   for (const VideoRun& r : runs)
     if (r.scene.world != world_ || r.scene.driven.empty())
       throw std::invalid_argument("GhostStandings: runs of different worlds, or without samples");
+  if (world_->is_circuit())
+    follow_laps();
+  else
+    build_field();
+}
+
+void GhostStandings::follow_laps() {
+  const Track& t = *world_->track;
+  const std::size_t n = t.points.size();
+  std::vector<double> at(n, 0.0);  // arc length of each centre-line point from the start
+  for (std::size_t i = 1; i < n; ++i) at[i] = at[i - 1] + (t.points[i].centre_m - t.points[i - 1].centre_m).norm();
+  start_m_ = world_->laps * t.length_m;
+  for (const VideoRun& r : runs_) {
+    std::vector<double> along, best;
+    std::size_t near = 0;  // followed along the track, so that a crossing stretch is not taken for it
+    double so_far = 0;
+    for (const auto& q : r.scene.driven) {
+      const auto d = [&](std::size_t i) { return (t.points[i % n].centre_m - q.p_m).squaredNorm(); };
+      std::size_t pick = near;
+      for (std::size_t k = near + n - kLapSearchPoints; k <= near + n + kLapSearchPoints; ++k)
+        if (d(k) < d(pick)) pick = k % n;
+      near = pick;
+      const int lap = std::max(1, r.scene.lap_at(q.t_s));
+      double s = (lap - 1) * t.length_m + at[near];
+      // The lap counts at the step that crosses the line, the nearest point may wrap a step
+      // before or after: the way along stays within half a lap of the last sample's.
+      if (!along.empty() && s > along.back() + 0.5 * t.length_m) s -= t.length_m;
+      if (!along.empty() && s < along.back() - 0.5 * t.length_m) s += t.length_m;
+      along.push_back(std::clamp(s, 0.0, start_m_));
+      best.push_back(so_far = std::max(so_far, along.back()));
+    }
+    along_m_.push_back(std::move(along));
+    best_progress_m_.push_back(std::move(best));
+  }
+}
+
+void GhostStandings::build_field() {
   const TerrainGrid& g = world_->grid;
   cell_m_ = std::max(kMinFieldCellM, std::max(g.x_high_m - g.x_low_m, g.z_high_m - g.z_low_m) / kMaxFieldCells);
   x0_ = g.x_low_m + cell_m_ / 2, z0_ = g.z_low_m + cell_m_ / 2;
@@ -66,7 +107,7 @@ GhostStandings::GhostStandings(const std::vector<VideoRun>& runs) : runs_(runs) 
     }
   }
   start_m_ = to_goal_m(world_->start_ground());
-  for (const VideoRun& r : runs) {
+  for (const VideoRun& r : runs_) {
     std::vector<double> best;
     double so_far = 0;
     for (const auto& q : r.scene.driven) best.push_back(so_far = std::max(so_far, start_m_ - to_goal_m(q.p_m)));
@@ -98,6 +139,13 @@ double GhostStandings::progress_at(std::size_t run, double t) const {
   const auto& d = r.scene.driven;
   const auto it = std::upper_bound(d.begin(), d.end(), t, [](double v, const auto& q) { return v < q.t_s; });
   const std::size_t k = static_cast<std::size_t>(it - d.begin());
+  if (!along_m_.empty()) {  // a circuit: along the track, interpolated between samples
+    const auto& a = along_m_[run];
+    if (k == 0) return a.front();
+    if (k >= a.size()) return a.back();
+    const double f = (t - d[k - 1].t_s) / std::max(1e-12, d[k].t_s - d[k - 1].t_s);
+    return a[k - 1] + f * (a[k] - a[k - 1]);
+  }
   GroundPoint p = d.back().p_m;
   if (k == 0) {
     p = d.front().p_m;

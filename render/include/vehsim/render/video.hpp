@@ -60,7 +60,9 @@ struct Standing {
 
 /// The standings of a ghost replay over its clock. Path distances to the goal come from a
 /// shortest-path field over a raster of the world (at most 512 cells a side, 16 neighbours a
-/// cell, within 3% of the true path distance in the open).
+/// cell, within 3% of the true path distance in the open). On a circuit, progress is the way
+/// along the track: the laps driven and the arc length of the centre-line point nearest the run,
+/// followed along the track.
 class GhostStandings {
  public:
   /// @throws std::invalid_argument for no runs or runs of different worlds.
@@ -72,6 +74,8 @@ class GhostStandings {
 
  private:
   double progress_at(std::size_t run, double t_s) const;
+  void build_field();
+  void follow_laps();
   /// When run `leader` first had made `progress_m`, seconds.
   double time_reaching(std::size_t leader, double progress_m) const;
 
@@ -83,6 +87,8 @@ class GhostStandings {
   double start_m_ = 0;           ///< the start's
   /// Per run and sample: the most progress made by that sample.
   std::vector<std::vector<double>> best_progress_m_;
+  /// On a circuit, per run and sample: the way along the track.
+  std::vector<std::vector<double>> along_m_;
 };
 
 /// Frames of the runs written to `path` (".mp4": H.264; ".gif": animated GIF), streamed to the
