@@ -46,10 +46,10 @@ raceline() {
   echo
   echo "\`vehsim run --world TRACK.csv --laps 2 --json\` for each racer: the race's time, its best lap"
   echo "(the second, flying), its planning time (one thread of the machine above, the plan's Bullet"
-  echo "verification included), its collisions, and its certified lower bound."
+  echo "verification included), its collisions, and its certified lower bound (docs/circuits.md)."
   echo
-  echo "| track | drone s | drone best lap s | drone plan ms | drone hits | car s | car best lap s | car plan ms | car hits | car bound s |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "| track | drone s | drone best lap s | drone plan ms | drone hits | drone bound s | car s | car best lap s | car plan ms | car hits | car bound s |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
   for f in $files; do
     row="| $(basename "$f" .csv)"
     for racer in drone car; do
@@ -59,7 +59,7 @@ import json, sys
 r = json.loads(sys.argv[1]); best = r.get("best_lap_s")
 cells = ["%.2f" % r["race_time_s"] if r["finished"] else "DNF", "%.2f" % best if best else "-",
          "%.0f" % (1000 * r["planning_time_s"]), str(r["collisions"])]
-if sys.argv[2] == "car": cells.append("%.2f" % r["lower_bound_s"] if r["lower_bound_s"] else "-")
+cells.append("%.2f" % r["lower_bound_s"] if r["lower_bound_s"] else "-")
 print("| " + " | ".join(cells))' "$json" "$racer")"
     done
     echo "$row |"

@@ -121,6 +121,9 @@ void expect_laps(const vehsim::RaceResult& r, int laps) {
   EXPECT_EQ(*r.best_lap_s(), *std::min_element(r.lap_times_s.begin(), r.lap_times_s.end()));
   for (const double t : r.lap_times_s)
     EXPECT_EQ(t, vehsim::rules::time_after(std::lround(t * vehsim::rules::kStepHz))) << "a lap is whole steps";
+  ASSERT_TRUE(r.lower_bound_s.has_value());  // the laps' bound, which no race beats
+  EXPECT_GT(*r.lower_bound_s, 0);
+  EXPECT_LE(*r.lower_bound_s, r.race_time_s);
 }
 
 TEST(Circuits, BothRacersFinishTheirLapsOnAnOvalWithoutTouchingABarrier) {

@@ -303,6 +303,22 @@ TEST(Track, ABadCircuitWorldFileIsRefusedInOneLineNamingTheField) {
   EXPECT_EQ(vehsim::load_world(good).laps, 4);
 }
 
+TEST(Track, TheLeastLapIsTheChainOfCrossSectionsInsideTheBarriersNoLongerThanTheInsideLine) {
+  // The oval's shortest lap for a disc of radius 2 m keeps 2 m inside its inner edge: two 100 m
+  // straights and a circle of radius 50 - 5 + 2 m. The chain of sections every 2.6 m falls short
+  // of it by the chords it cuts, under 1%.
+  const Track o = vehsim::parse_tum_track(track_text(oval, 200), "oval.csv");
+  const double inside_m = 200 + 2 * M_PI * 47;
+  const double chain_m = vehsim::least_laps_distance_m(o, 1, 2.0);
+  EXPECT_LE(chain_m, inside_m);
+  EXPECT_GT(chain_m, 0.99 * inside_m);
+  EXPECT_DOUBLE_EQ(vehsim::least_laps_distance_m(o, 3, 2.0), 3 * chain_m);
+  // A larger body is held farther from the inner edge: a longer inside line, and chain.
+  const double wider_m = vehsim::least_laps_distance_m(o, 1, 3.0);
+  EXPECT_GT(wider_m, chain_m);
+  EXPECT_LE(wider_m, 200 + 2 * M_PI * 48);
+}
+
 TEST(Track, BarriersRunAlongBothEdgesOutwardAndOpenOnlyWhereTheTrackOverlapsItself) {
   const Track o = vehsim::parse_tum_track(track_text(oval, 200), "oval.csv");
   ASSERT_EQ(o.barriers.size(), 2 * o.points.size());  // nothing overlaps on an oval

@@ -145,11 +145,13 @@ RaceBound race_bound(const World& w, const Vehicle& v) {
     return b;
   }
   if (w.is_circuit()) {
-    b.path_m = least_laps_distance_m(*w.track, w.laps);
+    b.path_m = least_laps_distance_m(*w.track, w.laps, v.footprint_radius_m());
     b.path_exact = false;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the %d laps' chain of least distances between the %zu gates in order (%.1f m)",
-                  w.laps, w.track->gates.size(), b.path_m);
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the %d laps' chain of least distances between the walled cross-sections and the gates in order, "
+                  "%.2f m inside the barriers (%.1f m)",
+                  w.laps, v.footprint_radius_m(), b.path_m);
     b.assumes = buf;
   } else if (!shortest_path_bound(w, v, b)) {
     return b;

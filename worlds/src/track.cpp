@@ -272,8 +272,8 @@ void place_barriers(Track& t, const TrackShape& shape) {
     const std::size_t k = (i + 1) % n;
     const GroundPoint f = t.points[k].centre_m - t.points[i].centre_m;
     const GroundPoint left_normal = GroundPoint(-f.y(), f.x()).normalized();
-    const TrackBarrier edges[2] = {{t.left_edge(i), t.left_edge(k), left_normal},
-                                   {t.right_edge(i), t.right_edge(k), -left_normal}};
+    const TrackBarrier edges[2] = {{t.left_edge(i), t.left_edge(k), left_normal, i, true},
+                                   {t.right_edge(i), t.right_edge(k), -left_normal, i, false}};
     for (const TrackBarrier& b : edges)
       if ((b.b_m - b.a_m).norm() > 0 && !shape.covered_by_other_piece(0.5 * (b.a_m + b.b_m), i))
         t.barriers.push_back(b);
@@ -369,20 +369,44 @@ SectionRoom section_room(const Track& t, std::size_t i, double reach_m, const st
   return room;
 }
 
-double least_laps_distance_m(const Track& track, int laps) {
+double least_laps_distance_m(const Track& t, int laps, double radius_m) {
+  const std::size_t n = t.points.size();
+  std::vector<char> left(n, 0), right(n, 0);  // which pieces keep their barrier on each edge
+  for (const TrackBarrier& b : t.barriers) (b.left ? left : right)[b.piece] = 1;
+  std::vector<char> gate(n, 0);
+  for (const TrackGate& g : t.gates) gate[g.point] = 1;
+  struct Cut {
+    GroundPoint a, b;
+  };
+  std::vector<Cut> cuts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t before = (i + n - 1) % n;
+    const bool walled = left[before] && left[i] && right[before] && right[i];
+    if (!walled && !gate[i]) continue;
+    Cut c{t.left_edge(i), t.right_edge(i)};
+    if (walled) {  // the position passes radius_m inside the barriers
+      const double w = (c.b - c.a).norm();
+      const GroundPoint across = (c.b - c.a) / w, mid = 0.5 * (c.a + c.b);
+      if (w > 2 * radius_m)
+        c = {c.a + radius_m * across, c.b - radius_m * across};
+      else
+        c = {mid, mid};
+    }
+    if (!cuts.empty() && segments_meet(cuts.back().a, cuts.back().b, c.a, c.b)) continue;
+    cuts.push_back(c);
+  }
+  while (cuts.size() > 1 && segments_meet(cuts.back().a, cuts.back().b, cuts.front().a, cuts.front().b))
+    cuts.pop_back();
   auto point_to_segment = [](const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
     const GroundPoint d = b - a;
-    const double t = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
-    return (a + t * d - p).norm();
+    const double s = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
+    return (a + s * d - p).norm();
   };
   double lap_m = 0;
-  const std::size_t n = track.gates.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const TrackGate &g = track.gates[k], &h = track.gates[(k + 1) % n];
-    if (segments_meet(g.left_m, g.right_m, h.left_m, h.right_m)) continue;
-    lap_m +=
-        std::min({point_to_segment(g.left_m, h.left_m, h.right_m), point_to_segment(g.right_m, h.left_m, h.right_m),
-                  point_to_segment(h.left_m, g.left_m, g.right_m), point_to_segment(h.right_m, g.left_m, g.right_m)});
+  for (std::size_t k = 0; cuts.size() > 1 && k < cuts.size(); ++k) {
+    const Cut &g = cuts[k], &h = cuts[(k + 1) % cuts.size()];
+    lap_m += std::min({point_to_segment(g.a, h.a, h.b), point_to_segment(g.b, h.a, h.b),
+                       point_to_segment(h.a, g.a, g.b), point_to_segment(h.b, g.a, g.b)});
   }
   return laps * lap_m;
 }

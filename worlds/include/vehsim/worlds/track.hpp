@@ -34,6 +34,8 @@ struct TrackGate {
 /// the side `outward` (a unit vector) points to, away from the track.
 struct TrackBarrier {
   GroundPoint a_m{0, 0}, b_m{0, 0}, outward{0, 1};
+  std::size_t piece = 0;  ///< the piece of track from centre-line point `piece` to the next
+  bool left = true;       ///< its left edge, else its right
 };
 
 /// A closed track. The file's x is vehsim's x and its y is vehsim's z, so that a track keeps its
@@ -106,10 +108,13 @@ double circuit_give_up_s(const Track& track, int laps);
 /// the give-up time allows at kCircuitGiveUpSpeedMps.
 World circuit_world(std::shared_ptr<const Track> track, int laps);
 
-/// The least distance a vehicle's position travels in `laps` laps of `track` from the start:
-/// it crosses every gate in order each lap, so the laps are at least the gates' chain of
-/// least distances from each one to the next, whatever the barriers.
-double least_laps_distance_m(const Track& track, int laps);
+/// The least distance a vehicle's position travels in `laps` laps of `track` from the start,
+/// for a vehicle whose body reaches `radius_m` around its position. A finished lap crosses every
+/// gate in order, and every cross-section whose barriers stand on both sides (the position stays
+/// `radius_m` from them, so it crosses the section's middle, shortened by that much at both ends).
+/// The laps are at least the chain of least distances from each such section to the next, a
+/// section kept only where it does not meet the last one kept.
+double least_laps_distance_m(const Track& track, int laps, double radius_m);
 
 /// Counts the laps of a vehicle from its position at each step: a lap ends at the step whose
 /// motion crosses the start/finish line forward after every sector gate in order since the last.
