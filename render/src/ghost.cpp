@@ -15,7 +15,7 @@ constexpr int kMaxFieldCells = 512;      // per side of the distance raster
 constexpr double kMinFieldCellM = 0.25;  // finer than this says nothing more about a race
 // On a circuit a run's nearest centre-line point is looked for this many points either side of
 // the last one (a database track's points are 5 m apart; a step covers at most 2 m).
-constexpr std::size_t kLapSearchPoints = 8;
+constexpr long kLapSearchPoints = 8;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The 16 steps of the field's neighbourhood: the 8 neighbours and the 8 knight's moves, whose
@@ -48,10 +48,13 @@ void GhostStandings::follow_laps() {
     std::size_t near = 0;  // followed along the track, so that a crossing stretch is not taken for it
     double so_far = 0;
     for (const auto& q : r.scene.driven) {
-      const auto d = [&](std::size_t i) { return (t.points[i % n].centre_m - q.p_m).squaredNorm(); };
+      const auto d = [&](std::size_t i) { return (t.points[i].centre_m - q.p_m).squaredNorm(); };
       std::size_t pick = near;
-      for (std::size_t k = near + n - kLapSearchPoints; k <= near + n + kLapSearchPoints; ++k)
-        if (d(k) < d(pick)) pick = k % n;
+      const long m = static_cast<long>(n), at_near = static_cast<long>(near);
+      for (long off = -kLapSearchPoints; off <= kLapSearchPoints; ++off) {
+        const auto k = static_cast<std::size_t>(((at_near + off) % m + m) % m);
+        if (d(k) < d(pick)) pick = k;
+      }
       near = pick;
       const int lap = std::max(1, r.scene.lap_at(q.t_s));
       double s = (lap - 1) * t.length_m + at[near];
