@@ -1,5 +1,7 @@
 #include "vehsim/worlds/shortest_disc_path.hpp"
 
+#include "vehsim/worlds/clearance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,20 +22,8 @@ constexpr double kTouchM = 1e-7;
 constexpr double kNeighbourRadii = 16;
 constexpr double kArcCheckRad = M_PI / 180;  // an arc is checked against the other walls every degree
 
-// Squared distances throughout: they are compared with the squared radius, and std::hypot's care
-// for overflow would cost most of the search.
-double squared_distance_to_box(const GroundPoint& p, const Box2& b) {
-  const double dx = std::max({b.min_m.x() - p.x(), 0.0, p.x() - b.max_m.x()});
-  const double dy = std::max({b.min_m.y() - p.y(), 0.0, p.y() - b.max_m.y()});
-  return dx * dx + dy * dy;
-}
-
-double squared_distance_to_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
-  const GroundPoint d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * d - p).squaredNorm();
-}
+// Squared distances throughout (vehsim/worlds/clearance.hpp's): they are compared with the
+// squared radius, and std::hypot's care for overflow would cost most of the search.
 
 /// The segment meets the box (Liang-Barsky clipping).
 bool segment_meets_box(const GroundPoint& a, const GroundPoint& b, const Box2& box) {
@@ -55,10 +45,10 @@ bool segment_meets_box(const GroundPoint& a, const GroundPoint& b, const Box2& b
 
 double squared_segment_box_distance(const GroundPoint& a, const GroundPoint& b, const Box2& box) {
   if (segment_meets_box(a, b, box)) return 0;
-  double d = std::min(squared_distance_to_box(a, box), squared_distance_to_box(b, box));
+  double d = std::min(distance_sq(a, box), distance_sq(b, box));
   for (const GroundPoint& c :
        {box.min_m, box.max_m, GroundPoint(box.min_m.x(), box.max_m.y()), GroundPoint(box.max_m.x(), box.min_m.y())})
-    d = std::min(d, squared_distance_to_segment(c, a, b));
+    d = std::min(d, distance_sq_point_segment(c, a, b));
   return d;
 }
 
@@ -265,8 +255,7 @@ class TangentGraph {
   }
   bool clear_of_added(const GroundPoint& a, const GroundPoint& b) const {
     for (const GroundPoint& p : {a, b})
-      if (!added_index_.each_near(p, p, [&](int k) { return squared_distance_to_box(p, added_[k]) >= reach2_; }))
-        return false;
+      if (!added_index_.each_near(p, p, [&](int k) { return distance_sq(p, added_[k]) >= reach2_; })) return false;
     return segment_clear_of(added_, added_index_, a, b, reach2_, [](int) { return false; });
   }
   void link_tangent(std::size_t a, std::size_t b, const GroundPoint& ua, const GroundPoint& ub, const GroundPoint& pa,
@@ -277,7 +266,7 @@ class TangentGraph {
   }
 
   bool clear_point(const GroundPoint& p) const {
-    return index_.each_near(p, p, [&](int k) { return squared_distance_to_box(p, walls_[k]) >= reach2_; });
+    return index_.each_near(p, p, [&](int k) { return distance_sq(p, walls_[k]) >= reach2_; });
   }
   bool clear_segment(const GroundPoint& a, const GroundPoint& b) const {
     return segment_clear_of(walls_, index_, a, b, reach2_, [](int) { return false; });
@@ -499,8 +488,7 @@ DiscPath shortest_disc_path(const std::vector<Box2>& walls, double radius_m, con
   if (walls.size() <= options.all_walls_at_once) return TangentGraph(walls, radius_m, start, goal).solve();
   const BoxIndex index(walls, radius_m);
   const double reach2 = (radius_m - kTouchM) * (radius_m - kTouchM);
-  if (!index.each_near(start, start, [&](int k) { return squared_distance_to_box(start, walls[k]) >= reach2; }))
-    return {};
+  if (!index.each_near(start, start, [&](int k) { return distance_sq(start, walls[k]) >= reach2; })) return {};
   // A graph over some of the walls gives a path no longer than the shortest among all of them;
   // the walls that path meets join the graph until it meets none (the path is then exact).
   std::vector<char> in_graph(walls.size(), 0);

@@ -3,6 +3,7 @@
 #include "vehsim/core/error.hpp"
 #include "vehsim/core/input_file.hpp"
 #include "vehsim/core/parse_number.hpp"
+#include "vehsim/worlds/clearance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -203,17 +204,12 @@ class TrackShape {
     const GroundPoint q[4] = {t_.left_edge(j), t_.left_edge(k), t_.right_edge(k), t_.right_edge(j)};
     bool inside = false;
     for (int a = 0, b = 3; a < 4; b = a++) {
-      if (distance_to_segment(p, q[a], q[b]) < kCoverInsetM) return false;
+      if (distance_sq_point_segment(p, q[a], q[b]) < kCoverInsetM * kCoverInsetM) return false;
       if ((q[a].y() > p.y()) != (q[b].y() > p.y()) &&
           p.x() < (q[b].x() - q[a].x()) * (p.y() - q[a].y()) / (q[b].y() - q[a].y()) + q[a].x())
         inside = !inside;
     }
     return inside;
-  }
-  static double distance_to_segment(const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
-    const GroundPoint d = b - a;
-    const double t = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
-    return (a + t * d - p).norm();
   }
   /// The box around the piece of track from point i to the next.
   std::pair<GroundPoint, GroundPoint> box(std::size_t i) const {
@@ -397,16 +393,11 @@ double least_laps_distance_m(const Track& t, int laps, double radius_m) {
   }
   while (cuts.size() > 1 && segments_meet(cuts.back().a, cuts.back().b, cuts.front().a, cuts.front().b))
     cuts.pop_back();
-  auto point_to_segment = [](const GroundPoint& p, const GroundPoint& a, const GroundPoint& b) {
-    const GroundPoint d = b - a;
-    const double s = std::clamp(d.squaredNorm() > 0 ? (p - a).dot(d) / d.squaredNorm() : 0.0, 0.0, 1.0);
-    return (a + s * d - p).norm();
-  };
   double lap_m = 0;
   for (std::size_t k = 0; cuts.size() > 1 && k < cuts.size(); ++k) {
     const Cut &g = cuts[k], &h = cuts[(k + 1) % cuts.size()];
-    lap_m += std::min({point_to_segment(g.a, h.a, h.b), point_to_segment(g.b, h.a, h.b),
-                       point_to_segment(h.a, g.a, g.b), point_to_segment(h.b, g.a, g.b)});
+    lap_m += std::sqrt(std::min({distance_sq_point_segment(g.a, h.a, h.b), distance_sq_point_segment(g.b, h.a, h.b),
+                                 distance_sq_point_segment(h.a, g.a, g.b), distance_sq_point_segment(h.b, g.a, g.b)}));
   }
   return laps * lap_m;
 }
