@@ -186,7 +186,9 @@ class ConvexFlight {
   static constexpr double kComplementarityStop = 1e-12;
   static constexpr double kInfeasibilityStop = 1e-6;
   static constexpr double kToBoundary = 0.99;
-  static constexpr int kMaxIterations = 100;
+  // A round converges in 10-30 iterations; one still short of it at this many is stalled (on a
+  // corridor the guess cannot enter), and the flight keeps the rounds before it.
+  static constexpr int kMaxIterations = 50;
 
   struct Direction {
     double dtheta = 0;

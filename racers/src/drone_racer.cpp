@@ -214,8 +214,9 @@ class DroneRacer final : public Racer {
     return make_rrt_star_planner(p_.vehicle.radius_m, margin_m)->solve(req);
   }
 
-  /// Racing lines from a few smoothing stiffnesses and clearances, then each clear one reshaped
-  /// for time; the fastest whose rollout stays clear wins.
+  /// Racing lines from a few smoothing stiffnesses and clearances, then (over a heightfield) each
+  /// clear one reshaped for time; the fastest whose rollout stays clear wins, and is flown again
+  /// as the minimum-time flight.
   void choose_racing_line(const World& w, const RaceOptions& opt, double margin_m, DroneRacePlan& plan) const {
     const WallClearance rollout_walls(w, p_.vehicle.radius_m + p_.rollout_margin_m);
     const FlightSpace space{w, rollout_walls, p_.vehicle.radius_m, p_.rollout_margin_m};
@@ -240,7 +241,7 @@ class DroneRacer final : public Racer {
       }
       return Flight{better, clear};
     };
-    std::vector<Path2> clear_lines;  // the smoothed lines that flew clear: bases of the reshaping
+    std::vector<Path2> clear_lines;  // over a heightfield, the smoothed lines that flew clear: bases of the reshaping
     auto attempt = [&](const DroneLineAttempt& at) {
       const bool tight = at.smooth_margin_m >= 0;
       const WallClearance smooth_walls(w,
@@ -255,17 +256,19 @@ class DroneRacer final : public Racer {
       if (line.size() < 2) return Flight{false, false};
       line = extend_through_goal(line, verify_walls, p_.run_through_goal_m);
       const Flight f = fly(line, at.accel_fraction);
-      if (f.clear) clear_lines.push_back(std::move(line));
+      if (f.clear && w.has_heightfield) clear_lines.push_back(std::move(line));
       return f;
     };
     double best_stiffness = 0;
     for (const DroneLineAttempt& at : p_.lines)
       if (attempt(at).better && plan.rollout_clear) best_stiffness = at.stiffness;
     if (best_stiffness > 0) attempt({best_stiffness, p_.lines[0].accel_fraction, p_.tight_line_margin_m});
-    // Each clear line, reshaped for time under the profile's own limits, at a few clearances (the
-    // reshaped line runs at the friction limit, so the tracking needs room); the rollout decides.
-    // Not only the fastest: a slower line may reshape into a faster one. Over a heightfield the
-    // reshaping times the line on the ground plane; the rollout flies it in 3D.
+    // Over a heightfield each clear line is reshaped for time under the profile's own limits, at a
+    // few clearances (the reshaped line runs at the friction limit, so the tracking needs room);
+    // the rollout decides. Not only the fastest: a slower line may reshape into a faster one. The
+    // reshaping times the line on the ground plane; the rollout flies it in 3D. (On flat worlds the
+    // minimum-time flight moves the line freely and the reshaping gains nothing; the 3D flight's
+    // rounds move it at most their ground trust region.)
     const GoalDisc goal{w.goal_ground(), goal_radius_in_plane_m(w, goal_altitude_m(w)) - p_.goal_inset_m};
     const MotionLimits lim{p_.vehicle.max_speed_mps, p_.lines[0].accel_fraction * p_.vehicle.max_accel_mps2};
     for (const Path2& base : clear_lines)

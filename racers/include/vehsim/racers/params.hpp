@@ -60,7 +60,8 @@ struct DroneRacerParams {
   std::vector<DroneLineAttempt> lines = {{0.02, 0.99}, {0.05, 0.99}};
   /// When no line flies clear: the planner's own path, slower, with its full clearance.
   std::vector<DroneLineAttempt> fallbacks = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
-  /// Clearances beyond the radius each clear line is reshaped for time at, tightest first.
+  /// Over a heightfield: clearances beyond the radius each clear line is reshaped for time at,
+  /// tightest first.
   std::vector<double> reshape_margins_m = {0.2, 0.4};
   /// The reshaping's passes: bumps every 4 m (16 m wide) from 1 m moves, then every 2 m (8 m
   /// wide) from 0.25 m moves, each down to 2 cm moves or 6000 trial timings.
