@@ -40,6 +40,7 @@ vehsim_test(test_car LIBS vehsim_racers SOURCES test_car.cpp)
 vehsim_test(test_simulation LIBS vehsim_racers nlohmann_json::nlohmann_json SOURCES test_simulation.cpp)
 vehsim_test(test_heightfield LIBS vehsim_racers PNG::PNG SOURCES test_heightfield.cpp)
 vehsim_test(test_hill_races LIBS vehsim_racers SOURCES test_hill_races.cpp)
+vehsim_test(test_rough_ground LIBS vehsim_racers SOURCES test_rough_ground.cpp)
 vehsim_test(test_sweep LIBS vehsim_racers vehsim_sweeps SOURCES test_sweep.cpp)
 vehsim_test(test_render LIBS vehsim_racers vehsim_render SOURCES test_render.cpp)
 vehsim_test(test_properties LIBS vehsim_racers vehsim_render SOURCES test_properties.cpp)
@@ -112,7 +113,7 @@ endif()
 # Lap-time regression suite: one CTest test per world and vehicle, against the checked-in
 # baseline. Refresh it on purpose with `vehsim race --write-baseline tests/regression/laptimes.json`.
 set(VEHSIM_BASELINE "${CMAKE_CURRENT_SOURCE_DIR}/regression/laptimes.json")
-foreach(world terrainA terrainB terrainC terrainD terrainE limits terrainA_hills wm_hills Monza Suzuka Norisring)
+foreach(world terrainA terrainB terrainC terrainD terrainE limits terrainA_hills wm_hills rough Monza Suzuka Norisring)
   foreach(vehicle drone car)
     add_test(NAME regression.${world}.${vehicle}
              COMMAND vehsim race --vehicle ${vehicle} --only ${world} --check ${VEHSIM_BASELINE})

@@ -157,11 +157,11 @@ TEST(Cli, LapsAreRefusedOffACircuitAndAStartOrGoalOnOne) {
 }
 
 TEST(Cli, RaceWithoutVehicleRacesBothOnEveryShippedWorld) {
-  // The five course terrains, the three heightfield worlds and the three circuits (2 laps each).
+  // The five course terrains, the four heightfield worlds and the three circuits (2 laps each).
   const CliRun r = run_vehsim("race --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j.size(), 22u);
+  ASSERT_EQ(j.size(), 24u);
   int cars = 0, hills = 0, circuits = 0;
   for (const auto& e : j) {
     cars += e["vehicle"] == "car";
@@ -174,8 +174,8 @@ TEST(Cli, RaceWithoutVehicleRacesBothOnEveryShippedWorld) {
       EXPECT_EQ(e["lap_times_s"].size(), 2u) << e.dump();
     }
   }
-  EXPECT_EQ(cars, 11);
-  EXPECT_EQ(hills, 6);
+  EXPECT_EQ(cars, 12);
+  EXPECT_EQ(hills, 8);
   EXPECT_EQ(circuits, 6);
 }
 

@@ -158,7 +158,7 @@ TEST(RaceOptionsByName, EveryParameterSpecHoldsItsStructsDefaultWithinItsRange) 
       EXPECT_GE(s.max, s.default_value) << s.name;
       EXPECT_FALSE(s.help.empty()) << s.name;
     }
-  EXPECT_EQ(car_racer_param_specs().size(), 25u);
+  EXPECT_EQ(car_racer_param_specs().size(), 27u);
   EXPECT_EQ(with_params(CarRacerParams{}, {{"brake_mps2", 5}}).forward_limits.max_brake_decel_mps2, 5);
 }
 

@@ -59,7 +59,26 @@ CarShape CarParams::shape() const {
   s.width_m = 2 * chassis_half_m.x();
   s.rear_axle_to_centre_m = -rear_wheel_z_m;
   s.max_grade = max_grade();
+  s.underbody = underbody();
   return s;
+}
+
+CarUnderbody CarParams::underbody() const {
+  CarUnderbody u;
+  u.wheel_across_m = wheel_x_m;
+  u.front_wheel_along_m = wheelbase_m();
+  u.rear_along_m = -chassis_half_m.z() - rear_wheel_z_m;
+  u.front_along_m = chassis_half_m.z() - rear_wheel_z_m;
+  u.half_width_m = chassis_half_m.x();
+  // The underside's height above the body origin, and a wheel's lowest point below it with its
+  // spring carrying a quarter of the weight (the mean of the two axles).
+  const double underside_y_m = chassis_centre_y_m - chassis_half_m.y();
+  const double sag_m = mass_kg * rules::kGravityMps2 / (4 * spring_n_per_m);
+  const double front_low_m = front_wheel_y_m - suspension_rest_m - front_wheel_radius_m + sag_m;
+  const double rear_low_m = rear_wheel_y_m - suspension_rest_m - rear_wheel_radius_m + sag_m;
+  u.rest_clearance_m = underside_y_m - 0.5 * (front_low_m + rear_low_m);
+  u.suspension_travel_m = suspension_travel_m;
+  return u;
 }
 
 double CarParams::max_grade() const {

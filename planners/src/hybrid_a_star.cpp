@@ -1,5 +1,6 @@
 #include "vehsim/planners/hybrid_a_star.hpp"
 
+#include "vehsim/worlds/chassis.hpp"
 #include "vehsim/worlds/free_space_grid.hpp"
 #include "vehsim/worlds/ground.hpp"
 #include "vehsim/worlds/region.hpp"
@@ -34,6 +35,12 @@ constexpr int kStartSteer = 2;                     // index of the zero steer in
 constexpr int kSteers = static_cast<int>(std::size(kSteerFractions));
 constexpr std::size_t kRsTablesKept = 16;  // turning radii whose tables the process keeps
 constexpr double kRoomySlackM = 1e-6;      // rounding room in the roomy raster's radius
+// Over a heightfield: the underside is fitted once per bin of this size and heading (about the
+// ground's change over a quarter metre, well inside min_body_clearance_m), and the heuristic's
+// raster closes cells where it is held at none of kBodyBlockHeadings headings.
+constexpr double kBodyBinM = 0.25;
+constexpr int kBodyHeadings = 72;
+constexpr int kBodyBlockHeadings = 16;
 
 /// Unit vector of a heading: (cos, sin).
 GroundPoint ahead_of(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
@@ -159,6 +166,9 @@ struct HybridAStar::Impl {
   double field_radius = -1;
   std::vector<double> field;
   std::shared_ptr<const RsPointTable> rs_table;  // the Reeds–Shepp part of the heuristic
+  CarUnderbody car_body;
+  // Over a heightfield: the underside's clearance per body bin (body_clearance_m).
+  mutable std::unordered_map<std::int64_t, double> body_bins;
 
   Impl(const World& w, const CarShape& car, const HybridAStarParams& p)
       : world(w),
@@ -170,8 +180,31 @@ struct HybridAStar::Impl {
         grid(w, disc, cell_m, region),
         roomy_walls(w, roomy_radius_m(car, p, cell_m)),
         roomy(w, roomy_walls, cell_m, region),
-        rs_table(rs_point_table(car.min_turn_radius_m())) {
-    if (w.has_heightfield) grid.block([&](const GroundPoint& q) { return grades.grade(q) > car.max_grade; });
+        rs_table(rs_point_table(car.min_turn_radius_m())),
+        car_body(car.underbody) {
+    if (w.has_heightfield)
+      grid.block([&](const GroundPoint& q) {
+        return grades.grade(q) > car.max_grade ||
+               chassis_blocked_at_every_heading(w, car.underbody, q, p.min_body_clearance_m, kBodyBlockHeadings);
+      });
+  }
+
+  /// The underside's clearance (chassis_fit) at the centre of p's body bin, or minus infinity
+  /// where a wheel would be compressed past its travel; fitted once per bin.
+  double body_clearance_m(const Pose2& p) const {
+    const double bin_rad = 2 * M_PI / kBodyHeadings;
+    const auto ix = static_cast<std::int64_t>(std::floor((p.x_m - region.min_m.x()) / kBodyBinM));
+    const auto iz = static_cast<std::int64_t>(std::floor((p.z_m - region.min_m.y()) / kBodyBinM));
+    const auto ih = static_cast<std::int64_t>(std::lround(wrap_angle(p.heading_rad) / bin_rad)) % kBodyHeadings;
+    const std::int64_t key = ((ix * kKeyRowStride + iz) * kBodyHeadings) + (ih + kBodyHeadings) % kBodyHeadings;
+    if (auto it = body_bins.find(key); it != body_bins.end()) return it->second;
+    const Pose2 centre{region.min_m.x() + (ix + 0.5) * kBodyBinM, region.min_m.y() + (iz + 0.5) * kBodyBinM,
+                       ih * bin_rad};
+    const ChassisFit fit = chassis_fit(world, car_body, centre);
+    const double clear =
+        fit.compression_m > car_body.suspension_travel_m ? -std::numeric_limits<double>::infinity() : fit.clearance_m;
+    body_bins.emplace(key, clear);
+    return clear;
   }
 
   /// A body centre with at least this clearance anywhere in its cell holds the footprint
@@ -231,9 +264,14 @@ bool HybridAStar::pose_free(const Pose2& p, const GroundPoint& ahead) const {
     const GroundPoint rear(p.x_m, p.z_m);
     for (const GroundPoint& q : {rear, centre, GroundPoint(rear + car_.wheelbase_m * ahead)})
       if (impl_->grades.grade(q) > car_.max_grade) return false;
+    if (!body_clear(p)) return false;
   }
   return impl_->surely_free(centre) ||
          impl_->footprint.rectangle_free(centre, ahead, car_.length_m / 2, car_.width_m / 2);
+}
+
+bool HybridAStar::body_clear(const Pose2& p) const {
+  return impl_->body_clearance_m(p) >= params_.min_body_clearance_m;
 }
 
 /// One search from a start to a goal disc: nodes, open list and the best node per bin.
@@ -342,6 +380,9 @@ struct HybridAStar::Search {
       const double rise =
           ground_height_m(impl.world, planner.centre_of(q)) - ground_height_m(impl.world, planner.centre_of(cur.pose));
       cost += P.climb_cost_per_m * std::max(0.0, rise);
+      const double used = 1 - impl.body_clearance_m(q) / impl.car_body.rest_clearance_m;
+      const double rough = std::clamp((used - P.rough_free_share) / (1 - P.rough_free_share), 0.0, 1.0);
+      cost += P.rough_cost_per_m * P.primitive_length_m * rough;
     }
     return cost;
   }
@@ -378,8 +419,35 @@ struct HybridAStar::Search {
     open.push({g + P.heuristic_weight * hq, pushes++, nid});
   }
 
+  /// Says where the search was stopped: the explored pose nearest the goal, and where the first
+  /// of its successors that the underside stopped would meet the ground.
+  void describe_failure(int nearest) {
+    const Node& n = nodes[nearest];
+    res.nearest_m = planner.centre_of(n.pose, n.ahead);
+    if (!impl.world.has_heightfield) return;
+    for (int dir : {1, -1})
+      for (int si = 0; si < kSteers; ++si) {
+        const LocalStep* prim = primitive(dir, si);
+        for (int m = 0; m < steps_per_primitive; ++m) {
+          const OrientedPose o = drive(n.pose, n.ahead, prim[m]);
+          if (planner.body_clear(o.pose)) continue;
+          res.grounded_m = chassis_fit(impl.world, impl.car_body, o.pose).lowest_m;
+          return;
+        }
+      }
+  }
+
   /// Best-first expansion until the goal, a shot into it, the budget, or an empty open list.
   PlannerStatus run() {
+    PlannerStatus st = search();
+    if (st != PlannerStatus::kExactSolution && nearest >= 0) describe_failure(nearest);
+    return st;
+  }
+
+  int nearest = -1;  // the closed node with the least heuristic
+  double nearest_h = std::numeric_limits<double>::infinity();
+
+  PlannerStatus search() {
     nodes.reserve(kInitialNodes);
     const GroundPoint start_ahead = ahead_of(start.heading_rad);
     nodes.push_back({start, start_ahead, 0.0, -1, 1, kStartSteer, false});
@@ -392,6 +460,7 @@ struct HybridAStar::Search {
       if (nodes[id].closed) continue;
       nodes[id].closed = true;
       const Node cur = nodes[id];
+      if (const double h = (f - cur.g) / P.heuristic_weight; h < nearest_h) nearest_h = h, nearest = id;
       if (++res.expansions > P.max_expansions) return PlannerStatus::kBudgetSpent;
       if (goal.contains(planner.centre_of(cur.pose, cur.ahead))) {
         build(id, {});
@@ -413,6 +482,32 @@ struct HybridAStar::Search {
   }
 };
 
+HybridAStarResult HybridAStar::stopped_short(const Pose2& start, const GoalDisc& goal) const {
+  HybridAStarResult res;
+  const FreeSpaceGrid& grid = impl_->grid;
+  // The cells the start reaches: those at a finite distance from it.
+  const std::vector<double> from_start = grid.distance_to_goal(centre_of(start), grid.resolution_m());
+  double best_m = std::numeric_limits<double>::infinity();
+  for (int ix = 0; ix < grid.nx(); ++ix)
+    for (int iz = 0; iz < grid.nz(); ++iz)
+      if (std::isfinite(from_start[static_cast<std::size_t>(ix) * grid.nz() + iz]))
+        if (const double d = (grid.centre(ix, iz) - goal.centre_m).norm(); d < best_m)
+          best_m = d, res.nearest_m = grid.centre(ix, iz);
+  if (!impl_->world.has_heightfield || !res.nearest_m.allFinite()) return res;
+  // Headed for the goal from there, the first place the underside comes down on the ground.
+  const GroundPoint toward = (goal.centre_m - res.nearest_m).normalized();
+  const double heading = std::atan2(toward.y(), toward.x());
+  for (double s = 0; s <= best_m; s += kSubstepM) {
+    const GroundPoint c = res.nearest_m + s * toward;
+    const Pose2 rear{c.x() - car_.rear_axle_to_centre_m * toward.x(), c.y() - car_.rear_axle_to_centre_m * toward.y(),
+                     heading};
+    if (body_clear(rear)) continue;
+    res.grounded_m = chassis_fit(impl_->world, car_.underbody, rear).lowest_m;
+    break;
+  }
+  return res;
+}
+
 HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
   const auto t0 = std::chrono::steady_clock::now();
   auto finish = [&](HybridAStarResult res, PlannerStatus st) {
@@ -422,7 +517,8 @@ HybridAStarResult HybridAStar::solve(const Pose2& start, const GoalDisc& goal) {
   };
   if (!pose_free(start)) return finish({}, PlannerStatus::kInvalidStart);
   impl_->prepare_goal(goal);
-  if (!std::isfinite(impl_->grid_distance(start))) return finish({}, PlannerStatus::kInvalidGoal);
+  if (!std::isfinite(impl_->grid_distance(start)))
+    return finish(stopped_short(start, goal), PlannerStatus::kInvalidGoal);
   Search search(*this, start, goal);
   const PlannerStatus st = search.run();
   return finish(std::move(search.res), st);

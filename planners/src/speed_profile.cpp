@@ -18,7 +18,7 @@ namespace {
 
 // Over a crest the profile plans this share of the speed at which the wheels stay down: a car's
 // tracker braking into a crest overshoots its reference.
-constexpr double kCrestSpeedShare = 0.95;
+constexpr double kCrestSpeedShare = 0.93;
 
 /// What the ground adds at each point: a speed cap over crests and gravity along the path.
 struct GroundTerms {

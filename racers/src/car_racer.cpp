@@ -5,6 +5,7 @@
 #include "vehsim/planners/hybrid_a_star.hpp"
 #include "vehsim/planners/trajectory.hpp"
 #include "vehsim/racers/builtin.hpp"
+#include "vehsim/worlds/chassis.hpp"
 #include "vehsim/worlds/clearance.hpp"
 
 #include <algorithm>
@@ -19,14 +20,37 @@ namespace vehsim {
 
 namespace {
 
+/// The speed the suspension allows at each point of a line driven in direction `dir` over a
+/// heightfield (CarRacerParams::rough_speed_mps), within `cap_mps` where given.
+std::vector<double> rough_caps(const World& w, const Path2& line, int dir, std::span<const double> cap_mps,
+                               const CarRacerParams& p) {
+  std::vector<double> caps(cap_mps.begin(), cap_mps.end());
+  caps.resize(line.size(), std::numeric_limits<double>::infinity());
+  const CarUnderbody body = p.vehicle.underbody();
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const GroundPoint d = path_tangent(line, i);
+    const double heading = std::atan2(d.y(), d.x()) + (dir < 0 ? M_PI : 0.0);
+    const double reserve_m = chassis_fit(w, body, {line[i].x(), line[i].y(), heading}).clearance_m - p.rough_keep_m;
+    if (reserve_m < body.suspension_travel_m)
+      caps[i] = std::min(caps[i], p.rough_speed_mps * std::max(reserve_m, 0.0) / body.suspension_travel_m);
+  }
+  return caps;
+}
+
 /// Reference for one drive direction: positions with headings along the motion, and speeds
-/// (with the grade and crests of the ground under the line over a heightfield).
-/// `cap_mps` caps the profile's speeds point by point (before the scale), where given.
+/// (with the grade and crests of the ground under the line, and what the suspension absorbs,
+/// over a heightfield). `cap_mps` caps the profile's speeds point by point (before the scale),
+/// where given.
 void append_segment(const World& w, const Path2& line, int dir, const MotionLimits& lim, bool stop_at_end, double scale,
-                    std::span<const double> cap_mps, double profile_baseline_m, std::vector<CarReference>& out) {
+                    std::span<const double> cap_mps, const CarRacerParams& p, std::vector<CarReference>& out) {
   if (line.size() < 2) return;
   std::optional<GroundProfile> ground;
-  if (w.has_heightfield) ground = ground_profile(w, line, profile_baseline_m);
+  std::vector<double> caps;
+  if (w.has_heightfield) {
+    ground = ground_profile(w, line, p.profile_baseline_m);
+    caps = rough_caps(w, line, dir, cap_mps, p);
+    cap_mps = caps;
+  }
   const TimedTrajectory t = time_parameterize(line, lim, 0.0, stop_at_end ? std::optional<double>(0.0) : std::nullopt,
                                               ground ? &*ground : nullptr, cap_mps);
   const auto& k = t.knots();
@@ -173,7 +197,7 @@ std::vector<CarReference> build_reference(const World& w, const std::vector<Stre
     if (!ref.empty()) full.front() = {ref.back().pose.x_m, ref.back().pose.z_m};  // join at the cusp
     std::vector<CarReference> seg;
     append_segment(w, full, st.direction, st.direction > 0 ? p.forward_limits : p.reverse_limits, st.stop_at_end, scale,
-                   st.cap_mps, p.profile_baseline_m, seg);
+                   st.cap_mps, p, seg);
     ref.insert(ref.end(), seg.begin() + (ref.empty() ? 0 : 1), seg.end());
   }
   return ref;
@@ -280,7 +304,7 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
       if (!routes[pick].solved || (routes[k].solved && routes[k].best_s < routes[pick].best_s)) pick = k;
     auto best = std::make_unique<CarRacePlan>(std::move(routes[pick].plan));
     if (!routes[pick].solved) {
-      best->failure = failure_reason(best->status);
+      best->failure = failure_reason(best->status) + best->failure;
     } else if (!best->verified) {
       // Every line at every speed touched a wall (or the ground) when driven: the race would, too.
       best->status = PlannerStatus::kNotDrivable;
@@ -370,7 +394,10 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
     const HybridAStarResult search = planner.solve(start_pose(w), goal(w));
     describe_search(search, out.trial);
     out.found = search.status == PlannerStatus::kExactSolution;
-    if (!out.found) return out;
+    if (!out.found) {
+      out.trial.failure = where_stopped(search);
+      return out;
+    }
     for (const CarLineChoice& choice : p_.line_choices) {
       std::vector<Stretch> stretches = build_stretches(search, planner, w, choice, p_);
       if (std::find(out.lines.begin(), out.lines.end(), stretches) == out.lines.end())
@@ -450,6 +477,8 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
       what = "every pose its search can reach was explored";
     else if (status == PlannerStatus::kBudgetSpent)
       what = "its search budget was spent";
+    else if (status == PlannerStatus::kInvalidGoal)
+      return "no way over the ground that the car's body clears joins the start to the goal region";
     else
       return {};
     char why[320];
@@ -458,6 +487,19 @@ class CarRacer final : public TypedRacer<CarRacePlan> {
                   "%.1f m) through it: %s",
                   car.length_m, car.width_m, car.min_turn_radius_m(), what);
     return why;
+  }
+
+  /// Where a search that found no path was stopped ("" when it explored nothing), to follow
+  /// failure_reason().
+  static std::string where_stopped(const HybridAStarResult& search) {
+    if (!search.nearest_m.allFinite()) return {};
+    char where[200];
+    int n = std::snprintf(where, sizeof where, "; it came nearest the goal at (%.1f, %.1f)", search.nearest_m.x(),
+                          search.nearest_m.y());
+    if (search.grounded_m.allFinite())
+      std::snprintf(where + n, sizeof where - n, ", where the chassis would come down on the ground at (%.1f, %.1f)",
+                    search.grounded_m.x(), search.grounded_m.y());
+    return where;
   }
 
   /// Why `what` (the routes found, or a line) cannot be raced: every one of its `drives` touched

@@ -3,6 +3,9 @@
 
 - terrainA_hills: the course's terrain A over rolling hills (0-7 m, grades up to about 0.4),
   its walls standing on them.
+- rough: rough ground on the scale of a car, at 1 m samples over 240 m: fractal noise (a quarter
+  of the samples steeper than grade 0.15), steps of 1, 1.5 and 3.5 m each with one ramp through
+  it, a washboard band and potholes (about -5 to +6 m in all); walls round it and two inside.
 - limits: a world made to test the racers' limits: a start valley, a ridge whose south face
   (grade 1.5) no car can climb while its north face (grade 0.35) can be, a wall between the two
   lanes, a sharp crest (vertical radius 15 m) on the way down, and a goal valley.
@@ -90,6 +93,88 @@ def limits():
         json.dump(world, f)
 
 
+class ValueNoise:
+    """Smooth value noise on a lattice of `cell` metres: random heights at the lattice points,
+    blended with a smoothstep. Deterministic for a seed."""
+
+    def __init__(self, seed, cell):
+        self.seed, self.cell = seed, cell
+
+    def lattice(self, i, j):
+        # A hash of the lattice point, mapped to [-1, 1].
+        n = (i * 73856093) ^ (j * 19349663) ^ (self.seed * 83492791)
+        n = (n ^ (n >> 13)) * 1274126177 & 0xFFFFFFFF
+        return (n & 0xFFFF) / 32767.5 - 1.0
+
+    def __call__(self, x, z):
+        u, v = x / self.cell, z / self.cell
+        i, j = math.floor(u), math.floor(v)
+        fu, fv = u - i, v - j
+        su, sv = fu * fu * (3 - 2 * fu), fv * fv * (3 - 2 * fv)
+        a = self.lattice(i, j) + su * (self.lattice(i + 1, j) - self.lattice(i, j))
+        b = self.lattice(i, j + 1) + su * (self.lattice(i + 1, j + 1) - self.lattice(i, j + 1))
+        return a + sv * (b - a)
+
+
+def rough():
+    side, cells = 240.0, 24
+    # Fractal noise: octaves from 64 m to 2 m, each half the last's wavelength and half its
+    # amplitude.
+    octaves = [(ValueNoise(7 + k, 64.0 / 2 ** k), 3.0 * 0.5 ** k) for k in range(6)]
+
+    def cliff(x, z):
+        # Terraces along z = 80 and z = 160 (1.5 m and 3.5 m high), and a 1 m step along x = 120,
+        # each with a ramp 12 m wide through it.
+        h = 0.0
+        for z0, rise, ramp_x in ((80.0, 1.5, 60.0), (160.0, 3.5, 180.0)):
+            if abs(x - ramp_x) < 6.0:
+                h += rise * min(1.0, max(0.0, (z - z0 + 15.0) / 30.0))
+            elif z >= z0:
+                h += rise
+        if abs(z - 120.0) < 6.0:
+            h += min(1.0, max(0.0, (x - 110.0) / 20.0))
+        elif x >= 120.0:
+            h += 1.0
+        return h
+
+    def washboard(x, z):
+        # Corrugations 0.1 m high every 2.5 m across x = 30-90, z = 100-140.
+        if 30.0 <= x <= 90.0 and 100.0 <= z <= 140.0:
+            return 0.1 * math.sin(2 * math.pi * x / 2.5)
+        return 0.0
+
+    potholes = [(150.0, 40.0, 1.5, 0.4), (100.0, 110.0, 1.0, 0.3), (200.0, 120.0, 2.0, 0.5),
+                (60.0, 200.0, 1.2, 0.35), (130.0, 150.0, 1.5, 0.45)]
+
+    def pothole(x, z):
+        h = 0.0
+        for px, pz, r, depth in potholes:
+            d = math.hypot(x - px, z - pz)
+            if d < r:
+                h -= depth * math.cos(0.5 * math.pi * d / r)
+        return h
+
+    def h(x, z):
+        noise = sum(a * n(x, z) for n, a in octaves)
+        return noise - 1.5 + cliff(x, z) + washboard(x, z) + pothole(x, z)
+
+    trav = [[0.0] * cells for _ in range(cells)]
+    for i in range(cells):
+        for j in range(cells):
+            border = i in (0, cells - 1) or j in (0, cells - 1)
+            inner = (j == 12 and 3 <= i <= 9) or (i == 16 and 4 <= j <= 10)
+            trav[i][j] = 1.0 if border or inner else 0.0
+    write_grid("rough.txt", samples(0, side, 1.0), samples(0, side, 1.0), h)
+    world = {"x_low": 0.0, "x_high": side, "x_N": cells, "z_low": 0.0, "z_high": side, "z_N": cells,
+             "traversability": trav,
+             "start_pos": {"x": 25.0, "y": 0.0, "z": 25.0},
+             "goal_pos": {"x": 215.0, "y": 0.0, "z": 215.0},
+             "heightfield": {"file": "rough.txt"}}
+    with open(os.path.join(HERE, "rough.json"), "w") as f:
+        json.dump(world, f)
+
+
 if __name__ == "__main__":
     terrain_a_hills()
+    rough()
     limits()

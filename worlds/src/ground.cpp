@@ -60,14 +60,19 @@ Vector3d closest_on_triangle(const Vector3d& p, const Vector3d& a, const Vector3
 }  // namespace
 
 double max_ground_in_disc_m(const World& w, const GroundPoint& p, double radius_m) {
-  if (!w.has_heightfield) return 0.0;
+  return ground_span_in_disc(w, p, radius_m).high_m;
+}
+
+GroundSpan ground_span_in_disc(const World& w, const GroundPoint& p, double radius_m) {
+  if (!w.has_heightfield) return {0.0, 0.0};
   const Lattice l(w);
   const auto [i0, i1] = l.range_x(p.x(), radius_m);
   const auto [j0, j1] = l.range_z(p.y(), radius_m);
-  double best = -std::numeric_limits<double>::infinity();
+  GroundSpan span{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (int i = i0; i <= i1; ++i)
-    for (int j = j0; j <= j1; ++j) best = std::max(best, l.h(i, j));
-  return best;
+    for (int j = j0; j <= j1; ++j)
+      span.low_m = std::min(span.low_m, l.h(i, j)), span.high_m = std::max(span.high_m, l.h(i, j));
+  return span;
 }
 
 double ground_distance_m(const World& w, const Vector3d& p, double search_m) {

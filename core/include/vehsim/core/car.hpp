@@ -14,6 +14,19 @@
 
 namespace vehsim {
 
+/// The car's underside and wheels as ground planning sees them, in a frame at the rear axle's
+/// centre: `along` forward (m), `across` to the left (m).
+struct CarUnderbody {
+  double wheel_across_m = 0;                   ///< each wheel this far from the centre line
+  double front_wheel_along_m = 0;              ///< the front axle ahead of the rear one (the wheelbase)
+  double rear_along_m = 0, front_along_m = 0;  ///< the chassis underside from here to here (rear < 0)
+  double half_width_m = 0;                     ///< and this far to either side
+  /// Height of the underside above the plane through the wheels' contact points, with the
+  /// suspension at rest under the car's weight.
+  double rest_clearance_m = 0;
+  double suspension_travel_m = 0;  ///< how far a wheel compresses from rest at most
+};
+
 /// The car as a planner sees it. Poses are of the rear-axle centre, where a fixed steering
 /// angle gives a circle of radius wheelbase / tan(steer).
 struct CarShape {
@@ -24,6 +37,7 @@ struct CarShape {
   double rear_axle_to_centre_m = 0;  ///< body centre lies this far ahead of the rear axle
   /// Steepest ground it may be planned over, rise over run (CarParams::max_grade).
   double max_grade = std::numeric_limits<double>::infinity();
+  CarUnderbody underbody;  ///< over a heightfield, where the body meets the ground
   double min_turn_radius_m() const { return wheelbase_m / std::tan(max_steer_rad); }
   /// Radius of the disc about the body centre that covers the body at any heading: half its
   /// diagonal.
@@ -69,6 +83,8 @@ struct CarParams {
   double half_width_m() const { return chassis_half_m.x(); }
   /// The rectangle and kinematics the planners use.
   CarShape shape() const;
+  /// The underside and wheels the ground planning uses (CarShape::underbody).
+  CarUnderbody underbody() const;
   /// Rear-axle pose of a car whose body origin is at `origin_m` with heading `heading_rad`.
   Pose2 rear_axle_pose(const Eigen::Vector3d& origin_m, double heading_rad) const;
 };

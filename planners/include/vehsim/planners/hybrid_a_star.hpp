@@ -1,8 +1,9 @@
 // Hybrid A* (Dolgov, Thrun, Montemerlo & Diebel 2008) for a car-like vehicle on the ground plane:
 // continuous (x, z, heading) states binned on a grid, forward and reverse arcs at full and partial
 // steer, a rectangle footprint, and analytic Reeds–Shepp expansions toward the goal region. Over a
-// heightfield, ground steeper than the car's max_grade under either axle is closed like a wall
-// and climbing costs extra.
+// heightfield, ground steeper than the car's max_grade under either axle is closed like a wall, as
+// is a pose whose chassis would come down on the ground (worlds/chassis.hpp), and climbing and
+// rough ground cost extra.
 #pragma once
 
 #include "vehsim/core/car.hpp"
@@ -26,6 +27,15 @@ struct HybridAStarParams {
   /// Over a heightfield: path-length equivalent of a metre of ascent (about g over the car's
   /// drive acceleration: the time a climb costs at full throttle).
   double climb_cost_per_m = 1.5;
+  /// Over a heightfield: the chassis underside keeps this much of its rest clearance above the
+  /// ground at every pose (chassis_fit: breakover, approach, departure, bumps), for the model's
+  /// error and the suspension's give at a crawl; faster, the speed profile leaves it the rest.
+  double min_body_clearance_m = 0.15;
+  /// Over a heightfield: path-length equivalent of a metre driven with the underside's whole rest
+  /// clearance used up, in proportion to the share used beyond rough_free_share (the ground's
+  /// swell that any line meets is free): rough ground is avoided where smooth ground costs less.
+  double rough_cost_per_m = 1.0;
+  double rough_free_share = 0.5;
   /// f = g + w h. w > 1 trades optimality for far fewer expansions (weighted A*).
   double heuristic_weight = 1.2;
   bool allow_reverse = true;
@@ -44,6 +54,11 @@ struct HybridAStarResult {
   double length_m = 0;
   long expansions = 0;
   double solve_time_s = 0;
+  /// When no path was found: the body centre of the explored pose nearest the goal (by the
+  /// heuristic), and, over a heightfield, where the underside would come down on the ground on
+  /// the first way on from there that did (NaN when none did: walls or grades stopped them).
+  GroundPoint nearest_m{NAN, NAN};
+  GroundPoint grounded_m{NAN, NAN};
 };
 
 /// Plans for one world. What does not depend on the start (footprint checker, goal-distance
@@ -58,14 +73,21 @@ class HybridAStar {
   /// rear axle, where the race measures the car's position) is inside `goal`.
   HybridAStarResult solve(const Pose2& start, const GoalDisc& goal);
 
-  /// Is the car's footprint (with margin) at this rear-axle pose clear of the walls, and the
-  /// ground under its axles within its grade limit?
+  /// Is the car's footprint (with margin) at this rear-axle pose clear of the walls, the ground
+  /// under its axles within its grade limit, and its underside off the ground?
   bool pose_free(const Pose2& p) const;
   /// Body centre of the car at rear-axle pose p.
   GroundPoint centre_of(const Pose2& p) const;
   const CarShape& car() const { return car_; }
 
  private:
+  /// Over a heightfield: is the underside at least min_body_clearance_m off the ground, and no
+  /// wheel compressed past its travel?
+  bool body_clear(const Pose2& p) const;
+  /// A result saying where a start the heuristic's raster cannot join to the goal is stopped:
+  /// the reachable cell nearest the goal, and where the underside meets the ground headed on.
+  HybridAStarResult stopped_short(const Pose2& start, const GoalDisc& goal) const;
+
   struct Impl;
   struct Search;
   // The same for a pose whose heading's unit vector (cos, sin) the caller already has.

@@ -101,6 +101,12 @@ struct CarRacerParams {
   /// The profile reads the ground along the line over +- this: grades and crests on the scale of
   /// the car, not the ripple its suspension absorbs.
   double profile_baseline_m = 5.0;
+  /// Over a heightfield the speed where the underside is close to the ground is held to what the
+  /// suspension absorbs: a bump at rough_speed_mps is taken to use the whole travel, slower in
+  /// proportion, and the underside keeps rough_keep_m above the ground at the rest clearance less
+  /// that compression (chassis_fit).
+  double rough_speed_mps = 15.0;
+  double rough_keep_m = 0.05;
   /// A verifying drive not finished this long after its reference's duration (times the factor,
   /// plus the slack) has failed and is stopped there.
   double verify_overrun_factor = 1.5;

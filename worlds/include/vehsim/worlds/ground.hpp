@@ -18,6 +18,12 @@ constexpr double kGradeBaselineM = 1.5;
 /// sample of every heightfield cell that meets the square around the disc (each triangle is
 /// highest at a corner), so a sphere of that radius centred above it by its radius is clear.
 double max_ground_in_disc_m(const World& world, const GroundPoint& p, double radius_m);
+/// Bounds on the ground height within horizontal distance `radius_m` of `p`, as
+/// max_ground_in_disc_m: the lowest and the highest sample of the cells that meet the disc's square.
+struct GroundSpan {
+  double low_m, high_m;
+};
+GroundSpan ground_span_in_disc(const World& world, const GroundPoint& p, double radius_m);
 
 /// Distance from `p_m` (x, y, z) to the ground surface: exact when it is at most `search_m` (the
 /// triangles within that horizontal distance are searched), at least `search_m` otherwise; the
