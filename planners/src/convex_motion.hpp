@@ -142,7 +142,9 @@ class ConvexFlight {
   /// Interior-point iterations from x (which need not be feasible); true when they converged.
   bool solve(Iterate<D>& x) const {
     std::vector<double> g(m_), w(m_), lam(m_);
-    constraints(x, g);
+    Curves c;  // the curved constraints at x, shared by every pass of an iteration
+    curves(x, c);
+    constraints(x, c, g);
     for (std::size_t i = 0; i < m_; ++i) {
       w[i] = std::max(-g[i], kFirstSlack);
       lam[i] = kFirstComplementarity / w[i];
@@ -155,10 +157,10 @@ class ConvexFlight {
       for (std::size_t i = 0; i < m_; ++i) mu += lam[i] * w[i], infeasible = std::max(infeasible, g[i]);
       mu /= static_cast<double>(m_);
       if (mu < kComplementarityStop && infeasible < kInfeasibilityStop) return true;
-      factor(x, w, lam, fac);
+      factor(x, c, w, lam, fac);
       // Predictor: the affine step.
       std::fill(target.begin(), target.end(), 0.0);
-      direction(x, g, w, lam, target, fac, aff);
+      direction(x, c, g, w, lam, target, fac, aff);
       const double a_aff = step_length(x, w, lam, aff);
       double mu_aff = 0;
       for (std::size_t i = 0; i < m_; ++i) mu_aff += (w[i] + a_aff * aff.dw[i]) * (lam[i] + a_aff * aff.dlam[i]);
@@ -166,13 +168,14 @@ class ConvexFlight {
       const double sigma = std::pow(mu_aff / mu, 3);
       // Corrector: centring toward sigma mu, with the predictor's second-order term.
       for (std::size_t i = 0; i < m_; ++i) target[i] = sigma * mu - aff.dw[i] * aff.dlam[i];
-      direction(x, g, w, lam, target, fac, cor);
+      direction(x, c, g, w, lam, target, fac, cor);
       const double alpha = step_length(x, w, lam, cor);
       x.theta += alpha * cor.dtheta;
       for (std::size_t k = 0; k < x.a.size(); ++k) x.a[k] += alpha * cor.da[k];
       integrate(x, h_);
       for (std::size_t i = 0; i < m_; ++i) w[i] += alpha * cor.dw[i], lam[i] += alpha * cor.dlam[i];
-      constraints(x, g);
+      curves(x, c);
+      constraints(x, c, g);
     }
     return false;
   }
@@ -252,17 +255,31 @@ class ConvexFlight {
     return c;
   }
 
+  /// The curved constraints of every step at x: a[k]'s and the speed at z[k + 1], and the goal's.
+  struct Curves {
+    std::vector<Local> accel, speed;
+    Local goal;
+  };
+  void curves(const Iterate<D>& x, Curves& c) const {
+    const std::size_t n = planes_.size();
+    c.accel.resize(n);
+    c.speed.resize(n);
+    for (std::size_t k = 0; k < n; ++k) c.accel[k] = accel(x, k), c.speed[k] = speed(x, k + 1);
+    c.goal = goal(x);
+  }
+
   /// Calls each(step, row, local, is_accel) for every curved constraint of step k (k = 0 .. N-1:
   /// the acceleration a[k], then the speed at z[k + 1]) and, last, the goal;
   /// each_plane(step, row, g, n) for each half-space on p[k + 1] (its gradient is -n there); and
   /// each_joint(step, row, g, g_a, g_z) for each bound on a[k] and z[k] (gradients g_a, g_z).
   template <class Each, class EachPlane, class EachJoint>
-  void for_each_constraint(const Iterate<D>& x, Each&& each, EachPlane&& each_plane, EachJoint&& each_joint) const {
+  void for_each_constraint(const Iterate<D>& x, const Curves& c, Each&& each, EachPlane&& each_plane,
+                           EachJoint&& each_joint) const {
     const double joint_scale = 1 / std::sqrt(a2_);
     for (std::size_t k = 0; k < planes_.size(); ++k) {
       std::size_t r = row_[k];
-      each(k, r++, accel(x, k), true);
-      each(k, r++, speed(x, k + 1), false);
+      each(k, r++, c.accel[k], true);
+      each(k, r++, c.speed[k], false);
       for (const VelocityBound<D>& b : wedge_[k]) each(k, r++, wedge(x, k + 1, b), false);
       for (const StepBound<D>& b : joint_[k]) {
         VecS g_z = VecS::Zero();
@@ -273,18 +290,19 @@ class ConvexFlight {
       }
       for (const HalfSpace<D>& hp : planes_[k]) each_plane(k, r++, hp.c - hp.n.dot(x.p[k + 1]), hp.n);
     }
-    each(planes_.size() - 1, m_ - 1, goal(x), false);
+    each(planes_.size() - 1, m_ - 1, c.goal, false);
   }
 
-  void constraints(const Iterate<D>& x, std::vector<double>& g) const {
+  void constraints(const Iterate<D>& x, const Curves& cs, std::vector<double>& g) const {
     for_each_constraint(
-        x, [&](std::size_t, std::size_t r, const Local& c, bool) { g[r] = c.g; },
+        x, cs, [&](std::size_t, std::size_t r, const Local& c, bool) { g[r] = c.g; },
         [&](std::size_t, std::size_t r, double value, const VecD&) { g[r] = value; },
         [&](std::size_t, std::size_t r, double value, const VecD&, const VecS&) { g[r] = value; });
   }
 
   /// The Newton system's curvature per step and its Riccati factorisation, into f.
-  void factor(const Iterate<D>& x, const std::vector<double>& w, const std::vector<double>& lam, Factor& f) const {
+  void factor(const Iterate<D>& x, const Curves& cs, const std::vector<double>& w, const std::vector<double>& lam,
+              Factor& f) const {
     const std::size_t n = planes_.size();
     std::vector<MatU>& L = f.L;   // (a, theta) of step k
     std::vector<MatS>& M = f.M;   // z[k]
@@ -293,7 +311,7 @@ class ConvexFlight {
     M.assign(n + 1, MatS::Zero());
     J.assign(n, MatDS::Zero());
     for_each_constraint(
-        x,
+        x, cs,
         [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
           const double q = lam[r] / w[r];
           if (is_accel) {
@@ -333,7 +351,7 @@ class ConvexFlight {
   }
 
   /// The Newton direction for complementarity targets `target` (the predictor: all zero).
-  void direction(const Iterate<D>& x, const std::vector<double>& g, const std::vector<double>& w,
+  void direction(const Iterate<D>& x, const Curves& cs, const std::vector<double>& g, const std::vector<double>& w,
                  const std::vector<double>& lam, const std::vector<double>& target, const Factor& f,
                  Direction& d) const {
     const std::size_t n = planes_.size();
@@ -345,7 +363,7 @@ class ConvexFlight {
     gz.assign(n + 1, VecS::Zero());
     auto weight = [&](std::size_t r) { return lam[r] + (lam[r] * g[r] + target[r]) / w[r]; };
     for_each_constraint(
-        x,
+        x, cs,
         [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
           if (is_accel)
             ga[k] += weight(r) * c.grad.template head<D + 1>();
@@ -386,7 +404,7 @@ class ConvexFlight {
       d.dlam[r] = (target[r] + lam[r] * g[r] + lam[r] * dg) / w[r];
     };
     for_each_constraint(
-        x,
+        x, cs,
         [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
           update(r, is_accel ? c.grad.template head<D>().dot(d.da[k]) + c.grad(D) * d.dtheta : c.grad.dot(dz[k + 1]));
         },
