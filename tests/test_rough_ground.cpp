@@ -4,10 +4,12 @@
 #include "test_util.hpp"
 #include "vehsim/racers/builtin.hpp"
 #include "vehsim/worlds/chassis.hpp"
+#include "vehsim/worlds/ground.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <sstream>
 
@@ -170,4 +172,42 @@ TEST(RoughGround, AGoalBehindAStepNoCarClearsIsRefusedSayingWhere) {
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
   EXPECT_TRUE(run_race(w, *make_drone_racer(), RaceOptions{}).finished);
+}
+
+TEST(RoughGround, TheCarRacesTheRealHeightmapUnsmoothed) {
+  // wm_hills.json's heightmap without its 1 m smoothing: 8-bit steps of 0.094 m every 0.5 m.
+  const std::filesystem::path heightfield = std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "heightfield";
+  std::string doc = test::read_file((heightfield / "wm_hills.json").string());
+  const std::string smoothed = R"("file": "wm_height_out.png", "height_range_m": [0, 24], "smoothing_m": 1.0)";
+  ASSERT_NE(doc.find(smoothed), std::string::npos);
+  doc.replace(doc.find(smoothed), smoothed.size(),
+              R"("file": ")" + (heightfield / "wm_height_out.png").string() + R"(", "height_range_m": [0, 24])");
+  const World w = load_world(test::write_file(test::scratch_dir("rough_ground"), "wm_raw.json", doc));
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GT(r.min_ground_clearance_m, 0);
+}
+
+TEST(RoughGround, TheShippedRoughWorldIsRoughAndTheCarCrossesItsStepsOnTheRamps) {
+  const World w =
+      load_world((std::filesystem::path(VEHSIM_TEST_WORLDS).parent_path() / "heightfield" / "rough.json").string());
+  ASSERT_TRUE(w.has_heightfield);
+  const auto h = [&](double x, double z) { return ground_height_m(w, {x, z}); };
+  EXPECT_GT(steep_share(240, h, 0.15), 0.2);
+  const RaceResult r = run_race(w, *make_car_racer(), RaceOptions{});
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GT(r.min_ground_clearance_m, 0);
+  // Its 1.5 m and 1 m steps are crossed only on their ramps, 12 m wide about x = 60 and z = 120.
+  for (std::size_t k = 1; k < r.steps.size(); ++k) {
+    const Eigen::Vector3d& a = r.steps[k - 1].p_m;
+    const Eigen::Vector3d& b = r.steps[k].p_m;
+    if ((a.z() < 80) != (b.z() < 80)) {
+      EXPECT_NEAR(b.x(), 60, 6) << "the 1.5 m step crossed at x = " << b.x();
+    }
+    if ((a.x() < 120) != (b.x() < 120)) {
+      EXPECT_NEAR(b.z(), 120, 6) << "the 1 m step crossed at z = " << b.z();
+    }
+  }
 }
