@@ -25,6 +25,22 @@ def write_grid(name, xs, zs, h):
             f.write(" ".join("%.3f" % h(x, z) for x in xs) + "\n")
 
 
+def write_walled_world(name, x_cells, z_cells, cell, wall, h, start, goal):
+    """Writes NAME.json and its heights NAME.txt (1 m samples of h): x_cells by z_cells cells of
+    `cell` metres, walls on the border and where wall(i, j) holds, start and goal (x, z)."""
+    trav = [[1.0 if i in (0, x_cells - 1) or j in (0, z_cells - 1) or wall(i, j) else 0.0
+             for j in range(z_cells)] for i in range(x_cells)]
+    write_grid(name + ".txt", samples(0, x_cells * cell, 1.0), samples(0, z_cells * cell, 1.0), h)
+    world = {"x_low": 0.0, "x_high": x_cells * cell, "x_N": x_cells,
+             "z_low": 0.0, "z_high": z_cells * cell, "z_N": z_cells,
+             "traversability": trav,
+             "start_pos": {"x": start[0], "y": 0.0, "z": start[1]},
+             "goal_pos": {"x": goal[0], "y": 0.0, "z": goal[1]},
+             "heightfield": {"file": name + ".txt"}}
+    with open(os.path.join(HERE, name + ".json"), "w") as f:
+        json.dump(world, f)
+
+
 def samples(lo, hi, step):
     n = int(round((hi - lo) / step))
     return [lo + (hi - lo) * k / n for k in range(n + 1)]
@@ -76,21 +92,9 @@ def limits():
         rise = min(10.0, max(0.0, grade * (x - 60)))
         return rise if x < 150 else crest_descent(x)
 
-    trav = [[0.0] * z_cells for _ in range(x_cells)]
-    for i in range(x_cells):
-        for j in range(z_cells):
-            border = i in (0, x_cells - 1) or j in (0, z_cells - 1)
-            lanes = 4 <= i <= 14 and j == 5  # the wall between the lanes, x 40-150, z 50-60
-            trav[i][j] = 1.0 if border or lanes else 0.0
-    write_grid("limits.txt", samples(0, x_cells * cell, 1.0), samples(0, z_cells * cell, 1.0), h)
-    world = {"x_low": 0.0, "x_high": x_cells * cell, "x_N": x_cells,
-             "z_low": 0.0, "z_high": z_cells * cell, "z_N": z_cells,
-             "traversability": trav,
-             "start_pos": {"x": 20.0, "y": 0.0, "z": 30.0},
-             "goal_pos": {"x": 260.0, "y": 0.0, "z": 30.0},
-             "heightfield": {"file": "limits.txt"}}
-    with open(os.path.join(HERE, "limits.json"), "w") as f:
-        json.dump(world, f)
+    # The wall between the lanes: x 40-150, z 50-60.
+    write_walled_world("limits", x_cells, z_cells, cell, lambda i, j: 4 <= i <= 14 and j == 5, h,
+                       (20.0, 30.0), (260.0, 30.0))
 
 
 class ValueNoise:
@@ -158,20 +162,8 @@ def rough():
         noise = sum(a * n(x, z) for n, a in octaves)
         return noise - 1.5 + cliff(x, z) + washboard(x, z) + pothole(x, z)
 
-    trav = [[0.0] * cells for _ in range(cells)]
-    for i in range(cells):
-        for j in range(cells):
-            border = i in (0, cells - 1) or j in (0, cells - 1)
-            inner = (j == 12 and 3 <= i <= 9) or (i == 16 and 4 <= j <= 10)
-            trav[i][j] = 1.0 if border or inner else 0.0
-    write_grid("rough.txt", samples(0, side, 1.0), samples(0, side, 1.0), h)
-    world = {"x_low": 0.0, "x_high": side, "x_N": cells, "z_low": 0.0, "z_high": side, "z_N": cells,
-             "traversability": trav,
-             "start_pos": {"x": 25.0, "y": 0.0, "z": 25.0},
-             "goal_pos": {"x": 215.0, "y": 0.0, "z": 215.0},
-             "heightfield": {"file": "rough.txt"}}
-    with open(os.path.join(HERE, "rough.json"), "w") as f:
-        json.dump(world, f)
+    inner = lambda i, j: (j == 12 and 3 <= i <= 9) or (i == 16 and 4 <= j <= 10)
+    write_walled_world("rough", cells, cells, side / cells, inner, h, (25.0, 25.0), (215.0, 215.0))
 
 
 if __name__ == "__main__":
