@@ -41,6 +41,12 @@ constexpr double kRoomySlackM = 1e-6;      // rounding room in the roomy raster'
 constexpr double kBodyBinM = 0.25;
 constexpr int kBodyHeadings = 72;
 constexpr int kBodyBlockHeadings = 16;
+// Over a heightfield: ground rising faster than this over a metre (±0.5 m) is a step's face, which
+// no wheel of a car climbs; a body centred over one has climbed it. The heuristic's raster closes
+// such cells, so that the search does not look for a way over a step that the body fit alone
+// leaves open (a car straddling it along its length is held).
+constexpr double kFaceBaselineM = 0.5;
+constexpr double kMaxFaceGrade = 0.8;
 
 /// Unit vector of a heading: (cos, sin).
 GroundPoint ahead_of(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
@@ -156,6 +162,7 @@ struct HybridAStar::Impl {
   WallClearance footprint;  // radius = footprint margin, used for rectangles
   WallClearance disc;       // radius = half the car's width, for the 2D heuristic
   GradeMap grades;          // ground steeper than the car's max_grade is as closed as a wall
+  GradeMap faces;           // and, for the heuristic, the faces of steps
   FreeSpaceGrid grid;
   // Cells where the footprint is free at every heading and every point: a sufficient test
   // that spares the exact rectangle test in open space (see roomy_radius_m).
@@ -177,6 +184,7 @@ struct HybridAStar::Impl {
         footprint(w, p.footprint_margin_m),
         disc(w, car.width_m / 2),
         grades(w, cell_m, kGradeBaselineM),
+        faces(w, cell_m, kFaceBaselineM),
         grid(w, disc, cell_m, region),
         roomy_walls(w, roomy_radius_m(car, p, cell_m)),
         roomy(w, roomy_walls, cell_m, region),
@@ -184,7 +192,7 @@ struct HybridAStar::Impl {
         car_body(car.underbody) {
     if (w.has_heightfield)
       grid.block([&](const GroundPoint& q) {
-        return grades.grade(q) > car.max_grade ||
+        return grades.grade(q) > car.max_grade || faces.grade(q) > kMaxFaceGrade ||
                chassis_blocked_at_every_heading(w, car.underbody, q, p.min_body_clearance_m, kBodyBlockHeadings);
       });
   }

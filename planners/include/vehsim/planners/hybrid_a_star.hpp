@@ -34,8 +34,8 @@ struct HybridAStarParams {
   /// Over a heightfield: path-length equivalent of a metre driven with the underside's whole rest
   /// clearance used up, in proportion to the share used beyond rough_free_share (the ground's
   /// swell that any line meets is free): rough ground is avoided where smooth ground costs less.
-  double rough_cost_per_m = 1.0;
-  double rough_free_share = 0.5;
+  double rough_cost_per_m = 1.5;
+  double rough_free_share = 0.4;
   /// f = g + w h. w > 1 trades optimality for far fewer expansions (weighted A*).
   double heuristic_weight = 1.2;
   bool allow_reverse = true;
