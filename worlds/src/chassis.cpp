@@ -2,10 +2,9 @@
 
 #include "vehsim/worlds/ground.hpp"
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -13,13 +12,13 @@ namespace vehsim {
 
 namespace {
 
-/// The plane height = c0 + c1 along + c2 across fitting the four wheel heights in the least-squares
-/// sense: the pseudo-inverse of the wheels' design matrix, which depends only on the body.
-Eigen::Matrix<double, 3, 4> plane_fit(const CarUnderbody& b) {
-  Eigen::Matrix<double, 4, 3> design;
-  const double w = b.wheel_across_m, l = b.front_wheel_along_m;
-  design << 1, 0, w, 1, 0, -w, 1, l, w, 1, l, -w;  // rear left, rear right, front left, front right
-  return (design.transpose() * design).inverse() * design.transpose();
+/// The plane height = c0 + c1 along + c2 across nearest the four wheel heights (rear left, rear
+/// right, front left, front right) in the least-squares sense. The wheels stand symmetric about the
+/// centre line, so the fit is the axles' mean heights joined by a straight line, rolled by the
+/// mean difference between the left and the right wheels.
+Eigen::Vector3d plane_fit(const CarUnderbody& b, const Eigen::Vector4d& h) {
+  const double rear = 0.5 * (h[0] + h[1]), front = 0.5 * (h[2] + h[3]);
+  return {rear, (front - rear) / b.front_wheel_along_m, (h[0] - h[1] + h[2] - h[3]) / (4 * b.wheel_across_m)};
 }
 
 /// The underside's centre, along from the rear axle.
@@ -37,13 +36,12 @@ ChassisFit chassis_fit(const World& world, const CarUnderbody& b, const Pose2& p
   const GroundPoint origin(pose.x_m, pose.z_m);
   auto at = [&](double along, double across) -> GroundPoint { return origin + along * ahead + across * left; };
   const double w = b.wheel_across_m, l = b.front_wheel_along_m;
-  const std::array<GroundPoint, 4> wheels = {at(0, w), at(0, -w), at(l, w), at(l, -w)};
+  const double wheel_along[4] = {0, 0, l, l}, wheel_across[4] = {w, -w, w, -w};
   Eigen::Vector4d h;
-  for (int k = 0; k < 4; ++k) h[k] = ground_height_m(world, wheels[k]);
-  const Eigen::Vector3d c = plane_fit(b) * h;
-  const Eigen::Vector3d along_across[4] = {{0, w, 0}, {0, -w, 0}, {l, w, 0}, {l, -w, 0}};
+  for (int k = 0; k < 4; ++k) h[k] = ground_height_m(world, at(wheel_along[k], wheel_across[k]));
+  const Eigen::Vector3d c = plane_fit(b, h);
   for (int k = 0; k < 4; ++k) {
-    const double off = h[k] - (c[0] + c[1] * along_across[k][0] + c[2] * along_across[k][1]);
+    const double off = h[k] - (c[0] + c[1] * wheel_along[k] + c[2] * wheel_across[k]);
     fit.compression_m = std::max(fit.compression_m, off);  // ground above the plane pushes the wheel up
     fit.twist_m = std::max(fit.twist_m, std::abs(off));
   }
