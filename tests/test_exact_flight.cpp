@@ -98,6 +98,31 @@ TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministic
   for (long k = 0; k <= fast.steps(); ++k) EXPECT_EQ(again.p_m[k], fast.p_m[k]) << "step " << k;
 }
 
+TEST(ExactFlight, CoarseFirstRoundsReachTheTimeOfRoundsAtTheModelsStepAlone) {
+  const World w = load_world(test::world_path("C"));
+  const WallClearance plan_walls(w, 3.0);
+  DiscPlanningProblem problem;
+  problem.clearance = &plan_walls;
+  problem.start_m = w.start_ground();
+  problem.goal = {w.goal_ground(), 9.49};
+  problem.sample_bounds = plan_walls.bounds();
+  const PlannerResult path = InformedRrtStar(RrtStarParams{}).solve(problem, {20000, 0.0, 1000});
+  ASSERT_EQ(path.status, PlannerStatus::kExactSolution);
+  const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
+  const GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};
+  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
+  const WallClearance walls(w, kWallRadiusM);
+  ExactFlightParams coarse, fine;
+  coarse.coarse_steps = 4;
+  fine.coarse_steps = 1;
+  ASSERT_GE(guess.steps(), 40 * coarse.coarse_steps) << "the guess is long enough for coarse rounds";
+  const PointMassMotion a = minimum_time_flight(guess, walls, goal, coarse);
+  const PointMassMotion b = minimum_time_flight(guess, walls, goal, fine);
+  expect_exact_and_clear(a, walls, goal);
+  expect_exact_and_clear(b, walls, goal);
+  EXPECT_LE(std::abs(a.steps() - b.steps()), 1) << "coarse first " << a.steps() << ", base step " << b.steps();
+}
+
 TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
   const World w = test::open_square(350);
   const GoalDisc goal{w.goal_ground(), 10.0};

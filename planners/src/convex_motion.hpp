@@ -132,15 +132,11 @@ class ConvexFlight {
     for (std::size_t k = 0; k < n; ++k) row_[k] = r, r += 2 + planes_[k].size() + wedge_[k].size() + joint_[k].size();
     row_[n] = r;
     m_ = r + 1;
-    A_.setIdentity();
-    A_.template block<D, D>(D, 0) = h0 * MatD::Identity();
-    B_.setZero();
-    B_.template block<D, D>(0, 0) = h0 * MatD::Identity();
-    B_.template block<D, D>(D, 0) = h0 * h0 * MatD::Identity();
   }
 
-  /// Interior-point iterations from x (which need not be feasible); true when they converged.
-  bool solve(Iterate<D>& x) const {
+  /// At most `max_iterations` interior-point iterations from x (which need not be feasible);
+  /// true when they converged.
+  bool solve(Iterate<D>& x, int max_iterations = kMaxIterations) const {
     std::vector<double> g(m_), w(m_), lam(m_);
     Curves c;  // the curved constraints at x, shared by every pass of an iteration
     curves(x, c);
@@ -152,7 +148,7 @@ class ConvexFlight {
     Direction aff, cor;
     Factor fac;
     std::vector<double> target(m_);
-    for (int it = 0; it < kMaxIterations; ++it) {
+    for (int it = 0; it < max_iterations; ++it) {
       double mu = 0, infeasible = 0;
       for (std::size_t i = 0; i < m_; ++i) mu += lam[i] * w[i], infeasible = std::max(infeasible, g[i]);
       mu /= static_cast<double>(m_);
@@ -189,8 +185,8 @@ class ConvexFlight {
   static constexpr double kComplementarityStop = 1e-12;
   static constexpr double kInfeasibilityStop = 1e-6;
   static constexpr double kToBoundary = 0.99;
-  // A round converges in 10-30 iterations; one still short of it at this many is stalled (on a
-  // corridor the guess cannot enter), and the flight keeps the rounds before it.
+  // A round converges in 5-30 iterations; one still short of it at this many is stalled (on a
+  // corridor the guess cannot enter), and the motion keeps the rounds before it.
   static constexpr int kMaxIterations = 50;
 
   struct Direction {
@@ -213,52 +209,59 @@ class ConvexFlight {
     std::vector<MatDS> J;
   };
 
-  /// A constraint's value, gradient and curvature in its step's local variables: for the
-  /// acceleration (a, theta) in the first D + 1 entries, for the others z = (v, p, theta).
-  struct Local {
+  /// The acceleration limit of a step in its local variables u = (a, theta): value, gradient
+  /// and curvature.
+  struct AccelCurve {
+    double g;
+    VecU grad;
+    MatU hess;
+  };
+  /// A constraint on one state z = (v, p, theta): value, gradient in z, and curvature `curv`
+  /// times the identity on the D entries from `at` (v: 0, p: D); curv is zero when it is linear.
+  struct StateCurve {
     double g;
     VecS grad;
-    MatS hess;  // zero for the linear ones
+    double curv = 0;
+    int at = 0;
   };
 
-  Local accel(const Iterate<D>& x, std::size_t k) const {
+  AccelCurve accel(const Iterate<D>& x, std::size_t k) const {
     const VecD& a = x.a[k];
     const double th = x.theta;
-    Local c{(a.squaredNorm() / th - a2_ * th) / a2_, VecS::Zero(), MatS::Zero()};
+    AccelCurve c{(a.squaredNorm() / th - a2_ * th) / a2_, VecU::Zero(), MatU::Zero()};
     c.grad.template head<D>() = 2 * a / (th * a2_);
     c.grad(D) = (-a.squaredNorm() / (th * th) - a2_) / a2_;
-    c.hess.template block<D, D>(0, 0) = 2 / (th * a2_) * MatD::Identity();
+    c.hess.template topLeftCorner<D, D>() = 2 / (th * a2_) * MatD::Identity();
     c.hess.template block<D, 1>(0, D) = -2 * a / (th * th * a2_);
     c.hess.template block<1, D>(D, 0) = c.hess.template block<D, 1>(0, D).transpose();
     c.hess(D, D) = 2 * a.squaredNorm() / (th * th * th * a2_);
     return c;
   }
-  Local speed(const Iterate<D>& x, std::size_t k) const {
+  StateCurve speed(const Iterate<D>& x, std::size_t k) const {
     const VecD& v = x.v[k];
-    Local c{(v.squaredNorm() - v2_ * x.theta) / v2_, VecS::Zero(), MatS::Zero()};
+    StateCurve c{(v.squaredNorm() - v2_ * x.theta) / v2_, VecS::Zero(), 2 / v2_, 0};
     c.grad.template head<D>() = 2 * v / v2_;
     c.grad(T) = -1;
-    c.hess.template block<D, D>(0, 0) = 2 / v2_ * MatD::Identity();
     return c;
   }
-  Local wedge(const Iterate<D>& x, std::size_t k, const VelocityBound<D>& b) const {
+  StateCurve wedge(const Iterate<D>& x, std::size_t k, const VelocityBound<D>& b) const {
     const double scale = 1 / std::sqrt(v2_);
-    Local c{b.m.dot(x.v[k]) * scale, VecS::Zero(), MatS::Zero()};
+    StateCurve c{b.m.dot(x.v[k]) * scale, VecS::Zero()};
     c.grad.template head<D>() = b.m * scale;
     return c;
   }
-  Local goal(const Iterate<D>& x) const {
+  StateCurve goal(const Iterate<D>& x) const {
     const VecD d = x.p.back() - goal_;
-    Local c{(d.squaredNorm() - r2_) / r2_, VecS::Zero(), MatS::Zero()};
+    StateCurve c{(d.squaredNorm() - r2_) / r2_, VecS::Zero(), 2 / r2_, D};
     c.grad.template segment<D>(D) = 2 * d / r2_;
-    c.hess.template block<D, D>(D, D) = 2 / r2_ * MatD::Identity();
     return c;
   }
 
   /// The curved constraints of every step at x: a[k]'s and the speed at z[k + 1], and the goal's.
   struct Curves {
-    std::vector<Local> accel, speed;
-    Local goal;
+    std::vector<AccelCurve> accel;
+    std::vector<StateCurve> speed;
+    StateCurve goal;
   };
   void curves(const Iterate<D>& x, Curves& c) const {
     const std::size_t n = planes_.size();
@@ -268,19 +271,20 @@ class ConvexFlight {
     c.goal = goal(x);
   }
 
-  /// Calls each(step, row, local, is_accel) for every curved constraint of step k (k = 0 .. N-1:
-  /// the acceleration a[k], then the speed at z[k + 1]) and, last, the goal;
-  /// each_plane(step, row, g, n) for each half-space on p[k + 1] (its gradient is -n there); and
-  /// each_joint(step, row, g, g_a, g_z) for each bound on a[k] and z[k] (gradients g_a, g_z).
-  template <class Each, class EachPlane, class EachJoint>
-  void for_each_constraint(const Iterate<D>& x, const Curves& c, Each&& each, EachPlane&& each_plane,
-                           EachJoint&& each_joint) const {
+  /// Calls, for every step k = 0 .. N-1: each_accel(k, row, curve) for a[k]'s limit;
+  /// each_state(k, row, curve) for each constraint on z[k + 1] (the speed, the wedges) and, last,
+  /// the goal's; each_plane(k, row, g, n) for each half-space on p[k + 1] (its gradient is -n
+  /// there); and each_joint(k, row, g, g_a, g_z) for each bound on a[k] and z[k] (gradients g_a,
+  /// g_z).
+  template <class EachAccel, class EachState, class EachPlane, class EachJoint>
+  void for_each_constraint(const Iterate<D>& x, const Curves& c, EachAccel&& each_accel, EachState&& each_state,
+                           EachPlane&& each_plane, EachJoint&& each_joint) const {
     const double joint_scale = 1 / std::sqrt(a2_);
     for (std::size_t k = 0; k < planes_.size(); ++k) {
       std::size_t r = row_[k];
-      each(k, r++, c.accel[k], true);
-      each(k, r++, c.speed[k], false);
-      for (const VelocityBound<D>& b : wedge_[k]) each(k, r++, wedge(x, k + 1, b), false);
+      each_accel(k, r++, c.accel[k]);
+      each_state(k, r++, c.speed[k]);
+      for (const VelocityBound<D>& b : wedge_[k]) each_state(k, r++, wedge(x, k + 1, b));
       for (const StepBound<D>& b : joint_[k]) {
         VecS g_z = VecS::Zero();
         g_z.template head<D>() = b.m_v * joint_scale;
@@ -290,14 +294,38 @@ class ConvexFlight {
       }
       for (const HalfSpace<D>& hp : planes_[k]) each_plane(k, r++, hp.c - hp.n.dot(x.p[k + 1]), hp.n);
     }
-    each(planes_.size() - 1, m_ - 1, c.goal, false);
+    each_state(planes_.size() - 1, m_ - 1, c.goal);
   }
 
   void constraints(const Iterate<D>& x, const Curves& cs, std::vector<double>& g) const {
     for_each_constraint(
-        x, cs, [&](std::size_t, std::size_t r, const Local& c, bool) { g[r] = c.g; },
+        x, cs, [&](std::size_t, std::size_t r, const AccelCurve& c) { g[r] = c.g; },
+        [&](std::size_t, std::size_t r, const StateCurve& c) { g[r] = c.g; },
         [&](std::size_t, std::size_t r, double value, const VecD&) { g[r] = value; },
         [&](std::size_t, std::size_t r, double value, const VecD&, const VecS&) { g[r] = value; });
+  }
+
+  // The model's update is z' = A z + B a with A z = (v, p + h v, theta) and B a = A (h a, 0, 0):
+  // the products below use that structure instead of dense matrices.
+  /// A^T P A.
+  MatS at_p_a(const MatS& P) const {
+    MatS Q = P;
+    Q.template middleCols<D>(0) += h_ * P.template middleCols<D>(D);
+    Q.template middleRows<D>(0) += h_ * Q.template middleRows<D>(D).eval();
+    return Q;
+  }
+  /// A^T s.
+  VecS at(const VecS& s) const {
+    VecS r = s;
+    r.template head<D>() += h_ * s.template segment<D>(D);
+    return r;
+  }
+  /// A z + B a.
+  VecS next(const VecS& z, const VecD& a) const {
+    VecS r = z;
+    r.template head<D>() += h_ * a;
+    r.template segment<D>(D) += h_ * r.template head<D>();
+    return r;
   }
 
   /// The Newton system's curvature per step and its Riccati factorisation, into f.
@@ -312,14 +340,12 @@ class ConvexFlight {
     J.assign(n, MatDS::Zero());
     for_each_constraint(
         x, cs,
-        [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
-          const double q = lam[r] / w[r];
-          if (is_accel) {
-            const VecU gr = c.grad.template head<D + 1>();
-            L[k] += lam[r] * c.hess.template topLeftCorner<D + 1, D + 1>() + q * gr * gr.transpose();
-          } else {
-            M[k + 1] += lam[r] * c.hess + q * c.grad * c.grad.transpose();
-          }
+        [&](std::size_t k, std::size_t r, const AccelCurve& c) {
+          L[k] += lam[r] * c.hess + lam[r] / w[r] * c.grad * c.grad.transpose();
+        },
+        [&](std::size_t k, std::size_t r, const StateCurve& c) {
+          M[k + 1] += lam[r] / w[r] * c.grad * c.grad.transpose();
+          M[k + 1].diagonal().template segment<D>(c.at).array() += lam[r] * c.curv;
         },
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           M[k + 1].template block<D, D>(D, D) += lam[r] / w[r] * nrm * nrm.transpose();
@@ -335,16 +361,17 @@ class ConvexFlight {
     f.K.resize(n);
     MatS P = M[n];
     for (std::size_t k = n; k-- > 0;) {
-      const MatD quu = L[k].template topLeftCorner<D, D>() + B_.transpose() * P * B_;
-      MatDS quz = B_.transpose() * P * A_;
+      const MatS Q = at_p_a(P);  // B^T P B = h^2 Q_vv, B^T P A = h Q_v.
+      const MatD quu = L[k].template topLeftCorner<D, D>() + h_ * h_ * Q.template topLeftCorner<D, D>();
+      MatDS quz = h_ * Q.template topRows<D>();
       quz.col(T) += L[k].template block<D, 1>(0, D);
       quz += J[k];
-      MatS qzz = A_.transpose() * P * A_ + M[k];
+      MatS qzz = Q + M[k];
       qzz(T, T) += L[k](D, D);
       f.quu_inv[k] = quu.inverse();
       f.quz[k] = quz;
       f.K[k] = -f.quu_inv[k] * quz;
-      P = qzz + quz.transpose() * f.K[k];
+      P.noalias() = qzz + quz.transpose() * f.K[k];
       P = 0.5 * (P + P.transpose()).eval();
     }
     f.p0_theta = P(T, T);
@@ -363,13 +390,8 @@ class ConvexFlight {
     gz.assign(n + 1, VecS::Zero());
     auto weight = [&](std::size_t r) { return lam[r] + (lam[r] * g[r] + target[r]) / w[r]; };
     for_each_constraint(
-        x, cs,
-        [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
-          if (is_accel)
-            ga[k] += weight(r) * c.grad.template head<D + 1>();
-          else
-            gz[k + 1] += weight(r) * c.grad;
-        },
+        x, cs, [&](std::size_t k, std::size_t r, const AccelCurve& c) { ga[k] += weight(r) * c.grad; },
+        [&](std::size_t k, std::size_t r, const StateCurve& c) { gz[k + 1] += weight(r) * c.grad; },
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           gz[k + 1].template segment<D>(D) -= weight(r) * nrm;
         },
@@ -381,8 +403,9 @@ class ConvexFlight {
     std::vector<VecD>& kappa = d.kappa;
     kappa.resize(n);
     for (std::size_t k = n; k-- > 0;) {
-      const VecD qu = ga[k].template head<D>() + B_.transpose() * s;
-      VecS qz = A_.transpose() * s + gz[k];
+      VecS qz = at(s);  // B^T s = h (A^T s)_v
+      const VecD qu = ga[k].template head<D>() + h_ * qz.template head<D>();
+      qz += gz[k];
       qz(T) += ga[k](D);
       kappa[k] = -f.quu_inv[k] * qu;
       s = qz + f.quz[k].transpose() * kappa[k];
@@ -395,7 +418,7 @@ class ConvexFlight {
     dz[0](T) = d.dtheta;
     for (std::size_t k = 0; k < n; ++k) {
       d.da[k] = f.K[k] * dz[k] + kappa[k];
-      dz[k + 1] = A_ * dz[k] + B_ * d.da[k];
+      dz[k + 1] = next(dz[k], d.da[k]);
     }
     d.dw.resize(m_);
     d.dlam.resize(m_);
@@ -405,9 +428,10 @@ class ConvexFlight {
     };
     for_each_constraint(
         x, cs,
-        [&](std::size_t k, std::size_t r, const Local& c, bool is_accel) {
-          update(r, is_accel ? c.grad.template head<D>().dot(d.da[k]) + c.grad(D) * d.dtheta : c.grad.dot(dz[k + 1]));
+        [&](std::size_t k, std::size_t r, const AccelCurve& c) {
+          update(r, c.grad.template head<D>().dot(d.da[k]) + c.grad(D) * d.dtheta);
         },
+        [&](std::size_t k, std::size_t r, const StateCurve& c) { update(r, c.grad.dot(dz[k + 1])); },
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           update(r, -nrm.dot(dz[k + 1].template segment<D>(D)));
         },
@@ -437,8 +461,6 @@ class ConvexFlight {
   std::vector<std::vector<StepBound<D>>> joint_;      // step k's a[k] and z[k] at [k]
   std::vector<std::size_t> row_;                      // first constraint of step k
   std::size_t m_ = 0;
-  MatS A_;
-  Eigen::Matrix<double, S, D> B_;
 };
 
 /// Closest point of box b to p.

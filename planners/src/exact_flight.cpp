@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace vehsim {
 
@@ -22,6 +23,8 @@ constexpr double kLimitInsetShare = 1e-6;
 constexpr double kChordSagM = 0.005;
 // The flight ends this far inside the goal.
 constexpr double kGoalInsetM = 1e-3;
+// Flights shorter than this many coarse steps go straight to the base step.
+constexpr long kMinCoarseSteps = 40;
 
 /// Is the last step of `f` inside `goal` (at the goal's own altitude on the ground plane)?
 bool ends_in(const PointMassMotion& f, const FlightGoal& goal) {
@@ -43,31 +46,76 @@ bool feasible(const PointMassMotion& f, const WallClearance& walls, const Flight
   return clear_between_steps(f, walls) && ends_in(f, goal);
 }
 
+/// What the minimum-time rounds share: the limits, the goal and the corridor's inputs.
+template <int D>
+struct Rounds {
+  const WallClearance& walls;
+  const FlightFloor* floor;
+  const FlightGoal& goal;
+  const ExactFlightParams& prm;
+  double amax, vmax;
+
+  /// One convex round over `f`'s steps at base step h (chords `sag_m` toward corners): the
+  /// solution within the limits, or nothing when the round stalled.
+  std::optional<Iterate<D>> solve(const PointMassMotion& f, double h, double sag_m) const {
+    Iterate<D> x = iterate_of<D>(f, h, amax, vmax);
+    const ConvexFlight<D> problem(h, amax, vmax, vec_of<D>(goal.centre_m, goal.y_m), goal.radius_m - kGoalInsetM,
+                                  corridor<D>(x.p, walls, floor, prm.wall_search_m, sag_m));
+    if (!problem.solve(x, prm.max_iterations)) return std::nullopt;
+    return tightened(std::move(x), amax, vmax);
+  }
+};
+
+/// The steps of base step h that the flight x stands for allows: its time over h, rounded up.
+template <int D>
+long steps_allowed(const Iterate<D>& x) {
+  return static_cast<long>(std::ceil(static_cast<double>(x.a.size()) * std::sqrt(x.theta) - 1e-9));
+}
+
+/// Rounds at `coarse` times the base step h0 from `guess`, until the step count settles: the
+/// corridor and the time found cheaply, at a fraction of the steps. Returns the last round's
+/// flight resampled at h0 (it need not be feasible there: the rounds at h0 start from it).
+template <int D>
+PointMassMotion coarse_flight(const PointMassMotion& guess, const Rounds<D>& r, double h0, int coarse) {
+  const double h = coarse * h0;
+  const double total_s = guess.step_s * static_cast<double>(guess.steps());
+  PointMassMotion current = resampled(guess, static_cast<long>(std::ceil(total_s / h - 1e-9)));
+  for (int round = 0; round < r.prm.rounds; ++round) {
+    const std::optional<Iterate<D>> x = r.solve(current, h, kChordSagM * coarse * coarse);
+    if (!x) break;
+    current = flight_of(*x, h);
+    const long steps = steps_allowed(*x);
+    if (steps == current.steps() && x->theta <= 1) break;
+    current = resampled(current, std::max(steps, 2L));
+  }
+  const double coarse_s = current.step_s * static_cast<double>(current.steps());
+  return resampled(current, static_cast<long>(std::ceil(coarse_s / h0 - 1e-9)));
+}
+
 template <int D>
 PointMassMotion minimum_time(const PointMassMotion& guess, const WallClearance& walls, const FlightFloor* floor,
                              const FlightGoal& goal, const ExactFlightParams& prm) {
   if (guess.steps() < 2 || !ends_in(guess, goal)) return guess;
   const double h0 = guess.step_s;
-  const double amax = prm.max_accel_mps2 * (1 - kLimitInsetShare);
-  const double vmax = prm.max_speed_mps * (1 - kLimitInsetShare);
-  const Vec<D> goal_centre = vec_of<D>(goal.centre_m, goal.y_m);
-  PointMassMotion best = guess, current = guess;
+  const Rounds<D> r{
+      walls, floor, goal, prm, prm.max_accel_mps2 * (1 - kLimitInsetShare), prm.max_speed_mps * (1 - kLimitInsetShare)};
+  PointMassMotion best = guess;
+  PointMassMotion current = D == 2 && prm.coarse_steps > 1 && guess.steps() >= kMinCoarseSteps * prm.coarse_steps
+                                ? coarse_flight(guess, r, h0, prm.coarse_steps)
+                                : guess;
   for (int round = 0; round < prm.rounds; ++round) {
-    Iterate<D> x = iterate_of<D>(current, h0, amax, vmax);
-    const ConvexFlight<D> problem(h0, amax, vmax, goal_centre, goal.radius_m - kGoalInsetM,
-                                  corridor<D>(x.p, walls, floor, prm.wall_search_m, kChordSagM));
-    if (!problem.solve(x)) break;
-    x = tightened(std::move(x), amax, vmax);
-    current = flight_of(x, h0);
+    std::optional<Iterate<D>> x = r.solve(current, h0, kChordSagM);
+    if (!x) break;
+    current = flight_of(*x, h0);
     // At theta <= 1 the iterate is a flight at h0 itself, within the limits.
-    if (x.theta <= 1) {
-      PointMassMotion at_h0 = flight_of(Iterate<D>{1, x.a, x.v, x.p}, h0);
+    if (x->theta <= 1) {
+      PointMassMotion at_h0 = flight_of(Iterate<D>{1, x->a, x->v, x->p}, h0);
       if (at_h0.steps() < best.steps() && feasible(at_h0, walls, goal, prm)) best = std::move(at_h0);
     }
     // The next round: the fewest steps of h0 that this flight's time allows (no more than the
     // best's: a slower flight is of no use).
-    const long steps = static_cast<long>(std::ceil(static_cast<double>(current.steps()) * std::sqrt(x.theta) - 1e-9));
-    if ((steps == current.steps() && x.theta <= 1) || steps >= best.steps() + 1) break;
+    const long steps = steps_allowed(*x);
+    if ((steps == current.steps() && x->theta <= 1) || steps >= best.steps() + 1) break;
     current = resampled(current, std::max(steps, 2L));
   }
   return best;

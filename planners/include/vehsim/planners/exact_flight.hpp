@@ -37,6 +37,15 @@ struct ExactFlightParams {
   int rounds = 6;
   /// Walls within this distance beyond the radius of a step's position get a half-plane.
   double wall_search_m = 4.0;
+  /// The first rounds take steps of this many base steps, until their step count settles (at a
+  /// quarter of the steps, the corridor and the time are found at a quarter of the cost); the
+  /// rounds at the base step then start from their flight. 1: every round at the base step.
+  /// On the ground plane only: in 3D each round moves the flight at most its ground trust
+  /// region, and coarse rounds there led to slower flights over the shipped heightfields.
+  int coarse_steps = 4;
+  /// Interior-point iterations per round at most: a round that has not converged by then is
+  /// stalled on a corridor its start cannot enter, and the flight keeps the rounds before it.
+  int max_iterations = 35;
 };
 
 /// Where a 3D flight ends: the ball of `radius_m` about (centre_m, y_m), entered strictly.
@@ -64,7 +73,8 @@ using FlightFloor = std::function<double(const GroundPoint& p, double reach_m)>;
 /// keeps the problem convex) by a primal-dual interior-point method whose Newton systems are
 /// solved by a Riccati recursion over the steps, O(N) each. A round whose h is at most the
 /// model's step is a flight at that step; the next round takes the fewest steps its time
-/// allows. Deterministic: the same guess gives the same flight, bit for bit.
+/// allows. The first rounds run at `coarse_steps` times the model's step. Deterministic: the
+/// same guess gives the same flight, bit for bit.
 /// @return the flight with the fewest steps that was checked feasible (limits, walls by
 ///   WallClearance::segment_free between steps, goal), or `guess` itself.
 PointMassMotion minimum_time_flight(const PointMassMotion& guess, const WallClearance& walls, const GoalDisc& goal,
