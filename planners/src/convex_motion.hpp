@@ -177,8 +177,8 @@ class ConvexFlight {
   }
 
  private:
-  static constexpr double kFirstSlack = 1e-2;
-  static constexpr double kFirstComplementarity = 1e-4;
+  static constexpr double kFirstSlack = 0.1;
+  static constexpr double kFirstComplementarity = 1e-3;
   // Converged: complementarity and the largest constraint violation (dimensionless; metres for
   // the walls) this small. The limits are then met exactly by raising theta (see tightened()),
   // and the walls' violation is far inside the chord's allowance.
