@@ -25,6 +25,10 @@ constexpr double kChordSagM = 0.005;
 constexpr double kGoalInsetM = 1e-3;
 // Flights shorter than this many coarse steps go straight to the base step.
 constexpr long kMinCoarseSteps = 40;
+// The rounds at the base step start from the coarse flight slowed by this share. The coarse
+// time is within about 0.1% of what the base step allows, either way; a first round that
+// already lands on a flight at the base step (theta <= 1) spares the round that would find one.
+constexpr double kFineStartShare = 5e-4;
 
 /// Is the last step of `f` inside `goal` (at the goal's own altitude on the ground plane)?
 bool ends_in(const PointMassMotion& f, const FlightGoal& goal) {
@@ -89,7 +93,7 @@ PointMassMotion coarse_flight(const PointMassMotion& guess, const Rounds<D>& r, 
     current = resampled(current, std::max(steps, 2L));
   }
   const double coarse_s = current.step_s * static_cast<double>(current.steps());
-  return resampled(current, static_cast<long>(std::ceil(coarse_s / h0 - 1e-9)));
+  return resampled(current, static_cast<long>(std::ceil(coarse_s * (1 + kFineStartShare) / h0 - 1e-9)));
 }
 
 template <int D>
