@@ -176,15 +176,9 @@ TEST(Circuits, ATrackNarrowerThanTheVehicleIsRefusedNamingTheRowAndWhere) {
   const std::size_t comma = row.find(',', row.find(',') + 1);
   text.replace(at, end - at, row.substr(0, comma) + ",1.5,1.5");
   const World w = vehsim::circuit_world(std::make_shared<const Track>(vehsim::parse_tum_track(text, "narrow.csv")), 1);
-  try {
-    vehsim::run_race(w, *vehsim::make_drone_racer(), {});
-    ADD_FAILURE() << "raced";
-  } catch (const vehsim::InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("narrow.csv"), std::string::npos) << what;
-    EXPECT_NE(what.find("row 32"), std::string::npos) << what;
-    EXPECT_NE(what.find("narrower than the drone"), std::string::npos) << what;
-  }
+  EXPECT_TRUE(
+      vehsim::test::refused_saying(vehsim::test::refusal([&] { vehsim::run_race(w, *vehsim::make_drone_racer(), {}); }),
+                                   {"narrow.csv", "row 32", "narrower than the drone"}));
   EXPECT_NO_THROW(vehsim::make_car_racer()->check(w));
 }
 
@@ -222,14 +216,9 @@ TEST(Circuits, WallsOnTheTrackStandInBulletAndBothRacersPassThemClean) {
 TEST(Circuits, WallsThatCloseTheTrackOrStandOnTheStartAreRefusedNamingTheWall) {
   const World closed = oval_with_walls("closed", R"([{"x_low": 1, "x_high": 2, "z_low": 80, "z_high": 90},
                                                      {"x_low": 40, "x_high": 41, "z_low": 30, "z_high": 70}])");
-  try {
-    vehsim::run_race(closed, *vehsim::make_car_racer(), {});
-    ADD_FAILURE() << "raced";
-  } catch (const vehsim::InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("closed.json: field 'walls[1]'"), std::string::npos) << what;
-    EXPECT_NE(what.find("no way across"), std::string::npos) << what;
-  }
+  EXPECT_TRUE(vehsim::test::refused_saying(
+      vehsim::test::refusal([&] { vehsim::run_race(closed, *vehsim::make_car_racer(), {}); }),
+      {"closed.json: field 'walls[1]'", "no way across"}));
   const World start = oval_with_walls("start", R"([{"x_low": 49, "x_high": 51, "z_low": -51, "z_high": -49}])");
   EXPECT_THROW(vehsim::run_race(start, *vehsim::make_drone_racer(), {}), vehsim::InputError);
 }

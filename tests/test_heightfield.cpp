@@ -32,12 +32,8 @@ World load(const std::string& name, const std::string& heightfield) {
 
 /// The error a bad heightfield gives, naming the file and the field.
 std::string error_of(const std::string& heightfield) {
-  try {
-    load("bad.json", heightfield);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(accepted)";
+  const auto e = test::refusal([&] { load("bad.json", heightfield); });
+  return e ? e->what() : "(accepted)";
 }
 
 /// Writes a PNG of `width` x `height` samples: grey at `depth` bits, or RGB when `rgb`.

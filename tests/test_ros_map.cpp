@@ -154,12 +154,9 @@ TEST(RosMap, TheOriginPlacesTheLowerLeftPixelAndACellSizeScalesItWithTheResoluti
   std::string tiny_text = yaml("m.pgm", "", 1.0, "[1.0, 0.0, 0.0]");
   tiny_text.replace(tiny_text.find("resolution: 1.000000"), 20, "resolution: 1e-300");
   const std::string tiny = vehsim::test::write_file(dir, "tiny.yaml", tiny_text);
-  try {  // --cell-size 1e9 over 1e-300: the origin scaled past any number
-    vehsim::load_world_file(tiny, 1.0, 1e9);
-    ADD_FAILURE() << "taken";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("origin"), std::string::npos) << e.what();
-  }
+  // --cell-size 1e9 over 1e-300: the origin scaled past any number.
+  EXPECT_TRUE(vehsim::test::refused_saying(vehsim::test::refusal([&] { vehsim::load_world_file(tiny, 1.0, 1e9); }),
+                                           {"origin"}));
   const World scaled = vehsim::load_world_file(path, 1.0, 8.0);  // --cell-size 8: 160 times larger
   EXPECT_NEAR(scaled.grid.x_low_m, -32, 1e-9);
   EXPECT_NEAR(scaled.grid.z_low_m, -16, 1e-9);
@@ -172,15 +169,13 @@ std::string refusal(const std::string& name, const std::string& yaml_text) {
   const auto dir = vehsim::test::scratch_dir("ros_map_bad");
   vehsim::test::write_file(dir, "m.pgm", pgm_text(kRows));
   const std::string path = vehsim::test::write_file(dir, name, yaml_text);
-  try {
-    vehsim::load_world_file(path, 1.0);
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    return what;
+  const auto e = vehsim::test::refusal([&] { vehsim::load_world_file(path, 1.0); });
+  if (!e) {
+    ADD_FAILURE() << name << " was taken";
+    return "";
   }
-  ADD_FAILURE() << name << " was taken";
-  return "";
+  EXPECT_TRUE(vehsim::test::says(e->what(), {}));  // one line
+  return e->what();
 }
 
 TEST(RosMap, BadYamlIsRefusedInOneLineNamingTheFileAndTheKey) {
@@ -230,15 +225,8 @@ TEST(RosMap, AnImageThatIsNotWhatItsNameSaysOrNotEightBitIsRefused) {
   vehsim::test::write_file(dir, "cut.pgm", pgm_text(kRows).substr(0, 30));
   for (const char* image : {"fake.png", "fake.pgm", "deep.pgm", "cut.pgm"}) {
     const std::string path = vehsim::test::write_file(dir, std::string(image) + ".yaml", yaml(image));
-    try {
-      vehsim::load_world_file(path, 1.0);
-      ADD_FAILURE() << image << " was taken";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(image), std::string::npos) << what;
-      EXPECT_NE(what.find("image"), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    EXPECT_TRUE(vehsim::test::refused_saying(vehsim::test::refusal([&] { vehsim::load_world_file(path, 1.0); }),
+                                             {image, "image"}));
   }
 }
 

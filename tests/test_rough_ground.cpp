@@ -163,14 +163,8 @@ TEST(RoughGround, AGoalBehindAStepNoCarClearsIsRefusedSayingWhere) {
   // cannot cross it anywhere (its nose meets the step first).
   const auto h = [](double x, double z) { return fractal(x, z, 0.5, 5) + (x >= 40 ? 1.2 : 0.0); };
   const World w = rough_world("cliff", 80, h, {20, 40}, {62, 40});
-  try {
-    run_race(w, *make_car_racer(), RaceOptions{});
-    FAIL() << "the car was not refused";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("chassis would come down on the ground at (4"), std::string::npos) << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  }
+  EXPECT_TRUE(test::refused_saying(test::refusal([&] { run_race(w, *make_car_racer(), RaceOptions{}); }),
+                                   {"chassis would come down on the ground at (4"}));
   EXPECT_TRUE(run_race(w, *make_drone_racer(), RaceOptions{}).finished);
 }
 

@@ -1,6 +1,7 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include "vehsim/core/error.hpp"
 #include "vehsim/worlds/world.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -64,6 +67,33 @@ inline std::string write_file(const std::filesystem::path& dir, const std::strin
   const auto p = dir / name;
   std::ofstream(p) << text;
   return p.string();
+}
+
+/// The InputError `f` throws, or nothing when it returns (other exceptions pass through).
+template <class F>
+std::optional<InputError> refusal(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
+/// Does the one-line message `what` contain each of `parts`? A failure names the first missing.
+inline ::testing::AssertionResult says(const std::string& what, std::initializer_list<std::string> parts) {
+  if (what.find('\n') != std::string::npos) return ::testing::AssertionFailure() << "more than one line: " << what;
+  for (const std::string& part : parts)
+    if (what.find(part) == std::string::npos)
+      return ::testing::AssertionFailure() << "no \"" << part << "\" in: " << what;
+  return ::testing::AssertionSuccess();
+}
+
+/// Is `e` a refusal whose message contains each of `parts`?
+inline ::testing::AssertionResult refused_saying(const std::optional<InputError>& e,
+                                                 std::initializer_list<std::string> parts) {
+  if (!e) return ::testing::AssertionFailure() << "accepted";
+  return says(e->what(), parts);
 }
 
 /// A 400 m open square without walls, the start at (50, 50) and the goal at (50, goal_z_m).

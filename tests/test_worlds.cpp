@@ -18,12 +18,8 @@ json terrain_json(const std::string& letter) { return json::parse(test::read_fil
 std::string load_error(const std::string& text) {
   const auto dir = test::scratch_dir("worlds");
   const std::string path = test::write_file(dir, "bad.json", text);
-  try {
-    load_world(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  const auto e = test::refusal([&] { load_world(path); });
+  return e ? e->what() : "";
 }
 
 }  // namespace
@@ -140,12 +136,8 @@ TEST(BadInput, NonFiniteAndBrokenJson) {
 }
 
 TEST(BadInput, MissingFile) {
-  try {
-    load_world("/nonexistent/terrain.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/terrain.json"), std::string::npos);
-  }
+  EXPECT_TRUE(test::refused_saying(test::refusal([] { load_world("/nonexistent/terrain.json"); }),
+                                   {"/nonexistent/terrain.json"}));
 }
 
 TEST(BadInput, StartInWallAndUnreachableGoal) {
@@ -154,13 +146,8 @@ TEST(BadInput, StartInWallAndUnreachableGoal) {
   // Start at the centre of border wall cell (0, 10).
   doc["start_pos"] = {{"x", 55.0}, {"y", 0.0}, {"z", 155.0}};
   World w = load_world(test::write_file(dir, "in_wall.json", doc.dump()));
-  try {
-    check_race_input(w, 2.7, 3.0, "drone");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("field 'start_pos'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("inside wall cell (0, 10)"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::refused_saying(test::refusal([&] { check_race_input(w, 2.7, 3.0, "drone"); }),
+                                   {"field 'start_pos'", "inside wall cell (0, 10)"}));
   // Start touching a wall: free cell, but the 2.7 m disc overlaps the border.
   doc = terrain_json("A");
   doc["start_pos"] = {{"x", 61.0}, {"y", 0.0}, {"z", 155.0}};
@@ -172,13 +159,8 @@ TEST(BadInput, StartInWallAndUnreachableGoal) {
     for (int j = 13; j <= 15; ++j)
       if (i != 4 || j != 14) doc["traversability"][i][j] = 1;
   w = load_world(test::write_file(dir, "sealed.json", doc.dump()));
-  try {
-    check_race_input(w, 2.7, 3.0, "drone");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("field 'goal_pos'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("no collision-free way"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::refused_saying(test::refusal([&] { check_race_input(w, 2.7, 3.0, "drone"); }),
+                                   {"field 'goal_pos'", "no collision-free way"}));
 }
 
 TEST(MovingAi, ColumnsAreXRowsAreZ) {
