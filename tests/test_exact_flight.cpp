@@ -74,52 +74,49 @@ TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
   EXPECT_LE(fast.steps(), fewest + 1);
 }
 
+/// Terrain C's flight problem: its walls at the rollout's radius, the finish from 3 m up, and a
+/// guess that flies RRT*'s path at 12 m/s and 10 m/s^2, corners and all.
+struct TerrainC {
+  World w = load_world(test::world_path("C"));
+  WallClearance walls{w, kWallRadiusM};
+  GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};
+  PointMassMotion guess;
+
+  TerrainC() {
+    const WallClearance plan_walls(w, 3.0);
+    DiscPlanningProblem problem;
+    problem.clearance = &plan_walls;
+    problem.start_m = w.start_ground();
+    problem.goal = {w.goal_ground(), 9.49};
+    problem.sample_bounds = plan_walls.bounds();
+    const PlannerResult path = InformedRrtStar(RrtStarParams{}).solve(problem, {20000, 0.0, 1000});
+    EXPECT_EQ(path.status, PlannerStatus::kExactSolution);
+    const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
+    guess = follow(slow, w.start_ground(), goal);
+  }
+};
+
 TEST(ExactFlight, OnTerrainCReachesTheCoursesAchievableTimeClearAndDeterministically) {
-  const World w = load_world(test::world_path("C"));
-  const WallClearance plan_walls(w, 3.0);
-  DiscPlanningProblem problem;
-  problem.clearance = &plan_walls;
-  problem.start_m = w.start_ground();
-  problem.goal = {w.goal_ground(), 9.49};
-  problem.sample_bounds = plan_walls.bounds();
-  const PlannerResult path = InformedRrtStar(RrtStarParams{}).solve(problem, {20000, 0.0, 1000});
-  ASSERT_EQ(path.status, PlannerStatus::kExactSolution);
-  // The guess: the path at 12 m/s and 10 m/s^2, corners and all.
-  const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
-  const GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};  // the finish from 3 m up
-  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
-  const WallClearance walls(w, kWallRadiusM);
-  const PointMassMotion fast = minimum_time_flight(guess, walls, goal);
-  expect_exact_and_clear(fast, walls, goal);
+  const TerrainC c;
+  const PointMassMotion fast = minimum_time_flight(c.guess, c.walls, c.goal);
+  expect_exact_and_clear(fast, c.walls, c.goal);
   // The course's best verified achievable time on C is 5.52 s (276 steps).
-  EXPECT_LE(fast.steps(), 276) << "guess " << guess.steps() << " steps";
-  const PointMassMotion again = minimum_time_flight(guess, walls, goal);
+  EXPECT_LE(fast.steps(), 276) << "guess " << c.guess.steps() << " steps";
+  const PointMassMotion again = minimum_time_flight(c.guess, c.walls, c.goal);
   ASSERT_EQ(again.steps(), fast.steps());
   for (long k = 0; k <= fast.steps(); ++k) EXPECT_EQ(again.p_m[k], fast.p_m[k]) << "step " << k;
 }
 
 TEST(ExactFlight, CoarseFirstRoundsReachTheTimeOfRoundsAtTheModelsStepAlone) {
-  const World w = load_world(test::world_path("C"));
-  const WallClearance plan_walls(w, 3.0);
-  DiscPlanningProblem problem;
-  problem.clearance = &plan_walls;
-  problem.start_m = w.start_ground();
-  problem.goal = {w.goal_ground(), 9.49};
-  problem.sample_bounds = plan_walls.bounds();
-  const PlannerResult path = InformedRrtStar(RrtStarParams{}).solve(problem, {20000, 0.0, 1000});
-  ASSERT_EQ(path.status, PlannerStatus::kExactSolution);
-  const TimedTrajectory slow = time_parameterize(resample(path.path, 1.0), MotionLimits{12.0, 10.0});
-  const GoalDisc goal{w.goal_ground(), std::sqrt(10.0 * 10.0 - 3.0 * 3.0)};
-  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
-  const WallClearance walls(w, kWallRadiusM);
+  const TerrainC c;
   ExactFlightParams coarse, fine;
   coarse.coarse_steps = 4;
   fine.coarse_steps = 1;
-  ASSERT_GE(guess.steps(), 40 * coarse.coarse_steps) << "the guess is long enough for coarse rounds";
-  const PointMassMotion a = minimum_time_flight(guess, walls, goal, coarse);
-  const PointMassMotion b = minimum_time_flight(guess, walls, goal, fine);
-  expect_exact_and_clear(a, walls, goal);
-  expect_exact_and_clear(b, walls, goal);
+  ASSERT_GE(c.guess.steps(), 40 * coarse.coarse_steps) << "the guess is long enough for coarse rounds";
+  const PointMassMotion a = minimum_time_flight(c.guess, c.walls, c.goal, coarse);
+  const PointMassMotion b = minimum_time_flight(c.guess, c.walls, c.goal, fine);
+  expect_exact_and_clear(a, c.walls, c.goal);
+  expect_exact_and_clear(b, c.walls, c.goal);
   EXPECT_LE(std::abs(a.steps() - b.steps()), 1) << "coarse first " << a.steps() << ", base step " << b.steps();
 }
 
