@@ -118,9 +118,7 @@ void label_runs(std::vector<SavedRun>& runs, const std::vector<std::string>& arg
 
 int cmd_replay(const ReplayArgs& a) {
   cli::load_plugins(a.plugins);
-  WorldOverrides ov;
-  ov.movingai_cell_size_m = a.cell_size_m;
-  const World w = load_world(a.world, ov);
+  const World w = load_world(a.world, a.world_overrides);
   check_video_target(a.video, "--video", a.pic);
   std::vector<SavedRun> runs;
   for (const std::string& arg : a.runs) runs.push_back(read_run(arg, w));

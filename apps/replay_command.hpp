@@ -2,6 +2,7 @@
 #pragma once
 
 #include "cli_common.hpp"
+#include "vehsim/worlds/world.hpp"
 
 #include <string>
 #include <vector>
@@ -14,7 +15,7 @@ struct ReplayArgs {
   std::vector<std::string> runs;
   std::vector<std::string> plugins;  ///< for the racers of results lines
   std::string world;                 ///< the world they raced on
-  double cell_size_m = 1.0;          ///< for a MovingAI map
+  WorldOverrides world_overrides;    ///< --start, --goal, --cell-size ... as on `run`
   std::string video;
   cli::PictureOptions pic;
 };

@@ -175,7 +175,6 @@ struct Cli {
   CommonOptions run_opt, race_opt;
   std::string world_path, out_dir, start_text, goal_text, run_png, run_video;
   double goal_tol = 0, cell_size = 1.0;
-  CLI::Option* tol_opt = nullptr;
   PictureOptions run_pic, race_pic, render_pic;
   RaceSelection sel;
   std::string render_world, render_csv, render_plan, render_png, render_video, render_vehicle;
@@ -189,28 +188,39 @@ struct Cli {
   CLI::App *run = nullptr, *race = nullptr, *render = nullptr, *racers = nullptr, *sweep_cmd = nullptr;
   CLI::App *db_merge_cmd = nullptr, *db_report_cmd = nullptr, *replay_cmd = nullptr, *bound_cmd = nullptr;
   std::string bound_world, bound_vehicle;
-  CLI::Option* bound_tol_opt = nullptr;
-  CLI::Option *run_cell_opt = nullptr, *bound_cell_opt = nullptr, *render_cell_opt = nullptr;
   int laps = 1;
-  CLI::Option *run_laps_opt = nullptr, *bound_laps_opt = nullptr, *render_laps_opt = nullptr;
+  /// A command's --goal-tolerance, --cell-size and --laps, to tell whether they were given.
+  struct WorldFlags {
+    CLI::Option *tolerance = nullptr, *cell = nullptr, *laps = nullptr;
+  };
+  WorldFlags run_flags, bound_flags, render_flags, replay_flags;
 
-  /// The --start, --goal, --goal-tolerance, --cell-size and --laps that `run` and `bound` share;
-  /// a --cell-size given replaces a ROS map's resolution too.
-  WorldOverrides overrides(const CLI::Option* tolerance, const CLI::Option* cell, const CLI::Option* laps_opt) const {
+  /// The --start, --goal, --goal-tolerance, --cell-size and --laps that `run`, `bound`,
+  /// `render` and `replay` share; a --cell-size given replaces a ROS map's resolution too.
+  WorldOverrides overrides(const WorldFlags& f) const {
     WorldOverrides ov;
     if (!start_text.empty()) ov.start_m = parse_xz(start_text, "--start");
     if (!goal_text.empty()) ov.goal_m = parse_xz(goal_text, "--goal");
-    if (tolerance && *tolerance) ov.goal_tolerance_m = goal_tol;
+    if (*f.tolerance) ov.goal_tolerance_m = goal_tol;
     ov.movingai_cell_size_m = cell_size;
-    if (cell && *cell) ov.map_resolution_m = cell_size;
-    if (laps_opt && *laps_opt) ov.laps = laps;
+    if (*f.cell) ov.map_resolution_m = cell_size;
+    if (*f.laps) ov.laps = laps;
     return ov;
   }
 };
 
-constexpr const char* kLapsHelp = "Laps of a circuit (a TUM track file, .csv; default 1)";
-constexpr const char* kCellSizeHelp =
-    "Metres per cell of a MovingAI map (default 1), or of a ROS map in place of its resolution";
+/// Adds the options that place a race on a world (Cli::overrides reads them) to `a`.
+Cli::WorldFlags add_world_flags(CLI::App* a, Cli& o) {
+  a->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's; a MovingAI map needs it)");
+  a->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's; a MovingAI map needs it)");
+  Cli::WorldFlags f;
+  f.tolerance = a->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
+  f.cell = a->add_option("--cell-size", o.cell_size,
+                         "Metres per cell of a MovingAI map (default 1), or of a ROS map in place of its resolution")
+               ->capture_default_str();
+  f.laps = a->add_option("--laps", o.laps, "Laps of a circuit (a TUM track file, .csv; default 1)");
+  return f;
+}
 
 void add_run_command(CLI::App& app, Cli& o) {
   o.run = app.add_subcommand("run", "Run one race and report it");
@@ -220,11 +230,7 @@ void add_run_command(CLI::App& app, Cli& o) {
       ->required();
   add_common(o.run, o.run_opt);
   o.run->add_option("--out", o.out_dir, "Write trajectory.csv, plan.json and summary.json here");
-  o.run->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
-  o.run->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
-  o.tol_opt = o.run->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
-  o.run_cell_opt = o.run->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
-  o.run_laps_opt = o.run->add_option("--laps", o.laps, kLapsHelp);
+  o.run_flags = add_world_flags(o.run, o);
   o.run->add_option("--png", o.run_png, "Write a snapshot of the run to this PNG file");
   o.run->add_option("--video", o.run_video, "Write a video of the run to this file (.mp4: H.264; .gif)");
   add_picture(o.run, o.run_pic);
@@ -265,8 +271,7 @@ void add_render_command(CLI::App& app, Cli& o) {
   r->add_option("--video", o.render_video, "Video file to write (.mp4: H.264; .gif)");
   r->add_option("--vehicle", o.render_vehicle, "drone or car (default: from the plan, else drone)")
       ->check(CLI::IsMember({"drone", "car"}));
-  o.render_cell_opt = r->add_option("--cell-size", o.cell_size, kCellSizeHelp);
-  o.render_laps_opt = r->add_option("--laps", o.laps, kLapsHelp);
+  o.render_flags = add_world_flags(r, o);
   add_picture(r, o.render_pic);
 }
 
@@ -313,11 +318,7 @@ void add_bound_command(CLI::App& app, Cli& o) {
                 "Course terrain (.json), MovingAI map (.map), ROS map (.yaml) or circuit (.csv)")
       ->required();
   b->add_option("--vehicle", o.bound_vehicle, "drone or car (default: both)")->check(CLI::IsMember({"drone", "car"}));
-  b->add_option("--start", o.start_text, "Start X,Z in metres (overrides the world's)");
-  b->add_option("--goal", o.goal_text, "Goal X,Z in metres (overrides the world's)");
-  o.bound_tol_opt = b->add_option("--goal-tolerance", o.goal_tol, "Goal tolerance in metres (default 10)");
-  o.bound_cell_opt = b->add_option("--cell-size", o.cell_size, kCellSizeHelp)->capture_default_str();
-  o.bound_laps_opt = b->add_option("--laps", o.laps, kLapsHelp);
+  o.bound_flags = add_world_flags(b, o);
 }
 
 void add_replay_command(CLI::App& app, Cli& o) {
@@ -329,23 +330,24 @@ void add_replay_command(CLI::App& app, Cli& o) {
   add_plugin_option(r, o.replay.plugins);
   r->add_option("--world", o.replay.world, "The world they raced on")->required();
   r->add_option("--video", o.replay.video, "Video file to write (.mp4: H.264; .gif)")->required();
-  r->add_option("--cell-size", o.replay.cell_size_m, "MovingAI cell size in metres")->capture_default_str();
+  o.replay_flags = add_world_flags(r, o);
   add_picture(r, o.replay.pic);
 }
 
 int dispatch(Cli& o) {
   if (*o.run) {
-    return cmd_run(o.world_path, o.overrides(o.tol_opt, o.run_cell_opt, o.run_laps_opt), o.run_opt, o.out_dir,
-                   o.run_png, o.run_video, o.run_pic);
+    return cmd_run(o.world_path, o.overrides(o.run_flags), o.run_opt, o.out_dir, o.run_png, o.run_video, o.run_pic);
   }
   if (*o.render) {
-    return cmd_render(o.render_world, o.overrides(nullptr, o.render_cell_opt, o.render_laps_opt), o.render_csv,
-                      o.render_plan, o.render_png, o.render_video, o.render_vehicle, o.render_pic);
+    return cmd_render(o.render_world, o.overrides(o.render_flags), o.render_csv, o.render_plan, o.render_png,
+                      o.render_video, o.render_vehicle, o.render_pic);
   }
   if (*o.racers) return cmd_racers(o.racers_plugins, o.racers_params);
-  if (*o.replay_cmd) return cmd_replay(o.replay);
-  if (*o.bound_cmd)
-    return cmd_bound(o.bound_world, o.overrides(o.bound_tol_opt, o.bound_cell_opt, o.bound_laps_opt), o.bound_vehicle);
+  if (*o.replay_cmd) {
+    o.replay.world_overrides = o.overrides(o.replay_flags);
+    return cmd_replay(o.replay);
+  }
+  if (*o.bound_cmd) return cmd_bound(o.bound_world, o.overrides(o.bound_flags), o.bound_vehicle);
   if (*o.db_merge_cmd) return cmd_db_merge(o.db_merge);
   if (*o.db_report_cmd) return cmd_db_report(o.db_report);
   if (*o.sweep_cmd) {

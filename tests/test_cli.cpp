@@ -103,6 +103,23 @@ TEST(Cli, MovingAiMapWithStartAndGoal) {
   EXPECT_NE(missing.err.find("field '--goal'"), std::string::npos) << missing.err;
 }
 
+TEST(Cli, ARunOnAMovingAiMapRendersWithTheSameStartAndGoal) {
+  const std::string map = std::string(VEHSIM_TEST_CORPUS) + "/movingai/room-32-32-4.map";
+  if (!std::filesystem::exists(map)) GTEST_SKIP();
+  const auto dir = vehsim::test::scratch_dir("cli_movingai_png");
+  const std::string place = " --cell-size 8 --start 20,20 --goal 236,236";
+  const CliRun r = run_vehsim("run --world " + map + place + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string png = (dir / "room.png").string(), saved = " --trajectory " + (dir / "out/trajectory.csv").string();
+  const CliRun re = run_vehsim("render --world " + map + place + saved + " --png " + png + " --size 400x300");
+  ASSERT_EQ(re.status, 0) << re.err;
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+  // Without them the map has no start or goal, and render says so.
+  const CliRun bare = run_vehsim("render --world " + map + " --cell-size 8" + saved + " --png " + png);
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_NE(bare.err.find("field '--start'"), std::string::npos) << bare.err;
+}
+
 TEST(Cli, RaceLeaderboardCoversEveryTerrain) {
   const CliRun r = run_vehsim("race --vehicle drone");
   ASSERT_EQ(r.status, 0) << r.err;
