@@ -185,8 +185,9 @@ class ConvexFlight {
   static constexpr double kComplementarityStop = 1e-12;
   static constexpr double kInfeasibilityStop = 1e-6;
   static constexpr double kToBoundary = 0.99;
-  // A round converges in 5-30 iterations; one still short of it at this many is stalled (on a
-  // corridor the guess cannot enter), and the motion keeps the rounds before it.
+  // A round converges in 5-30 iterations nearly always; one still short of it at this many is
+  // stalled (on a corridor the guess cannot enter), and the motion keeps the rounds before it.
+  // The minimum-time flight asks for fewer (ExactFlightParams::max_iterations).
   static constexpr int kMaxIterations = 50;
 
   struct Direction {
