@@ -566,7 +566,7 @@ inline bool clear_between_steps(const PointMassMotion& f, const WallClearance& w
 /// acceleration limits: both norms are convex), and positions follow by the model's update.
 inline PointMassMotion resampled(const PointMassMotion& f, long steps) {
   const bool vertical = f.vertical();
-  const double total_s = f.step_s * static_cast<double>(f.steps());
+  const double total_s = f.duration_s();
   PointMassMotion out;
   out.step_s = total_s / static_cast<double>(steps);
   out.p_m = {f.p_m.front()};

@@ -76,9 +76,6 @@ long steps_allowed(const Iterate<D>& x) {
   return static_cast<long>(std::ceil(static_cast<double>(x.a.size()) * std::sqrt(x.theta) - 1e-9));
 }
 
-/// A flight's duration (s).
-double duration_s(const PointMassMotion& f) { return f.step_s * static_cast<double>(f.steps()); }
-
 /// Rounds at `coarse` times the base step h0 from `guess`, until the step count settles: the
 /// corridor and the time found cheaply, at a fraction of the steps. Returns the last round's
 /// flight resampled at h0 (it need not be feasible there: the rounds at h0 start from it), or
@@ -88,20 +85,20 @@ double duration_s(const PointMassMotion& f) { return f.step_s * static_cast<doub
 template <int D>
 PointMassMotion coarse_flight(const PointMassMotion& guess, const Rounds<D>& r, double h0, int coarse) {
   const double h = coarse * h0;
-  PointMassMotion current = resampled(guess, static_cast<long>(std::ceil(duration_s(guess) / h - 1e-9)));
+  PointMassMotion current = resampled(guess, static_cast<long>(std::ceil(guess.duration_s() / h - 1e-9)));
   std::optional<PointMassMotion> last;  // the last round's flight faster than the guess
   for (int round = 0; round < r.prm.rounds; ++round) {
     const std::optional<Iterate<D>> x = r.solve(current, h, kChordSagM * coarse * coarse);
     if (!x) break;
     current = flight_of(*x, h);
-    if (duration_s(current) >= duration_s(guess)) break;
+    if (current.duration_s() >= guess.duration_s()) break;
     last = current;
     const long steps = steps_allowed(*x);
     if (steps == current.steps() && x->theta <= 1) break;
     current = resampled(current, std::max(steps, 2L));
   }
   if (!last) return guess;
-  const double steps_at_h0 = duration_s(*last) * (1 + kFineStartShare) / h0;
+  const double steps_at_h0 = last->duration_s() * (1 + kFineStartShare) / h0;
   return resampled(*last, static_cast<long>(std::ceil(steps_at_h0 - 1e-9)));
 }
 

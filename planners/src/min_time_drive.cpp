@@ -204,7 +204,7 @@ PointMassMotion first_motion(const PointMassMotion& guess, double max_step_s) {
     g.v_mps[k] = sum / static_cast<double>(count);
   }
   g.v_mps.front() = GroundPoint::Zero();
-  const double total_s = guess.step_s * static_cast<double>(guess.steps());
+  const double total_s = guess.duration_s();
   const long steps = std::max(2L, static_cast<long>(std::ceil(total_s / max_step_s - 1e-9)));
   return resampled(g, steps);
 }
@@ -286,7 +286,7 @@ MinTimeDrive minimum_time_drive(const PointMassMotion& guess, const WallClearanc
     last_theta = x.theta;
   }
   out.motion = flight_of(x, h0);
-  out.time_s = out.motion.step_s * static_cast<double>(out.motion.steps());
+  out.time_s = out.motion.duration_s();
   out.worst_use = worst_use(out.motion, grip);
   out.clear = clear_between_steps(out.motion, walls);
   return out;

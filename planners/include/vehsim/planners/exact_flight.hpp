@@ -22,6 +22,7 @@ struct PointMassMotion {
   std::vector<GroundPoint> p_m, v_mps, a_mps2;
   std::vector<double> y_m, vy_mps, ay_mps2;  ///< the vertical channel: empty on the ground plane
   long steps() const { return static_cast<long>(a_mps2.size()); }
+  double duration_s() const { return step_s * static_cast<double>(steps()); }
   bool vertical() const { return !y_m.empty(); }
   /// As a trajectory whose knots are the steps: a tracking controller that samples it at the
   /// step times reads back the states and, as feed-forward, the accelerations exactly.
