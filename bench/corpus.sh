@@ -20,7 +20,8 @@ table=$(build/bin/vehsim_corpus_paths --per-map 40 --car-per-map 10 "$@")
   echo "sphere's free space, every piece checked exactly (collision-free, so it can only overestimate"
   echo "the shortest). *path search ms* is the search that gives *path* (raster guide and RRT*), on"
   echo "one core; *whole plan ms* the whole drone plan before the release (the search, then the racing"
-  echo "line: smoothing, reshaping for time, timing and its verifying rollouts)."
+  echo "line: smoothing, reshaping for time, timing and its verifying rollouts, then the minimum-time"
+  echo "flight). Each query's plan is made three times, the same bit for bit, and timed by the fastest."
   echo "The car then races the first 10 of each map's queries whole (plan, verifying drives, Bullet):"
   echo "finished (collisions counted), or refused with a one-line reason (printed on stderr)."
   echo

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ constexpr double kCellM = 8.0;
 constexpr double kGoalToleranceM = 4.0;
 constexpr double kMinOptimalCells = 10, kMaxOptimalCells = 110;
 constexpr double kReferenceCellM = 1.0;  // the reference's raster
+// Each drone plan is made this many times and timed by the fastest: the plans are the same bit
+// for bit, and what a busy machine adds to a run is never negative.
+constexpr int kPlanTimings = 3;
 
 struct Query {
   GroundPoint start_m, goal_m;
@@ -88,7 +92,11 @@ MapRow race_map(const fs::path& map, const std::vector<Query>& queries) {
     RaceOptions opt;
     opt.seed = 1;
     try {
-      const auto plan = make_race_plan(w, drone, opt);
+      std::unique_ptr<RacePlan> plan;
+      for (int k = 0; k < kPlanTimings; ++k) {
+        std::unique_ptr<RacePlan> again = make_race_plan(w, drone, opt);
+        if (!plan || again->planning_time_s < plan->planning_time_s) plan = std::move(again);
+      }
       row.plan_ms.push_back(plan->planning_time_s * 1e3);
       row.search_ms.push_back(static_cast<const DroneRacePlan&>(*plan).search_time_s * 1e3);
       if (!ref.found || ref.length_m <= 0) {  // left out of the ratios, and said

@@ -120,6 +120,23 @@ TEST(ExactFlight, CoarseFirstRoundsReachTheTimeOfRoundsAtTheModelsStepAlone) {
   EXPECT_LE(std::abs(a.steps() - b.steps()), 1) << "coarse first " << a.steps() << ", base step " << b.steps();
 }
 
+TEST(ExactFlight, OneRoundFliesTheFewestStepsItsTimeAllows) {
+  // A round's flight, slowed to fill the whole steps its time needs, is a flight of the model
+  // too: on a straight run one round at the model's step from a slow guess is already the
+  // fastest flight.
+  const World w = test::open_square(350);
+  const WallClearance walls(w, kWallRadiusM);
+  const GoalDisc goal{w.goal_ground(), 10.0};
+  const TimedTrajectory slow = time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0});
+  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
+  ExactFlightParams one;
+  one.coarse_steps = 1;
+  one.rounds = 1;
+  const PointMassMotion fast = minimum_time_flight(guess, walls, goal, one);
+  expect_exact_and_clear(fast, walls, goal);
+  EXPECT_LE(fast.steps(), fewest_steps(300 - 10) + 1) << "guess " << guess.steps() << " steps";
+}
+
 TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
   const World w = test::open_square(350);
   const GoalDisc goal{w.goal_ground(), 10.0};

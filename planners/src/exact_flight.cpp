@@ -50,6 +50,21 @@ bool feasible(const PointMassMotion& f, const WallClearance& walls, const Flight
   return clear_between_steps(f, walls) && ends_in(f, goal);
 }
 
+/// `f`, a flight at a step of at most h0, flown in `steps` steps of exactly h0 (as long as f or
+/// longer): resampled over its own time, then slowed uniformly to fill the steps, which keeps
+/// the positions and scales velocities by the slow-down and accelerations by its square. Within
+/// the limits wherever f is; only the resampling moves its positions.
+PointMassMotion retimed(const PointMassMotion& f, long steps, double h0) {
+  PointMassMotion out = resampled(f, steps);
+  const double slow = h0 / out.step_s;
+  out.step_s = h0;
+  for (GroundPoint& v : out.v_mps) v /= slow;
+  for (GroundPoint& a : out.a_mps2) a /= slow * slow;
+  for (double& v : out.vy_mps) v /= slow;
+  for (double& a : out.ay_mps2) a /= slow * slow;
+  return out;
+}
+
 /// What the minimum-time rounds share: the limits, the goal and the corridor's inputs.
 template <int D>
 struct Rounds {
@@ -110,22 +125,29 @@ PointMassMotion minimum_time(const PointMassMotion& guess, const WallClearance& 
   const Rounds<D> r{
       walls, floor, goal, prm, prm.max_accel_mps2 * (1 - kLimitInsetShare), prm.max_speed_mps * (1 - kLimitInsetShare)};
   PointMassMotion best = guess;
-  PointMassMotion current = D == 2 && prm.coarse_steps > 1 && guess.steps() >= kMinCoarseSteps * prm.coarse_steps
-                                ? coarse_flight(guess, r, h0, prm.coarse_steps)
-                                : guess;
-  for (int round = 0; round < prm.rounds; ++round) {
+  auto keep_if_better = [&](PointMassMotion f) {
+    if (f.steps() < best.steps() && feasible(f, walls, goal, prm)) best = std::move(f);
+  };
+  const bool coarse = D == 2 && prm.coarse_steps > 1 && guess.steps() >= kMinCoarseSteps * prm.coarse_steps;
+  PointMassMotion current = coarse ? coarse_flight(guess, r, h0, prm.coarse_steps) : guess;
+  for (int round = 0; round < (coarse ? prm.rounds_after_coarse : prm.rounds); ++round) {
     std::optional<Iterate<D>> x = r.solve(current, h0, kChordSagM);
     if (!x) break;
     current = flight_of(*x, h0);
-    // At theta <= 1 the iterate is a flight at h0 itself, within the limits.
-    if (x->theta <= 1) {
-      PointMassMotion at_h0 = flight_of(Iterate<D>{1, x->a, x->v, x->p}, h0);
-      if (at_h0.steps() < best.steps() && feasible(at_h0, walls, goal, prm)) best = std::move(at_h0);
-    }
     // The next round: the fewest steps of h0 that this flight's time allows (no more than the
     // best's: a slower flight is of no use).
     const long steps = steps_allowed(*x);
+    if (x->theta <= 1) {
+      // At theta <= 1 the iterate is a flight at h0 itself, within the limits; slowed to fill
+      // `steps`, it may be one of fewer steps. (On the ground plane only: over a heightfield
+      // only the rounds' own positions were kept above the floor.)
+      keep_if_better(flight_of(Iterate<D>{1, x->a, x->v, x->p}, h0));
+      if (D == 2 && steps < current.steps()) keep_if_better(retimed(current, steps, h0));
+    }
     if ((steps == current.steps() && x->theta <= 1) || steps >= best.steps() + 1) break;
+    // After coarse rounds, another round only while it may well save a step.
+    const double steps_over_one_fewer = current.duration_s() / h0 - static_cast<double>(best.steps() - 1);
+    if (coarse && steps_over_one_fewer > prm.next_step_within) break;
     current = resampled(current, std::max(steps, 2L));
   }
   return best;

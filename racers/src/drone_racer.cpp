@@ -251,6 +251,7 @@ class DroneRacer final : public Racer {
       RacingLineParams lp;
       lp.stiffness = at.stiffness;
       lp.clearance_m = smooth_walls.radius_m();
+      if (!w.has_heightfield) lp.iterations = p_.flat_fairing_iterations;
       Path2 line = at.stiffness > 0 ? smooth_racing_line(plan.path, smooth_walls, verify_walls, lp)
                                     : resample(plan.path, p_.unsmoothed_spacing_m);
       if (line.size() < 2) return Flight{false, false};

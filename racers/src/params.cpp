@@ -71,6 +71,8 @@ const std::vector<Param<DroneRacerParams>>& drone_params() {
       number("exact_ground_margin_m", &P::exact_ground_margin_m, 0, 20,
              "heightfield: the minimum-time flight's height above the ground"),
       number("tight_line_margin_m", &P::tight_line_margin_m, 0, 10, "the best line tried again this close to walls"),
+      whole("flat_fairing_iterations", &P::flat_fairing_iterations, 1, 100000,
+            "fairing steps of a line on the ground plane"),
       nested("circuit_margin_m", &P::circuit, &CircuitLineParams::margin_m, 0, 20,
              "a circuit line's room to the edges"),
       nested("circuit_spacing_m", &P::circuit, &CircuitLineParams::spacing_m, 0.1, 10, "a circuit line's spacing"),

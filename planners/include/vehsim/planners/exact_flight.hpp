@@ -44,6 +44,12 @@ struct ExactFlightParams {
   /// On the ground plane only: in 3D each round moves the flight at most its ground trust
   /// region, and coarse rounds there led to slower flights over the shipped heightfields.
   int coarse_steps = 4;
+  /// Rounds at the base step after coarse ones, at most: the first lands the coarse flight on
+  /// the base step, the second takes up what re-linearising the corners there gives...
+  int rounds_after_coarse = 2;
+  /// ...while it may save a step: while the last flight's time is within this share of a step
+  /// of one step fewer than the best flight's. (Further away, a round seldom gains that much.)
+  double next_step_within = 0.5;
   /// Interior-point iterations per round at most: a round that has not converged by then is
   /// stalled on a corridor its start cannot enter, and the flight keeps the rounds before it.
   int max_iterations = 35;
@@ -74,8 +80,9 @@ using FlightFloor = std::function<double(const GroundPoint& p, double reach_m)>;
 /// keeps the problem convex) by a primal-dual interior-point method whose Newton systems are
 /// solved by a Riccati recursion over the steps, O(N) each. A round whose h is at most the
 /// model's step is a flight at that step; the next round takes the fewest steps its time
-/// allows. The first rounds run at `coarse_steps` times the model's step. Deterministic: the
-/// same guess gives the same flight, bit for bit.
+/// allows; on the ground plane the flight slowed to fill those steps is a candidate too. The
+/// first rounds run at `coarse_steps` times the model's step. Deterministic: the same guess
+/// gives the same flight, bit for bit.
 /// @return the flight with the fewest steps that was checked feasible (limits, walls by
 ///   WallClearance::segment_free between steps, goal), or `guess` itself.
 PointMassMotion minimum_time_flight(const PointMassMotion& guess, const WallClearance& walls, const GoalDisc& goal,

@@ -58,6 +58,10 @@ struct DroneRacerParams {
   /// radius, verified at half of it, which must stay outside rollout_margin_m).
   double tight_line_margin_m = 0.05;
   std::vector<DroneLineAttempt> lines = {{0.02, 0.99}, {0.05, 0.99}};
+  /// Fairing steps of a line on the ground plane (RacingLineParams::iterations over a
+  /// heightfield). There the minimum-time flight moves the line freely and the line is only its
+  /// first guess, which these steps make clear and smooth enough to start from.
+  int flat_fairing_iterations = 50;
   /// When no line flies clear: the planner's own path, slower, with its full clearance.
   std::vector<DroneLineAttempt> fallbacks = {{0.02, 0.8}, {0.0, 0.8}, {0.0, 0.5}};
   /// Over a heightfield: clearances beyond the radius each clear line is reshaped for time at,
