@@ -166,7 +166,7 @@ std::string drone_table(const std::vector<MapRow>& rows) {
   char line[400];
   for (const MapRow& r : rows) {
     std::snprintf(
-        line, sizeof line, "| %s | %d | %d | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.0f | %.0f | %.0f | %.0f |\n",
+        line, sizeof line, "| %s | %d | %d | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f |\n",
         r.map.c_str(), r.queries, r.refused, quantile(r.ratio, 0.5), quantile(r.ratio, 0.95), quantile(r.ratio, 1.0),
         quantile(r.search_ms, 0.5), quantile(r.search_ms, 0.95), quantile(r.search_ms, 1.0), quantile(r.plan_ms, 0.5),
         quantile(r.plan_ms, 0.95), quantile(r.plan_ms, 1.0), quantile(r.reference_ms, 0.5));

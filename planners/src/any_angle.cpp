@@ -33,10 +33,10 @@ class RasterAStar {
     while (!open_.empty()) {
       const auto [f, k] = open_.top();
       open_.pop();
-      const GroundPoint pk = pos(k);
-      if (f > g_[k] + h(pk) + kStaleM) continue;
+      const double to_goal = (pos(k) - goal_.centre_m).norm();
+      if (f > g_[k] + h_of(to_goal) + kStaleM) continue;
       ++*expansions;
-      if ((pk - goal_.centre_m).norm() <= goal_cells_r_) return chain(k);
+      if (to_goal <= goal_cells_r_) return chain(k);
       expand(k);
     }
     return {};
@@ -47,7 +47,9 @@ class RasterAStar {
   using Item = std::pair<double, int>;
 
   GroundPoint pos(int k) const { return k == n_ ? start_ : grid_.centre(k / grid_.nz(), k % grid_.nz()); }
-  double h(const GroundPoint& p) const { return std::max(0.0, (p - goal_.centre_m).norm() - goal_.radius_m); }
+  /// The heuristic: the distance to the goal disc, from the distance to its centre.
+  double h_of(double to_goal_m) const { return std::max(0.0, to_goal_m - goal_.radius_m); }
+  double h(const GroundPoint& p) const { return h_of((p - goal_.centre_m).norm()); }
 
   Path2 chain(int k) const {
     Path2 path;

@@ -129,7 +129,10 @@ class ConvexFlight {
     joint_.resize(n);
     row_.resize(n + 1);
     std::size_t r = 0;
-    for (std::size_t k = 0; k < n; ++k) row_[k] = r, r += 2 + planes_[k].size() + wedge_[k].size() + joint_[k].size();
+    for (std::size_t k = 0; k < n; ++k) {
+      row_[k] = r, r += 2 + planes_[k].size() + wedge_[k].size() + joint_[k].size();
+      joints_ = joints_ || !joint_[k].empty();
+    }
     row_[n] = r;
     m_ = r + 1;
   }
@@ -349,15 +352,22 @@ class ConvexFlight {
     std::vector<MatDS>& J = f.J;  // a[k] with z[k]
     L.assign(n, MatU::Zero());
     M.assign(n + 1, MatS::Zero());
-    J.assign(n, MatDS::Zero());
+    if (joints_) J.assign(n, MatDS::Zero());  // zero without bounds joining a step's variables
     for_each_constraint(
         x, cs,
         [&](std::size_t k, std::size_t r, const AccelCurve& c) {
           L[k] += lam[r] * c.hess + lam[r] / w[r] * c.grad * c.grad.transpose();
         },
         [&](std::size_t k, std::size_t r, const StateCurve& c) {
-          M[k + 1] += lam[r] / w[r] * c.grad * c.grad.transpose();
-          M[k + 1].diagonal().template segment<D>(c.at).array() += lam[r] * c.curv;
+          const double q = lam[r] / w[r];
+          const VecD gb = c.grad.template segment<D>(c.at);
+          const double gt = c.grad(T);
+          MatS& Mk = M[k + 1];
+          Mk.template block<D, D>(c.at, c.at) += (q * gb) * gb.transpose();
+          Mk.template block<D, 1>(c.at, T) += (q * gb) * gt;
+          Mk.template block<1, D>(T, c.at) += ((q * gb) * gt).transpose();
+          Mk(T, T) += q * gt * gt;
+          Mk.diagonal().template segment<D>(c.at).array() += lam[r] * c.curv;
         },
         [&](std::size_t k, std::size_t r, double, const VecD& nrm) {
           M[k + 1].template block<D, D>(D, D) += lam[r] / w[r] * nrm * nrm.transpose();
@@ -377,7 +387,7 @@ class ConvexFlight {
       const MatD quu = L[k].template topLeftCorner<D, D>() + h_ * h_ * Q.template topLeftCorner<D, D>();
       MatDS quz = h_ * Q.template topRows<D>();
       quz.col(T) += L[k].template block<D, 1>(0, D);
-      quz += J[k];
+      if (joints_) quz += J[k];
       MatS qzz = Q + M[k];
       qzz(T, T) += L[k](D, D);
       f.quu_inv[k] = quu.inverse();
@@ -473,6 +483,7 @@ class ConvexFlight {
   std::vector<std::vector<StepBound<D>>> joint_;      // step k's a[k] and z[k] at [k]
   std::vector<std::size_t> row_;                      // first constraint of step k
   std::size_t m_ = 0;
+  bool joints_ = false;  // any bound joining a step's acceleration and state
 };
 
 /// Closest point of box b to p.

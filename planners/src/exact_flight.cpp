@@ -139,10 +139,10 @@ PointMassMotion minimum_time(const PointMassMotion& guess, const WallClearance& 
     const long steps = steps_allowed(*x);
     if (x->theta <= 1) {
       // At theta <= 1 the iterate is a flight at h0 itself, within the limits; slowed to fill
-      // `steps`, it may be one of fewer steps. (On the ground plane only: over a heightfield
-      // only the rounds' own positions were kept above the floor.)
-      keep_if_better(flight_of(Iterate<D>{1, x->a, x->v, x->p}, h0));
+      // `steps`, it may be one of fewer steps, tried first. (On the ground plane only: over a
+      // heightfield only the rounds' own positions were kept above the floor.)
       if (D == 2 && steps < current.steps()) keep_if_better(retimed(current, steps, h0));
+      keep_if_better(flight_of(Iterate<D>{1, x->a, x->v, x->p}, h0));
     }
     if ((steps == current.steps() && x->theta <= 1) || steps >= best.steps() + 1) break;
     // After coarse rounds, another round only while it may well save a step.

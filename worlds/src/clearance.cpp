@@ -26,6 +26,13 @@ namespace {
 
 constexpr int kMaxBucketsPerSide = 1024;  // wall buckets per map side: bounds their count on large maps
 
+/// Squared distance between two boxes (0 when they meet).
+double distance_sq(const Box2& b, const Box2& c) {
+  const double ex = std::max(std::max(b.min_m.x() - c.max_m.x(), c.min_m.x() - b.max_m.x()), 0.0);
+  const double ez = std::max(std::max(b.min_m.y() - c.max_m.y(), c.min_m.y() - b.max_m.y()), 0.0);
+  return ex * ex + ez * ez;
+}
+
 // Liang–Barsky: does segment [a, c] meet the closed rectangle b?
 bool segment_meets_box(const GroundPoint& a, const GroundPoint& c, const Box2& b) {
   double t0 = 0.0, t1 = 1.0;
@@ -137,8 +144,12 @@ bool WallClearance::segment_free(const GroundPoint& a, const GroundPoint& b) con
       return false;
   }
   const double r_sq = r * r;
+  // A box at least r from the segment's bounding box is at least r from the segment: most boxes
+  // a bucket lists are, and the exact distance is left for the rest.
+  const Box2 span{a.cwiseMin(b), a.cwiseMax(b)};
   bool free = true;
   for_buckets_near_segment(a, b, 0.0, [&](const Box2& box) {
+    if (distance_sq(box, span) >= r_sq) return true;
     if (distance_sq(a, b, box) < r_sq) free = false;
     return free;
   });
