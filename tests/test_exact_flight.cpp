@@ -58,20 +58,25 @@ long fewest_steps(double distance_m) {
 }
 }  // namespace
 
+/// A straight run of 300 m in an open square to a goal disc of 10 m, and a guess that accelerates
+/// at a third of the limit; full acceleration to full speed, then full speed, takes `fewest` steps
+/// and no flight of the model gets there sooner.
+struct StraightRun {
+  World w = test::open_square(350);
+  WallClearance walls{w, kWallRadiusM};
+  GoalDisc goal{w.goal_ground(), 10.0};
+  PointMassMotion guess =
+      follow(time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0}), w.start_ground(), goal);
+  long fewest = fewest_steps(300 - 10);
+};
+
 TEST(ExactFlight, AStraightRunTakesTheFewestStepsTheLimitsAllow) {
-  const World w = test::open_square(350);
-  const WallClearance walls(w, kWallRadiusM);
-  const GoalDisc goal{w.goal_ground(), 10.0};
-  // The guess accelerates at a third of the limit.
-  const TimedTrajectory slow = time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0});
-  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
-  const PointMassMotion fast = minimum_time_flight(guess, walls, goal);
-  expect_exact_and_clear(fast, walls, goal);
-  // Full acceleration to full speed, then full speed: no flight of the model gets there sooner.
-  const long fewest = fewest_steps(300 - 10);
-  EXPECT_LT(fast.steps(), guess.steps());
-  EXPECT_GE(fast.steps(), fewest);
-  EXPECT_LE(fast.steps(), fewest + 1);
+  const StraightRun run;
+  const PointMassMotion fast = minimum_time_flight(run.guess, run.walls, run.goal);
+  expect_exact_and_clear(fast, run.walls, run.goal);
+  EXPECT_LT(fast.steps(), run.guess.steps());
+  EXPECT_GE(fast.steps(), run.fewest);
+  EXPECT_LE(fast.steps(), run.fewest + 1);
 }
 
 /// Terrain C's flight problem: its walls at the rollout's radius, the finish from 3 m up, and a
@@ -124,24 +129,17 @@ TEST(ExactFlight, OneRoundFliesTheFewestStepsItsTimeAllows) {
   // A round's flight, slowed to fill the whole steps its time needs, is a flight of the model
   // too: on a straight run one round at the model's step from a slow guess is already the
   // fastest flight.
-  const World w = test::open_square(350);
-  const WallClearance walls(w, kWallRadiusM);
-  const GoalDisc goal{w.goal_ground(), 10.0};
-  const TimedTrajectory slow = time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0});
-  const PointMassMotion guess = follow(slow, w.start_ground(), goal);
+  const StraightRun run;
   ExactFlightParams one;
   one.coarse_steps = 1;
   one.rounds = 1;
-  const PointMassMotion fast = minimum_time_flight(guess, walls, goal, one);
-  expect_exact_and_clear(fast, walls, goal);
-  EXPECT_LE(fast.steps(), fewest_steps(300 - 10) + 1) << "guess " << guess.steps() << " steps";
+  const PointMassMotion fast = minimum_time_flight(run.guess, run.walls, run.goal, one);
+  expect_exact_and_clear(fast, run.walls, run.goal);
+  EXPECT_LE(fast.steps(), run.fewest + 1) << "guess " << run.guess.steps() << " steps";
 }
 
 TEST(ExactFlight, ItsTrajectoryHandsBackEachStepsStateAndAcceleration) {
-  const World w = test::open_square(350);
-  const GoalDisc goal{w.goal_ground(), 10.0};
-  const PointMassMotion f =
-      follow(time_parameterize({w.start_ground(), w.goal_ground()}, MotionLimits{kLimit, 5.0}), w.start_ground(), goal);
+  const PointMassMotion f = StraightRun().guess;
   const TimedTrajectory traj = f.trajectory();
   for (long k = 0; k < f.steps(); ++k) {
     const TrajectorySample s = traj.sample(rules::time_after(k));
