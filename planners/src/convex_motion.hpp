@@ -169,8 +169,7 @@ class ConvexFlight {
       for (std::size_t i = 0; i < m_; ++i) target[i] = sigma * mu - aff.dw[i] * aff.dlam[i];
       direction(x, c, g, w, lam, target, fac, cor);
       const double alpha = step_length(x, w, lam, cor);
-      // Jammed at the optimum: the last slacks and multipliers block any step, and the
-      // iterate is as converged as it will get.
+      // Jammed at the optimum (see kJammedStep): kept when settled, a stall otherwise.
       if (alpha < kJammedStep && mu < kSettledComplementarity) return infeasible < kSettledInfeasibility;
       x.theta += alpha * cor.dtheta;
       for (std::size_t k = 0; k < x.a.size(); ++k) x.a[k] += alpha * cor.da[k];
@@ -192,10 +191,10 @@ class ConvexFlight {
   static constexpr double kInfeasibilityStop = 1e-6;
   static constexpr double kToBoundary = 0.99;
   // A step shorter than this with complementarity below kSettledComplementarity: the method
-  // has jammed at its optimum (it would take no step of size again), and its iterate is kept
-  // when no constraint is violated by more than kSettledInfeasibility (dimensionless; metres
-  // for the walls): the limits are then met by raising theta, and the walls' violation is
-  // within the chord's allowance.
+  // has jammed at its optimum (the slacks and multipliers at the boundary admit no real step
+  // any more), and its iterate is kept when no constraint is violated by more than
+  // kSettledInfeasibility (dimensionless; metres for the walls): the limits are then met by
+  // raising theta, and the walls' violation is within the chord's allowance.
   static constexpr double kJammedStep = 1e-3;
   static constexpr double kSettledComplementarity = 1e-9;
   static constexpr double kSettledInfeasibility = 1e-3;
